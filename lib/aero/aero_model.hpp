@@ -1,0 +1,53 @@
+#pragma once
+// Aerodynamic models share one life cycle (OpenFAST style) so that the integrator drives any
+// of them: init -> { force, commit } per step -> (output of their own data).
+//
+// The generalized aerodynamic force enters the modal equations as
+//   M q'' + C q' + K q + f_nl(q) + f_aero = F,   f_aero = lambda Q(s)   (eq. 3.25, 3.34, 3.36)
+// with Q the generalized pressure of eq. (3.34) in units of rho U^2 h / a.
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+
+namespace taifun::structure {
+class PlateModel;
+}
+
+namespace taifun::aero {
+
+// Flow state seen by the panel; changes along a trajectory.
+struct FlowState {
+  double mach = 2.0;    // M [-]
+  double lambda = 0.0;  // rho U^2 a^3 / D [-]
+  double mu = 0.0;      // rho a / m [-]
+};
+
+class AeroModel {
+ public:
+  virtual ~AeroModel() = default;
+  virtual std::string name() const = 0;
+  // Called once before the first step with the initial state.
+  virtual void init(const FlowState& flow, double tau0, const Eigen::VectorXd& q0,
+                    const Eigen::VectorXd& qdot0) = 0;
+  // New flow conditions (time-variable flow); the default keeps the model as initialised.
+  virtual void set_flow(const FlowState& flow) = 0;
+  virtual const FlowState& flow() const = 0;
+  // f_aero at time tau for the current state (qdot = dq/dtau); memory models include their
+  // stored past states. Must not allocate.
+  virtual void force(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                     Eigen::VectorXd& f) = 0;
+  // The state at tau is accepted (end of a step); memory models store it.
+  virtual void commit(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) = 0;
+  // Instantaneous linear part f = Ks q + Cs qdot (exact for piston theory), for eigenvalues.
+  virtual void linearization(Eigen::MatrixXd& Ks, Eigen::MatrixXd& Cs) const = 0;
+};
+
+// No aerodynamic load ('none').
+std::unique_ptr<AeroModel> make_no_aero(const structure::PlateModel& plate);
+
+// Piston theory (eq. 3.33): Delta p = rho U^2 / M (w_x + w_t / U), generalized
+//   f = lambda/M (S q + sqrt(mu/lambda) D q'),  S = int psi_j psi_k,xi,  D = int psi_j psi_k
+// (eq. 3.37, 3.38 without the 1/M that is kept in front).
+std::unique_ptr<AeroModel> make_piston(const structure::PlateModel& plate);
+
+}  // namespace taifun::aero

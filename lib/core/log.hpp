@@ -1,0 +1,49 @@
+#pragma once
+// Run log: to stderr (`Output to shell`) and/or a log file (`Output to file`). Data never goes
+// to the log; stdout is reserved for data (HDF5 with -o -, JSON summaries).
+#include <fstream>
+#include <string>
+
+namespace taifun {
+
+class Log {
+ public:
+  enum class Level { Info, Warning, Error };
+  Log() = default;
+  Log(std::string tool, bool to_stderr) : tool_(std::move(tool)), stderr_(to_stderr) {}
+  void set_stderr(bool on) { stderr_ = on; }
+  // Opens (truncates) the log file; failures are reported, not fatal.
+  void open_file(const std::string& path);
+  void close_file();
+  const std::string& file_path() const { return path_; }
+  void info(const std::string& msg) { write(Level::Info, msg); }
+  void warning(const std::string& msg) { write(Level::Warning, msg); }
+  void error(const std::string& msg) { write(Level::Error, msg); }
+  // Multi-line block (e.g. the parameter report) written as is.
+  void block(const std::string& text);
+  void write(Level level, const std::string& msg);
+
+ private:
+  std::string tool_ = "taifun";
+  bool stderr_ = true;
+  std::ofstream file_;
+  std::string path_;
+};
+
+// A progress bar on stderr, drawn only when stderr is a terminal (quiet in pipes and CI).
+class Progress {
+ public:
+  Progress(std::string label, double total, bool enabled = true);
+  ~Progress();
+  void update(double done);
+  void finish();
+
+ private:
+  std::string label_;
+  double total_;
+  bool active_;
+  int last_permille_ = -1;
+  double start_;
+};
+
+}  // namespace taifun

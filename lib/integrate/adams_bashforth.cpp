@@ -1,0 +1,151 @@
+#include "integrate/adams_bashforth.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "structure/plate.hpp"
+
+namespace taifun::integrate {
+
+namespace {
+// Adams–Bashforth weights b_i of f_{n-i}, i = 0..k-1.
+constexpr std::array<std::array<double, 4>, 4> kWeights = {{
+    {1.0, 0.0, 0.0, 0.0},
+    {3.0 / 2.0, -1.0 / 2.0, 0.0, 0.0},
+    {23.0 / 12.0, -16.0 / 12.0, 5.0 / 12.0, 0.0},
+    {55.0 / 24.0, -59.0 / 24.0, 37.0 / 24.0, -9.0 / 24.0},
+}};
+}  // namespace
+
+std::string to_string(Status s) {
+  switch (s) {
+    case Status::Completed:
+      return "completed";
+    case Status::Diverged:
+      return "diverged";
+    case Status::Stopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+std::size_t step_count(const IntegratorOptions& o) {
+  return static_cast<std::size_t>(std::llround((o.max_tau - o.tau0) / o.dtau));
+}
+
+double stability_limit(int order) {
+  // Intersection of the boundary locus with the imaginary axis (standard values).
+  switch (order) {
+    case 3:
+      return 0.7236;
+    case 4:
+      return 0.4294;
+    default:
+      return 0.0;
+  }
+}
+
+RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
+                     const aero::FlowState& flow, const IntegratorOptions& o,
+                     const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
+                     const StepObserver& observer, const FlowSchedule& schedule) {
+  const int N = plate.size();
+  if (o.order < 1 || o.order > 4)
+    throw Error(ErrorKind::Input, "Integration order", "must be 1..4");
+  if (!(o.dtau > 0)) throw Error(ErrorKind::Input, "Delta tau", "must be > 0");
+  if (q0.size() != N || qdot0.size() != N)
+    throw Error(ErrorKind::Internal, "integrate", "initial state has the wrong size");
+
+  // Pre-multiplied operators: the step loop does matrix-vector products only.
+  const Eigen::MatrixXd Minv = plate.mass().llt().solve(Eigen::MatrixXd::Identity(N, N));
+  const Eigen::MatrixXd aK = Minv * plate.stiffness();
+  const Eigen::MatrixXd aC = Minv * plate.damping();
+  const Eigen::VectorXd aF = Minv * plate.load();
+
+  Eigen::VectorXd q = q0, v = qdot0, fnl(N), fa(N), rhs(N);
+  std::array<Eigen::VectorXd, 4> dq, dv;  // ring of past derivatives
+  for (auto& x : dq) x.setZero(N);
+  for (auto& x : dv) x.setZero(N);
+  Eigen::VectorXd sq(N), sv(N), kq(N), kv(N), accq(N), accv(N);  // Runge–Kutta start-up
+
+  // v' at (t, x, y): no allocation (all buffers preallocated).
+  auto acceleration = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                          Eigen::VectorXd& out) {
+    plate.nonlinear_force(x, fnl);
+    aero.force(t, x, y, fa);
+    rhs = fnl + fa;
+    out.noalias() = aF - aK * x;
+    out.noalias() -= aC * y;
+    out.noalias() -= Minv * rhs;
+  };
+
+  RunSummary summary;
+  const std::size_t nsteps = step_count(o);
+  double tau = o.tau0;
+  aero.init(schedule ? schedule(tau) : flow, tau, q, v);
+  if (observer && !observer(0, tau, q, v)) {
+    summary.status = Status::Stopped;
+    summary.message = "stopped by observer at tau = 0";
+    return summary;
+  }
+  const double h = o.dtau;
+  for (std::size_t n = 0; n < nsteps; ++n) {
+    if (schedule) aero.set_flow(schedule(tau));
+    // Derivative at the accepted state (tau_n, q_n, v_n); then the state enters the memory.
+    const int slot = static_cast<int>(n % 4);
+    dq[slot] = v;
+    acceleration(tau, q, v, dv[slot]);
+    aero.commit(tau, q, v);
+    if (static_cast<int>(n) + 1 < o.order) {
+      // Start-up: classical Runge–Kutta (order 4) until k past derivatives exist, so the
+      // global order of AB-k is not spoiled by a low-order first step. Its stages see the
+      // memory as of tau_n.
+      accq = dq[slot];
+      accv = dv[slot];
+      const double c[3] = {0.5, 0.5, 1.0}, wgt[3] = {2.0, 2.0, 1.0};
+      kq = dq[slot];
+      kv = dv[slot];
+      for (int st = 0; st < 3; ++st) {
+        sq = q + (c[st] * h) * kq;
+        sv = v + (c[st] * h) * kv;
+        kq = sv;
+        acceleration(tau + c[st] * h, sq, sv, kv);
+        accq += wgt[st] * kq;
+        accv += wgt[st] * kv;
+      }
+      q.noalias() += (h / 6.0) * accq;
+      v.noalias() += (h / 6.0) * accv;
+    } else {
+      const auto& b = kWeights[o.order - 1];
+      for (int i = 0; i < o.order; ++i) {
+        const int s = static_cast<int>((n + 4 - i) % 4);
+        q.noalias() += (h * b[i]) * dq[s];
+        v.noalias() += (h * b[i]) * dv[s];
+      }
+    }
+    tau = o.tau0 + static_cast<double>(n + 1) * o.dtau;
+    summary.steps = n + 1;
+    summary.tau_end = tau;
+    const double bound = plate.deflection_bound(q);
+    if (!q.allFinite() || !v.allFinite() || bound > o.divergence_bound) {
+      summary.status = Status::Diverged;
+      summary.message = !q.allFinite() || !v.allFinite()
+                            ? "non-finite state at tau = " + std::to_string(tau)
+                            : "|w/h| bound " + std::to_string(bound) + " exceeds " +
+                                  std::to_string(o.divergence_bound) + " at tau = " +
+                                  std::to_string(tau);
+      if (observer) observer(n + 1, tau, q, v);
+      return summary;
+    }
+    if (observer && !observer(n + 1, tau, q, v)) {
+      summary.status = Status::Stopped;
+      summary.message = "stopped by observer at tau = " + std::to_string(tau);
+      return summary;
+    }
+  }
+  summary.message = "reached Max tau = " + std::to_string(tau);
+  return summary;
+}
+
+}  // namespace taifun::integrate

@@ -1,0 +1,84 @@
+#include "stability/linear.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "structure/plate.hpp"
+
+namespace taifun::stability {
+
+Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate) {
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(plate.stiffness(), plate.mass());
+  return es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+}
+
+Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+                             const Eigen::MatrixXd& Ca) {
+  const int N = plate.size();
+  const auto llt = plate.mass().llt();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * N, 2 * N);
+  A.topRightCorner(N, N).setIdentity();
+  A.bottomLeftCorner(N, N) = -llt.solve(plate.stiffness() + Ka);
+  A.bottomRightCorner(N, N) = -llt.solve(plate.damping() + Ca);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  return es.eigenvalues();
+}
+
+double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+                   const Eigen::MatrixXd& Ca) {
+  return eigenvalues(plate, Ka, Ca).real().maxCoeff();
+}
+
+OnsetResult find_onset(const std::function<double(double, double*)>& growth,
+                       const OnsetOptions& o) {
+  OnsetResult res;
+  double lo = o.start, hi = o.start;
+  double f = 0.0;
+  bool bracketed = false;
+  for (double p = o.start; p <= o.limit; p += o.step) {
+    ++res.evaluations;
+    if (growth(p, &f) > 0.0) {
+      hi = p;
+      bracketed = true;
+      break;
+    }
+    lo = p;
+  }
+  if (!bracketed) return res;
+  while (hi - lo > o.rel_tolerance * std::max(1.0, std::abs(hi))) {
+    const double mid = 0.5 * (lo + hi);
+    ++res.evaluations;
+    if (growth(mid, &f) > 0.0)
+      hi = mid;
+    else
+      lo = mid;
+  }
+  growth(hi, &f);
+  res.found = true;
+  res.value = 0.5 * (lo + hi);
+  res.frequency = f;
+  return res;
+}
+
+OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_over_mach,
+                                 const OnsetOptions& options) {
+  const Eigen::MatrixXd& S = plate.slope();
+  const Eigen::MatrixXd& D = plate.mass();
+  // Real parts of a neutrally stable system are zero to round-off; eigenvalues are
+  // O(omega_max), so "positive" means beyond a relative noise floor.
+  const double wmax = natural_frequencies(plate).maxCoeff();
+  const double floor = 1e-9 * wmax;
+  auto growth = [&](double lm, double* freq) {
+    // lambda/M = lm; aerodynamic damping sqrt(lambda mu)/M = sqrt(lm * mu/M).
+    const Eigen::MatrixXd Ka = lm * S;
+    const Eigen::MatrixXd Ca = std::sqrt(lm * mu_over_mach) * D;
+    const Eigen::VectorXcd ev = eigenvalues(plate, Ka, Ca);
+    Eigen::Index i;
+    const double g = ev.real().maxCoeff(&i);
+    if (freq) *freq = std::abs(ev(i).imag());
+    return g - floor;
+  };
+  return find_onset(growth, options);
+}
+
+}  // namespace taifun::stability

@@ -1,0 +1,51 @@
+#pragma once
+// Linear stability of the panel from eigenvalues (independent of time marching): the linear
+// part of the modal equations  M q'' + (C + Ca) q' + (K + Ka) q = 0  in first-order form.
+#include <Eigen/Dense>
+#include <complex>
+#include <functional>
+
+namespace taifun::structure {
+class PlateModel;
+}
+
+namespace taifun::stability {
+
+// Natural circular frequencies omega_k (per unit tau), ascending: K phi = omega^2 M phi.
+Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate);
+
+// Eigenvalues s of the first-order system for given aerodynamic operators Ka, Ca.
+Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+                             const Eigen::MatrixXd& Ca);
+
+// Largest real part of the eigenvalues: > 0 means the linear system is unstable.
+double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+                   const Eigen::MatrixXd& Ca);
+
+struct OnsetOptions {
+  double start = 0.0;            // parameter value known to be stable
+  double step = 10.0;            // scan increment
+  double limit = 1e5;            // give up above this value
+  double rel_tolerance = 1e-9;   // bisection tolerance (relative)
+};
+
+struct OnsetResult {
+  bool found = false;
+  double value = 0.0;           // critical parameter value
+  double frequency = 0.0;       // |Im s| of the critical eigenvalue (rad per unit tau)
+  int evaluations = 0;
+};
+
+// Smallest parameter p >= start where growth(p) turns positive (scan, then bisection).
+// `growth` returns the largest real part of the eigenvalues at p (and the imaginary part of
+// the corresponding eigenvalue through `freq`).
+OnsetResult find_onset(const std::function<double(double p, double* freq)>& growth,
+                       const OnsetOptions& options);
+
+// Piston theory flutter onset in lambda/M for a given mu/M (aerodynamic damping
+// sqrt(lambda mu)/M): growth evaluated from the exact eigenvalues of the linear model.
+// With mu = 0 the onset is the coalescence of two frequencies.
+OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_over_mach,
+                                 const OnsetOptions& options = {});
+
+}  // namespace taifun::stability

@@ -1,0 +1,150 @@
+// Time marching (thesis 4.1) cross-checked against the linear eigenvalues and against exact
+// solutions; limit-cycle convergence in modes and time step.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "aero/aero_model.hpp"
+#include "integrate/adams_bashforth.hpp"
+#include "stability/linear.hpp"
+#include "structure/plate.hpp"
+#include "test_util.hpp"
+
+using namespace taifun;
+using taifun::test::near_rel;
+
+namespace {
+
+structure::PlateSpec panel(modes::Family f, double r, int nx, bool nonlinear) {
+  structure::PlateSpec s;
+  s.edges = f;
+  s.aspect_ratio = r;
+  s.modes_x = nx;
+  s.modes_y = 1;
+  s.nonlinear = nonlinear;
+  return s;
+}
+
+struct Marched {
+  integrate::RunSummary summary;
+  double growth = 0;     // least-squares slope of ln(energy)/2 over the second half
+  double amplitude = 0;  // max |w/h| at xi = 0.75 over the last quarter
+};
+
+// M = 2 throughout; lambda = lm * M, mu = mom * M.
+Marched march(const structure::PlateModel& p, double lm, double mom, double dtau, double T) {
+  auto aero = aero::make_piston(p);
+  const aero::FlowState flow{2.0, 2.0 * lm, 2.0 * mom};
+  integrate::IntegratorOptions o;
+  o.dtau = dtau;
+  o.max_tau = T;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  q0(0) = 1e-4;
+  const Eigen::RowVectorXd row = p.shape_row(0.75, 0.5);
+  Marched m;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  m.summary = integrate::integrate(
+      p, *aero, flow, o, q0, v0,
+      [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+        if (t > 0.75 * T) m.amplitude = std::max(m.amplitude, std::abs(row.dot(q)));
+        if (t > 0.5 * T) {
+          const double e = std::log(q.dot(p.bending_stiffness() * q) + v.dot(p.mass() * v));
+          n += 1, sx += t, sy += e, sxx += t * t, sxy += t * e;
+        }
+        return true;
+      });
+  m.growth = 0.5 * (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return m;
+}
+
+double eigen_growth(const structure::PlateModel& p, double lm, double mom) {
+  return stability::growth_rate(p, lm * p.slope(), std::sqrt(lm * mom) * p.mass());
+}
+
+}  // namespace
+
+TEST(IntegrateAdamsBashforth, OrderOfAccuracyOnFreeVibration) {
+  // Single pinned mode without aerodynamics: q = q0 cos(pi^2 tau). Error ~ dtau^k.
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 1, false));
+  auto none = aero::make_no_aero(p);
+  const double w = std::numbers::pi * std::numbers::pi;
+  for (int order : {2, 3, 4}) {
+    double err[2];
+    for (int i = 0; i < 2; ++i) {
+      integrate::IntegratorOptions o;
+      o.dtau = (i == 0 ? 2e-3 : 1e-3) / w;
+      o.max_tau = 1.0;
+      o.order = order;
+      Eigen::VectorXd q0(1), v0(1), qe(1);
+      double te = 0;
+      q0 << 1.0;
+      v0 << 0.0;
+      integrate::integrate(p, *none, {}, o, q0, v0,
+                           [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+                             qe = q;
+                             te = t;
+                             return true;
+                           });
+      err[i] = std::abs(qe(0) - std::cos(w * te));
+    }
+    const double observed = std::log2(err[0] / err[1]);
+    EXPECT_GT(observed, order - 0.3) << "order " << order << " errors " << err[0] << " " << err[1];
+  }
+}
+
+TEST(IntegrateMarching, LinearFlutterOnsetConfirmedByTimeMarching) {
+  // Eigenvalue onset at mu/M = 0.01; runs 3% below decay and 3% above grow, and the growth
+  // rates agree with the eigenvalues (two independent computations).
+  struct Case {
+    modes::Family f;
+    double r;
+    int nx;
+  };
+  for (const Case c : {Case{modes::Family::Pinned, 0.0, 6}, Case{modes::Family::Pinned, 1.0, 6},
+                       Case{modes::Family::Clamped, 0.0, 8}}) {
+    const structure::PlateModel p(panel(c.f, c.r, c.nx, false));
+    const auto onset = stability::piston_flutter_onset(p, 0.01);
+    ASSERT_TRUE(onset.found);
+    const double dtau = 0.3 * integrate::stability_limit(4) / stability::natural_frequencies(p).maxCoeff();
+    for (double factor : {0.97, 1.03}) {
+      const double lm = factor * onset.value;
+      const double ge = eigen_growth(p, lm, 0.01);
+      // Long enough for the flutter mode to dominate, short enough not to overflow.
+      const Marched m = march(p, lm, 0.01, dtau, ge < 0 ? 30.0 : std::clamp(8.0 / ge, 2.0, 30.0));
+      EXPECT_EQ(m.summary.status, integrate::Status::Completed);
+      if (factor < 1)
+        EXPECT_LT(m.growth, 0.0) << "lambda/M = " << lm << " should decay";
+      else
+        EXPECT_GT(m.growth, 0.0) << "lambda/M = " << lm << " should grow";
+      EXPECT_TRUE(near_rel(m.growth, ge, 0.1)) << "r = " << c.r << " lambda/M = " << lm;
+    }
+  }
+}
+
+TEST(IntegrateMarching, LinearRunBeyondOnsetDiverges) {
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 4, false));
+  const Marched m = march(p, 600.0, 0.01, 2e-4, 50.0);
+  EXPECT_EQ(m.summary.status, integrate::Status::Diverged);
+  EXPECT_LT(m.summary.steps, integrate::step_count({2e-4, 50.0}));
+}
+
+TEST(IntegrateMarching, LimitCycleConvergesInModesAndTimeStep) {
+  // 2-D pinned panel, piston theory, mu/M = 0.01, lambda/M = 500, immovable edges, nu = 0.3.
+  std::vector<double> amp;
+  for (int nx : {4, 6, 8}) {
+    const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, nx, true));
+    const Marched m = march(p, 500.0, 0.01, 1e-4, 20.0);
+    ASSERT_EQ(m.summary.status, integrate::Status::Completed);
+    EXPECT_NEAR(m.growth, 0.0, 1e-3) << "not a limit cycle";
+    amp.push_back(m.amplitude);
+  }
+  EXPECT_GT(amp[0], 0.1);
+  EXPECT_TRUE(near_rel(amp[1], amp[2], 5e-3)) << "6 vs 8 modes";
+  EXPECT_GT(std::abs(amp[0] - amp[2]), std::abs(amp[1] - amp[2]));
+  const structure::PlateModel p6(panel(modes::Family::Pinned, 0.0, 6, true));
+  const double coarse = march(p6, 500.0, 0.01, 4e-4, 20.0).amplitude;
+  EXPECT_TRUE(near_rel(coarse, amp[1], 1e-3)) << "dtau 4e-4 vs 1e-4";
+}
