@@ -30,7 +30,8 @@ void Log::close_file() {
 }
 
 void Log::write(Level level, const std::string& msg) {
-  const char* tag = level == Level::Info ? "" : level == Level::Warning ? "warning: " : "error: ";
+  // One-line "tool: what: why" for errors (samtools style), "tool: warning: ..." for warnings.
+  const char* tag = level == Level::Warning ? "warning: " : "";
   // Errors always reach stderr; informational lines only when the shell log is on.
   if (stderr_ || level == Level::Error) std::cerr << tool_ << ": " << tag << msg << "\n";
   if (file_.is_open()) file_ << tag << msg << "\n";

@@ -1,0 +1,55 @@
+// Steps per second of the time marching (issue: 12-mode nonlinear piston run) and the cost of
+// building the plate model. Run: build/solver_bench
+#include <benchmark/benchmark.h>
+
+#include "aero/aero_model.hpp"
+#include "integrate/adams_bashforth.hpp"
+#include "structure/plate.hpp"
+
+using namespace taifun;
+
+namespace {
+structure::PlateSpec panel(double r, int nx, int ny) {
+  structure::PlateSpec s;
+  s.edges = modes::Family::Pinned;
+  s.aspect_ratio = r;
+  s.modes_x = nx;
+  s.modes_y = ny;
+  s.nonlinear = true;
+  s.immovable_edges = true;
+  return s;
+}
+
+void march(benchmark::State& state, double r, int nx, int ny) {
+  const structure::PlateModel p(panel(r, nx, ny));
+  auto aero = aero::make_piston(p);
+  integrate::IntegratorOptions o;
+  o.dtau = 1e-4;
+  o.max_tau = 1.0;  // 10^4 steps per iteration
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  q0(0) = 0.1;
+  for (auto _ : state) {
+    auto s = integrate::integrate(p, *aero, {2.0, 1000.0, 0.02}, o, q0, v0, {});
+    benchmark::DoNotOptimize(s.tau_end);
+  }
+  state.counters["steps/s"] = benchmark::Counter(
+      static_cast<double>(integrate::step_count(o)) * state.iterations(), benchmark::Counter::kIsRate);
+}
+}  // namespace
+
+static void BM_Piston2D_12modes(benchmark::State& s) { march(s, 0.0, 12, 1); }
+static void BM_PistonSquare_12x1(benchmark::State& s) { march(s, 1.0, 12, 1); }
+static void BM_PistonSquare_6x3(benchmark::State& s) { march(s, 1.0, 6, 3); }
+BENCHMARK(BM_Piston2D_12modes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PistonSquare_12x1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PistonSquare_6x3)->Unit(benchmark::kMillisecond);
+
+static void BM_BuildSquare_12x1(benchmark::State& state) {
+  for (auto _ : state) {
+    structure::PlateModel p(panel(1.0, 12, 1));
+    benchmark::DoNotOptimize(p.nonlinear_tensor().data());
+  }
+}
+BENCHMARK(BM_BuildSquare_12x1)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,155 @@
+#include "integrate/case_run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+
+#include "core/error.hpp"
+#include "io/history.hpp"
+#include "io/output.hpp"
+#include "integrate/simulation.hpp"
+#include "stability/linear.hpp"
+
+namespace taifun::integrate {
+
+std::string default_output_path(const input::Case& c) {
+  const std::string folder = c.output_folder.empty() ? "." : c.output_folder;
+  return (std::filesystem::path(folder) / "history.h5").string();
+}
+
+namespace {
+
+void write_model(const io::Group& root, const Simulation& sim) {
+  const structure::PlateModel& p = *sim.plate;
+  io::Group g = root.require_group("model");
+  g.set_string_attr("long_name", "Galerkin model of the run (non-dimensional)");
+  g.set_string_attr("edges", std::string(input::to_string(sim.config.bc)));
+  g.set_string_attr("aerodynamic_model", sim.aero->name());
+  g.set_int_attr("adams_bashforth_order", sim.options.order);
+  g.set_double_attr("divergence_bound", sim.options.divergence_bound);
+  const Eigen::VectorXd w = stability::natural_frequencies(p);
+  io::Dataset mode = root.open_dataset("mode");
+  io::Dataset nf = g.write_vector("natural_frequency", std::span<const double>(w.data(), w.size()),
+                                  "1", "natural circular frequencies omega (per unit tau), ascending");
+  nf.attach_scale(mode, 0);
+  if (sim.config.plot_b && p.has_nonlinear()) {
+    // The cubic membrane tensor ("Plot B"): f_j = sum_{m, pair} T[j*N+m, pair] q_m q_k q_l.
+    const Eigen::MatrixXd& T = p.nonlinear_tensor();
+    io::Dataset rows = g.create_index_scale("tensor_row", static_cast<std::uint64_t>(T.rows()),
+                                            "row j*N + m (0-based) of the membrane tensor");
+    io::Dataset pairs = g.create_index_scale("mode_pair", static_cast<std::uint64_t>(T.cols()),
+                                             "mode pair (k <= l), 0-based");
+    io::Dataset t = g.write_matrix("membrane_tensor", io::RowMatrix(T), "1",
+                                   "cubic membrane force tensor T: f_j = sum T q_m q_k q_l");
+    t.attach_scale(rows, 0);
+    t.attach_scale(pairs, 1);
+    std::vector<std::int64_t> pk, pl;
+    for (const auto& [k, l] : p.pairs()) pk.push_back(k + 1), pl.push_back(l + 1);
+    g.write_vector("pair_k", std::span<const std::int64_t>(pk), "1", "first mode k of the pair")
+        .attach_scale(pairs, 0);
+    g.write_vector("pair_l", std::span<const std::int64_t>(pl), "1", "second mode l of the pair")
+        .attach_scale(pairs, 0);
+  }
+}
+
+}  // namespace
+
+CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
+                       const std::string& raw_input, Log& log, const CaseRunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim = assemble(c);
+  sim.options.divergence_bound = options.divergence_bound;
+  for (const std::string& w : sim.warnings) log.warning(w);
+  log.info(fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
+                       "{} membrane forces",
+                       sim.plate->size(), c.modes_x, c.modes_y, input::to_string(c.bc),
+                       c.aspect_ratio, sim.aero->name(),
+                       sim.plate->has_nonlinear() ? "nonlinear" : "no"));
+  log.info(fmt::format("flow: M = {}, lambda = {}, mu = {}; Delta tau = {}, Max tau = {} ({} steps, "
+                       "Adams-Bashforth order {})",
+                       c.mach, c.lambda, c.mu, c.dtau, c.max_tau, step_count(sim.options),
+                       sim.options.order));
+
+  CaseRunResult result;
+  std::optional<io::AtomicOutput> out;
+  std::optional<io::HistoryWriter> writer;
+  if (c.plot_solution) {
+    result.output_path = options.output.empty() ? default_output_path(c) : options.output;
+    if (result.output_path != "-") {
+      const auto dir = std::filesystem::path(result.output_path).parent_path();
+      if (!dir.empty()) std::filesystem::create_directories(dir);
+    }
+    out.emplace(result.output_path);
+    io::File& f = out->file();
+    io::write_provenance(f, options.tool, options.argc, options.argv, "TAIFUN panel flutter time history");
+    io::HistoryLayout layout;
+    layout.x = sim.xi;
+    for (const auto& mi : sim.plate->index()) {
+      layout.mode_m.push_back(mi.m);
+      layout.mode_n.push_back(mi.n);
+    }
+    layout.participation = c.plot_modal_participation;
+    writer.emplace(f, layout);
+    io::write_case_metadata(f, parameters, c, raw_input);
+    write_model(f, sim);
+    io::write_run_status(f, "running", "", 0, 0.0);
+  } else {
+    log.info("Plot solution = .false.: no time history is written");
+  }
+
+  const std::size_t nsteps = step_count(sim.options);
+  Progress progress("taifun-run", static_cast<double>(nsteps), options.progress);
+  Eigen::VectorXd w(sim.xi.size()), wd(sim.xi.size()), part(sim.plate->size());
+  const std::size_t every = static_cast<std::size_t>(std::max(1, options.output_every));
+  auto write_state = [&](double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    w.noalias() = sim.shapes * q;
+    wd.noalias() = sim.shapes * v;
+    const Eigen::VectorXd* pp = nullptr;
+    if (c.plot_modal_participation) {
+      const double n2 = q.squaredNorm();
+      part = n2 > 0 ? Eigen::VectorXd(q.cwiseAbs2() / n2) : Eigen::VectorXd::Zero(q.size());
+      pp = &part;
+    }
+    writer->append(tau, q, v, w, wd, pp);
+  };
+  // The last state is always written, also when the run ends early (divergence).
+  std::size_t last_written = static_cast<std::size_t>(-1), last_seen = 0;
+  double last_tau = 0;
+  Eigen::VectorXd last_q, last_v;
+  auto observer = [&](std::size_t n, double tau, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& v) {
+    if (writer && (n % every == 0 || n == nsteps)) {
+      write_state(tau, q, v);
+      last_written = n;
+    } else if (writer) {
+      last_q = q;
+      last_v = v;
+      last_tau = tau;
+    }
+    last_seen = n;
+    if ((n & 255) == 0) progress.update(static_cast<double>(n));
+    return true;
+  };
+  result.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0, observer);
+  progress.finish();
+  if (writer && last_written != last_seen) write_state(last_tau, last_q, last_v);
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (writer) {
+    result.rows = writer->rows();
+    writer->close();
+    writer.reset();
+    io::write_run_status(out->file(), to_string(result.summary.status), result.summary.message,
+                         result.summary.steps, result.summary.tau_end);
+    out->commit();
+  }
+  log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
+                       result.summary.steps, result.summary.tau_end, result.wall_seconds,
+                       result.output_path.empty() ? "" : ", history: " + result.output_path));
+  return result;
+}
+
+}  // namespace taifun::integrate

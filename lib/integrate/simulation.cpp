@@ -1,0 +1,93 @@
+#include "integrate/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "stability/linear.hpp"
+
+namespace taifun::integrate {
+
+structure::PlateSpec plate_spec(const input::Case& c) {
+  structure::PlateSpec s;
+  s.edges = c.bc == input::EdgeCondition::Pinned ? modes::Family::Pinned : modes::Family::Clamped;
+  s.aspect_ratio = c.aspect_ratio;
+  s.modes_x = c.modes_x;
+  s.modes_y = c.modes_y;
+  s.poisson = c.poisson;
+  s.nonlinear = c.nonlinear;
+  s.immovable_edges = c.zero_edge_displacement;
+  s.prestress_x = c.prestress_x;
+  s.prestress_y = c.prestress_y;
+  // Both pressure inputs are uniform loads P = dp a^4/(D h), positive in +w.
+  s.pressure = c.static_pressure + c.cavity_pressure;
+  s.damping = c.structural_damping;
+  return s;
+}
+
+Simulation assemble(const input::Case& c) {
+  Simulation sim;
+  sim.config = c;
+  sim.plate = std::make_unique<structure::PlateModel>(plate_spec(c));
+  const structure::PlateModel& p = *sim.plate;
+
+  switch (c.aero) {
+    case input::AeroModelKind::None:
+      sim.aero = aero::make_no_aero(p);
+      break;
+    case input::AeroModelKind::Piston:
+      sim.aero = aero::make_piston(p);
+      break;
+    case input::AeroModelKind::Potential:
+      throw Error(ErrorKind::Input, "Aerodynamic model",
+                  "'potential' (full linearized potential flow) is not available in this "
+                  "version yet; use 'piston' or 'none'");
+  }
+  sim.flow = {c.mach, c.lambda, c.mu};
+
+  sim.options.dtau = c.dtau;
+  sim.options.max_tau = c.max_tau;
+  sim.options.order = c.integration_order;
+
+  const int N = p.size();
+  sim.q0 = Eigen::VectorXd::Zero(N);
+  sim.qdot0 = Eigen::VectorXd::Zero(N);
+  for (int k = 0; k < N && k < static_cast<int>(c.q0.size()); ++k) sim.q0(k) = c.q0[k];
+  for (int k = 0; k < N && k < static_cast<int>(c.qdot0.size()); ++k) sim.qdot0(k) = c.qdot0[k];
+
+  sim.shapes.resize(c.plot_points, N);
+  for (int i = 1; i <= c.plot_points; ++i) {
+    const double xi = static_cast<double>(i) / (c.plot_points + 1);
+    sim.xi.push_back(xi);
+    sim.shapes.row(i - 1) = p.shape_row(xi, 0.5);
+  }
+
+  if (c.nonlinear && c.aspect_ratio == 0.0 && !c.zero_edge_displacement)
+    sim.warnings.push_back(
+        "Nonlinear: the two-dimensional panel with in-plane sliding edges (Zero edge "
+        "displacement = .false.) has no membrane stiffening, so the model is linear; set "
+        "'Zero edge displacement = .true.' for immovable edges");
+  if (sim.q0.isZero() && sim.qdot0.isZero() && p.load().isZero())
+    sim.warnings.push_back(
+        "Initial conditions: all initial displacements and velocities are zero and there is "
+        "no pressure load, so the panel stays at rest; set e.g. 'Initial velocity (1) = 0.01'");
+  const StepCheck sc = check_time_step(sim);
+  if (sc.omega_dtau > sc.limit)
+    sim.warnings.push_back(fmt::format(
+        "Delta tau: {} gives |s| dtau = {:.3g} above the stability bound {:.3g} of "
+        "Adams-Bashforth order {}; expect spurious growth (try Delta tau <= {:.3g})",
+        c.dtau, sc.omega_dtau, sc.limit, c.integration_order, c.dtau * sc.limit / sc.omega_dtau));
+  return sim;
+}
+
+StepCheck check_time_step(const Simulation& sim) {
+  Eigen::MatrixXd Ks, Cs;
+  sim.aero->init(sim.flow, 0.0, sim.q0, sim.qdot0);
+  sim.aero->linearization(Ks, Cs);
+  const Eigen::VectorXcd ev = stability::eigenvalues(*sim.plate, Ks, Cs);
+  StepCheck sc;
+  sc.omega_dtau = ev.cwiseAbs().maxCoeff() * sim.options.dtau;
+  sc.limit = stability_limit(sim.options.order);
+  return sc;
+}
+
+}  // namespace taifun::integrate

@@ -1,0 +1,43 @@
+#pragma once
+// Assembly of one run from a validated case: the plate model, the aerodynamic model, the
+// integrator options and the output points. Tools and studies (iteration, critical-value
+// search) build a Simulation per run and march it with integrate().
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aero/aero_model.hpp"
+#include "input/case.hpp"
+#include "integrate/adams_bashforth.hpp"
+#include "structure/plate.hpp"
+
+namespace taifun::integrate {
+
+struct Simulation {
+  input::Case config;                          // the case it was built from
+  std::unique_ptr<structure::PlateModel> plate;
+  std::unique_ptr<aero::AeroModel> aero;
+  aero::FlowState flow;                        // constant flow of the case
+  IntegratorOptions options;
+  Eigen::VectorXd q0, qdot0;                   // initial modal state
+  std::vector<double> xi;                      // plot points xi_i = i/(P+1), eta = 1/2
+  Eigen::MatrixXd shapes;                      // P x N: w/h at the plot points = shapes * q
+  std::vector<std::string> warnings;           // physics warnings found while assembling
+};
+
+// The structural description of a case (edge conditions, modes, loads, membrane model).
+structure::PlateSpec plate_spec(const input::Case& c);
+
+// Builds the models. Throws Error(Input) for combinations that cannot run.
+Simulation assemble(const input::Case& c);
+
+// Largest |s| dtau over the eigenvalues s of the linearized system (structure plus the
+// instantaneous aerodynamic operators) and the Adams–Bashforth bound it must stay below.
+struct StepCheck {
+  double omega_dtau = 0;  // max |s| * dtau
+  double limit = 0;       // stability_limit(order)
+};
+StepCheck check_time_step(const Simulation& sim);
+
+}  // namespace taifun::integrate

@@ -1,0 +1,179 @@
+#include "io/history.hpp"
+
+#include <fmt/format.h>
+
+#include <variant>
+
+#include "input/case.hpp"
+#include "input/parameters.hpp"
+
+namespace taifun::io {
+
+namespace {
+AppendOptions series_options(int deflate) {
+  AppendOptions o;
+  o.deflate = deflate;
+  o.shuffle = deflate > 0;
+  o.flush_rows = 256;
+  return o;
+}
+}  // namespace
+
+std::string json_quote(std::string_view s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    switch (ch) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20)
+          out += fmt::format("\\u{:04x}", static_cast<int>(ch));
+        else
+          out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+HistoryWriter::HistoryWriter(const Group& root, const HistoryLayout& layout) : layout_(layout) {
+  const std::uint64_t N = layout.mode_m.size(), P = layout.x.size();
+  const AppendOptions opt = series_options(layout.deflate);
+  root.set_string_attr("taifun_file_kind", "history");
+  root.set_int_attr("taifun_schema_version", kHistorySchemaVersion);
+
+  time_ = root.create_appendable("time", {}, "1", "non-dimensional time tau = t sqrt(D/(m a^4))",
+                                 series_options(0));
+  time_.dataset().make_scale("time");
+
+  std::vector<std::int64_t> idx(N), mm(N), nn(N);
+  for (std::uint64_t k = 0; k < N; ++k) {
+    idx[k] = static_cast<std::int64_t>(k + 1);
+    mm[k] = layout.mode_m[k];
+    nn[k] = layout.mode_n[k];
+  }
+  Dataset mode = root.write_vector("mode", std::span<const std::int64_t>(idx), "1",
+                                   "Galerkin mode number k = (n-1) Nx + m");
+  mode.make_scale("mode");
+  Dataset dm = root.write_vector("mode_m", std::span<const std::int64_t>(mm), "1",
+                                 "streamwise half-wave index m of mode k");
+  Dataset dn = root.write_vector("mode_n", std::span<const std::int64_t>(nn), "1",
+                                 "spanwise index n of mode k");
+  dm.attach_scale(mode, 0);
+  dn.attach_scale(mode, 0);
+  Dataset x = root.write_vector("x", std::span<const double>(layout.x), "1",
+                                "streamwise position xi = x/a of the plot points (eta = 1/2)");
+  x.make_scale("x");
+
+  auto series = [&](const char* name, const Dataset& scale, std::uint64_t n, const char* units,
+                    const char* long_name) {
+    AppendableDataset a = root.create_appendable(name, {n}, units, long_name, opt);
+    a.dataset().attach_scale(time_.dataset(), 0);
+    a.dataset().attach_scale(scale, 1);
+    return a;
+  };
+  q_ = series("q", mode, N, "1", "generalized coordinate q_k, w/h = sum_k q_k psi_k(xi, eta)");
+  qdot_ = series("qdot", mode, N, "1", "generalized velocity dq_k/dtau");
+  w_ = series("w", x, P, "1", "panel deflection w/h at the plot points");
+  wdot_ = series("wdot", x, P, "1", "deflection rate d(w/h)/dtau at the plot points");
+  if (layout.participation)
+    part_ = series("participation", mode, N, "1",
+                   "modal participation q_k^2 / sum_j q_j^2 (fraction of the modal norm)");
+  if (layout.flow) {
+    mach_ = root.create_appendable("mach", {}, "1", "Mach number M(tau)", opt);
+    mach_.dataset().attach_scale(time_.dataset(), 0);
+    lambda_ = root.create_appendable("lambda", {}, "1",
+                                     "non-dimensional dynamic pressure lambda(tau)", opt);
+    lambda_.dataset().attach_scale(time_.dataset(), 0);
+  }
+}
+
+void HistoryWriter::append(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                           const Eigen::VectorXd& w, const Eigen::VectorXd& wdot,
+                           const Eigen::VectorXd* participation, double mach, double lambda) {
+  time_.append(tau);
+  q_.append_row(q.data(), static_cast<std::size_t>(q.size()));
+  qdot_.append_row(qdot.data(), static_cast<std::size_t>(qdot.size()));
+  w_.append_row(w.data(), static_cast<std::size_t>(w.size()));
+  wdot_.append_row(wdot.data(), static_cast<std::size_t>(wdot.size()));
+  if (layout_.participation && participation)
+    part_.append_row(participation->data(), static_cast<std::size_t>(participation->size()));
+  if (layout_.flow) {
+    mach_.append(mach);
+    lambda_.append(lambda);
+  }
+}
+
+void HistoryWriter::close() {
+  for (AppendableDataset* a : {&q_, &qdot_, &w_, &wdot_, &part_, &mach_, &lambda_})
+    if (a->valid()) a->close();
+  if (time_.valid()) time_.close();
+}
+
+void write_case_metadata(const Group& root, const input::ParameterSet& parameters,
+                         const input::Case& c, std::string_view raw_input) {
+  Group in = root.require_group("input");
+  in.set_string_attr("long_name", "input parameters: every identifier of the input file with "
+                                  "the value used (file, default, --set or study)");
+  in.set_string_attr("input_file", parameters.file());
+  std::string json = "[\n";
+  bool first = true;
+  for (const input::Entry* e : parameters.entries()) {
+    json += fmt::format("{}  {{\"identifier\": {}, \"value\": {}, \"source\": {}, \"line\": {}}}",
+                        first ? "" : ",\n", json_quote(e->identifier), json_quote(e->value_text()),
+                        json_quote(input::to_string(e->source)), e->line);
+    first = false;
+    // Typed attribute per identifier, named as printed in the input file.
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>)
+            in.set_double_attr(e->identifier, v);
+          else if constexpr (std::is_same_v<T, int>)
+            in.set_int_attr(e->identifier, v);
+          else if constexpr (std::is_same_v<T, bool>)
+            in.set_string_attr(e->identifier, v ? ".true." : ".false.");
+          else
+            in.set_string_attr(e->identifier, v);
+        },
+        e->value);
+  }
+  json += "\n]\n";
+  in.write_text("parameters", json, "input parameters as JSON (identifier, value, source, line)");
+  in.write_text("text", raw_input, "raw text of the input file");
+
+  Group d = root.require_group("derived");
+  d.set_string_attr("long_name", "values used by the run (non-dimensional) and, with "
+                                 "Dimensioned values, the quantities derived from SI input");
+  d.set_double_attr("mach", c.mach);
+  d.set_double_attr("lambda", c.lambda);
+  d.set_double_attr("mu", c.mu);
+  d.set_double_attr("aspect_ratio", c.aspect_ratio);
+  d.set_int_attr("modes", c.total_modes());
+  for (const input::NamedValue& v : c.derived_values()) {
+    d.set_double_attr("si_" + v.name, v.value);
+    d.set_string_attr("si_" + v.name + "_units", v.unit);
+  }
+}
+
+void write_run_status(const Group& root, std::string_view status, std::string_view message,
+                      std::uint64_t steps, double tau_end) {
+  root.set_string_attr("status", status);
+  root.set_string_attr("status_message", message);
+  root.set_int_attr("steps", static_cast<std::int64_t>(steps));
+  root.set_double_attr("tau_end", tau_end);
+}
+
+}  // namespace taifun::io

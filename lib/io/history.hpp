@@ -1,0 +1,58 @@
+#pragma once
+// The time-history file of taifun-run (layout: schemas/history.json). Series grow as the run
+// proceeds, so a run that stops early (divergence, error) keeps everything written so far.
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/hdf5.hpp"
+
+namespace taifun::input {
+class ParameterSet;
+struct Case;
+}  // namespace taifun::input
+
+namespace taifun::io {
+
+inline constexpr int kHistorySchemaVersion = 1;
+
+struct HistoryLayout {
+  std::vector<double> x;            // xi of the plot points (eta = 1/2)
+  std::vector<int> mode_m, mode_n;  // streamwise / spanwise index of each mode
+  bool participation = false;       // modal participation series
+  bool flow = false;                // mach[time], lambda[time] (time-variable flow)
+  int deflate = 4;                  // gzip level of the series (0 = none)
+};
+
+class HistoryWriter {
+ public:
+  HistoryWriter(const Group& root, const HistoryLayout& layout);
+  // One accepted state. `participation` is required when the layout asks for it;
+  // mach/lambda only matter when layout.flow.
+  void append(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+              const Eigen::VectorXd& w, const Eigen::VectorXd& wdot,
+              const Eigen::VectorXd* participation = nullptr, double mach = 0.0,
+              double lambda = 0.0);
+  std::uint64_t rows() const { return time_.rows(); }
+  void close();
+
+ private:
+  HistoryLayout layout_;
+  AppendableDataset time_, q_, qdot_, w_, wdot_, part_, mach_, lambda_;
+};
+
+// Parameters of the run: /input (every identifier with value, source and line as JSON, typed
+// attributes, the raw input text) and /derived (values derived from dimensioned input).
+void write_case_metadata(const Group& root, const input::ParameterSet& parameters,
+                         const input::Case& c, std::string_view raw_input);
+
+// Final state of the run: root attributes status, status_message, steps, tau_end.
+void write_run_status(const Group& root, std::string_view status, std::string_view message,
+                      std::uint64_t steps, double tau_end);
+
+// JSON string literal of `s` (quotes included).
+std::string json_quote(std::string_view s);
+
+}  // namespace taifun::io

@@ -1,0 +1,137 @@
+// taifun-run: march one panel-flutter case from a legacy input file and write its time
+// history (HDF5). main only parses options and wires library stages.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "input/case.hpp"
+#include "input/parameters.hpp"
+#include "integrate/case_run.hpp"
+#include "taifun/version.hpp"
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw taifun::Error(taifun::ErrorKind::Io, path, "cannot read the input file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Study options are parsed and validated, but the studies themselves come later.
+void note_studies(const taifun::input::Case& c, taifun::Log& log) {
+  auto later = [&](bool on, const char* what) {
+    if (on)
+      log.warning(fmt::format("{} is requested but not available in this version; running the "
+                              "single case as given",
+                              what));
+  };
+  later(c.iteration.enabled, "Iteration status (parameter iteration)");
+  later(c.analysis.enabled, "Analyse solution (automatic oscillation analysis)");
+  later(c.adjustment.enabled, "Automatic adjustment (critical-value search)");
+  later(c.trajectory.enabled, "Compute trajectory (time-variable flow)");
+  later(c.plot_surface, "Plot surface solution (surface grid; see taifun-surface)");
+  later(c.plot_admittance, "Plot adm. fcn. (admittance table of potential flow)");
+  later(c.plot_amplitudes, "Plot amplitudes (extrema of the oscillation analysis)");
+  later(c.plot_results, "Plot results (critical values of a study)");
+}
+
+// Validation errors name the identifier; prefix the file and the line it was set on.
+taifun::input::Case build_case_located(const taifun::input::ParameterSet& params,
+                                       const std::string& file) {
+  try {
+    return taifun::input::build_case(params);
+  } catch (const taifun::Error& e) {
+    if (e.kind() != taifun::ErrorKind::Input) throw;
+    const std::string what = e.what();
+    const auto colon = what.find(": ");
+    const taifun::input::Entry* entry =
+        colon == std::string::npos ? nullptr : params.find(what.substr(0, colon));
+    std::string where = file;
+    if (entry && entry->source == taifun::input::Source::File && entry->line > 0)
+      where = fmt::format("{}:{}", entry->file, entry->line);
+    else if (entry && entry->source == taifun::input::Source::Override)
+      where = "--set";
+    else if (entry && entry->source == taifun::input::Source::Default)
+      where = file + " (default value)";
+    throw taifun::Error(taifun::ErrorKind::Input, where, what);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"taifun-run: nonlinear panel flutter of one case (thesis input format, appendix D)"};
+  std::string case_file, output;
+  std::vector<std::string> sets;
+  taifun::integrate::CaseRunOptions opt;
+  bool quiet = false, version = false;
+  app.add_option("case", case_file, "input file (thesis appendix D format)");
+  app.add_option("--set", sets, "override an input line, e.g. --set 'Lambda = 300' (repeatable)");
+  app.add_option("-o,--output", output,
+                 "history file (HDF5); '-' writes to stdout; default <Output folder>/history.h5");
+  app.add_option("--output-every", opt.output_every, "write every n-th time step")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--divergence-bound", opt.divergence_bound,
+                 "stop as diverged when the bound of |w/h| exceeds this")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("-q,--quiet", quiet, "no log on stderr (overrides Output to shell)");
+  app.add_flag("--version", version, "print the version and exit");
+  app.footer(
+      "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged (the history up "
+      "to the divergence is kept), 4 internal error.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+  }
+  if (version) {
+    std::cout << "taifun-run " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
+    return 0;
+  }
+  if (case_file.empty()) {
+    std::cerr << "taifun-run: no input file given (see --help)\n";
+    return taifun::kExitInput;
+  }
+
+  taifun::Log log("taifun-run", !quiet);
+  try {
+    const std::string raw = read_text(case_file);
+    taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
+    for (const std::string& s : sets) params.apply_override(s);
+    const taifun::input::Case c = build_case_located(params, case_file);
+    log.set_stderr(!quiet && c.output_to_shell);
+    opt.output = output;
+    if (c.output_to_file && output != "-") {
+      const std::string target =
+          output.empty() ? taifun::integrate::default_output_path(c) : output;
+      std::filesystem::path lp(target);
+      if (!lp.parent_path().empty()) std::filesystem::create_directories(lp.parent_path());
+      log.open_file(lp.replace_extension(".log").string());
+    }
+    log.block(params.report());
+    for (const auto& d : c.diagnostics) log.warning(d.to_string());
+    note_studies(c, log);
+    opt.argc = argc;
+    opt.argv = argv;
+    const auto res = taifun::integrate::run_case(params, c, raw, log, opt);
+    if (res.summary.status == taifun::integrate::Status::Diverged) {
+      log.error(fmt::format("diverged: {}", res.summary.message));
+      return taifun::kExitDiverged;
+    }
+    return taifun::kExitOk;
+  } catch (const taifun::Error& e) {
+    log.error(e.what());
+    return taifun::exit_code(e.kind());
+  } catch (const std::exception& e) {
+    log.error(std::string("internal error: ") + e.what());
+    return taifun::kExitInternal;
+  }
+}
