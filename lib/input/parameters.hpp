@@ -1,0 +1,114 @@
+#pragma once
+// The parsed legacy input file: one value per identifier of the registry, with its raw text,
+// where it came from (file line, default, --set, parameter study) and the diagnostics of the
+// parse. Grammar (thesis section 4.3, docs/input.md):
+//   - "Identifier = value" or "Identifier : value" at the start of a line (leading blanks
+//     allowed); every other line is free text;
+//   - identifiers match case-insensitively, runs of blanks count as one blank;
+//   - the last valid occurrence wins; an invalid value is reported and ignored;
+//   - a missing identifier takes its default.
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <variant>
+#include <vector>
+
+#include "input/registry.hpp"
+
+namespace taifun::input {
+
+enum class Level { Warning, Error };
+
+struct Diagnostic {
+  Level level = Level::Error;
+  std::string file;        // input file name as given, "--set" for overrides
+  int line = 0;            // 1-based, 0 when not tied to a line
+  std::string identifier;  // as typed (unknown identifiers) or as printed (known ones)
+  std::string message;     // the rule, e.g. "'twelve' is not an integer"
+  // "case.inp:42: Number of modes: 'twelve' is not an integer" (errors) and
+  // "case.inp:7: warning: Mach nummber: unknown identifier, did you mean 'Mach number'?"
+  std::string to_string() const;
+};
+
+enum class Source { Default, File, Override, Study };
+// "default", "file", "--set", "study".
+std::string_view to_string(Source source);
+
+using Value = std::variant<double, int, bool, std::string>;
+
+struct Entry {
+  const ParameterSpec* spec = nullptr;
+  std::string identifier;  // as printed, with the index for indexed ones: "Initial displ. (3)"
+  int index = 0;           // k of an indexed identifier, 0 otherwise
+  Value value;             // Real: double, Int: int, Bool: bool, String/Choice/Identifier: string
+  std::string raw;         // value text as written (or the default text)
+  Source source = Source::Default;
+  std::string file;  // file of the accepted occurrence ("" for defaults)
+  int line = 0;      // line of the accepted occurrence (0 for defaults and overrides)
+
+  double number() const;  // Real or Int as double; Error(Internal) otherwise
+  // Canonical text of the value: "1.35", "12", ".true.", "'clamped'", "Lambda".
+  std::string value_text() const;
+};
+
+class ParameterSet {
+ public:
+  // Every non-indexed identifier at its default; no indexed entries.
+  ParameterSet();
+
+  // Parses the text of an input file; `file` names it in diagnostics.
+  static ParameterSet parse(std::string_view text, std::string file = "<input>");
+  // Reads and parses a file. Throws Error(Io) when it cannot be read.
+  static ParameterSet parse_file(const std::string& path);
+
+  // One "Identifier = value" line from the command line (--set), same grammar. An unknown
+  // identifier, a line that is not an assignment or an invalid value throws Error(Input).
+  void apply_override(std::string_view line);
+
+  // Sets a numeric identifier (parameter iteration / critical-value adjustment), e.g.
+  // set_number("Lambda", 255). Throws Error(Input) naming the identifier when it is unknown,
+  // not numeric, or an Int identifier and value is not integral.
+  void set_number(std::string_view identifier, double value);
+
+  // Look-up by identifier as typed ("mach number", "Initial displ.(3)"). nullptr when unknown
+  // or when an indexed identifier was never set.
+  const Entry* find(std::string_view identifier) const;
+  // As find, but unknown identifiers throw Error(Input); unset indexed identifiers yield their
+  // default. The typed getters throw Error(Internal) on a type mismatch.
+  Entry get(std::string_view identifier) const;
+  double real(std::string_view identifier) const;
+  int integer(std::string_view identifier) const;
+  bool flag(std::string_view identifier) const;
+  std::string text(std::string_view identifier) const;  // String, Choice, Identifier
+
+  // The entries that were set for an indexed identifier, sorted by k.
+  std::vector<const Entry*> indexed(std::string_view identifier) const;
+
+  // All entries: registry order, indexed entries after their spec sorted by k.
+  std::vector<const Entry*> entries() const;
+
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+  bool has_errors() const;
+  const std::string& file() const { return file_; }
+
+  // The log text: values found, set on the command line or by a study, defaulted, rejected,
+  // and the warnings.
+  std::string report() const;
+
+ private:
+  Entry& slot(const ParameterSpec& spec, int index);
+  void accept_line(std::string_view line, const std::string& file, int line_no, bool strict);
+
+  std::vector<Entry> entries_;
+  std::unordered_map<std::string, std::size_t> by_key_;  // normalised identifier -> entry
+  std::vector<Diagnostic> diagnostics_;
+  std::string file_;
+};
+
+// Converts value text to a value of a spec's type. Returns the error rule ("'x' is not an
+// integer") in `error` and false when invalid. Exposed for tests and tools.
+bool parse_value(const ParameterSpec& spec, std::string_view text, Value& value,
+                 std::string& error);
+
+}  // namespace taifun::input

@@ -1,0 +1,495 @@
+#include "input/registry.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <string>
+#include <unordered_map>
+
+#include "core/error.hpp"
+
+namespace taifun::input {
+
+namespace {
+
+using VT = ValueType;
+
+struct Row {
+  const char* identifier;
+  ValueType type;
+  const char* default_value;
+  const char* unit;
+  const char* description;
+  const char* maps_to;
+  std::vector<std::string> choices = {};
+};
+
+std::vector<ParameterSpec> build_registry() {
+  struct Block {
+    std::string_view section;
+    std::vector<Row> rows;
+  };
+  const std::vector<Block> blocks = {
+      {kSectionOutput,
+       {
+           {"Output folder", VT::String, "'output'", "-",
+            "Folder for the solution files and the log file", "output_folder (tools, lib/io)"},
+           {"Output to shell", VT::Bool, ".true.", "-",
+            "Write the parsing log and the progress to the terminal", "output_to_shell (tools)"},
+           {"Output to file", VT::Bool, ".true.", "-",
+            "Write the parsing log and the progress to a log file", "output_to_file (tools)"},
+       }},
+      {kSectionNonDimensional,
+       {
+           {"Mach number", VT::Real, "1.35", "-", "Free-stream Mach number M (>= 1)", "mach"},
+           {"Aspect ratio", VT::Real, "1", "-", "Length-to-width ratio a/b (0: 2-D panel)",
+            "aspect_ratio"},
+           {"Lambda", VT::Real, "250", "-", "Non-dimensional dynamic pressure lambda", "lambda"},
+           {"Density ratio", VT::Real, "0.1", "-", "Mass ratio mu = rho a / (rho_m h)", "mu"},
+           {"Poisson ratio", VT::Real, "0.33", "-", "Poisson ratio nu of the plate", "poisson"},
+           {"Number of modes", VT::Int, "12", "-", "Number of streamwise modes", "modes_x"},
+           {"Spanwise modes", VT::Int, "1", "-",
+            "Number of spanwise modes (TAIFUN extension, not in appendix D)", "modes_y"},
+           {"Stat. pressure diff", VT::Real, "0", "-", "Non-dimensional static pressure difference",
+            "static_pressure"},
+           {"Cavity pressure diff", VT::Real, "0", "-",
+            "Non-dimensional pressure difference between panel top and cavity", "cavity_pressure"},
+           {"Pre-stress Rx", VT::Real, "0", "-", "Non-dimensional in-plane pre-stress in x",
+            "prestress_x"},
+           {"Pre-stress Ry", VT::Real, "0", "-", "Non-dimensional in-plane pre-stress in y",
+            "prestress_y"},
+           {"Structural Damping", VT::Real, "0", "-", "Structural damping coefficient",
+            "structural_damping"},
+           {"Delta tau", VT::Real, "0.001", "-", "Non-dimensional time step of the integration",
+            "dtau (lib/integrate)"},
+           {"Max tau", VT::Real, "0.2", "-", "Non-dimensional time at which the run stops",
+            "max_tau (lib/integrate)"},
+           {"Integration order", VT::Int, "4", "-",
+            "Adams-Bashforth order 1..4 (TAIFUN extension, not in appendix D)",
+            "integration_order (lib/integrate)"},
+           {"Boundary constraints",
+            VT::Choice,
+            "'clamped'",
+            "-",
+            "Edge condition of the panel: 'clamped' or 'pinned'",
+            "bc (lib/modes)",
+            {"clamped", "pinned"}},
+           {"Nonlinear", VT::Bool, ".true.", "-", "Include the von Karman nonlinearity",
+            "nonlinear (lib/structure)"},
+           {"Zero edge displacement", VT::Bool, ".false.", "-",
+            "Include a zero in-plane edge displacement condition",
+            "zero_edge_displacement (lib/structure)"},
+           {"Set delta s", VT::Bool, ".false.", "-",
+            "Set the time step of the admittance functions manually",
+            "admittance.set_ds (admittance functions, lib/aero)"},
+           {"Set nr. of time steps", VT::Bool, ".false.", "-",
+            "Set the number of time steps of the admittance functions manually",
+            "admittance.set_nsteps (admittance functions, lib/aero)"},
+           {"Delta s", VT::Real, "0.001", "-", "Time step s of the admittance functions",
+            "admittance.ds (admittance functions, lib/aero)"},
+           {"Number of time steps", VT::Int, "1000", "-",
+            "Number of time steps of the admittance functions",
+            "admittance.nsteps (admittance functions, lib/aero)"},
+           {"Aerodynamic model",
+            VT::Choice,
+            "'potential'",
+            "-",
+            "Aerodynamics: 'potential' (linearised potential theory), 'piston' or 'none'",
+            "aero (lib/aero)",
+            {"potential", "piston", "none"}},
+           {"Interpolate adm. fcn.", VT::Bool, ".false.", "-",
+            "Interpolate the admittance functions (implied by Set delta s / Set nr. of time "
+            "steps)",
+            "admittance.interpolate (admittance functions, lib/aero)"},
+           {"Interpolation type",
+            VT::Choice,
+            "'polynomic'",
+            "-",
+            "Admittance interpolation: 'linear' or 'polynomic' (Lagrange)",
+            "admittance.interpolation (admittance functions, lib/aero)",
+            {"linear", "polynomic"}},
+           {"Interpolation degree", VT::Int, "3", "-",
+            "Number of nodes of the Lagrange interpolation",
+            "admittance.interpolation_degree (admittance functions, lib/aero)"},
+           {"Overwrite adm. fcn.", VT::Bool, ".false.", "-",
+            "Replace the original admittance functions in the output file",
+            "admittance.overwrite (admittance functions, lib/aero + lib/io)"},
+       }},
+      {kSectionDimensioned,
+       {
+           {"Dimensioned values", VT::Bool, ".false.", "-",
+            "Input in SI units; lambda, mu and a/b are computed from them",
+            "dimensioned (build_case conversion, eq. 5.2/5.3)"},
+           {"Edge a", VT::Real, "0.875", "m", "Panel length a (streamwise)", "dimensional.edge_a"},
+           {"Edge b", VT::Real, "0.875", "m", "Panel width b (spanwise)", "dimensional.edge_b"},
+           {"Youngs modulus", VT::Real, "4.739", "Pa", "Young's modulus E of the material",
+            "dimensional.youngs_modulus"},
+           {"Thickness", VT::Real, "1.0e-3", "m", "Panel thickness h", "dimensional.thickness"},
+           {"Structure density", VT::Real, "2909.9", "kg/m^3", "Density rho_m of the material",
+            "dimensional.structure_density"},
+           {"Fluid density", VT::Real, "0.7207", "kg/m^3", "Density rho of the fluid",
+            "dimensional.fluid_density"},
+           {"Pressure", VT::Real, "48355.0", "Pa", "Static pressure p of the flow",
+            "dimensional.pressure"},
+           {"Isentropic exponent", VT::Real, "1.4", "-", "Isentropic exponent kappa",
+            "dimensional.isentropic_exponent"},
+           {"Gas constant", VT::Real, "287", "J/(kg K)", "Specific gas constant R",
+            "dimensional.gas_constant"},
+           {"Fluid temperature", VT::Real, "233.75714885495", "K", "Static temperature T",
+            "dimensional.fluid_temperature"},
+       }},
+      {kSectionInitial,
+       {
+           {"Initial displ. (k)", VT::Real, "0", "-",
+            "Initial generalised displacement q_k(0) of mode k", "q0[k-1] (lib/integrate)"},
+           {"Initial velocity (k)", VT::Real, "0", "-",
+            "Initial generalised velocity dq_k/dtau(0) of mode k", "qdot0[k-1] (lib/integrate)"},
+       }},
+      {kSectionIteration,
+       {
+           {"Iteration status", VT::Bool, ".false.", "-", "Run an automatic parameter iteration",
+            "iteration.enabled (parameter-study driver)"},
+           {"Iteration parameter", VT::Identifier, "Lambda", "-",
+            "Numeric identifier that is iterated (its value is the start value)",
+            "iteration.parameter (parameter-study driver)"},
+           {"Iteration increment", VT::Real, "5", "-", "Increment (or factor) of the iteration",
+            "iteration.increment (parameter-study driver)"},
+           {"Multiplication", VT::Bool, ".false.", "-",
+            "Multiply by the increment instead of adding it",
+            "iteration.multiply (parameter-study driver)"},
+           {"Iteration limit", VT::Real, "550", "-", "Value up to which the iteration runs",
+            "iteration.limit (parameter-study driver)"},
+       }},
+      {kSectionAnalysis,
+       {
+           {"Analyse solution", VT::Bool, ".false.", "-",
+            "Run the automatic analysis of the solution",
+            "analysis.enabled (solution analysis, lib/analysis)"},
+           {"Analyse sol. at point", VT::Int, "2", "-",
+            "Plot point (1..Plot points) whose displacement is analysed",
+            "analysis.point (solution analysis, lib/analysis)"},
+           {"Compare slopes", VT::Bool, ".false.", "-",
+            "Find amplitudes by comparing slopes instead of values",
+            "analysis.compare_slopes (solution analysis, lib/analysis)"},
+           {"No. of values to comp.", VT::Int, "5", "-", "Number of slopes that are compared",
+            "analysis.values_to_compare (solution analysis, lib/analysis)"},
+           {"Min. stable amplitudes", VT::Int, "100", "-",
+            "Number of stable amplitudes that declare a sustained oscillation",
+            "analysis.min_stable_amplitudes (solution analysis, lib/analysis)"},
+           {"Max. adjustment steps", VT::Int, "50", "-",
+            "Adjustment steps after which the critical-value search is cancelled",
+            "adjustment.max_steps (critical-value search, lib/stability)"},
+           {"Max. allowed deviation", VT::Real, "0.0005", "-",
+            "Range in which the growth of the mean amplitude counts as stable",
+            "analysis.max_deviation (solution analysis, lib/analysis)"},
+           {"Max. amp. fluctuation", VT::Real, "0.001", "-",
+            "Range in which amplitude differences count as stable",
+            "analysis.max_amplitude_fluctuation (solution analysis, lib/analysis)"},
+           {"Start analyse at tau", VT::Real, "15", "-",
+            "Non-dimensional time after which the analysis starts",
+            "analysis.start_tau (solution analysis, lib/analysis)"},
+           {"Skip until tau", VT::Real, "5", "-",
+            "Non-dimensional time up to which the solution is excluded",
+            "analysis.skip_until_tau (solution analysis, lib/analysis)"},
+           {"Nr. of skipped amp.", VT::Int, "0", "-",
+            "Amplitudes after the skipped time that are excluded",
+            "analysis.skipped_amplitudes (solution analysis, lib/analysis)"},
+           {"Start 1st attempt at", VT::Int, "5", "-",
+            "Amplitudes needed for the 1st attempt (all local log. decrements)",
+            "analysis.start_attempt[0] (solution analysis, lib/analysis)"},
+           {"Start 2nd attempt at", VT::Int, "10", "-",
+            "Amplitudes needed for the 2nd attempt (majority of local decrements)",
+            "analysis.start_attempt[1] (solution analysis, lib/analysis)"},
+           {"Start 3rd attempt at", VT::Int, "15", "-",
+            "Amplitudes needed for the 3rd attempt (mean decrement vs growth)",
+            "analysis.start_attempt[2] (solution analysis, lib/analysis)"},
+           {"Stop analysis at", VT::Int, "500", "-",
+            "Number of amplitudes after which the analysis is aborted",
+            "analysis.stop_at (solution analysis, lib/analysis)"},
+           {"Analysis increment", VT::Int, "500", "-", "Time steps between two analysis attempts",
+            "analysis.increment (solution analysis, lib/analysis)"},
+       }},
+      {kSectionAdjustment,
+       {
+           {"Automatic adjustment", VT::Bool, ".false.", "-",
+            "Search the critical value of a parameter automatically",
+            "adjustment.enabled (critical-value search, lib/stability)"},
+           {"Adjustment parameter", VT::Identifier, "Lambda", "-",
+            "Numeric identifier whose critical value is searched",
+            "adjustment.parameter (critical-value search, lib/stability)"},
+           {"Lower range value", VT::Real, "485", "-", "Lower bound of the search range",
+            "adjustment.lower (critical-value search, lib/stability)"},
+           {"Upper range value", VT::Real, "500", "-", "Upper bound of the search range",
+            "adjustment.upper (critical-value search, lib/stability)"},
+           {"Expand upper range by", VT::Real, "10", "-",
+            "Increase of the upper bound when it is not yet unstable",
+            "adjustment.expand_upper_by (critical-value search, lib/stability)"},
+           {"Keep interim solutions", VT::Bool, ".true.", "-",
+            "Keep the solutions of the intermediate runs",
+            "adjustment.keep_interim (critical-value search, lib/stability + lib/io)"},
+           {"Range precision", VT::Real, "0.5", "-",
+            "Width of the range in which the critical value is located",
+            "adjustment.precision (critical-value search, lib/stability)"},
+       }},
+      {kSectionTrajectory,
+       {
+           {"Compute trajectory", VT::Bool, ".false.", "-",
+            "Vary Mach number and lambda in time from a trajectory file",
+            "trajectory.enabled (time-variable flow, lib/integrate + lib/aero)"},
+           {"Trajectory file", VT::String, "''", "-",
+            "File with the trajectory table (tau, M, lambda)",
+            "trajectory.file (trajectory reader, lib/io)"},
+           {"1st line of data", VT::Int, "6", "-",
+            "Line of the trajectory file where the data start",
+            "trajectory.first_data_line (trajectory reader, lib/io)"},
+           {"Polyn. interpolation", VT::Bool, ".true.", "-",
+            "Lagrange (.true.) or linear interpolation of the trajectory",
+            "trajectory.polynomial_interpolation (time-variable flow, lib/integrate)"},
+       }},
+      {kSectionPlot,
+       {
+           {"Plot solution", VT::Bool, ".true.", "-", "Write displacements and velocities",
+            "plot_solution (lib/io)"},
+           {"Plot surface solution", VT::Bool, ".false.", "-", "Write the surface deformation grid",
+            "plot_surface (lib/io)"},
+           {"Plot adm. fcn.", VT::Bool, ".false.", "-", "Write the admittance functions",
+            "plot_admittance (lib/io)"},
+           {"Plot B", VT::Bool, ".false.", "-", "Write the B matrix", "plot_b (lib/io)"},
+           {"Plot amplitudes", VT::Bool, ".false.", "-", "Write the identified amplitudes",
+            "plot_amplitudes (lib/io)"},
+           {"Plot results", VT::Bool, ".false.", "-", "Write the identified critical values",
+            "plot_results (lib/io)"},
+           {"Write tecplot header", VT::Bool, ".true.", "-",
+            "Write a Tecplot 360 header line into the solution files",
+            "write_tecplot_header (lib/io)"},
+           {"Plot points", VT::Int, "3", "-",
+            "Number of points along the plate length where w and dw/dtau are written",
+            "plot_points (lib/io)"},
+           {"Plot modal particip.", VT::Bool, ".false.", "-",
+            "Write the modal participation into the solution file",
+            "plot_modal_participation (lib/io)"},
+       }},
+      {kSectionSurface,
+       {
+           {"Surface plot period", VT::Int, "1", "-",
+            "Time-step increment between two surface outputs", "surface.period (lib/io)"},
+           {"Start surface solution", VT::Real, "0", "-",
+            "Non-dimensional time from which the surface is written", "surface.start_tau (lib/io)"},
+           {"No. of elements in x", VT::Int, "50", "-", "Grid points of the surface in x",
+            "surface.elements_x (lib/io)"},
+           {"No. of elements in y", VT::Int, "50", "-", "Grid points of the surface in y",
+            "surface.elements_y (lib/io)"},
+           {"Scaling", VT::Real, "1", "-", "Scale factor of the written surface deformations",
+            "surface.scaling (lib/io)"},
+           {"No. of plot periods", VT::Int, "1", "-",
+            "Number of time windows in which the surface is written",
+            "surface.windows.size() (lib/io)"},
+           {"Start surface plot(k)", VT::Real, "0", "-", "Start tau of surface window k",
+            "surface.windows[k-1].start (lib/io)"},
+           {"End surface plot(k)", VT::Real, "0", "-", "End tau of surface window k",
+            "surface.windows[k-1].end (lib/io)"},
+       }},
+  };
+
+  std::vector<ParameterSpec> out;
+  for (const auto& block : blocks) {
+    for (const auto& row : block.rows) {
+      ParameterSpec s;
+      s.identifier = row.identifier;
+      s.type = row.type;
+      s.default_value = row.default_value;
+      s.unit = row.unit;
+      s.section = std::string(block.section);
+      s.description = row.description;
+      s.maps_to = row.maps_to;
+      s.choices = row.choices;
+      const std::string id = s.identifier;
+      if (id.size() > 3 && id.compare(id.size() - 3, 3, "(k)") == 0) {
+        s.indexed = true;
+        s.key = normalize_identifier(std::string_view(id).substr(0, id.size() - 3));
+      } else {
+        s.key = normalize_identifier(id);
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+struct Index {
+  std::unordered_map<std::string, const ParameterSpec*> scalar;
+  std::unordered_map<std::string, const ParameterSpec*> indexed;
+};
+
+const Index& index() {
+  static const Index idx = [] {
+    Index i;
+    for (const auto& s : registry()) (s.indexed ? i.indexed : i.scalar)[s.key] = &s;
+    return i;
+  }();
+  return idx;
+}
+
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+// Splits "base (k)" into base and k. Returns false when text does not end in ")".
+bool split_index(const std::string& norm, std::string& base, std::string& index_text) {
+  if (norm.empty() || norm.back() != ')') return false;
+  const auto open = norm.rfind('(');
+  if (open == std::string::npos) return false;
+  base = norm.substr(0, open);
+  while (!base.empty() && base.back() == ' ') base.pop_back();
+  index_text = norm.substr(open + 1, norm.size() - open - 2);
+  while (!index_text.empty() && index_text.front() == ' ') index_text.erase(0, 1);
+  while (!index_text.empty() && index_text.back() == ' ') index_text.pop_back();
+  return true;
+}
+
+}  // namespace
+
+std::string_view to_string(ValueType type) {
+  switch (type) {
+    case ValueType::Real:
+      return "real";
+    case ValueType::Int:
+      return "int";
+    case ValueType::Bool:
+      return "bool";
+    case ValueType::String:
+      return "string";
+    case ValueType::Choice:
+      return "choice";
+    case ValueType::Identifier:
+      return "identifier";
+  }
+  return "?";
+}
+
+const std::vector<ParameterSpec>& registry() {
+  static const std::vector<ParameterSpec> r = build_registry();
+  return r;
+}
+
+std::string normalize_identifier(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  bool pending_blank = false;
+  for (char c : text) {
+    if (is_blank(c) || c == '\r' || c == '\n') {
+      pending_blank = !out.empty();
+      continue;
+    }
+    if (pending_blank) out.push_back(' ');
+    pending_blank = false;
+    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  }
+  return out;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+Lookup find_identifier(std::string_view text) {
+  const std::string norm = normalize_identifier(text);
+  const Index& idx = index();
+  if (auto it = idx.scalar.find(norm); it != idx.scalar.end()) return {it->second, 0, false};
+  std::string base, index_text;
+  if (!split_index(norm, base, index_text)) return {};
+  auto it = idx.indexed.find(base);
+  if (it == idx.indexed.end()) return {};
+  int k = 0;
+  const char* first = index_text.data();
+  const char* last = first + index_text.size();
+  auto [ptr, ec] = std::from_chars(first, last, k);
+  if (index_text.empty() || ec != std::errc() || ptr != last || k < 1) return {it->second, 0, true};
+  return {it->second, k, false};
+}
+
+const ParameterSpec& spec(std::string_view identifier) {
+  const std::string norm = normalize_identifier(identifier);
+  for (const auto& s : registry()) {
+    if (s.key == norm || normalize_identifier(s.identifier) == norm) return s;
+  }
+  throw Error(ErrorKind::Internal, std::string(identifier), "not in the input registry");
+}
+
+Suggestion nearest_identifier(std::string_view text) {
+  const std::string norm = normalize_identifier(text);
+  std::string base, index_text;
+  const bool has_index = split_index(norm, base, index_text);
+  Suggestion best;
+  std::size_t best_d = static_cast<std::size_t>(-1);
+  for (const auto& s : registry()) {
+    std::size_t d;
+    if (s.indexed) {
+      d = edit_distance(has_index ? base : norm, s.key);
+    } else {
+      d = edit_distance(norm, s.key);
+    }
+    if (d < best_d) {
+      best_d = d;
+      best.spec = &s;
+      best.distance = d;
+    }
+  }
+  if (best.spec == nullptr) return {};
+  const std::size_t limit = std::max<std::size_t>(2, best.spec->key.size() / 4);
+  if (best_d > limit) return {};
+  return best;
+}
+
+std::string indexed_identifier(const ParameterSpec& s, int k) {
+  if (!s.indexed) return s.identifier;
+  return s.identifier.substr(0, s.identifier.size() - 2) + std::to_string(k) + ")";
+}
+
+bool is_study_parameter(const ParameterSpec& s) {
+  return !s.indexed && (s.type == ValueType::Real || s.type == ValueType::Int) &&
+         (s.section == kSectionNonDimensional || s.section == kSectionDimensioned);
+}
+
+std::string registry_markdown_table() {
+  auto cell = [](std::string text) {
+    std::string out;
+    for (char c : text) {
+      if (c == '|')
+        out += "\\|";
+      else
+        out.push_back(c);
+    }
+    return out;
+  };
+  std::string out =
+      "| Identifier | Type | Default | Unit | Meaning | Maps to (honoured by) |\n"
+      "|---|---|---|---|---|---|\n";
+  std::string section;
+  for (const auto& s : registry()) {
+    if (s.section != section) {
+      section = s.section;
+      out += "| **" + section + "** | | | | | |\n";
+    }
+    std::string type(to_string(s.type));
+    if (s.type == ValueType::Choice) {
+      type += ": ";
+      for (std::size_t i = 0; i < s.choices.size(); ++i) {
+        type += (i ? ", " : "") + s.choices[i];
+      }
+    }
+    out += "| `" + s.identifier + "` | " + cell(type) + " | `" + s.default_value + "` | " +
+           cell(s.unit) + " | " + cell(s.description) + " | " + cell(s.maps_to) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace taifun::input

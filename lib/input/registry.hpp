@@ -1,0 +1,90 @@
+#pragma once
+// The registry of every identifier of the legacy TAIFUN input file (thesis section 4.3 and
+// appendix D). It is the one source of truth: the parser, the defaults, the report and the
+// check of docs/input.md all come from this table.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace taifun::input {
+
+enum class ValueType {
+  Real,       // floating point, Fortran exponents (1.0d-3) accepted
+  Int,        // integer
+  Bool,       // .true./.false., true/false, T/F (any case)
+  String,     // quoted ('..' or "..") or bare (trimmed)
+  Choice,     // one of a fixed list of words, matched case-insensitively, stored canonically
+  Identifier  // the name of a numeric identifier (iteration / adjustment parameter)
+};
+
+// "real", "int", "bool", "string", "choice", "identifier".
+std::string_view to_string(ValueType type);
+
+struct ParameterSpec {
+  std::string identifier;            // exactly as printed; indexed entries end in "(k)"
+  ValueType type;                    //
+  std::string default_value;         // in input-file syntax, e.g. ".false.", "'clamped'", "0.001"
+  std::string unit;                  // "-" for non-dimensional values
+  std::string section;               // section of appendix D it belongs to
+  std::string description;           // one line
+  std::string maps_to;               // Case field and the part of the program that honours it
+  std::vector<std::string> choices;  // Choice: the canonical words (lower case)
+  bool indexed = false;              // Identifier "(k)", k = 1, 2, ...
+  std::string key;                   // normalised identifier (without "(k)" when indexed)
+};
+
+// All entries, in appendix-D order (plus "Spanwise modes" and "Integration order").
+const std::vector<ParameterSpec>& registry();
+
+// Lower case, blanks trimmed, every run of blanks (space, tab) replaced by one space.
+std::string normalize_identifier(std::string_view text);
+
+// Levenshtein distance (insert, delete, substitute all cost 1).
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+struct Lookup {
+  const ParameterSpec* spec = nullptr;  // nullptr: unknown identifier
+  int index = 0;                        // k of an indexed identifier, 0 otherwise
+  bool bad_index = false;               // matched an indexed name but k is not an integer >= 1
+};
+
+// Finds an identifier as typed ("mach  NUMBER", "Initial displ.(3)", "Start surface plot (2)").
+Lookup find_identifier(std::string_view text);
+
+// The spec of a (non-indexed or indexed, without "(k)") identifier; throws
+// Error(Internal) when unknown: for the library's own look-ups by name.
+const ParameterSpec& spec(std::string_view identifier);
+
+struct Suggestion {
+  const ParameterSpec* spec = nullptr;  // nullptr when nothing is close enough
+  std::size_t distance = 0;
+};
+
+// The known identifier nearest to an unknown one (normalised Levenshtein distance), returned
+// only when distance <= max(2, 25% of the length of the known identifier).
+Suggestion nearest_identifier(std::string_view text);
+
+// The identifier of an indexed entry for index k: "Initial displ. (3)", "End surface plot(2)".
+std::string indexed_identifier(const ParameterSpec& spec, int k);
+
+// True for the identifiers that "Iteration parameter" and "Adjustment parameter" may name:
+// the numeric (real or int), non-indexed identifiers of the two parameter-definition sections.
+bool is_study_parameter(const ParameterSpec& spec);
+
+// The identifier table of docs/input.md (Markdown), generated from the registry.
+std::string registry_markdown_table();
+
+// Section names used in the registry.
+inline constexpr std::string_view kSectionOutput = "Output settings";
+inline constexpr std::string_view kSectionNonDimensional =
+    "Parameter definitions (non-dimensional)";
+inline constexpr std::string_view kSectionDimensioned = "Parameter definitions (dimensioned)";
+inline constexpr std::string_view kSectionInitial = "Initial conditions of the modes";
+inline constexpr std::string_view kSectionIteration = "Iteration";
+inline constexpr std::string_view kSectionAnalysis = "Solution analysis";
+inline constexpr std::string_view kSectionAdjustment = "Automatic identification of critical value";
+inline constexpr std::string_view kSectionTrajectory = "Trajectory options";
+inline constexpr std::string_view kSectionPlot = "Plot options";
+inline constexpr std::string_view kSectionSurface = "Surface deformations";
+
+}  // namespace taifun::input

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Whole-tool tests of taifun-run: the example case, overrides, bad input, divergence, pipes.
+source "$(dirname "$0")/lib.sh"
+RUN="$BUILD/taifun-run"
+EX="$SRC/examples/appendix-d.inp"
+cd "$WORK"
+
+# The shipped example with piston theory writes a valid history (the command of the issue).
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" -o rest.h5 2>rest.log
+expect_rc "appendix D example with piston theory, as given" 0 $?
+schema_check "history matches schemas/history.json" rest.h5
+h5check "history has 201 samples and 12 modes" rest.h5 "f['q'].shape == (201, 12) and f['w'].shape == (201, 3)"
+expect_grep "a panel at rest is pointed out" "panel stays at rest" rest.log
+expect_grep "an unstable time step is pointed out" "Delta tau: 0.001 .* above the stability bound" rest.log
+# With an initial excitation the example needs the stable step the warning suggests.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Delta tau = 0.00025" -o out.h5 2>run.log
+expect_rc "appendix D example, excited, stable time step" 0 $?
+schema_check "excited history matches schemas/history.json" out.h5
+h5check "excited history has 801 samples" out.h5 "f['q'].shape == (801, 12)"
+h5check "override recorded with its source" out.h5 "b'--set' in f['input/parameters'][()] and f['input'].attrs['Aerodynamic model'] == b'piston'"
+h5check "raw input text stored" out.h5 "b'Example input file' in f['input/text'][()]"
+h5check "provenance" out.h5 "f.attrs['program'] == b'taifun-run' and b'appendix-d.inp' in f.attrs['command_line']"
+h5check "motion is not trivially zero" out.h5 "abs(f['qdot'][-1]).max() > 0"
+expect_grep "log file written next to the output" "found in the input file" out.log
+expect_grep "study options are announced as not yet available" "Automatic adjustment .*not available" run.log
+
+# --set overrides the file value; a bad --set is an error naming it.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Lambda = 300" -q -o l300.h5
+h5check "Lambda override" l300.h5 "f['derived'].attrs['lambda'] == 300.0"
+"$RUN" "$EX" --set "Lambda = abc" -o bad.h5 2>err.txt
+expect_rc "bad --set value" 1 $?
+expect_grep "bad --set names identifier and rule" "Lambda.*not a (real )?number" err.txt
+expect_no_file "no output after a bad --set" bad.h5
+"$RUN" "$EX" --set "Lamda = 3" -o bad.h5 2>err.txt
+expect_rc "unknown --set identifier" 1 $?
+expect_grep "unknown --set suggests the nearest identifier" "Lambda" err.txt
+
+# Invalid physics is refused before any work, naming file, line, identifier and rule.
+sed 's/^Mach number  *= 1.35/Mach number = 0.8/' "$EX" > subsonic.inp
+"$RUN" subsonic.inp --set "Aerodynamic model = 'piston'" -o sub.h5 2>err.txt
+expect_rc "Mach < 1" 1 $?
+expect_grep "Mach < 1 error names file:line and the rule" "subsonic.inp:[0-9]+: Mach number: must be >= 1" err.txt
+expect_no_file "no output after an input error" sub.h5
+"$RUN" "$EX" --set "Mach number = 1" -o m1.h5 2>err.txt
+expect_rc "M = 1 with potential flow" 1 $?
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Number of modes = 0" -o z.h5 2>err.txt
+expect_rc "zero modes" 1 $?
+expect_grep "zero modes names the identifier" "Number of modes" err.txt
+
+# A wrong-type value in the file is reported with its line and ignored; a typo is warned.
+{ cat "$EX"; echo "Number of modes = twelve"; echo "Mach nummber = 2"; } > typo.inp
+"$RUN" typo.inp --set "Aerodynamic model = 'piston'" -o typo.h5 2>err.txt
+expect_rc "wrong-type value is not fatal" 0 $?
+expect_grep "wrong type reported with line" "typo.inp:[0-9]+: Number of modes: 'twelve' is not an integer" err.txt
+expect_grep "typo warned with suggestion" "Mach nummber.*did you mean 'Mach number'" err.txt
+h5check "wrong-type value ignored" typo.h5 "f['q'].shape[1] == 12"
+
+# An empty input file runs the defaults but the default model is potential flow: say so.
+: > empty.inp
+"$RUN" empty.inp -o e.h5 2>err.txt
+rc=$?
+if [[ $rc -eq 0 || $rc -eq 1 ]]; then pass "empty input file handled (exit $rc)"; else fail "empty input file: exit $rc"; fi
+"$RUN" missing.inp -o m.h5 2>err.txt
+expect_rc "missing input file" 2 $?
+expect_grep "missing file named" "missing.inp" err.txt
+
+# Divergence: a linear panel far above flutter stops, exits 3 and keeps the history.
+cat > diverge.inp <<'INP'
+Aerodynamic model = 'piston'
+Boundary constraints = 'pinned'
+Aspect ratio = 0
+Mach number = 2
+Lambda = 2000
+Density ratio = 0.02
+Number of modes = 4
+Nonlinear = .false.
+Delta tau = 0.0002
+Max tau = 50
+Initial velocity (1) = 0.01
+Output to file = .false.
+INP
+"$RUN" diverge.inp -o div.h5 2>err.txt
+expect_rc "diverged run" 3 $?
+expect_grep "divergence reported" "diverged" err.txt
+h5check "diverged history kept with status" div.h5 "f.attrs['status'] == b'diverged' and f['time'].shape[0] > 10 and f['time'][-1] < 50"
+schema_check "diverged history matches the schema" div.h5
+
+# stdout: a pipe receives a complete HDF5 file; Plot solution = .false. writes nothing.
+"$RUN" diverge.inp --set "Lambda = 100" --set "Max tau = 0.5" -q -o - > piped.h5
+expect_rc "history to stdout" 0 $?
+h5check "piped history readable" piped.h5 "f['time'].shape[0] == 2501"
+"$RUN" diverge.inp --set "Lambda = 100" --set "Max tau = 0.5" --set "Plot solution = .false." -q -o nothing.h5
+expect_rc "Plot solution = .false. still runs" 0 $?
+expect_no_file "Plot solution = .false. writes no history" nothing.h5
+"$RUN" --help > help.txt
+expect_rc "--help" 0 $?
+expect_grep "--help lists --set" "--set" help.txt
+finish

@@ -1,0 +1,123 @@
+// The identifier registry: one table, every identifier of appendix D plus the two extensions.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <string>
+
+#include "input/parameters.hpp"
+#include "input/registry.hpp"
+
+namespace {
+
+using namespace taifun::input;
+
+TEST(InputRegistry, SizeAndUniqueKeys) {
+  // 86 scalar identifiers of appendix D, 4 indexed ones, 2 TAIFUN extensions.
+  EXPECT_EQ(registry().size(), 92u);
+  std::set<std::string> keys;
+  for (const auto& s : registry()) {
+    EXPECT_TRUE(keys.insert(s.key + (s.indexed ? "(k)" : "")).second) << s.identifier;
+    EXPECT_FALSE(s.description.empty()) << s.identifier;
+    EXPECT_FALSE(s.unit.empty()) << s.identifier;
+    EXPECT_FALSE(s.maps_to.empty()) << s.identifier;
+    EXPECT_FALSE(s.section.empty()) << s.identifier;
+    EXPECT_EQ(s.type == ValueType::Choice, !s.choices.empty()) << s.identifier;
+  }
+}
+
+TEST(InputRegistry, DefaultsAreValidValues) {
+  for (const auto& s : registry()) {
+    Value v;
+    std::string error;
+    EXPECT_TRUE(parse_value(s, s.default_value, v, error)) << s.identifier << ": " << error;
+  }
+}
+
+TEST(InputRegistry, SelectedEntries) {
+  const auto& spanwise = spec("Spanwise modes");
+  EXPECT_EQ(spanwise.type, ValueType::Int);
+  EXPECT_EQ(spanwise.default_value, "1");
+  const auto& order = spec("Integration order");
+  EXPECT_EQ(order.type, ValueType::Int);
+  EXPECT_EQ(order.default_value, "4");
+  const auto& bc = spec("Boundary constraints");
+  EXPECT_EQ(bc.type, ValueType::Choice);
+  EXPECT_EQ(bc.choices, (std::vector<std::string>{"clamped", "pinned"}));
+  const auto& aero = spec("Aerodynamic model");
+  EXPECT_EQ(aero.choices, (std::vector<std::string>{"potential", "piston", "none"}));
+  EXPECT_EQ(spec("Interpolation type").choices, (std::vector<std::string>{"linear", "polynomic"}));
+  EXPECT_EQ(spec("Youngs modulus").unit, "Pa");
+  EXPECT_EQ(spec("Edge a").unit, "m");
+  EXPECT_EQ(spec("Fluid temperature").unit, "K");
+  EXPECT_EQ(spec("Iteration parameter").type, ValueType::Identifier);
+  const auto& displ = spec("Initial displ. (k)");
+  EXPECT_TRUE(displ.indexed);
+  EXPECT_EQ(displ.key, "initial displ.");
+  EXPECT_EQ(indexed_identifier(displ, 7), "Initial displ. (7)");
+  EXPECT_EQ(indexed_identifier(spec("End surface plot(k)"), 2), "End surface plot(2)");
+}
+
+TEST(InputRegistry, Normalisation) {
+  EXPECT_EQ(normalize_identifier("  Mach \t  NUMBER  "), "mach number");
+  EXPECT_EQ(normalize_identifier("Initial displ.  (3)"), "initial displ. (3)");
+}
+
+TEST(InputRegistry, EditDistance) {
+  EXPECT_EQ(edit_distance("", ""), 0u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("mach nummber", "mach number"), 1u);
+  EXPECT_EQ(edit_distance("abc", ""), 3u);
+}
+
+TEST(InputRegistry, FindIdentifier) {
+  auto l = find_identifier("mach   number");
+  ASSERT_NE(l.spec, nullptr);
+  EXPECT_EQ(l.spec->identifier, "Mach number");
+  l = find_identifier("Start surface plot (12)");
+  ASSERT_NE(l.spec, nullptr);
+  EXPECT_EQ(l.spec->identifier, "Start surface plot(k)");
+  EXPECT_EQ(l.index, 12);
+  l = find_identifier("Initial velocity (-1)");
+  EXPECT_TRUE(l.bad_index);
+  EXPECT_EQ(find_identifier("Mach").spec, nullptr);
+  EXPECT_EQ(find_identifier("Plot surface").spec, nullptr);  // no prefix matching
+}
+
+TEST(InputRegistry, StudyParameters) {
+  EXPECT_TRUE(is_study_parameter(spec("Lambda")));
+  EXPECT_TRUE(is_study_parameter(spec("Edge b")));
+  EXPECT_TRUE(is_study_parameter(spec("Number of modes")));
+  EXPECT_FALSE(is_study_parameter(spec("Nonlinear")));
+  EXPECT_FALSE(is_study_parameter(spec("Plot points")));
+  EXPECT_FALSE(is_study_parameter(spec("Initial displ. (k)")));
+}
+
+// Every "Identifier = value" line of the appendix-D example names a registry entry, and every
+// registry entry except the extensions appears in the example.
+TEST(InputRegistry, MatchesAppendixD) {
+  const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/../shared/examples/appendix-d.inp";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << path;
+  std::ifstream in(path);
+  const std::regex assignment(R"(^\s*([A-Za-z0-9][^=:]*?)\s*[=:]\s*\S)");
+  std::set<const ParameterSpec*> seen;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, assignment)) continue;
+    const Lookup l = find_identifier(m[1].str());
+    if (l.spec == nullptr) continue;  // free text such as "Defines ... Attention: ..."
+    seen.insert(l.spec);
+    ++n;
+  }
+  EXPECT_EQ(n, 118);  // 86 scalars + 24 initial conditions + 8 surface windows
+  for (const auto& s : registry()) {
+    const bool extension = s.identifier == "Spanwise modes" || s.identifier == "Integration order";
+    EXPECT_EQ(seen.count(&s) == 1, !extension) << s.identifier;
+  }
+}
+
+}  // namespace
