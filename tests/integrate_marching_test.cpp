@@ -141,7 +141,10 @@ TEST(IntegrateMarching, LimitCycleConvergesInModesAndTimeStep) {
     EXPECT_NEAR(m.growth, 0.0, 1e-3) << "not a limit cycle";
     amp.push_back(m.amplitude);
   }
-  EXPECT_GT(amp[0], 0.1);
+  // Independent reference: closed-form matrices and SciPy DOP853 (rtol 1e-10), from
+  // `/usr/bin/python3 scripts/reference/lco_2d_pinned.py 4 6 8`.
+  const double reference[3] = {0.783188, 0.758810, 0.756485};
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(near_rel(amp[i], reference[i], 2e-5)) << "modes " << 4 + 2 * i;
   EXPECT_TRUE(near_rel(amp[1], amp[2], 5e-3)) << "6 vs 8 modes";
   EXPECT_GT(std::abs(amp[0] - amp[2]), std::abs(amp[1] - amp[2]));
   const structure::PlateModel p6(panel(modes::Family::Pinned, 0.0, 6, true));

@@ -61,6 +61,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim = assemble(c);
   sim.options.divergence_bound = options.divergence_bound;
+  for (const input::NamedValue& v : c.derived_values())
+    log.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
   for (const std::string& w : sim.warnings) log.warning(w);
   log.info(fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
                        "{} membrane forces",

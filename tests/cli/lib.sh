@@ -1,7 +1,7 @@
 # Helpers for the whole-tool tests: sourced by tests/cli/*.sh (args: build dir, source dir).
 set -u
-BUILD="$1"
-SRC="$2"
+BUILD="$(cd "$1" && pwd)"
+SRC="$(cd "$2" && pwd)"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 PY=/usr/bin/python3

@@ -92,6 +92,34 @@ h5check "piped history readable" piped.h5 "f['time'].shape[0] == 2501"
 "$RUN" diverge.inp --set "Lambda = 100" --set "Max tau = 0.5" --set "Plot solution = .false." -q -o nothing.h5
 expect_rc "Plot solution = .false. still runs" 0 $?
 expect_no_file "Plot solution = .false. writes no history" nothing.h5
+# Dimensioned values: SI input converted with eq. 5.2/5.3, both recorded in the file.
+cat > si.inp <<'INP'
+Aerodynamic model = 'piston'
+Boundary constraints = 'pinned'
+Mach number = 2
+Poisson ratio = 0.3
+Number of modes = 4
+Delta tau = 0.0002
+Max tau = 0.1
+Initial velocity (1) = 0.01
+Dimensioned values = .true.
+Edge a = 0.5
+Edge b = 0.25
+Youngs modulus = 70e9
+Thickness = 1.0d-3
+Structure density = 2700
+Fluid density = 0.5
+Pressure = 31570
+Isentropic exponent = 1.4
+Gas constant = 287
+Fluid temperature = 220
+Output to file = .false.
+INP
+"$RUN" si.inp -o si.h5 2>err.txt
+expect_rc "dimensioned input" 0 $?
+h5check "dimensioned conversion (eq. 5.2, 5.3) recorded" si.h5 "abs(f['derived'].attrs['lambda'] - 0.5*(2*(1.4*287*220)**0.5)**2*0.5**3/(70e9*1e-9/(12*0.91)))<1e-9*f['derived'].attrs['lambda'] and abs(f['derived'].attrs['mu'] - 0.5*0.5/2.7)<1e-12 and f['derived'].attrs['aspect_ratio']==2.0 and abs(f['derived'].attrs['si_time_scale'] - (2.7*0.5**4/(70e9*1e-9/(12*0.91)))**0.5)<1e-12"
+expect_grep "derived values logged" "derived from SI input: bending_stiffness = 6.41026 N m" err.txt
+
 "$RUN" --help > help.txt
 expect_rc "--help" 0 $?
 expect_grep "--help lists --set" "--set" help.txt
