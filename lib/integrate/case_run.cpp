@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
 #include "core/error.hpp"
+#include "io/analysis_file.hpp"
 #include "io/history.hpp"
 #include "io/output.hpp"
 #include "integrate/simulation.hpp"
@@ -54,7 +56,36 @@ void write_model(const io::Group& root, const Simulation& sim) {
   }
 }
 
+// Locks the HDF5 mutex of a study, or nothing.
+struct MaybeLock {
+  explicit MaybeLock(std::mutex* m) : m_(m) {
+    if (m_) m_->lock();
+  }
+  ~MaybeLock() {
+    if (m_) m_->unlock();
+  }
+  std::mutex* m_;
+};
+
 }  // namespace
+
+analysis::Options analysis_options(const input::Case& c) {
+  const input::AnalysisOptions& a = c.analysis;
+  analysis::Options o;
+  o.compare_slopes = a.compare_slopes;
+  o.n_slopes = a.values_to_compare;
+  o.min_stable_amplitudes = a.min_stable_amplitudes;
+  o.max_allowed_deviation = a.max_deviation;
+  o.max_amp_fluctuation = a.max_amplitude_fluctuation;
+  o.start_analyse_at_tau = a.start_tau;
+  o.skip_until_tau = a.skip_until_tau;
+  o.n_skipped_amplitudes = a.skipped_amplitudes;
+  o.start_attempt1 = a.start_attempt[0];
+  o.start_attempt2 = a.start_attempt[1];
+  o.start_attempt3 = a.start_attempt[2];
+  o.stop_analysis_at = a.stop_at;
+  return o;
+}
 
 CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
                        const std::string& raw_input, Log& log, const CaseRunOptions& options) {
@@ -64,12 +95,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   for (const input::NamedValue& v : c.derived_values())
     log.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
   for (const std::string& w : sim.warnings) log.warning(w);
-  log.info(fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
+  if (options.verbose) log.info(fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
                        "{} membrane forces",
                        sim.plate->size(), c.modes_x, c.modes_y, input::to_string(c.bc),
                        c.aspect_ratio, sim.aero->name(),
                        sim.plate->has_nonlinear() ? "nonlinear" : "no"));
-  log.info(fmt::format("flow: M = {}, lambda = {}, mu = {}; Delta tau = {}, Max tau = {} ({} steps, "
+  if (options.verbose) log.info(fmt::format("flow: M = {}, lambda = {}, mu = {}; Delta tau = {}, Max tau = {} ({} steps, "
                        "Adams-Bashforth order {})",
                        c.mach, c.lambda, c.mu, c.dtau, c.max_tau, step_count(sim.options),
                        sim.options.order));
@@ -78,6 +109,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   std::optional<io::AtomicOutput> out;
   std::optional<io::HistoryWriter> writer;
   if (c.plot_solution) {
+    MaybeLock lock(options.hdf5_lock);
     result.output_path = options.output.empty() ? default_output_path(c) : options.output;
     if (result.output_path != "-") {
       const auto dir = std::filesystem::path(result.output_path).parent_path();
@@ -97,9 +129,19 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     io::write_case_metadata(f, parameters, c, raw_input);
     write_model(f, sim);
     io::write_run_status(f, "running", "", 0, 0.0);
-  } else {
+  } else if (options.verbose) {
     log.info("Plot solution = .false.: no time history is written");
   }
+
+  // In-run oscillation analysis: identifies the motion and stops the run once it is known.
+  std::optional<analysis::Analyzer> analyzer;
+  int apoint = 0;
+  if (c.analysis.enabled) {
+    analyzer.emplace(analysis_options(c));
+    apoint = c.analysis.point - 1;
+    result.analysed = true;
+  }
+  const std::size_t check_every = static_cast<std::size_t>(std::max(1, c.analysis.increment));
 
   const std::size_t nsteps = step_count(sim.options);
   Progress progress("taifun-run", static_cast<double>(nsteps), options.progress);
@@ -114,6 +156,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
       part = n2 > 0 ? Eigen::VectorXd(q.cwiseAbs2() / n2) : Eigen::VectorXd::Zero(q.size());
       pp = &part;
     }
+    MaybeLock lock(options.hdf5_lock);
     writer->append(tau, q, v, w, wd, pp);
   };
   // The last state is always written, also when the run ends early (divergence).
@@ -132,22 +175,42 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     }
     last_seen = n;
     if ((n & 255) == 0) progress.update(static_cast<double>(n));
+    if (analyzer) {
+      if (!std::isfinite(q(0))) return true;  // divergence is reported by the integrator
+      analyzer->push(tau, sim.shapes.row(apoint).dot(q));
+      if (n > 0 && n % check_every == 0) {
+        result.analysis = analyzer->check();
+        if (result.analysis.done()) return false;  // identified: no need to reach Max tau
+      }
+    }
     return true;
   };
   result.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0, observer);
   progress.finish();
   if (writer && last_written != last_seen) write_state(last_tau, last_q, last_v);
+  if (analyzer) result.analysis = analyzer->check();
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (writer) {
+    MaybeLock lock(options.hdf5_lock);
     result.rows = writer->rows();
     writer->close();
     writer.reset();
+    if (analyzer)
+      io::write_analysis(out->file().require_group("analysis"), result.analysis, c.analysis.point,
+                         sim.xi[apoint], c.plot_amplitudes);
     io::write_run_status(out->file(), to_string(result.summary.status), result.summary.message,
                          result.summary.steps, result.summary.tau_end);
     out->commit();
   }
+  if (analyzer)
+    log.info(fmt::format("analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
+                         "{:.4g}, frequency {:.4g}: {}",
+                         sim.xi[apoint], analysis::to_string(result.analysis.classification),
+                         result.analysis.attempt, result.analysis.log_decrement,
+                         result.analysis.amplitude, result.analysis.frequency,
+                         result.analysis.reason));
   log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
                        result.summary.steps, result.summary.tau_end, result.wall_seconds,
                        result.output_path.empty() ? "" : ", history: " + result.output_path));

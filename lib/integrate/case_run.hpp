@@ -2,8 +2,10 @@
 // One run of a case from start to output file: assemble the models, march, write the time
 // history atomically (schemas/history.json). Used by taifun-run and by the studies.
 #include <cstdint>
+#include <mutex>
 #include <string>
 
+#include "analysis/analysis.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
@@ -19,6 +21,10 @@ struct CaseRunOptions {
   std::string tool = "taifun-run";
   int argc = 0;                    // command line, for the provenance attributes
   const char* const* argv = nullptr;
+  bool verbose = true;             // model/flow lines in the log (off inside studies)
+  // The HDF5 library of Debian is not thread-safe: concurrent runs of a study share this lock
+  // around every HDF5 call (nullptr: no other thread touches HDF5).
+  std::mutex* hdf5_lock = nullptr;
 };
 
 struct CaseRunResult {
@@ -26,7 +32,12 @@ struct CaseRunResult {
   std::string output_path;   // where the history went ("" when Plot solution = .false.)
   std::uint64_t rows = 0;    // time samples written
   double wall_seconds = 0;
+  bool analysed = false;     // Analyse solution was on
+  analysis::Result analysis;  // its result (the run stops once the motion is identified)
 };
+
+// The analysis options of a case (Solution analysis section).
+analysis::Options analysis_options(const input::Case& c);
 
 // The output path a case writes to when no -o is given.
 std::string default_output_path(const input::Case& c);

@@ -14,7 +14,11 @@ AppendOptions series_options(int deflate) {
   AppendOptions o;
   o.deflate = deflate;
   o.shuffle = deflate > 0;
-  o.flush_rows = 256;
+  // Rows are written in blocks; the file itself is not flushed per block (H5Fflush of every
+  // series dominated the run time): a run that ends in the process (divergence, error)
+  // closes the file properly anyway.
+  o.flush_rows = 4096;
+  o.flush_file = false;
   return o;
 }
 }  // namespace

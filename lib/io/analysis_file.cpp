@@ -1,0 +1,69 @@
+#include "io/analysis_file.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <vector>
+
+#include "io/history.hpp"
+
+namespace taifun::io {
+
+namespace {
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+}  // namespace
+
+void write_analysis(const Group& g, const analysis::Result& r, int point, double xi, bool tables) {
+  g.set_string_attr("classification", analysis::to_string(r.classification));
+  g.set_int_attr("attempt", r.attempt);
+  g.set_int_attr("final", r.final ? 1 : 0);
+  g.set_double_attr("log_decrement", r.log_decrement);
+  g.set_double_attr("log_decrement_se", r.log_decrement_se);
+  g.set_double_attr("growth_decrement", r.growth_decrement);
+  g.set_double_attr("amplitude", r.amplitude);
+  g.set_double_attr("frequency", r.frequency);
+  g.set_double_attr("frequency_crossings", r.frequency_crossings);
+  g.set_int_attr("n_stable", static_cast<std::int64_t>(r.n_stable));
+  g.set_int_attr("n_rejected", static_cast<std::int64_t>(r.n_rejected));
+  g.set_int_attr("n_extrema", static_cast<std::int64_t>(r.extrema.size()));
+  g.set_int_attr("n_amplitudes", static_cast<std::int64_t>(r.amplitudes.size()));
+  g.set_string_attr("reason", r.reason);
+  g.set_int_attr("point", point);
+  g.set_double_attr("xi", xi);
+  if (!tables) return;
+  const std::uint64_t ne = r.extrema.size(), na = r.amplitudes.size();
+  Dataset de = g.create_index_scale("extremum", ne, "extremum number (0-based)");
+  Dataset da = g.create_index_scale("amplitude", na, "amplitude number (0-based)");
+  std::vector<double> et(ne), ev(ne), at(na), av(na), ld;
+  std::vector<std::int64_t> emax(ne), ei(ne);
+  for (std::uint64_t i = 0; i < ne; ++i) {
+    et[i] = r.extrema[i].tau;
+    ev[i] = r.extrema[i].value;
+    emax[i] = r.extrema[i].is_max ? 1 : 0;
+    ei[i] = static_cast<std::int64_t>(r.extrema[i].index);
+  }
+  for (std::uint64_t i = 0; i < na; ++i) {
+    at[i] = r.amplitudes[i].tau;
+    av[i] = r.amplitudes[i].value;
+  }
+  auto attach = [](Dataset d, const Dataset& s) { d.attach_scale(s, 0); };
+  attach(g.write_vector("extremum_tau", std::span<const double>(et), "1", "time of the extremum (parabolic refinement)"), de);
+  attach(g.write_vector("extremum_value", std::span<const double>(ev), "1", "w/h at the extremum"), de);
+  attach(g.write_vector("extremum_is_max", std::span<const std::int64_t>(emax), "1", "1 = maximum, 0 = minimum"), de);
+  attach(g.write_vector("extremum_sample", std::span<const std::int64_t>(ei), "1", "index of the extreme sample in the series"), de);
+  attach(g.write_vector("amplitude_tau", std::span<const double>(at), "1", "mean time of the two extrema of the amplitude"), da);
+  attach(g.write_vector("amplitude_value", std::span<const double>(av), "1", "amplitude: half peak-to-peak of successive extrema"), da);
+}
+
+std::string analysis_json(const analysis::Result& r, int point, double xi) {
+  return fmt::format(
+      "{{\"classification\": {}, \"attempt\": {}, \"final\": {}, \"log_decrement\": {}, "
+      "\"amplitude\": {}, \"frequency\": {}, \"frequency_crossings\": {}, \"n_extrema\": {}, "
+      "\"n_amplitudes\": {}, \"point\": {}, \"xi\": {}, \"reason\": {}}}",
+      json_quote(analysis::to_string(r.classification)), r.attempt, r.final ? "true" : "false",
+      json_number(r.log_decrement), json_number(r.amplitude), json_number(r.frequency),
+      json_number(r.frequency_crossings), r.extrema.size(), r.amplitudes.size(), point,
+      json_number(xi), json_quote(r.reason));
+}
+
+}  // namespace taifun::io
