@@ -31,6 +31,7 @@ inline constexpr int kExitInput = 1;     // usage or input error: nothing was co
 inline constexpr int kExitIo = 2;        // I/O error
 inline constexpr int kExitDiverged = 3;  // the run diverged; the history so far is kept
 inline constexpr int kExitInternal = 4;
+inline constexpr int kExitNotConverged = 5;  // a critical-value search did not converge
 
 inline int exit_code(ErrorKind k) {
   switch (k) {

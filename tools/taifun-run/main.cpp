@@ -13,6 +13,7 @@
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/case_run.hpp"
+#include "study/driver.hpp"
 #include "taifun/version.hpp"
 
 namespace {
@@ -33,14 +34,11 @@ void note_studies(const taifun::input::Case& c, taifun::Log& log) {
                               "single case as given",
                               what));
   };
-  later(c.iteration.enabled, "Iteration status (parameter iteration)");
-  later(c.analysis.enabled, "Analyse solution (automatic oscillation analysis)");
-  later(c.adjustment.enabled, "Automatic adjustment (critical-value search)");
   later(c.trajectory.enabled, "Compute trajectory (time-variable flow)");
   later(c.plot_surface, "Plot surface solution (surface grid; see taifun-surface)");
   later(c.plot_admittance, "Plot adm. fcn. (admittance table of potential flow)");
-  later(c.plot_amplitudes, "Plot amplitudes (extrema of the oscillation analysis)");
-  later(c.plot_results, "Plot results (critical values of a study)");
+  if (c.plot_amplitudes && !c.analysis.enabled)
+    log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");
 }
 
 // Validation errors name the identifier; prefix the file and the line it was set on.
@@ -71,8 +69,9 @@ int main(int argc, char** argv) {
   CLI::App app{"taifun-run: nonlinear panel flutter of one case (thesis input format, appendix D)"};
   std::string case_file, output;
   std::vector<std::string> sets;
-  taifun::integrate::CaseRunOptions opt;
-  bool quiet = false, version = false;
+  taifun::study::DriverOptions dopt;
+  taifun::integrate::CaseRunOptions& opt = dopt.run;
+  bool quiet = false, version = false, json = false;
   app.add_option("case", case_file, "input file (thesis appendix D format)");
   app.add_option("--set", sets, "override an input line, e.g. --set 'Lambda = 300' (repeatable)");
   app.add_option("-o,--output", output,
@@ -82,11 +81,16 @@ int main(int argc, char** argv) {
   app.add_option("--divergence-bound", opt.divergence_bound,
                  "stop as diverged when the bound of |w/h| exceeds this")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--json", json, "print a one-object JSON summary on stdout (critical value, analysis)");
+  app.add_option("--threads", dopt.threads, "parallel runs of a study (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("-q,--quiet", quiet, "no log on stderr (overrides Output to shell)");
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
+      "Studies: with 'Iteration status' or 'Automatic adjustment' the output (-o) is the study "
+      "file; interim histories go to <study>_runs/ when 'Keep interim solutions'.\n"
       "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged (the history up "
-      "to the divergence is kept), 4 internal error.");
+      "to the divergence is kept), 4 internal error, 5 critical-value search not converged.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -121,12 +125,12 @@ int main(int argc, char** argv) {
     note_studies(c, log);
     opt.argc = argc;
     opt.argv = argv;
-    const auto res = taifun::integrate::run_case(params, c, raw, log, opt);
-    if (res.summary.status == taifun::integrate::Status::Diverged) {
-      log.error(fmt::format("diverged: {}", res.summary.message));
-      return taifun::kExitDiverged;
-    }
-    return taifun::kExitOk;
+    if (json && output == "-")
+      throw taifun::Error(taifun::ErrorKind::Usage, "--json",
+                          "stdout carries the HDF5 output with -o -; choose one");
+    const auto outcome = taifun::study::drive(params, c, raw, log, dopt);
+    if (json) std::cout << outcome.json << std::endl;
+    return outcome.exit_code;
   } catch (const taifun::Error& e) {
     log.error(e.what());
     return taifun::exit_code(e.kind());

@@ -1,0 +1,548 @@
+// Automatic analysis of a panel-flutter time history (thesis 4.4). See analysis.hpp and
+// docs/analysis.md.
+#include "analysis/analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace taifun::analysis {
+
+namespace {
+
+int sgn(double x) { return (x > 0.0) - (x < 0.0); }
+
+[[noreturn]] void bad(const char* field, const std::string& rule) {
+  throw Error(ErrorKind::Input, field, rule);
+}
+
+}  // namespace
+
+void Options::validate() const {
+  if (n_slopes < 1) bad("n_slopes", fmt::format("must be >= 1 (got {})", n_slopes));
+  if (min_stable_amplitudes < 2)
+    bad("min_stable_amplitudes", fmt::format("must be >= 2 (got {})", min_stable_amplitudes));
+  if (!(std::isfinite(max_allowed_deviation) && max_allowed_deviation >= 0.0))
+    bad("max_allowed_deviation",
+        fmt::format("must be finite and >= 0 (got {})", max_allowed_deviation));
+  if (!(max_amp_fluctuation > 0.0 && max_amp_fluctuation < 1.0))
+    bad("max_amp_fluctuation", fmt::format("must lie in (0, 1) (got {})", max_amp_fluctuation));
+  if (!std::isfinite(start_analyse_at_tau))
+    bad("start_analyse_at_tau", fmt::format("must be finite (got {})", start_analyse_at_tau));
+  if (!std::isfinite(skip_until_tau))
+    bad("skip_until_tau", fmt::format("must be finite (got {})", skip_until_tau));
+  if (n_skipped_amplitudes < 0)
+    bad("n_skipped_amplitudes", fmt::format("must be >= 0 (got {})", n_skipped_amplitudes));
+  if (start_attempt1 < 2)
+    bad("start_attempt1", fmt::format("must be >= 2 amplitudes (got {})", start_attempt1));
+  if (start_attempt2 < 2)
+    bad("start_attempt2", fmt::format("must be >= 2 amplitudes (got {})", start_attempt2));
+  if (start_attempt3 < 2)
+    bad("start_attempt3", fmt::format("must be >= 2 amplitudes (got {})", start_attempt3));
+  if (stop_analysis_at < min_stable_amplitudes)
+    bad("stop_analysis_at",
+        fmt::format("must be >= min_stable_amplitudes = {} (got {}), otherwise a sustained "
+                    "oscillation can never be declared",
+                    min_stable_amplitudes, stop_analysis_at));
+  if (!(majority_fraction >= 0.5 && majority_fraction < 1.0))
+    bad("majority_fraction", fmt::format("must lie in [0.5, 1) (got {})", majority_fraction));
+  if (!(std::isfinite(min_significance) && min_significance >= 0.0))
+    bad("min_significance", fmt::format("must be finite and >= 0 (got {})", min_significance));
+  if (!(outlier_fraction >= 0.0 && outlier_fraction < 1.0))
+    bad("outlier_fraction", fmt::format("must lie in [0, 1) (got {})", outlier_fraction));
+}
+
+std::string to_string(Classification c) {
+  switch (c) {
+    case Classification::Damped:
+      return "damped";
+    case Classification::Sustained:
+      return "sustained";
+    case Classification::Excited:
+      return "excited";
+    case Classification::Undetermined:
+      return "undetermined";
+  }
+  return "undetermined";
+}
+
+Extremum refine_parabola(double t0, double w0, double t1, double w1, double t2, double w2,
+                         bool is_max) {
+  Extremum e;
+  e.tau = t1;
+  e.value = w1;
+  e.is_max = is_max;
+  const double a = t0 - t1, c = t2 - t1;
+  if (!(a < 0.0 && c > 0.0)) return e;
+  // w(x) = w1 + B x + C x^2 with x = t - t1 through the three points.
+  const double s0 = (w0 - w1) / a, s2 = (w2 - w1) / c;
+  const double C = (s2 - s0) / (c - a);
+  const double B = s2 - C * c;
+  if (is_max ? !(C < 0.0) : !(C > 0.0)) return e;
+  const double x = -B / (2.0 * C);
+  if (!(x >= a && x <= c)) return e;
+  e.tau = t1 + x;
+  e.value = w1 + x * (B + C * x);
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Analyzer: sample processing
+
+Analyzer::Analyzer(const Options& options) : opt_(options) { opt_.validate(); }
+
+void Analyzer::reset() { *this = Analyzer(opt_); }
+
+std::size_t Analyzer::extrema_cap() const {
+  // Extrema beyond this cannot enter the analysed amplitudes (the verdict is final); the two
+  // extra ones keep the last analysed pair safe from a same-type replacement.
+  return 2 * static_cast<std::size_t>(opt_.n_skipped_amplitudes + opt_.stop_analysis_at) + 2;
+}
+
+double Analyzer::reference() const {
+  if (!opt_.about_mean) return 0.0;
+  return have_mid_ ? mid_ : mean_;
+}
+
+void Analyzer::push(double tau, double w) {
+  if (!std::isfinite(tau))
+    throw Error(ErrorKind::Input, "tau", fmt::format("non-finite value at sample {}", n_pushed_));
+  if (!(tau > last_tau_))
+    throw Error(
+        ErrorKind::Input, "tau",
+        fmt::format("must increase strictly (sample {}: {} after {})", n_pushed_, tau, last_tau_));
+  if (!std::isfinite(w))
+    throw Error(ErrorKind::Numeric, "w", fmt::format("non-finite value at tau = {}", tau));
+  last_tau_ = tau;
+  const Sample s{tau, w, n_pushed_++};
+  if (tau < opt_.skip_until_tau) return;
+  if (extrema_.size() >= extrema_cap()) return;
+  analyse_sample(s);
+}
+
+void Analyzer::analyse_sample(const Sample& s) {
+  if (n_analysed_ == 0) {
+    first_index_ = s.index;
+    mean_t0_ = s.tau;
+    mean_ = s.w;
+  } else {
+    mean_integral_ += 0.5 * (s.w + prev_.w) * (s.tau - prev_.tau);
+    mean_ = mean_integral_ / (s.tau - mean_t0_);
+  }
+  const double r = reference();
+  const double d = s.w - r;
+  const int side = sgn(d);
+  if (opt_.compare_slopes) {
+    if (n_analysed_ > 0 && side != 0 && prev_side_ != 0 && side != prev_side_) {
+      const double tc = prev_.tau + prev_res_ / (prev_res_ - d) * (s.tau - prev_.tau);
+      note_crossing(tc, side);
+    }
+    slope_step(s);
+  } else {
+    direct_step(s, d, side);
+  }
+  if (side != 0) prev_side_ = side;
+  prev_ = s;
+  prev_res_ = s.w - reference();
+  ++n_analysed_;
+}
+
+void Analyzer::note_crossing(double tau, int direction) {
+  last_cross_tau_[direction > 0 ? 1 : 0] = tau;
+  if (armed_ == direction && tau > armed_after_ && (have_mid_ || !opt_.about_mean)) {
+    crossings_.push_back(tau);
+    armed_ = 0;
+  }
+}
+
+// Fig. 4.5 b: largest |w| of each half-wave about the reference r, saved when the signal
+// crosses r. The sample is chosen by its raw value (sign * w), so that a reference moving
+// inside the half-wave (running mean at the start) cannot displace it.
+void Analyzer::direct_step(const Sample& s, double d, int side) {
+  auto start = [&](int sign) {
+    hw_sign_ = sign;
+    hw_best_ = s;
+    hw_prev_ = prev_;
+    hw_has_next_ = false;
+  };
+  if (hw_sign_ == 0) {
+    if (side != 0) start(side);
+    return;
+  }
+  if (side == -hw_sign_) {
+    double tc = prev_.tau;
+    if (prev_res_ * d <= 0.0 && prev_res_ != d)
+      tc = prev_.tau + prev_res_ / (prev_res_ - d) * (s.tau - prev_.tau);
+    finish_half_wave(s, tc);  // never moves the reference across s
+    start(side);
+    return;
+  }
+  if (hw_sign_ * s.w > hw_sign_ * hw_best_.w) {
+    hw_best_ = s;
+    hw_prev_ = prev_;
+    hw_has_next_ = false;
+  } else if (!hw_has_next_) {
+    hw_next_ = s;
+    hw_has_next_ = true;
+  }
+}
+
+void Analyzer::finish_half_wave(const Sample& s, double cross_tau) {
+  const bool is_max = hw_sign_ > 0;
+  // A half-wave cut by the start of the analysed data with its largest value on the first
+  // sample is no extremum.
+  if (hw_best_.index == first_index_) return;
+  const double mag = hw_sign_ * (hw_best_.w - reference());
+  if (!(mag > 0.0)) return;
+  if (have_kept_mag_ && !(mag > opt_.outlier_fraction * last_kept_mag_)) {
+    ++n_rejected_;  // outlier guard (thesis 4.4)
+    return;
+  }
+  const Sample& nx = hw_has_next_ ? hw_next_ : s;
+  Extremum e =
+      refine_parabola(hw_prev_.tau, hw_prev_.w, hw_best_.tau, hw_best_.w, nx.tau, nx.w, is_max);
+  e.index = hw_best_.index;
+  const std::size_t before = extrema_.size();
+  const bool replaced = !extrema_.empty() && extrema_.back().is_max == is_max;
+  keep(e, mag, s);
+  if (extrema_.size() > before) {
+    if (have_mid_ || !opt_.about_mean) crossings_.push_back(cross_tau);
+  } else if (replaced && extrema_.back().index == e.index && !crossings_.empty()) {
+    crossings_.back() = cross_tau;
+  }
+}
+
+// Fig. 4.5 a: the trend of the slopes changes when n_slopes consecutive slopes agree on the
+// new sign; the extremum is the most extreme sample since the previous change (a wiggle of
+// fewer than n_slopes slopes near the peak neither ends the trend nor hides the peak).
+void Analyzer::slope_step(const Sample& s) {
+  if (n_analysed_ == 0) {
+    tail_.push_back(s);
+    return;
+  }
+  if (have_ext_ && trend_ * s.w > trend_ * ext_.w) {
+    ext_prev_ = tail_.empty() ? ext_ : tail_.back();
+    ext_has_prev_ = true;
+    ext_ = s;
+    tail_.clear();
+  } else {
+    tail_.push_back(s);
+    if (tail_.size() > kMaxTail) tail_.pop_front();
+  }
+  const int sg = sgn(s.w - prev_.w);
+  if (sg == 0) return;  // a flat step neither continues nor breaks a run
+  if (sg == run_sign_) {
+    ++run_len_;
+  } else {
+    run_sign_ = sg;
+    run_len_ = 1;
+  }
+  if (run_len_ < opt_.n_slopes || run_sign_ == trend_) return;
+  // The trend reverses (or is established for the first time).
+  if (have_ext_ && ext_.index != first_index_ && !tail_.empty()) {
+    const bool is_max = trend_ > 0;
+    Extremum e;
+    if (ext_has_prev_) {
+      e = refine_parabola(ext_prev_.tau, ext_prev_.w, ext_.tau, ext_.w, tail_.front().tau,
+                          tail_.front().w, is_max);
+    } else {
+      e.tau = ext_.tau;
+      e.value = ext_.w;
+      e.is_max = is_max;
+    }
+    e.index = ext_.index;
+    keep(e, std::abs(ext_.w - reference()), s);
+  }
+  trend_ = run_sign_;
+  if (tail_.empty()) {  // cannot happen (s moved against the old trend), kept for safety
+    ext_prev_ = prev_;
+    ext_has_prev_ = true;
+    ext_ = s;
+    have_ext_ = true;
+    return;
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < tail_.size(); ++k)
+    if (trend_ * tail_[k].w > trend_ * tail_[best].w) best = k;
+  if (best > 0) {
+    ext_prev_ = tail_[best - 1];
+    ext_has_prev_ = true;
+  } else {
+    ext_prev_ = ext_;
+    ext_has_prev_ = have_ext_;
+  }
+  ext_ = tail_[best];
+  have_ext_ = true;
+  tail_.erase(tail_.begin(), tail_.begin() + static_cast<std::ptrdiff_t>(best) + 1);
+}
+
+void Analyzer::keep(const Extremum& e, double magnitude, const Sample& current) {
+  if (!extrema_.empty() && extrema_.back().is_max == e.is_max) {
+    // Two extrema of one type in a row: keep the more extreme one.
+    Extremum& b = extrema_.back();
+    ++n_rejected_;
+    const bool more = e.is_max ? e.value > b.value : e.value < b.value;
+    if (!more) return;
+    b = e;
+  } else {
+    extrema_.push_back(e);
+  }
+  have_kept_mag_ = true;
+  last_kept_mag_ = magnitude;
+  if (e.is_max) {
+    have_max_ = true;
+    last_max_ = e.value;
+  } else {
+    have_min_ = true;
+    last_min_ = e.value;
+  }
+  if (opt_.about_mean && have_max_ && have_min_) {
+    const double r_new = 0.5 * (last_max_ + last_min_);
+    const int heading = e.is_max ? -1 : 1;  // after a maximum the signal goes down
+    // Direct method: move the reference only if the current sample stays on the side of the
+    // new half-wave, so that moving it cannot create a crossing by itself.
+    if (opt_.compare_slopes || sgn(current.w - r_new) == heading) {
+      mid_ = r_new;
+      have_mid_ = true;
+    }
+  }
+  if (opt_.compare_slopes) {
+    const int dir = e.is_max ? -1 : 1;
+    armed_ = dir;
+    armed_after_ = e.tau;
+    const double last = last_cross_tau_[dir > 0 ? 1 : 0];
+    if (last > e.tau && (have_mid_ || !opt_.about_mean)) {  // crossed before confirmation
+      crossings_.push_back(last);
+      armed_ = 0;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Analyzer: verdict
+
+namespace {
+
+double mean_of(const std::vector<Amplitude>& a, std::size_t from, std::size_t to) {
+  double s = 0.0;
+  for (std::size_t k = from; k < to; ++k) s += a[k].value;
+  return s / static_cast<double>(to - from);
+}
+
+// Mean frequency from the times of successive events of one kind (1 event per period).
+double frequency_of(const std::vector<double>& t, double events_per_period) {
+  if (t.size() < 2 || !(t.back() > t.front())) return Result::kNaN;
+  return static_cast<double>(t.size() - 1) / (events_per_period * (t.back() - t.front()));
+}
+
+}  // namespace
+
+Result Analyzer::check() const {
+  Result res;
+  res.extrema = extrema_;
+  res.n_rejected = n_rejected_;
+
+  // Amplitudes: half peak-to-peak of successive (e_0, e_1), (e_2, e_3), ...
+  std::vector<Amplitude> all;
+  for (std::size_t k = 0; k + 1 < extrema_.size(); k += 2) {
+    Amplitude a;
+    a.first = k;
+    a.tau = 0.5 * (extrema_[k].tau + extrema_[k + 1].tau);
+    a.value = 0.5 * std::abs(extrema_[k].value - extrema_[k + 1].value);
+    if (a.value > 0.0) all.push_back(a);
+  }
+  const auto skip = static_cast<std::size_t>(opt_.n_skipped_amplitudes);
+  const auto stop = static_cast<std::size_t>(opt_.stop_analysis_at);
+  if (all.size() > skip) {
+    const std::size_t end = std::min(all.size(), skip + stop);
+    res.amplitudes.assign(all.begin() + static_cast<std::ptrdiff_t>(skip),
+                          all.begin() + static_cast<std::ptrdiff_t>(end));
+  }
+  const std::vector<Amplitude>& a = res.amplitudes;
+  const std::size_t n = a.size();
+  res.final = n >= stop;
+
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    res.local_decrements.push_back(std::log(a[k].value / a[k + 1].value));
+
+  if (n >= 2) {
+    // Least squares of ln a_k over k: slope = -Lambda.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double x = static_cast<double>(k), y = std::log(a[k].value);
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double nn = static_cast<double>(n);
+    const double slope = (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
+    const double icpt = (sy - slope * sx) / nn;
+    res.log_decrement = -slope;
+    if (n >= 3) {
+      // Standard error of the slope from the residuals, inflated for their lag-1
+      // autocorrelation rho (n_eff = n (1 - rho) / (1 + rho)): the residuals of a beat are
+      // smooth and far from independent, those of noise are not.
+      std::vector<double> e(n);
+      double ss = 0.0, s1 = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        e[k] = std::log(a[k].value) - (icpt + slope * static_cast<double>(k));
+        ss += e[k] * e[k];
+        if (k > 0) s1 += e[k] * e[k - 1];
+      }
+      const double rho = ss > 0.0 ? std::clamp(s1 / ss, 0.0, 0.999) : 0.0;
+      res.log_decrement_se =
+          std::sqrt(ss / (nn - 2.0) / (sxx - sx * sx / nn) * (1.0 + rho) / (1.0 - rho));
+    }
+    // Growth between the means of the first and the second half (centres n - h apart).
+    const std::size_t h = n / 2;
+    const double m1 = mean_of(a, 0, h), m2 = mean_of(a, n - h, n);
+    res.growth_decrement = -std::log(m2 / m1) / static_cast<double>(n - h);
+  }
+
+  // Trailing amplitudes inside the relative band max_amp_fluctuation about their mean.
+  {
+    double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (std::size_t k = n; k-- > 0;) {
+      sum += a[k].value;
+      lo = std::min(lo, a[k].value);
+      hi = std::max(hi, a[k].value);
+      const double mean = sum / static_cast<double>(n - k);
+      if (hi / mean - 1.0 > opt_.max_amp_fluctuation || 1.0 - lo / mean > opt_.max_amp_fluctuation)
+        break;
+      res.n_stable = n - k;
+    }
+  }
+  if (n > 0) res.amplitude = a.back().value;
+
+  // Frequency from the maxima (else minima) of the analysed range, cross-checked with the
+  // reference crossings inside the same range.
+  {
+    std::size_t e0 = 0, e1 = extrema_.size();
+    if (n > 0) {
+      e0 = a.front().first;
+      e1 = a.back().first + 2;
+    }
+    std::vector<double> tmax, tmin;
+    for (std::size_t k = e0; k < e1 && k < extrema_.size(); ++k)
+      (extrema_[k].is_max ? tmax : tmin).push_back(extrema_[k].tau);
+    res.frequency = frequency_of(tmax.size() >= 2 ? tmax : tmin, 1.0);
+    if (e1 > e0 && e1 <= extrema_.size()) {
+      const double t0 = extrema_[e0].tau, t1 = extrema_[e1 - 1].tau;
+      std::vector<double> tc;
+      for (double t : crossings_)
+        if (t >= t0 && t <= t1) tc.push_back(t);
+      // An even number of half-periods, so that alternating crossing levels cancel.
+      if (tc.size() >= 3 && tc.size() % 2 == 0) tc.pop_back();
+      res.frequency_crossings = frequency_of(tc, 2.0);
+    }
+  }
+
+  // Verdict.
+  if (n_pushed_ == 0) {
+    res.reason = "no samples";
+    return res;
+  }
+  if (last_tau_ < opt_.start_analyse_at_tau) {
+    res.reason = fmt::format("waiting: tau = {:g} < start_analyse_at_tau = {:g}", last_tau_,
+                             opt_.start_analyse_at_tau);
+    return res;
+  }
+  const double dev = opt_.max_allowed_deviation;
+  auto cls = [dev](double lam) { return lam > dev ? 1 : (lam < -dev ? -1 : 0); };
+  auto word = [](int c) { return c > 0 ? "damped" : (c < 0 ? "excited" : "zero"); };
+  std::string notes;
+  auto decide = [&](int c, int attempt, const std::string& why) {
+    if (c != 0) {
+      res.classification = c > 0 ? Classification::Damped : Classification::Excited;
+    } else if (res.n_stable >= static_cast<std::size_t>(opt_.min_stable_amplitudes)) {
+      res.classification = Classification::Sustained;
+      res.amplitude = mean_of(a, n - res.n_stable, n);
+    } else {
+      notes += fmt::format("attempt {}: {}, but only {} of {} amplitudes stable; ", attempt, why,
+                           res.n_stable, opt_.min_stable_amplitudes);
+      return false;
+    }
+    res.attempt = attempt;
+    res.reason = fmt::format("attempt {}: {} -> {}", attempt, why, to_string(res.classification));
+    return true;
+  };
+
+  const std::vector<double>& L = res.local_decrements;
+  const std::size_t m = L.size();
+  if (n >= 2 && n >= static_cast<std::size_t>(opt_.start_attempt1)) {
+    const int c = cls(L[0]);
+    bool same = true;
+    for (double l : L) same = same && cls(l) == c;
+    if (same) {
+      if (decide(c, 1, fmt::format("all {} local decrements {} (|dev| {:g})", m, word(c), dev)))
+        return res;
+    } else {
+      notes += "attempt 1: local decrements disagree; ";
+    }
+  }
+  // A damped/excited global decrement must stand out of the scatter of ln a_k about the fit.
+  const int cg = cls(res.log_decrement);
+  const bool weak = cg != 0 && n >= 3 &&
+                    !(std::abs(res.log_decrement) > opt_.min_significance * res.log_decrement_se);
+  const std::string weak_note =
+      fmt::format("global decrement {:.3e} within {:g} standard errors ({:.3e})", res.log_decrement,
+                  opt_.min_significance, res.log_decrement_se);
+  if (n >= 2 && n >= static_cast<std::size_t>(opt_.start_attempt2)) {
+    std::size_t count[3] = {0, 0, 0};  // excited, zero, damped
+    for (double l : L) ++count[cls(l) + 1];
+    int c = 2;
+    for (int k = 0; k < 3; ++k)
+      if (static_cast<double>(count[k]) > opt_.majority_fraction * static_cast<double>(m))
+        c = k - 1;
+    if (c == 2) {
+      notes += fmt::format("attempt 2: no main fraction ({} damped, {} zero, {} excited of {}); ",
+                           count[2], count[1], count[0], m);
+    } else if (c != 0 && (cg != c || weak)) {
+      // A trend of the majority must be the trend of the whole series as well.
+      notes += fmt::format(
+          "attempt 2: {} of {} local decrements {}, but {}; ", count[c + 1], m, word(c),
+          weak ? weak_note
+               : fmt::format("global decrement {:.3e} is {}", res.log_decrement, word(cg)));
+    } else if (decide(c, 2,
+                      fmt::format("{} of {} local decrements {}", count[c + 1], m, word(c)))) {
+      return res;
+    }
+  }
+  if (n >= 2 && n >= static_cast<std::size_t>(opt_.start_attempt3)) {
+    const int ch = cls(res.growth_decrement);
+    if (weak) {
+      notes += "attempt 3: " + weak_note + "; ";
+    } else if (cg == ch) {
+      if (decide(cg, 3,
+                 fmt::format("global decrement {:.3e} and half-mean growth decrement {:.3e} "
+                             "both {}",
+                             res.log_decrement, res.growth_decrement, word(cg))))
+        return res;
+    } else {
+      notes += fmt::format(
+          "attempt 3: global decrement {:.3e} ({}) and growth {:.3e} ({}) "
+          "disagree; ",
+          res.log_decrement, word(cg), res.growth_decrement, word(ch));
+    }
+  }
+  if (notes.empty())
+    notes = fmt::format("{} amplitudes, attempt 1 needs {}; ", n, opt_.start_attempt1);
+  if (res.final) notes += fmt::format("analysis stopped at {} amplitudes; ", n);
+  notes.resize(notes.size() - 2);
+  res.reason = notes;
+  return res;
+}
+
+Result analyze(std::span<const double> tau, std::span<const double> w, const Options& options) {
+  if (tau.size() != w.size())
+    throw Error(ErrorKind::Input, "w", fmt::format("{} values for {} times", w.size(), tau.size()));
+  Analyzer an(options);
+  for (std::size_t i = 0; i < tau.size(); ++i) an.push(tau[i], w[i]);
+  return an.check();
+}
+
+}  // namespace taifun::analysis

@@ -1,0 +1,104 @@
+#include "study/driver.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/analysis_file.hpp"
+#include "io/history.hpp"
+#include "io/output.hpp"
+#include "io/study_file.hpp"
+#include "study/study.hpp"
+
+namespace taifun::study {
+
+namespace {
+
+std::string study_path(const input::Case& c, const std::string& output) {
+  if (!output.empty()) return output;
+  return (std::filesystem::path(c.output_folder.empty() ? "." : c.output_folder) / "study.h5")
+      .string();
+}
+
+// Interim histories go beside the study file: <stem>_runs/.
+std::string interim_folder(const input::Case& c, const std::string& path) {
+  if (!c.adjustment.keep_interim) return "";
+  if (path == "-")
+    return (std::filesystem::path(c.output_folder.empty() ? "." : c.output_folder) / "runs").string();
+  std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + "_runs")).string();
+}
+
+template <class WriteBody>
+void write_study_file(const std::string& path, const input::ParameterSet& parameters,
+                      const input::Case& c, const std::string& raw, const DriverOptions& o,
+                      WriteBody body) {
+  if (path != "-") {
+    const auto dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+  }
+  io::AtomicOutput out(path);
+  io::write_provenance(out.file(), o.run.tool, o.run.argc, o.run.argv, "TAIFUN parameter study");
+  body(out.file());
+  io::write_case_metadata(out.file(), parameters, c, raw);
+  out.commit();
+}
+
+}  // namespace
+
+DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
+                    const std::string& raw_input, Log& log, const DriverOptions& o) {
+  DriverOutcome outcome;
+  StudyOptions so;
+  so.threads = o.threads;
+  so.tool = o.run.tool;
+  so.argc = o.run.argc;
+  so.argv = o.run.argv;
+  so.progress = o.run.progress;
+
+  if (c.iteration.enabled) {
+    const std::string path = study_path(c, o.run.output);
+    so.interim_folder = interim_folder(c, path);
+    const IterationResult r = run_iteration(parameters, c, raw_input, log, so);
+    write_study_file(path, parameters, c, raw_input, o, [&](const io::Group& root) {
+      io::write_study_runs(root, "iteration", r.parameter, r.runs);
+    });
+    log.info(fmt::format("iteration: {} runs, study file {}", r.runs.size(), path));
+    outcome.json = fmt::format("{{\"iteration\": {{\"parameter\": {}, \"runs\": {}}}, \"evaluations\": {}}}",
+                               io::json_quote(r.parameter), r.runs.size(), io::runs_json(r.runs));
+    return outcome;
+  }
+  if (c.adjustment.enabled) {
+    const std::string path = study_path(c, o.run.output);
+    so.interim_folder = interim_folder(c, path);
+    const AdjustmentResult r = run_adjustment(parameters, c, raw_input, log, so);
+    write_study_file(path, parameters, c, raw_input, o,
+                     [&](const io::Group& root) { io::write_adjustment(root, r); });
+    if (r.status == SearchStatus::Converged)
+      log.info(fmt::format("critical value: {} = {:.8g} (bracket [{:.8g}, {:.8g}], {} runs), study "
+                           "file {}",
+                           r.parameter, r.critical, r.lower, r.upper, r.runs.size(), path));
+    else
+      log.warning(fmt::format("critical-value search ended without convergence ({}): {}",
+                              to_string(r.status), r.message));
+    outcome.json = io::adjustment_json(r);
+    outcome.exit_code = r.status == SearchStatus::Converged ? kExitOk : kExitNotConverged;
+    return outcome;
+  }
+  const integrate::CaseRunResult r = integrate::run_case(parameters, c, raw_input, log, o.run);
+  outcome.json = fmt::format(
+      "{{\"status\": {}, \"steps\": {}, \"tau_end\": {}, \"history\": {}, \"analysis\": {}}}",
+      io::json_quote(integrate::to_string(r.summary.status)), r.summary.steps, r.summary.tau_end,
+      io::json_quote(r.output_path),
+      r.analysed ? io::analysis_json(r.analysis, c.analysis.point,
+                                     static_cast<double>(c.analysis.point) / (c.plot_points + 1))
+                 : "null");
+  if (r.summary.status == integrate::Status::Diverged) {
+    log.error(fmt::format("diverged: {}", r.summary.message));
+    outcome.exit_code = kExitDiverged;
+  }
+  return outcome;
+}
+
+}  // namespace taifun::study

@@ -1,0 +1,26 @@
+#pragma once
+// What taifun-run does with a validated case: a single run, a parameter iteration or a
+// critical-value search, each written to its file; the JSON summary for --json.
+#include <string>
+
+#include "core/log.hpp"
+#include "input/case.hpp"
+#include "input/parameters.hpp"
+#include "integrate/case_run.hpp"
+
+namespace taifun::study {
+
+struct DriverOptions {
+  integrate::CaseRunOptions run;  // output path, progress, provenance
+  int threads = 0;                // study runs in parallel (0 = all cores)
+};
+
+struct DriverOutcome {
+  int exit_code = 0;
+  std::string json;  // one-object summary
+};
+
+DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
+                    const std::string& raw_input, Log& log, const DriverOptions& options);
+
+}  // namespace taifun::study

@@ -1,0 +1,249 @@
+#include "study/study.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "core/error.hpp"
+#include "integrate/case_run.hpp"
+
+namespace taifun::study {
+
+bool Evaluation::stable() const {
+  return status != integrate::Status::Diverged &&
+         classification == analysis::Classification::Damped;
+}
+
+std::string to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::Converged:
+      return "converged";
+    case SearchStatus::MaxSteps:
+      return "max_steps";
+    case SearchStatus::NoChange:
+      return "no_change";
+    case SearchStatus::Undetermined:
+      return "undetermined";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string value_tag(double v) {
+  std::string s = fmt::format("{:.10g}", v);
+  for (char& ch : s)
+    if (ch == '-') ch = 'm';
+  return s;
+}
+
+int thread_count(const StudyOptions& o, std::size_t jobs) {
+  int n = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min<int>(n, static_cast<int>(jobs)));
+}
+
+}  // namespace
+
+std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::string& raw_input,
+                                 const std::string& identifier, const std::vector<double>& values,
+                                 Log& log, const StudyOptions& o) {
+  std::vector<Evaluation> out(values.size());
+  // Build (and so validate) every case up front: an invalid value stops the study before any
+  // run starts.
+  std::vector<input::ParameterSet> sets(values.size(), base);
+  std::vector<input::Case> cases;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    sets[i].set_number(identifier, values[i]);
+    input::Case c = input::build_case(sets[i]);
+    c.analysis.enabled = true;  // a study classifies every run
+    c.iteration.enabled = false;
+    c.adjustment.enabled = false;
+    c.plot_solution = !o.interim_folder.empty();
+    cases.push_back(std::move(c));
+  }
+  if (!o.interim_folder.empty()) std::filesystem::create_directories(o.interim_folder);
+  std::mutex hdf5, logm;
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < values.size(); i = next++) {
+      try {
+        integrate::CaseRunOptions ro;
+        ro.verbose = false;
+        ro.progress = false;
+        ro.hdf5_lock = &hdf5;
+        ro.tool = o.tool;
+        ro.argc = o.argc;
+        ro.argv = o.argv;
+        if (!o.interim_folder.empty())
+          ro.output = (std::filesystem::path(o.interim_folder) /
+                       fmt::format("run_{:03d}_{}.h5", i, value_tag(values[i])))
+                          .string();
+        Log quiet("taifun-run", false);
+        const integrate::CaseRunResult r = integrate::run_case(sets[i], cases[i], raw_input, quiet, ro);
+        Evaluation& e = out[i];
+        e.value = values[i];
+        e.classification = r.analysis.classification;
+        e.attempt = r.analysis.attempt;
+        e.log_decrement = r.analysis.log_decrement;
+        e.amplitude = r.analysis.amplitude;
+        e.frequency = r.analysis.frequency;
+        e.status = r.summary.status;
+        e.tau_end = r.summary.tau_end;
+        e.steps = r.summary.steps;
+        e.wall_seconds = r.wall_seconds;
+        e.history = r.output_path;
+        e.reason = r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
+        std::lock_guard<std::mutex> lk(logm);
+        log.info(fmt::format("  {} = {:.8g}: {}{} (log decrement {:.4g}, amplitude {:.4g}, tau {:.4g}, {:.1f} s)",
+                             identifier, values[i], analysis::to_string(e.classification),
+                             e.status == integrate::Status::Diverged ? ", diverged" : "",
+                             e.log_decrement, e.amplitude, e.tau_end, e.wall_seconds));
+      } catch (...) {
+        std::lock_guard<std::mutex> lk(logm);
+        if (!failure) failure = std::current_exception();
+        next = values.size();
+      }
+    }
+  };
+  const int nt = thread_count(o, values.size());
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nt; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+std::vector<double> iteration_values(double start, const input::IterationOptions& it) {
+  std::vector<double> v;
+  const double tol = 1e-9 * std::max(1.0, std::abs(it.limit));
+  const bool up = it.multiply ? (it.increment > 1.0) == (start > 0) : it.increment > 0;
+  double x = start;
+  for (int i = 0; i < 100000; ++i) {
+    if (up ? x > it.limit + tol : x < it.limit - tol) break;
+    v.push_back(x);
+    x = it.multiply ? start * std::pow(it.increment, i + 1) : start + (i + 1) * it.increment;
+  }
+  return v;
+}
+
+IterationResult run_iteration(const input::ParameterSet& base, const input::Case&,
+                              const std::string& raw_input, Log& log, const StudyOptions& o) {
+  const input::Case c = input::build_case(base);
+  IterationResult res;
+  res.parameter = c.iteration.parameter;
+  const double start = base.get(res.parameter).number();
+  const std::vector<double> values = iteration_values(start, c.iteration);
+  if (values.empty())
+    throw Error(ErrorKind::Input, "Iteration limit",
+                fmt::format("the iteration from {} by {} never reaches {}", start,
+                            c.iteration.increment, c.iteration.limit));
+  log.info(fmt::format("parameter iteration: {} from {} to {} ({} runs)", res.parameter,
+                       values.front(), values.back(), values.size()));
+  res.runs = evaluate(base, raw_input, res.parameter, values, log, o);
+  return res;
+}
+
+AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Case& c,
+                                const std::string& raw_input, Log& log, const StudyOptions& o) {
+  AdjustmentResult res;
+  const input::AdjustmentOptions& a = c.adjustment;
+  res.parameter = a.parameter;
+  double lo = a.lower, hi = a.upper;
+  int budget = a.max_steps;
+  log.info(fmt::format("critical-value search: {} in [{}, {}] to {} (at most {} runs)",
+                       a.parameter, lo, hi, a.precision, a.max_steps));
+  auto eval = [&](std::vector<double> vals) {
+    if (static_cast<int>(vals.size()) > budget) vals.resize(std::max(0, budget));
+    budget -= static_cast<int>(vals.size());
+    std::vector<Evaluation> ev = evaluate(base, raw_input, a.parameter, vals, log, o);
+    res.runs.insert(res.runs.end(), ev.begin(), ev.end());
+    return ev;
+  };
+  auto undetermined = [&](const Evaluation& e) {
+    return e.status != integrate::Status::Diverged &&
+           e.classification == analysis::Classification::Undetermined;
+  };
+  auto finish = [&](SearchStatus s, std::string msg) {
+    res.status = s;
+    res.lower = lo;
+    res.upper = hi;
+    res.critical = 0.5 * (lo + hi);
+    res.message = std::move(msg);
+    return res;
+  };
+  // Both ends, expanding until the range contains the change.
+  std::vector<Evaluation> ends = eval({lo, hi});
+  while (true) {
+    if (ends.size() < 2) return finish(SearchStatus::MaxSteps, "run budget used up while bracketing");
+    for (const Evaluation& e : ends)
+      if (undetermined(e))
+        return finish(SearchStatus::Undetermined,
+                      fmt::format("the run at {} = {} could not be classified ({}); lengthen Max "
+                                  "tau or relax the analysis tolerances",
+                                  a.parameter, e.value, e.reason));
+    const bool lo_stable = ends[0].stable(), hi_stable = ends[1].stable();
+    if (lo_stable && !hi_stable) break;
+    if (a.expand_upper_by <= 0)
+      return finish(SearchStatus::NoChange,
+                    fmt::format("[{}, {}] does not contain the change from damped to excited and "
+                                "Expand upper range by = 0",
+                                lo, hi));
+    if (lo_stable && hi_stable) {  // boundary above: move up
+      lo = hi;
+      hi += a.expand_upper_by;
+      log.info(fmt::format("  upper end damped: range expanded to [{}, {}]", lo, hi));
+      std::vector<Evaluation> e = eval({hi});
+      if (e.empty()) return finish(SearchStatus::MaxSteps, "run budget used up while expanding");
+      ends = {ends[1], e[0]};
+    } else if (!lo_stable) {  // boundary below (lower end not damped): move down
+      hi = lo;
+      lo -= a.expand_upper_by;
+      log.info(fmt::format("  lower end not damped: range expanded to [{}, {}]", lo, hi));
+      std::vector<Evaluation> e = eval({lo});
+      if (e.empty()) return finish(SearchStatus::MaxSteps, "run budget used up while expanding");
+      ends = {e[0], ends[0]};
+    }
+  }
+  // Bisection; with k threads the bracket is split into k+1 parts per round.
+  const int k = thread_count(o, 2);
+  while (hi - lo > a.precision) {
+    if (budget <= 0)
+      return finish(SearchStatus::MaxSteps,
+                    fmt::format("Max. adjustment steps = {} reached", a.max_steps));
+    std::vector<double> pts;
+    for (int i = 1; i <= k; ++i) pts.push_back(lo + (hi - lo) * i / (k + 1));
+    std::vector<Evaluation> ev = eval(pts);
+    double new_lo = lo, new_hi = hi;
+    for (const Evaluation& e : ev) {
+      if (undetermined(e))
+        return finish(SearchStatus::Undetermined,
+                      fmt::format("the run at {} = {} could not be classified ({})", a.parameter,
+                                  e.value, e.reason));
+    }
+    // The bracket: the highest damped point below the lowest non-damped point.
+    for (const Evaluation& e : ev)
+      if (!e.stable()) new_hi = std::min(new_hi, e.value);
+    for (const Evaluation& e : ev)
+      if (e.stable() && e.value < new_hi) new_lo = std::max(new_lo, e.value);
+    lo = new_lo;
+    hi = new_hi;
+    log.info(fmt::format("  bracket [{:.8g}, {:.8g}]", lo, hi));
+  }
+  return finish(SearchStatus::Converged,
+                fmt::format("critical {} = {:.8g} in [{:.8g}, {:.8g}]", a.parameter,
+                            0.5 * (lo + hi), lo, hi));
+}
+
+double time_resolution_index(double coarse, double fine, double fs, double r, double p) {
+  const double eps = (coarse - fine) / fine;
+  const double rp = std::pow(r, p);
+  return 100.0 * fs * std::abs(eps) * rp / (rp - 1.0);
+}
+
+}  // namespace taifun::study

@@ -1,0 +1,84 @@
+#pragma once
+// Parameter studies of thesis 4.4 built on single runs: the parameter iteration (sweep) and
+// the automatic identification of the critical value (bracket, expand, bisect). Runs are
+// independent and use every core; each run is classified by the oscillation analysis.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/analysis.hpp"
+#include "core/log.hpp"
+#include "input/case.hpp"
+#include "input/parameters.hpp"
+#include "integrate/adams_bashforth.hpp"
+
+namespace taifun::study {
+
+// Outcome of one run inside a study.
+struct Evaluation {
+  double value = 0;  // parameter value
+  analysis::Classification classification = analysis::Classification::Undetermined;
+  int attempt = 0;
+  double log_decrement = 0, amplitude = 0, frequency = 0;
+  integrate::Status status = integrate::Status::Completed;
+  double tau_end = 0;
+  std::uint64_t steps = 0;
+  double wall_seconds = 0;
+  std::string history;  // interim history file ("" when not kept)
+  std::string reason;
+  // Damped: below the boundary. Excited, sustained and diverged: at or above it.
+  bool stable() const;
+};
+
+struct StudyOptions {
+  int threads = 0;               // 0 = hardware concurrency
+  std::string interim_folder;    // where interim histories go ("" = not kept)
+  bool progress = true;
+  std::string tool = "taifun-run";
+  int argc = 0;
+  const char* const* argv = nullptr;
+};
+
+// Runs the case with `identifier` set to each value (in parallel), analysis forced on.
+// Results come back in the order of `values`.
+std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::string& raw_input,
+                                 const std::string& identifier, const std::vector<double>& values,
+                                 Log& log, const StudyOptions& options);
+
+// Values of the parameter iteration: from the input value to `Iteration limit` by adding or
+// multiplying `Iteration increment` (the limit included when hit to round-off).
+std::vector<double> iteration_values(double start, const input::IterationOptions& it);
+
+struct IterationResult {
+  std::string parameter;
+  std::vector<Evaluation> runs;
+};
+IterationResult run_iteration(const input::ParameterSet& base, const input::Case& c,
+                              const std::string& raw_input, Log& log, const StudyOptions& o);
+
+enum class SearchStatus { Converged, MaxSteps, NoChange, Undetermined };
+std::string to_string(SearchStatus s);
+
+struct AdjustmentResult {
+  std::string parameter;
+  SearchStatus status = SearchStatus::NoChange;
+  double lower = 0, upper = 0;  // final bracket: lower damped, upper not damped
+  double critical = 0;          // midpoint of the final bracket
+  std::vector<Evaluation> runs;  // every evaluation, in the order made
+  std::string message;
+};
+// Searches the value of `Adjustment parameter` where the motion turns from damped to
+// excited: evaluates both ends, expands the range while it does not contain the change
+// (`Expand upper range by`; the lower end moves down by the same step when it is not
+// damped), then bisects (with two or more threads: splits into threads+1 parts per round)
+// until upper - lower <= `Range precision` or `Max. adjustment steps` runs were made.
+AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Case& c,
+                                const std::string& raw_input, Log& log, const StudyOptions& o);
+
+// Time resolution index of thesis eq. (5.1): TRI = Fs |eps| r^p / (r^p - 1), with
+// eps = (f_coarse - f_fine) / f_fine, r = 2, p = 1.75, in percent.
+double time_resolution_index(double coarse, double fine, double fs, double r = 2.0,
+                             double p = 1.75);
+
+}  // namespace taifun::study
