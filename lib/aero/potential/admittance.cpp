@@ -1,0 +1,348 @@
+#include "aero/potential/admittance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <string>
+#include <thread>
+
+#include "core/error.hpp"
+
+namespace taifun::aero {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+using potential_detail::FamilyCorrelation;
+using potential_detail::GaussRule;
+
+std::string num(double x) { return std::to_string(x); }
+
+// Per-thread scratch space of the kernel evaluation.
+struct Workspace {
+  std::vector<double> csx, snx, csy, sny;
+  std::vector<double> cx0, cx1, cx2;  // nx*nx, index mi*nx + mj
+  std::vector<double> sy, ay;         // ny*ny, index ni*ny + nj
+  std::map<int, GaussRule> rules;
+  const GaussRule& rule(int n) {
+    auto it = rules.find(n);
+    if (it == rules.end()) it = rules.emplace(n, potential_detail::gauss_legendre(n)).first;
+    return it->second;
+  }
+};
+
+}  // namespace
+
+double admittance_memory_length(double mach) {
+  if (!(mach > 1.0))
+    throw Error(ErrorKind::Input, "admittance", "Mach number must be > 1, got " + num(mach));
+  return mach / (mach - 1.0);
+}
+
+void validate(const AdmittanceSpec& sp) {
+  const double smax = admittance_memory_length(sp.mach);
+  if (!(sp.aspect_ratio >= 0.0) || !std::isfinite(sp.aspect_ratio))
+    throw Error(ErrorKind::Input, "admittance", "aspect ratio a/b must be >= 0");
+  if (sp.nx < 1 || sp.ny < 1) throw Error(ErrorKind::Input, "admittance", "nx and ny must be >= 1");
+  if (sp.aspect_ratio == 0.0 && sp.ny != 1)
+    throw Error(ErrorKind::Input, "admittance",
+                "aspect ratio 0 (2-D panel) needs ny == 1, got ny = " + std::to_string(sp.ny));
+  if (!(sp.ds > 0.0) || !std::isfinite(sp.ds))
+    throw Error(ErrorKind::Input, "admittance", "ds must be > 0");
+  if (sp.nsteps < 0) throw Error(ErrorKind::Input, "admittance", "nsteps must be >= 0");
+  if (sp.nsteps > 0 && sp.nsteps * sp.ds < smax * (1.0 - 1e-12))
+    throw Error(ErrorKind::Input, "admittance",
+                "nsteps*ds = " + num(sp.nsteps * sp.ds) + " does not reach s_max = M/(M-1) = " +
+                    num(smax) + " (the memory would be truncated)");
+}
+
+void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::MatrixXd& D) {
+  validate(sp);
+  using potential_detail::mode_slope;
+  using potential_detail::mode_value;
+  auto gram = [&](int n, bool slope) {
+    // G(i, j) = int X_i^(slope) X_j over [0,1]; integrand is a trig polynomial of degree
+    // <= 2(n+1) pi: a 4n+40 point Gauss rule is exact to round-off.
+    const GaussRule g = potential_detail::gauss_legendre(4 * n + 40);
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t q = 0; q < g.x.size(); ++q) {
+      const double xi = 0.5 * (g.x[q] + 1.0), w = 0.5 * g.w[q];
+      for (int i = 0; i < n; ++i) {
+        const double fi = slope ? mode_slope(sp.edges, i + 1, xi) : mode_value(sp.edges, i + 1, xi);
+        for (int j = 0; j < n; ++j) G(i, j) += w * fi * mode_value(sp.edges, j + 1, xi);
+      }
+    }
+    return G;
+  };
+  const Eigen::MatrixXd Ax = gram(sp.nx, true);  // Ax(i, j) = int X_i' X_j
+  const Eigen::MatrixXd Bx = gram(sp.nx, false);
+  const Eigen::MatrixXd By =
+      sp.aspect_ratio == 0.0 ? Eigen::MatrixXd::Ones(1, 1) : gram(sp.ny, false);
+  const int n = sp.nx * sp.ny;
+  S.setZero(n, n);
+  D.setZero(n, n);
+  for (int nj = 0; nj < sp.ny; ++nj)
+    for (int mj = 0; mj < sp.nx; ++mj)
+      for (int ni = 0; ni < sp.ny; ++ni)
+        for (int mi = 0; mi < sp.nx; ++mi) {
+          const int J = nj * sp.nx + mj, I = ni * sp.nx + mi;
+          S(J, I) = Ax(mi, mj) * By(ni, nj) / sp.mach;
+          D(J, I) = Bx(mi, mj) * By(ni, nj) / sp.mach;
+        }
+}
+
+AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOptions& acc)
+    : mach_(sp.mach),
+      r_(sp.aspect_ratio),
+      nx_(sp.nx),
+      ny_(sp.ny),
+      s_max_(admittance_memory_length(sp.mach)),
+      acc_(acc) {
+  AdmittanceSpec v = sp;
+  if (v.nsteps == 0) v.nsteps = 1 + static_cast<int>(std::ceil(s_max_ / v.ds));
+  validate(v);
+  if (acc_.min_points < 1 || acc_.max_points < acc_.min_points || !(acc_.points_per_radian >= 0))
+    throw Error(ErrorKind::Input, "admittance", "invalid AccuracyOptions");
+  cx_ = FamilyCorrelation(sp.edges, nx_);
+  if (r_ > 0.0) cy_ = FamilyCorrelation(sp.edges, ny_);
+  piston_matrices(sp, S_, D_);
+}
+
+namespace {
+
+struct EvalCtx {
+  double mach, r;
+  int nx, ny;
+  double s_max;
+  const AccuracyOptions* acc;
+  const FamilyCorrelation* cx;
+  const FamilyCorrelation* cy;
+};
+
+int acc_points(const AccuracyOptions& acc, double phase) {
+  const double n = acc.min_points + std::ceil(acc.points_per_radian * phase);
+  int np = static_cast<int>(std::min<double>(n, acc.max_points));
+  return (np + 3) / 4 * 4;  // few distinct rules
+}
+
+// Kernels at s (0 < s < s_max), accumulated into zeroed row-major buffers H, I (n x n).
+//   H_ji(s) = -(1/M^2) d_u d_c F,  I_ji(s) = (1/M^2) d_c F,  at u = s, c = s/M,
+//   F(c,u)  = (1/2pi) int_0^2pi Cx(u - c cos th) Cy(r c sin th) dth
+// (docs/potential-flow.md, eq. (K1)-(K3)); folded onto th in [0, pi] with
+//   Sy = Cy_ij(w) + Cy_ji(w),  Ay = Cy'_ij(w) + Cy'_ji(w),  w = r c sin th >= 0.
+void eval_kernels(const EvalCtx& cx, double s, double* H, double* I, Workspace& ws) {
+  const int nx = cx.nx, ny = cx.ny, n = nx * ny;
+  const double c = s / cx.mach, r = cx.r;
+  const bool three_d = r > 0.0;
+  // angle breakpoints: ends, v = 1, w = 1
+  double br[6];
+  int nb = 0;
+  br[nb++] = 0.0;
+  br[nb++] = kPi;
+  const double xv = (s - 1.0) / c;
+  if (xv > -1.0 && xv < 1.0) br[nb++] = std::acos(xv);
+  if (three_d && r * c > 1.0) {
+    const double t = std::asin(1.0 / (r * c));
+    br[nb++] = t;
+    br[nb++] = kPi - t;
+  }
+  std::sort(br, br + nb);
+  const int kx = cx.cx->kmax, ky = three_d ? cx.cy->kmax : 0;
+  ws.csx.resize(kx + 1);
+  ws.snx.resize(kx + 1);
+  ws.csy.resize(ky + 1);
+  ws.sny.resize(ky + 1);
+  ws.cx0.resize(nx * nx);
+  ws.cx1.resize(nx * nx);
+  ws.cx2.resize(nx * nx);
+  ws.sy.assign(ny * ny, 2.0);
+  ws.ay.assign(ny * ny, 0.0);
+  const double pref = 1.0 / (2.0 * kPi * cx.mach * cx.mach);
+  for (int b = 0; b + 1 < nb; ++b) {
+    const double ta = br[b], tb = br[b + 1];
+    if (!(tb - ta > 1e-15)) continue;
+    const double tm = 0.5 * (ta + tb);
+    if (s - c * std::cos(tm) >= 1.0) continue;             // ring beyond the trailing edge
+    if (three_d && r * c * std::sin(tm) >= 1.0) continue;  // beyond the side edges
+    const double dv = c * std::abs(std::cos(ta) - std::cos(tb));
+    double smax = std::max(std::sin(ta), std::sin(tb)), smin = std::min(std::sin(ta), std::sin(tb));
+    if (ta < 0.5 * kPi && tb > 0.5 * kPi) smax = 1.0;
+    const double dw = three_d ? r * c * (smax - smin) : 0.0;
+    const double phase = kPi * (kx * dv + ky * dw) + (tb - ta);
+    const int np = acc_points(*cx.acc, phase);
+    const GaussRule& g = ws.rule(np);
+    const double half = 0.5 * (tb - ta), mid = 0.5 * (ta + tb);
+    for (int q = 0; q < np; ++q) {
+      const double th = mid + half * g.x[q];
+      const double W = half * g.w[q] * pref;
+      const double ct = std::cos(th), st = std::sin(th);
+      const double v = s - c * ct;
+      potential_detail::trig_table(v, kx, ws.csx.data(), ws.snx.data());
+      for (int p = 0; p < nx * nx; ++p) {
+        ws.cx0[p] = cx.cx->c0[p].eval(v, ws.csx.data(), ws.snx.data());
+        ws.cx1[p] = cx.cx->c1[p].eval(v, ws.csx.data(), ws.snx.data());
+        ws.cx2[p] = cx.cx->c2[p].eval(v, ws.csx.data(), ws.snx.data());
+      }
+      if (three_d) {
+        const double w = r * c * st;
+        potential_detail::trig_table(w, ky, ws.csy.data(), ws.sny.data());
+        for (int i = 0; i < ny; ++i)
+          for (int j = 0; j < ny; ++j) {
+            const int ij = i * ny + j, ji = j * ny + i;
+            ws.sy[ij] = cx.cy->c0[ij].eval(w, ws.csy.data(), ws.sny.data()) +
+                        cx.cy->c0[ji].eval(w, ws.csy.data(), ws.sny.data());
+            ws.ay[ij] = cx.cy->c1[ij].eval(w, ws.csy.data(), ws.sny.data()) +
+                        cx.cy->c1[ji].eval(w, ws.csy.data(), ws.sny.data());
+          }
+      }
+      for (int nj = 0; nj < ny; ++nj)
+        for (int ni = 0; ni < ny; ++ni) {
+          const double a1 = W * ct * ws.sy[ni * ny + nj];
+          const double a2 = W * r * st * ws.ay[ni * ny + nj];
+          for (int mj = 0; mj < nx; ++mj) {
+            double* Hrow = H + static_cast<std::size_t>(nj * nx + mj) * n + ni * nx;
+            double* Irow = I + static_cast<std::size_t>(nj * nx + mj) * n + ni * nx;
+            for (int mi = 0; mi < nx; ++mi) {
+              const int p = mi * nx + mj;
+              Hrow[mi] += a1 * ws.cx2[p] - a2 * ws.cx1[p];
+              Irow[mi] += -a1 * ws.cx1[p] + a2 * ws.cx0[p];
+            }
+          }
+        }
+    }
+  }
+}
+
+}  // namespace
+
+void AdmittanceKernels::evaluate(double s, double* H, double* I) const {
+  const int n = n_modes();
+  std::fill(H, H + n * n, 0.0);
+  std::fill(I, I + n * n, 0.0);
+  if (!(s > 0.0) || s >= s_max_) return;
+  Workspace ws;
+  const EvalCtx ctx{mach_, r_, nx_, ny_, s_max_, &acc_, &cx_, &cy_};
+  eval_kernels(ctx, s, H, I, ws);
+}
+
+void AdmittanceKernels::evaluate(double s, Eigen::MatrixXd& H, Eigen::MatrixXd& I) const {
+  const int n = n_modes();
+  std::vector<double> h(n * n), i(n * n);
+  evaluate(s, h.data(), i.data());
+  H.resize(n, n);
+  I.resize(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      H(a, b) = h[a * n + b];
+      I(a, b) = i[a * n + b];
+    }
+}
+
+std::vector<double> AdmittanceKernels::breakpoints() const {
+  const double M = mach_;
+  std::vector<double> b;
+  auto add = [&](double x) {
+    if (x > 0.0 && x < s_max_) b.push_back(x);
+  };
+  add(M / (M + 1.0));  // s + c = 1: the rear of the ring reaches the trailing edge
+  if (r_ > 0.0) {
+    add(M / r_);  // r c = 1: the ring reaches the side edges
+    // the ring passes through the corner (v, w) = (1, 1): (s-1)^2 + 1/r^2 = s^2/M^2
+    const double A = 1.0 - 1.0 / (M * M), B = -2.0, C = 1.0 + 1.0 / (r_ * r_);
+    const double disc = B * B - 4.0 * A * C;
+    if (disc >= 0.0) {
+      add((-B - std::sqrt(disc)) / (2.0 * A));
+      add((-B + std::sqrt(disc)) / (2.0 * A));
+    }
+  }
+  std::sort(b.begin(), b.end());
+  return b;
+}
+
+Eigen::MatrixXcd AdmittanceKernels::laplace(std::complex<double> p, int npp) const {
+  const int n = n_modes();
+  Eigen::MatrixXcd Q = S_.cast<std::complex<double>>() + p * D_.cast<std::complex<double>>();
+  std::vector<double> pts{0.0};
+  for (double x : breakpoints()) pts.push_back(x);
+  pts.push_back(s_max_);
+  const GaussRule g = potential_detail::gauss_legendre(npp);
+  std::vector<double> h(n * n), ii(n * n);
+  Workspace ws;
+  const EvalCtx ctx{mach_, r_, nx_, ny_, s_max_, &acc_, &cx_, &cy_};
+  for (std::size_t b = 0; b + 1 < pts.size(); ++b) {
+    const double half = 0.5 * (pts[b + 1] - pts[b]), mid = 0.5 * (pts[b + 1] + pts[b]);
+    for (int q = 0; q < npp; ++q) {
+      const double s = mid + half * g.x[q];
+      std::fill(h.begin(), h.end(), 0.0);
+      std::fill(ii.begin(), ii.end(), 0.0);
+      eval_kernels(ctx, s, h.data(), ii.data(), ws);
+      const std::complex<double> e = half * g.w[q] * std::exp(-p * s);
+      for (int a = 0; a < n; ++a)
+        for (int c = 0; c < n; ++c) Q(a, c) += e * (h[a * n + c] + p * ii[a * n + c]);
+    }
+  }
+  return Q;
+}
+
+AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOptions& acc) {
+  AdmittanceTable t;
+  t.spec = spec;
+  t.s_max = admittance_memory_length(spec.mach);
+  if (t.spec.nsteps == 0) {
+    if (!(spec.ds > 0.0)) throw Error(ErrorKind::Input, "admittance", "ds must be > 0");
+    t.spec.nsteps = static_cast<int>(std::ceil(t.s_max / spec.ds * (1.0 - 1e-14)));
+  }
+  validate(t.spec);
+  const AdmittanceKernels K(t.spec, acc);
+  piston_matrices(t.spec, t.S, t.D);
+  const int n = t.n_modes(), N = t.spec.nsteps;
+  t.s.resize(N + 1);
+  for (int i = 0; i <= N; ++i) t.s[i] = i * spec.ds;
+  t.H.assign(static_cast<std::size_t>(N + 1) * n * n, 0.0);
+  t.I.assign(static_cast<std::size_t>(N + 1) * n * n, 0.0);
+  int nt = acc.threads > 0 ? acc.threads : static_cast<int>(std::thread::hardware_concurrency());
+  nt = std::clamp(nt, 1, std::max(1, N + 1));
+  auto work = [&](int tid) {
+    for (int i = tid; i <= N; i += nt) {
+      const std::size_t off = static_cast<std::size_t>(i) * n * n;
+      K.evaluate(t.s[i], t.H.data() + off, t.I.data() + off);
+    }
+  };
+  if (nt == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int k = 0; k < nt; ++k) pool.emplace_back(work, k);
+    for (auto& th : pool) th.join();
+  }
+  return t;
+}
+
+Eigen::MatrixXcd generalized_force_laplace(const AdmittanceTable& t, std::complex<double> p) {
+  using cd = std::complex<double>;
+  const int n = t.n_modes(), N = t.spec.nsteps;
+  if (N < 2 || t.H.size() != static_cast<std::size_t>(N + 1) * n * n)
+    throw Error(ErrorKind::Input, "generalized_force_laplace", "table is empty or inconsistent");
+  const double ds = t.spec.ds;
+  Eigen::MatrixXcd Q = t.S.cast<cd>() + p * t.D.cast<cd>();
+  for (int i = 0; i <= N; ++i) {
+    const cd e = ds * ((i == 0 || i == N) ? 0.5 : 1.0) * std::exp(-p * t.s[i]);
+    const double* h = t.H.data() + static_cast<std::size_t>(i) * n * n;
+    const double* ii = t.I.data() + static_cast<std::size_t>(i) * n * n;
+    for (int a = 0; a < n; ++a)
+      for (int c = 0; c < n; ++c) Q(a, c) += e * (h[a * n + c] + p * ii[a * n + c]);
+  }
+  // Euler-Maclaurin: int f = T - ds^2/12 (f'(end) - f'(0)); f'(end) = 0 (kernels vanish
+  // with zero slope at s_max), f'(0) = K'(0) - p K(0) = K'(0), one-sided 2nd order.
+  const double c = ds * ds / 12.0 / (2.0 * ds);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      auto d0 = [&](const std::vector<double>& K) {
+        return -3.0 * K[a * n + b] + 4.0 * K[(n + a) * n + b] - K[(2 * n + a) * n + b];
+      };
+      Q(a, b) += c * (d0(t.H) + p * d0(t.I));
+    }
+  return Q;
+}
+
+}  // namespace taifun::aero

@@ -1,0 +1,126 @@
+#pragma once
+// Linearized-potential (exact unsteady supersonic) generalized aerodynamic force of a
+// rectangular panel, in the admittance form of thesis eq. (3.36):
+//
+//   Q_j(s) = sum_i [ S_ji q_i(s) + D_ji q_i'(s)
+//                    + int_0^s ( H_ji(s-sigma) q_i(sigma) + I_ji(s-sigma) q_i'(sigma) ) dsigma ]
+//
+// row j = test function, column i = mode, s = U t / a, q' = dq/ds.  S, D are exactly the
+// piston-theory matrices (1/M) int psi_i,xi psi_j and (1/M) int psi_i psi_j (the indicial
+// response at s = 0+); H, I are the memory kernels, real, zero at s = 0 and identically
+// zero for s >= s_max = M/(M-1).  Derivation and formulas: docs/potential-flow.md.
+//
+// Kernels are evaluated in physical space through the ring representation
+//   J0(kappa c) = (1/2pi) int_0^2pi exp(i c (alpha cos th + r gamma sin th)) dth,
+// which turns the wavenumber integrals of eq. (3.39)/(3.40) into one integral over the
+// angle th of closed-form mode cross-correlations (lib/aero/potential/correlation.hpp).
+#include <Eigen/Dense>
+#include <complex>
+#include <vector>
+
+#include "aero/potential/correlation.hpp"
+
+namespace taifun::aero {
+
+struct AdmittanceSpec {
+  double mach = 2.0;          // M > 1
+  double aspect_ratio = 0.0;  // r = a/b; exactly 0 means the 2-D panel (Y == 1)
+  EdgeKind edges = EdgeKind::Pinned;
+  int nx = 1;  // streamwise modes
+  int ny = 1;  // spanwise modes (must be 1 when aspect_ratio == 0)
+  double ds = 0.01;
+  // number of steps; 0 = automatic, ceil(s_max/ds) (the last row, s >= s_max, is exactly
+  // zero).  A positive value must satisfy nsteps*ds >= s_max, otherwise Error(Input).
+  int nsteps = 0;
+};
+
+// Accuracy of the angle quadrature.  Each kernel value is an integral over th in [0, pi]
+// split at every point where the integrand is not analytic (v = 1, |w| = 1); on each
+// piece a Gauss-Legendre rule with
+//   n = min_points + ceil(points_per_radian * phase)   (capped at max_points)
+// nodes is used, phase = total phase of the highest harmonic of the integrand over the
+// piece (so the error decays exponentially).  How measured: the defaults agree with the
+// refined setting min_points = 64, points_per_radian = 2 to 5e-15 relative (max |diff| /
+// max |kernel|) for M in {1.05, 1.2, 2, 5}, r in {0, 0.5, 1, 3}, both edge kinds, 12 x 3
+// modes (tests/potential_admittance_test.cpp, QuadratureConverged), and with independent
+// wavenumber integrals to 1e-9 (KernelsMatchWavenumberIntegrals2D, limited by the
+// reference) -- far below the 1e-6 goal.
+struct AccuracyOptions {
+  int min_points = 20;
+  double points_per_radian = 0.6;
+  int max_points = 2000;
+  int threads = 2;  // worker threads for the table (0 = std::thread::hardware_concurrency)
+};
+
+struct AdmittanceTable {
+  AdmittanceSpec spec;       // with nsteps filled in
+  Eigen::MatrixXd S, D;      // n x n, n = nx*ny, S_ji = (1/M) int psi_i,xi psi_j
+  std::vector<double> s;     // s_i = i*ds, i = 0..nsteps
+  std::vector<double> H, I;  // [i][j][k] row-major: kernel at s_i, row j, column k
+  double s_max = 0.0;        // M/(M-1): H = I = 0 for s >= s_max
+
+  int n_modes() const { return spec.nx * spec.ny; }
+  int n_steps() const { return spec.nsteps; }
+  double h(int step, int j, int k) const {
+    const int n = n_modes();
+    return H[(static_cast<std::size_t>(step) * n + j) * n + k];
+  }
+  double i(int step, int j, int k) const {
+    const int n = n_modes();
+    return I[(static_cast<std::size_t>(step) * n + j) * n + k];
+  }
+  using ConstRowMap =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+  ConstRowMap H_at(int step) const {
+    const int n = n_modes();
+    return ConstRowMap(H.data() + static_cast<std::size_t>(step) * n * n, n, n);
+  }
+  ConstRowMap I_at(int step) const {
+    const int n = n_modes();
+    return ConstRowMap(I.data() + static_cast<std::size_t>(step) * n * n, n, n);
+  }
+};
+
+// M/(M-1); throws Error(Input) for M <= 1.
+double admittance_memory_length(double mach);
+
+// Validates the spec (M > 1, r >= 0, r == 0 => ny == 1, nx, ny >= 1, ds > 0, nsteps rule).
+void validate(const AdmittanceSpec& spec);
+
+// Piston-theory (instantaneous) matrices S and D of the spec.
+void piston_matrices(const AdmittanceSpec& spec, Eigen::MatrixXd& S, Eigen::MatrixXd& D);
+
+// Pointwise kernel evaluator (the table is built from it).
+class AdmittanceKernels {
+ public:
+  explicit AdmittanceKernels(const AdmittanceSpec& spec, const AccuracyOptions& acc = {});
+  int n_modes() const { return nx_ * ny_; }
+  double s_max() const { return s_max_; }
+  // H(s), I(s) (n x n, row = test, column = mode).  Exactly zero for s <= 0 and s >= s_max.
+  void evaluate(double s, Eigen::MatrixXd& H, Eigen::MatrixXd& I) const;
+  // Same, written to row-major buffers of n*n doubles.
+  void evaluate(double s, double* H, double* I) const;
+  // s values in (0, s_max) where the kernels are not analytic (piece structure changes).
+  std::vector<double> breakpoints() const;
+  // S + p D + int_0^smax e^{-ps} (H + p I) ds with the exact kernels (Gauss-Legendre in s
+  // between breakpoints, points_per_piece nodes per piece) -- accuracy reference for tests.
+  Eigen::MatrixXcd laplace(std::complex<double> p, int points_per_piece = 96) const;
+
+ private:
+  double mach_, r_;
+  int nx_, ny_;
+  double s_max_;
+  AccuracyOptions acc_;
+  potential_detail::FamilyCorrelation cx_, cy_;
+  Eigen::MatrixXd S_, D_;
+};
+
+AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOptions& acc = {});
+
+// Q^(p) = S + p D + L[H](p) + p L[I](p), the response Q(s) = Q^(p) e^{ps} to q(s) = e^{ps}
+// for s >= s_max (finite memory, valid for every complex p).  The Laplace integrals are
+// taken from the table: trapezoidal rule with the Euler-Maclaurin end correction at s = 0
+// (error O(ds^2.5), about 1e-6 relative at ds = 0.01).
+Eigen::MatrixXcd generalized_force_laplace(const AdmittanceTable& table, std::complex<double> p);
+
+}  // namespace taifun::aero

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Whole-tool tests of the oscillation analysis (in taifun-run and taifun-analyze) and of the
+# studies: parameter iteration and critical-value search.
+source "$(dirname "$0")/lib.sh"
+RUN="$BUILD/taifun-run"
+AN="$BUILD/taifun-analyze"
+cd "$WORK"
+cat > p2d.inp <<'INP'
+Aerodynamic model = 'piston'
+Boundary constraints = 'pinned'
+Aspect ratio = 0
+Mach number = 2
+Lambda = 600
+Density ratio = 0.01
+Number of modes = 6
+Nonlinear = .true.
+Zero edge displacement = .true.
+Delta tau = 0.0002
+Max tau = 100
+Initial velocity (1) = 0.001
+Output to file = .false.
+Analyse solution = .true.
+Analyse sol. at point = 3
+Min. stable amplitudes = 20
+Analysis increment = 250
+Plot amplitudes = .true.
+Keep interim solutions = .true.
+INP
+
+# In-run analysis: identified and stopped long before Max tau.
+"$RUN" p2d.inp -o damped.h5 2>err.txt
+expect_rc "damped run" 0 $?
+h5check "damped run classified and stopped early" damped.h5 "f['analysis'].attrs['classification'] == b'damped' and f.attrs['status'] == b'stopped' and f['time'][-1] < 50"
+h5check "extrema table written (Plot amplitudes)" damped.h5 "f['analysis/extremum_tau'].shape[0] > 5"
+schema_check "history with analysis matches the schema" damped.h5
+"$RUN" p2d.inp --set "Lambda = 760" --json -o excited.h5 > run.json 2>err.txt
+expect_rc "excited run" 0 $?
+expect_grep "--json of a single run carries the analysis" '"analysis": \{"classification": "(excited|sustained)"' run.json
+
+# taifun-analyze on a file and from a pipe, JSON and analysis file.
+"$RUN" p2d.inp --set "Analyse solution = .false." --set "Lambda = 640" --set "Max tau = 30" -q -o free.h5
+"$AN" free.h5 --json -o an.h5 > an.json 2>err.txt
+expect_rc "taifun-analyze" 0 $?
+for key in classification log_decrement amplitude frequency; do
+  expect_grep "analysis JSON has $key" "\"$key\": " an.json
+done
+expect_grep "damped below the boundary" '"classification": "damped"' an.json
+schema_check "analysis file matches schemas/analysis.json" an.h5
+"$RUN" p2d.inp --set "Analyse solution = .false." --set "Lambda = 640" --set "Max tau = 30" -q -o - | "$AN" - --json -q > pipe.json
+expect_rc "run | analyze pipe" 0 $?
+if cmp -s <(sed 's/"reason".*//' an.json) <(sed 's/"reason".*//' pipe.json); then pass "pipe gives the same analysis"; else fail "pipe analysis differs"; fi
+head -c 3000 free.h5 > trunc.h5
+"$AN" trunc.h5 --json > /dev/null 2>err.txt
+expect_rc "truncated history" 2 $?
+expect_grep "truncated file named" "trunc.h5.*(truncated|not an HDF5)" err.txt
+"$AN" an.h5 --json > /dev/null 2>err.txt
+expect_rc "not a history" 2 $?
+expect_grep "not a history named" "an.h5: not a TAIFUN history" err.txt
+"$AN" free.h5 --point 9 > /dev/null 2>err.txt
+expect_rc "bad --point" 1 $?
+
+# Parameter iteration: one study file, interim histories kept.
+"$RUN" p2d.inp --set "Iteration status = .true." --set "Iteration increment = 80" --set "Iteration limit = 760" -o sweep.h5 2>err.txt
+expect_rc "iteration" 0 $?
+schema_check "study file matches schemas/study.json" sweep.h5
+h5check "iteration values and classifications" sweep.h5 "list(f['parameter_value'][:]) == [600.0, 680.0, 760.0] and list(f['classification'][:2]) == [0, 0] and f['classification'][2] in (1, 2)"
+if [[ $(ls sweep_runs/*.h5 2>/dev/null | wc -l) -eq 3 ]]; then pass "interim histories kept"; else fail "interim histories: $(ls sweep_runs 2>&1)"; fi
+
+# Critical-value search: converges inside the bracket, --json as documented.
+"$RUN" p2d.inp --set "Automatic adjustment = .true." --set "Lower range value = 600" --set "Upper range value = 650" --set "Expand upper range by = 50" --set "Range precision = 0.5" --set "Keep interim solutions = .false." --json -o search.h5 > search.json 2>err.txt
+expect_rc "critical-value search" 0 $?
+expect_grep "--json critical object" '"critical": \{"parameter": "Lambda", "value": 68[67]\.[0-9]+, "lower": [0-9.]+, "upper": [0-9.]+' search.json
+expect_grep "range expanded when it missed the boundary" "range expanded" err.txt
+schema_check "search study file matches schemas/study.json" search.h5
+h5check "search bracket recorded" search.h5 "f.attrs['critical_upper'] - f.attrs['critical_lower'] <= 0.5 and f.attrs['search_status'] == b'converged'"
+"$RUN" p2d.inp --set "Automatic adjustment = .true." --set "Lower range value = 600" --set "Upper range value = 650" --set "Expand upper range by = 0" -o nochange.h5 2>err.txt
+expect_rc "search without the change in range" 5 $?
+expect_grep "no-change reported" "does not contain the change" err.txt
+finish

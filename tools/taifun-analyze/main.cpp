@@ -1,0 +1,106 @@
+// taifun-analyze: oscillation analysis of a time history (thesis 4.4): extrema, amplitudes,
+// logarithmic decrements, classification damped | sustained | excited | undetermined.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+#include <optional>
+
+#include "analysis/analysis.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "input/case.hpp"
+#include "integrate/case_run.hpp"
+#include "io/analysis_file.hpp"
+#include "io/history_reader.hpp"
+#include "io/output.hpp"
+#include "taifun/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"taifun-analyze: classify the motion of a TAIFUN time history (thesis 4.4)"};
+  std::string input = "-", output;
+  bool json = false, quiet = false, version = false;
+  int point = 0;
+  taifun::analysis::Options o;
+  std::vector<std::function<void()>> overrides;
+  app.add_option("history", input, "history file (HDF5) from taifun-run, '-' for stdin");
+  app.add_option("-o,--output", output, "analysis file (HDF5), '-' for stdout");
+  app.add_flag("--json", json, "print a one-object JSON summary on stdout");
+  app.add_option("--point", point, "plot point (1-based; default: Analyse sol. at point)");
+  // Options default to the run's own "Solution analysis" parameters; these override them.
+  std::optional<bool> cs;
+  std::optional<int> ns, ms;
+  std::optional<double> dev, fl, st, sk;
+  app.add_option("--compare-slopes", cs, "true: slope method (Fig. 4.5 a); false: direct values");
+  app.add_option("--slopes", ns, "No. of values to comp.");
+  app.add_option("--min-stable", ms, "Min. stable amplitudes");
+  app.add_option("--max-deviation", dev, "Max. allowed deviation");
+  app.add_option("--max-fluctuation", fl, "Max. amp. fluctuation");
+  app.add_option("--start-at", st, "Start analyse at tau");
+  app.add_option("--skip-until", sk, "Skip until tau");
+  app.add_option("--outlier-fraction", o.outlier_fraction,
+                 "direct method: keep an extremum only above this fraction of the last");
+  app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  app.add_flag("--version", version, "print the version and exit");
+  app.footer("Exit status: 0 analysed, 1 usage/input error, 2 I/O error, 4 internal error.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+  }
+  if (version) {
+    std::cout << "taifun-analyze " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
+    return 0;
+  }
+  taifun::Log log("taifun-analyze", !quiet);
+  try {
+    if (json && output == "-")
+      throw taifun::Error(taifun::ErrorKind::Usage, "--json", "stdout carries the HDF5 output with -o -");
+    taifun::io::HistoryData h;
+    {
+      taifun::io::File f = taifun::io::open_input(input);
+      h = taifun::io::read_history(f);
+    }
+    const taifun::input::Case c = taifun::input::build_case(h.parameters);
+    const double outlier = o.outlier_fraction;
+    o = taifun::integrate::analysis_options(c);
+    o.outlier_fraction = outlier;
+    if (cs) o.compare_slopes = *cs;
+    if (ns) o.n_slopes = *ns;
+    if (ms) o.min_stable_amplitudes = *ms;
+    if (dev) o.max_allowed_deviation = *dev;
+    if (fl) o.max_amp_fluctuation = *fl;
+    if (st) o.start_analyse_at_tau = *st;
+    if (sk) o.skip_until_tau = *sk;
+    if (point == 0) point = c.analysis.point;
+    if (point < 1 || point > static_cast<int>(h.x.size()))
+      throw taifun::Error(taifun::ErrorKind::Usage, "--point",
+                          fmt::format("must be 1..{} (the plot points of {})", h.x.size(), input));
+    std::vector<double> w(h.time.size());
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), point - 1);
+    const taifun::analysis::Result r = taifun::analysis::analyze(h.time, w, o);
+    const double xi = h.x[point - 1];
+    log.info(fmt::format("{} at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
+                         "frequency {:.4g}; {}",
+                         input, xi, taifun::analysis::to_string(r.classification), r.attempt,
+                         r.log_decrement, r.amplitude, r.frequency, r.reason));
+    if (!output.empty()) {
+      taifun::io::AtomicOutput out(output);
+      taifun::io::write_provenance(out.file(), "taifun-analyze", argc, argv,
+                                   "TAIFUN oscillation analysis");
+      out.file().set_string_attr("taifun_file_kind", "analysis");
+      out.file().set_int_attr("taifun_schema_version", taifun::io::kAnalysisSchemaVersion);
+      out.file().set_string_attr("analysed_history", input);
+      taifun::io::write_analysis(out.file(), r, point, xi, true);
+      out.commit();
+    }
+    if (json) std::cout << taifun::io::analysis_json(r, point, xi) << std::endl;
+    return taifun::kExitOk;
+  } catch (const taifun::Error& e) {
+    log.error(e.what());
+    return taifun::exit_code(e.kind());
+  } catch (const std::exception& e) {
+    log.error(std::string("internal error: ") + e.what());
+    return taifun::kExitInternal;
+  }
+}
