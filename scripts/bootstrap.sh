@@ -6,7 +6,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"
 
 packages=(build-essential cmake pkg-config git libeigen3-dev libhdf5-dev libcli11-dev libfmt-dev
-          libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py)
+          libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py
+          python3-matplotlib python3-xarray python3-netcdf4 python3-h5netcdf python3-vtk9 netcdf-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

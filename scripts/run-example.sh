@@ -8,5 +8,6 @@ out="${TAIFUN_EXAMPLE_OUT:-$here/example-out}"
 mkdir -p "$out"
 "$here/build/taifun-run" "$here/examples/appendix-d.inp" \
   --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" \
+  --set "Delta tau = 0.00025" --set "Max tau = 2" \
   -o "$out/history.h5"
 echo "example: wrote $out/history.h5" >&2

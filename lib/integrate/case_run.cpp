@@ -13,6 +13,7 @@
 #include "io/output.hpp"
 #include "integrate/simulation.hpp"
 #include "stability/linear.hpp"
+#include "surface/surface.hpp"
 
 namespace taifun::integrate {
 
@@ -133,6 +134,22 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     log.info("Plot solution = .false.: no time history is written");
   }
 
+  // Surface grid (Plot surface solution): written beside the history, the same layout as
+  // taifun-surface.
+  std::optional<io::AtomicOutput> sout;
+  std::optional<surface::SurfaceRecorder> srec;
+  if (c.plot_surface) {
+    MaybeLock lock(options.hdf5_lock);
+    const std::string sp = surface::surface_output_path(c, options.output);
+    if (auto d = std::filesystem::path(sp).parent_path(); !d.empty())
+      std::filesystem::create_directories(d);
+    sout.emplace(sp);
+    io::write_provenance(sout->file(), options.tool, options.argc, options.argv,
+                         "TAIFUN panel surface deflection");
+    srec.emplace(sout->file(), surface::spec_from_case(c));
+    result.surface_path = sp;
+  }
+
   // In-run oscillation analysis: identifies the motion and stops the run once it is known.
   std::optional<analysis::Analyzer> analyzer;
   int apoint = 0;
@@ -174,6 +191,10 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
       last_tau = tau;
     }
     last_seen = n;
+    if (srec) {
+      MaybeLock lock(options.hdf5_lock);
+      srec->record(tau, q);
+    }
     if ((n & 255) == 0) progress.update(static_cast<double>(n));
     if (analyzer) {
       if (!std::isfinite(q(0))) return true;  // divergence is reported by the integrator
@@ -203,6 +224,13 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     io::write_run_status(out->file(), to_string(result.summary.status), result.summary.message,
                          result.summary.steps, result.summary.tau_end);
     out->commit();
+  }
+  if (srec) {
+    MaybeLock lock(options.hdf5_lock);
+    srec->close();
+    srec.reset();
+    sout->commit();
+    log.info("surface: " + result.surface_path);
   }
   if (analyzer)
     log.info(fmt::format("analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "

@@ -30,6 +30,7 @@ struct CaseRunOptions {
 struct CaseRunResult {
   RunSummary summary;
   std::string output_path;   // where the history went ("" when Plot solution = .false.)
+  std::string surface_path;  // surface grid file (Plot surface solution)
   std::uint64_t rows = 0;    // time samples written
   double wall_seconds = 0;
   bool analysed = false;     // Analyse solution was on

@@ -69,7 +69,13 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
                                io::json_quote(r.parameter), r.runs.size(), io::runs_json(r.runs));
     return outcome;
   }
-  if (c.adjustment.enabled) {
+  // The critical-value search classifies its runs by the oscillation analysis; the thesis
+  // couples it to "Analyse solution" (appendix D asks for the search with the analysis off,
+  // which runs the single case).
+  if (c.adjustment.enabled && !c.analysis.enabled)
+    log.warning("Automatic adjustment needs 'Analyse solution = .true.' to classify its runs; "
+                "running the single case as given");
+  if (c.adjustment.enabled && c.analysis.enabled) {
     const std::string path = study_path(c, o.run.output);
     so.interim_folder = interim_folder(c, path);
     const AdjustmentResult r = run_adjustment(parameters, c, raw_input, log, so);

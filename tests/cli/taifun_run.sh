@@ -22,7 +22,7 @@ h5check "raw input text stored" out.h5 "b'Example input file' in f['input/text']
 h5check "provenance" out.h5 "f.attrs['program'] == b'taifun-run' and b'appendix-d.inp' in f.attrs['command_line']"
 h5check "motion is not trivially zero" out.h5 "abs(f['qdot'][-1]).max() > 0"
 expect_grep "log file written next to the output" "found in the input file" out.log
-expect_grep "study options are announced as not yet available" "Automatic adjustment .*not available" run.log
+expect_grep "search without the analysis is announced" "Automatic adjustment needs .Analyse solution" run.log
 
 # --set overrides the file value; a bad --set is an error naming it.
 "$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Lambda = 300" -q -o l300.h5

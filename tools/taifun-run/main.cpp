@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <malloc.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -35,7 +37,6 @@ void note_studies(const taifun::input::Case& c, taifun::Log& log) {
                               what));
   };
   later(c.trajectory.enabled, "Compute trajectory (time-variable flow)");
-  later(c.plot_surface, "Plot surface solution (surface grid; see taifun-surface)");
   later(c.plot_admittance, "Plot adm. fcn. (admittance table of potential flow)");
   if (c.plot_amplitudes && !c.analysis.enabled)
     log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");
@@ -66,6 +67,10 @@ taifun::input::Case build_case_located(const taifun::input::ParameterSet& params
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Compression allocates per chunk; keep glibc from returning memory to the system each time
+  // (it cost seconds of system time on surface output).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
   CLI::App app{"taifun-run: nonlinear panel flutter of one case (thesis input format, appendix D)"};
   std::string case_file, output;
   std::vector<std::string> sets;

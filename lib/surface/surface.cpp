@@ -1,0 +1,264 @@
+#include "surface/surface.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "core/error.hpp"
+#include "input/case.hpp"
+
+namespace taifun::surface {
+
+namespace {
+// Window bounds are compared with a small tolerance: stored times are n * Delta tau.
+double tol(double v) { return 1e-9 * std::max(1.0, std::abs(v)); }
+}  // namespace
+
+void SurfaceSpec::validate() const {
+  auto bad = [](const std::string& what, const std::string& why) {
+    throw Error(ErrorKind::Input, what, why);
+  };
+  if (nx < 1) bad("No. of elements in x", fmt::format("must be >= 1 (got {})", nx));
+  if (ny < 1) bad("No. of elements in y", fmt::format("must be >= 1 (got {})", ny));
+  if (every < 1) bad("Surface plot period", fmt::format("must be >= 1 (got {})", every));
+  if (!std::isfinite(scale)) bad("Scaling", "must be finite");
+  if (mode_m.size() != mode_n.size() || mode_m.empty())
+    bad("modes", "mode_m and mode_n must have the same, non-zero length");
+  for (std::size_t k = 0; k < mode_m.size(); ++k)
+    if (mode_m[k] < 1 || mode_n[k] < 1)
+      bad("modes", fmt::format("mode {} has index ({}, {}); indices start at 1", k + 1, mode_m[k],
+                               mode_n[k]));
+  if (edges == modes::Family::Unit) bad("edges", "must be pinned or clamped");
+  for (std::size_t k = 0; k < windows.size(); ++k)
+    if (!(windows[k].end >= windows[k].start))
+      bad(fmt::format("End surface plot({})", k + 1),
+          fmt::format("must be >= Start surface plot({}) (got {} < {})", k + 1, windows[k].end,
+                      windows[k].start));
+  if (deflate < 0 || deflate > 9) bad("deflate", "must be 0..9");
+  if (block < 1) bad("block", "must be >= 1");
+}
+
+std::vector<double> grid(int n) {
+  if (n == 1) return {0.5};
+  std::vector<double> g(static_cast<std::size_t>(std::max(n, 0)));
+  for (int i = 0; i < n; ++i) g[i] = static_cast<double>(i) / (n - 1);
+  if (n > 1) g.back() = 1.0;
+  return g;
+}
+
+RowMatrix shape_matrix_t(const SurfaceSpec& spec) {
+  const std::vector<double> x = grid(spec.nx), y = grid(spec.ny);
+  const modes::Family fy = spec.aspect_ratio == 0.0 ? modes::Family::Unit : spec.edges;
+  const int K = spec.modes();
+  RowMatrix phit(K, static_cast<Eigen::Index>(x.size() * y.size()));
+  for (int k = 0; k < K; ++k) {
+    std::vector<double> X(x.size()), Y(y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) X[i] = modes::eval(spec.edges, spec.mode_m[k], x[i]);
+    for (std::size_t j = 0; j < y.size(); ++j) Y[j] = modes::eval(fy, spec.mode_n[k], y[j]);
+    for (std::size_t j = 0; j < y.size(); ++j)
+      for (std::size_t i = 0; i < x.size(); ++i)
+        phit(k, static_cast<Eigen::Index>(j * x.size() + i)) = spec.scale * X[i] * Y[j];
+  }
+  return phit;
+}
+
+FrameSelector::FrameSelector(const SurfaceSpec& spec)
+    : every_(std::max(1, spec.every)), start_(spec.start_tau), windows_(spec.windows) {}
+
+bool FrameSelector::operator()(std::uint64_t sample, double tau) const {
+  if (sample % static_cast<std::uint64_t>(every_) != 0) return false;
+  if (tau < start_ - tol(start_)) return false;
+  if (windows_.empty()) return true;
+  for (const Window& w : windows_)
+    if (tau >= w.start - tol(w.start) && tau <= w.end + tol(w.end)) return true;
+  return false;
+}
+
+bool FrameSelector::finished(double tau) const {
+  if (windows_.empty()) return false;
+  for (const Window& w : windows_)
+    if (tau <= w.end + tol(w.end)) return false;
+  return true;
+}
+
+SurfaceGrid::SurfaceGrid(const SurfaceSpec& spec)
+    : x_(grid(spec.nx)), y_(grid(spec.ny)), phit_(shape_matrix_t(spec)) {}
+
+void SurfaceGrid::evaluate(const Eigen::Ref<const RowMatrix>& q, RowMatrix& w) const {
+  if (q.cols() != phit_.rows())
+    throw Error(
+        ErrorKind::Internal, "surface",
+        fmt::format("{} modal coordinates given, the grid has {} modes", q.cols(), phit_.rows()));
+  w.resize(q.rows(), phit_.cols());
+  w.noalias() = q * phit_;
+}
+
+namespace {
+io::SurfaceLayout layout_of(const SurfaceSpec& spec, const SurfaceGrid& g) {
+  io::SurfaceLayout l;
+  l.x = g.x();
+  l.y = g.y();
+  l.edges = modes::to_string(spec.edges);
+  l.aspect_ratio = spec.aspect_ratio;
+  l.modes = spec.modes();
+  l.scaling = spec.scale;
+  l.period = spec.every;
+  l.start_tau = spec.start_tau;
+  for (const Window& w : spec.windows) l.windows.push_back({w.start, w.end});
+  l.write_tecplot_header = spec.tecplot_header;
+  l.deflate = spec.deflate;
+  l.flush_frames = spec.block;
+  l.flush_file = spec.flush_file;
+  return l;
+}
+}  // namespace
+
+SurfaceRecorder::SurfaceRecorder(const io::Group& root, const SurfaceSpec& spec)
+    : spec_((spec.validate(), spec)), grid_(spec_), select_(spec_) {
+  writer_.emplace(root, layout_of(spec_, grid_));
+  qbuf_.resize(static_cast<Eigen::Index>(spec_.block), spec_.modes());
+  tbuf_.resize(spec_.block);
+}
+
+SurfaceRecorder::~SurfaceRecorder() {
+  try {
+    flush();
+  } catch (const std::exception& e) {
+    std::cerr << "taifun: surface: " << e.what() << "\n";
+  }
+}
+
+bool SurfaceRecorder::record(double tau, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const std::uint64_t s = samples_++;
+  if (!select_(s, tau)) return false;
+  if (q.size() != qbuf_.cols())
+    throw Error(
+        ErrorKind::Internal, "surface",
+        fmt::format("{} modal coordinates given, the grid has {} modes", q.size(), qbuf_.cols()));
+  qbuf_.row(nbuf_) = q.transpose();
+  tbuf_[static_cast<std::size_t>(nbuf_)] = tau;
+  ++nbuf_;
+  ++frames_;
+  if (nbuf_ == qbuf_.rows()) flush();
+  return true;
+}
+
+std::size_t SurfaceRecorder::record_block(std::span<const double> tau,
+                                          const Eigen::Ref<const RowMatrix>& q) {
+  if (static_cast<Eigen::Index>(tau.size()) != q.rows() || q.cols() != qbuf_.cols())
+    throw Error(ErrorKind::Internal, "surface",
+                fmt::format("block of {} times and {} x {} modal coordinates ({} modes)",
+                            tau.size(), q.rows(), q.cols(), qbuf_.cols()));
+  std::size_t selected = 0;
+  for (std::size_t r = 0; r < tau.size(); ++r) {
+    const std::uint64_t s = samples_++;
+    if (!select_(s, tau[r])) continue;
+    qbuf_.row(nbuf_) = q.row(static_cast<Eigen::Index>(r));
+    tbuf_[static_cast<std::size_t>(nbuf_)] = tau[r];
+    ++nbuf_;
+    ++frames_;
+    ++selected;
+    if (nbuf_ == qbuf_.rows()) flush();
+  }
+  return selected;
+}
+
+void SurfaceRecorder::flush() {
+  if (nbuf_ == 0 || !writer_) return;
+  grid_.evaluate(qbuf_.topRows(nbuf_), wbuf_);
+  const std::size_t n = static_cast<std::size_t>(nbuf_);
+  nbuf_ = 0;  // dropped also when the write fails: never written twice
+  writer_->append(tbuf_.data(), wbuf_.data(), n);
+}
+
+void SurfaceRecorder::close() {
+  flush();
+  if (writer_) {
+    writer_->close();
+    writer_.reset();
+  }
+}
+
+std::string surface_output_path(const input::Case& c, const std::string& history_output) {
+  namespace fs = std::filesystem;
+  const fs::path folder = c.output_folder.empty() ? fs::path(".") : fs::path(c.output_folder);
+  if (history_output.empty() || history_output == "-") return (folder / "surface.h5").string();
+  fs::path p(history_output);
+  if (p.filename() == "history.h5") return (p.parent_path() / "surface.h5").string();
+  return (p.parent_path() / (p.stem().string() + ".surface.h5")).string();
+}
+
+modes::Family parse_edges(const std::string& edges, const std::string& where) {
+  if (edges == "pinned") return modes::Family::Pinned;
+  if (edges == "clamped") return modes::Family::Clamped;
+  throw Error(ErrorKind::Input, where,
+              fmt::format("edges '{}' (expected 'pinned' or 'clamped')", edges));
+}
+
+SurfaceSpec spec_from_case(const input::Case& c) {
+  SurfaceSpec s;
+  s.edges = c.bc == input::EdgeCondition::Clamped ? modes::Family::Clamped : modes::Family::Pinned;
+  s.aspect_ratio = c.aspect_ratio;
+  for (int n = 1; n <= c.modes_y; ++n)
+    for (int m = 1; m <= c.modes_x; ++m) {
+      s.mode_m.push_back(m);
+      s.mode_n.push_back(n);
+    }
+  s.nx = c.surface.elements_x;
+  s.ny = c.surface.elements_y;
+  s.scale = c.surface.scaling;
+  s.every = c.surface.period;
+  s.start_tau = c.surface.start_tau;
+  for (const auto& w : c.surface.windows) s.windows.push_back({w.start, w.end});
+  s.tecplot_header = c.write_tecplot_header;
+  return s;
+}
+
+SurfaceSpec spec_from_history(const io::File& h) {
+  const std::string file = h.file_name();
+  const std::string kind = h.has_attr("taifun_file_kind") ? h.string_attr("taifun_file_kind") : "";
+  if (kind != "history")
+    throw Error(ErrorKind::Input, file,
+                kind.empty()
+                    ? std::string("not a TAIFUN history file (no taifun_file_kind)")
+                    : fmt::format("not a TAIFUN history file (taifun_file_kind = '{}')", kind));
+  for (const char* p : {"model", "derived", "mode_m", "mode_n", "q", "time"})
+    if (!h.exists(p)) throw Error(ErrorKind::Input, file + ":/" + p, "missing in the history file");
+  SurfaceSpec s;
+  const io::Group model = h.open_group("model");
+  s.edges = parse_edges(model.string_attr("edges"), file + ":/model");
+  s.aspect_ratio = h.open_group("derived").double_attr("aspect_ratio");
+  for (std::int64_t v : h.open_dataset("mode_m").read_ints())
+    s.mode_m.push_back(static_cast<int>(v));
+  for (std::int64_t v : h.open_dataset("mode_n").read_ints())
+    s.mode_n.push_back(static_cast<int>(v));
+
+  if (h.exists("input")) {
+    const io::Group in = h.open_group("input");
+    auto num = [&](const std::string& id, double def) {
+      return in.has_attr(id) ? in.double_attr(id) : def;
+    };
+    auto integer = [&](const std::string& id, int def) {
+      return in.has_attr(id) ? static_cast<int>(in.int_attr(id)) : def;
+    };
+    s.nx = integer("No. of elements in x", s.nx);
+    s.ny = integer("No. of elements in y", s.ny);
+    s.scale = num("Scaling", s.scale);
+    s.every = integer("Surface plot period", s.every);
+    s.start_tau = num("Start surface solution", s.start_tau);
+    const int periods = integer("No. of plot periods", 1);
+    for (int k = 1; k <= periods; ++k)
+      s.windows.push_back({num(fmt::format("Start surface plot({})", k), 0.0),
+                           num(fmt::format("End surface plot({})", k), 0.0)});
+    if (in.has_attr("Write tecplot header"))
+      s.tecplot_header = in.string_attr("Write tecplot header") == ".true.";
+  } else {
+    s.windows.push_back({0.0, 0.0});
+  }
+  return s;
+}
+
+}  // namespace taifun::surface

@@ -1,0 +1,175 @@
+#include "surface/text_export.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "core/error.hpp"
+
+namespace taifun::surface {
+
+namespace {
+
+constexpr std::uint64_t kBlock = 1024;
+
+std::string title_of(const io::File& f, const char* what) {
+  return fmt::format("TAIFUN {} ({})", what, f.file_name());
+}
+
+void require(const io::File& f, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (!f.exists(n))
+      throw Error(ErrorKind::Input, f.file_name() + ":/" + n, "missing in the file");
+}
+
+std::uint64_t export_history(const io::File& f, std::ostream& out, bool header, int digits) {
+  require(f, {"time", "x", "w", "wdot"});
+  const io::Dataset time = f.open_dataset("time"), w = f.open_dataset("w"),
+                    wd = f.open_dataset("wdot");
+  const std::vector<double> x = f.open_dataset("x").read_doubles();
+  const std::uint64_t rows = time.dims().at(0), P = x.size();
+  const io::Dims wdims = w.dims(), wddims = wd.dims();
+  if (wdims.size() != 2 || wdims[1] != P || wdims[0] < rows || wddims != wdims)
+    throw Error(ErrorKind::Input, f.file_name() + ":/w", "expected w and wdot of [time, x]");
+  fmt::memory_buffer buf;
+  if (header) {
+    fmt::format_to(std::back_inserter(buf), "TITLE = \"{}\"\nVARIABLES = \"tau\"",
+                   title_of(f, "time history"));
+    for (std::uint64_t i = 0; i < P; ++i)
+      fmt::format_to(std::back_inserter(buf), ", \"w/h(xi={:.4g})\"", x[i]);
+    for (std::uint64_t i = 0; i < P; ++i)
+      fmt::format_to(std::back_inserter(buf), ", \"dw/dtau(xi={:.4g})\"", x[i]);
+    fmt::format_to(std::back_inserter(buf), "\nZONE T = \"history\", I = {}, F = POINT\n", rows);
+  }
+  for (std::uint64_t first = 0; first < rows; first += kBlock) {
+    const std::uint64_t n = std::min(kBlock, rows - first);
+    const std::vector<double> t = time.read_rows(first, n), wv = w.read_rows(first, n),
+                              wdv = wd.read_rows(first, n);
+    for (std::uint64_t r = 0; r < n; ++r) {
+      fmt::format_to(std::back_inserter(buf), "{:.{}e}", t[r], digits);
+      for (std::uint64_t i = 0; i < P; ++i)
+        fmt::format_to(std::back_inserter(buf), " {:.{}e}", wv[r * P + i], digits);
+      for (std::uint64_t i = 0; i < P; ++i)
+        fmt::format_to(std::back_inserter(buf), " {:.{}e}", wdv[r * P + i], digits);
+      buf.push_back('\n');
+    }
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+    buf.clear();
+  }
+  return rows;
+}
+
+std::uint64_t export_surface(const io::File& f, std::ostream& out, bool header, int digits) {
+  require(f, {"time", "x", "y", "w"});
+  const io::Dataset time = f.open_dataset("time"), w = f.open_dataset("w");
+  const std::vector<double> x = f.open_dataset("x").read_doubles(),
+                            y = f.open_dataset("y").read_doubles();
+  const std::uint64_t frames = time.dims().at(0), nx = x.size(), ny = y.size();
+  const io::Dims wdims = w.dims();
+  if (wdims.size() != 3 || wdims[1] != ny || wdims[2] != nx || wdims[0] < frames)
+    throw Error(ErrorKind::Input, f.file_name() + ":/w", "expected w of [time, y, x]");
+  fmt::memory_buffer buf;
+  if (header)
+    fmt::format_to(std::back_inserter(buf), "TITLE = \"{}\"\nVARIABLES = \"x\", \"y\", \"w\"\n",
+                   title_of(f, "surface deflection"));
+  const std::uint64_t block =
+      std::max<std::uint64_t>(1, kBlock * 64 / std::max<std::uint64_t>(1, nx * ny));
+  std::uint64_t rows = 0;
+  for (std::uint64_t first = 0; first < frames; first += block) {
+    const std::uint64_t n = std::min(block, frames - first);
+    const std::vector<double> t = time.read_rows(first, n), wv = w.read_rows(first, n);
+    for (std::uint64_t r = 0; r < n; ++r) {
+      if (header)
+        fmt::format_to(
+            std::back_inserter(buf),
+            "ZONE T = \"tau = {:.8g}\", I = {}, J = {}, F = POINT, SOLUTIONTIME = {:.17g}\n", t[r],
+            nx, ny, t[r]);
+      else if (first + r > 0)
+        buf.append(std::string_view("\n\n"));
+      const double* frame = wv.data() + r * nx * ny;
+      for (std::uint64_t j = 0; j < ny; ++j) {
+        if (!header && j > 0) buf.push_back('\n');
+        for (std::uint64_t i = 0; i < nx; ++i)
+          fmt::format_to(std::back_inserter(buf), "{:.{}e} {:.{}e} {:.{}e}\n", x[i], digits, y[j],
+                         digits, frame[j * nx + i], digits);
+      }
+      rows += nx * ny;
+      out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+      buf.clear();
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::string file_kind(const io::File& f) {
+  const std::string kind = f.has_attr("taifun_file_kind") ? f.string_attr("taifun_file_kind") : "";
+  if (kind != "history" && kind != "surface")
+    throw Error(ErrorKind::Input, f.file_name(),
+                kind.empty()
+                    ? std::string("not a TAIFUN history or surface file")
+                    : fmt::format("cannot export a '{}' file (history or surface only)", kind));
+  return kind;
+}
+
+bool tecplot_header(const io::File& f, const ExportOptions& options) {
+  if (options.tecplot_header) return *options.tecplot_header;
+  if (f.exists("input")) {
+    const io::Group in = f.open_group("input");
+    if (in.has_attr("Write tecplot header"))
+      return in.string_attr("Write tecplot header") != ".false.";
+  }
+  return true;
+}
+
+std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOptions& options) {
+  const std::string kind = file_kind(f);
+  const bool header = tecplot_header(f, options);
+  const int digits = std::clamp(options.digits, 1, 17);
+  return kind == "history" ? export_history(f, out, header, digits)
+                           : export_surface(f, out, header, digits);
+}
+
+void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  if (path == "-") {
+    write(std::cout);
+    std::cout.flush();
+    if (!std::cout) throw Error(ErrorKind::Io, "-", "cannot write to stdout");
+    return;
+  }
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  std::error_code ec;
+  if (!p.has_filename() || fs::is_directory(p, ec))
+    throw Error(ErrorKind::Io, path, "output path is a directory");
+  const fs::path tmp =
+      p.parent_path() / fmt::format(".{}.tmp.{}", p.filename().string(), ::getpid());
+  struct Remove {
+    fs::path p;
+    bool armed = true;
+    ~Remove() {
+      std::error_code e;
+      if (armed) fs::remove(p, e);
+    }
+  } guard{tmp};
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) throw Error(ErrorKind::Io, path, "cannot create the temporary output file");
+    write(os);
+    os.flush();
+    if (!os) throw Error(ErrorKind::Io, path, "cannot write (disk full?)");
+  }
+  fs::rename(tmp, p, ec);
+  if (ec)
+    throw Error(ErrorKind::Io, path, "cannot rename the temporary file (" + ec.message() + ")");
+  guard.armed = false;
+}
+
+}  // namespace taifun::surface

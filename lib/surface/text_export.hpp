@@ -1,0 +1,36 @@
+#pragma once
+// Legacy column text (Tecplot / Gnuplot) of a history or a surface file (taifun-export).
+//  history: one row per stored step: tau, w/h at each plot point, d(w/h)/dtau at each plot point;
+//           with a header: TITLE, VARIABLES and one ZONE (I = steps, F = POINT).
+//  surface: per frame an ordered zone of Nx x Ny rows "x y w" (x fastest; xi, eta in [0, 1]);
+//           with a header: TITLE, VARIABLES = "x", "y", "w" and per frame
+//           ZONE T = "tau = ...", I = Nx, J = Ny, F = POINT, SOLUTIONTIME = tau; without it the
+//           frames are separated by two blank lines and the grid rows by one (gnuplot splot).
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "io/hdf5.hpp"
+
+namespace taifun::surface {
+
+struct ExportOptions {
+  // Tecplot header: nullopt = the file's /input attribute "Write tecplot header" (default true).
+  std::optional<bool> tecplot_header;
+  int digits = 10;  // significant digits after the point (scientific notation)
+};
+
+// The kind of a TAIFUN file ("history", "surface"); throws Error(Input) for other files.
+std::string file_kind(const io::File& f);
+// Whether the header is written: the option, else /input "Write tecplot header", else true.
+bool tecplot_header(const io::File& f, const ExportOptions& options);
+// Writes the text of `f` to `out`; returns the number of data rows written.
+std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOptions& options);
+
+// Writes `path` atomically: `write` fills a temporary next to it, which is renamed on success and
+// removed on failure. "-" writes to stdout directly.
+void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+}  // namespace taifun::surface

@@ -1,0 +1,380 @@
+#!/usr/bin/python3
+"""Plots of TAIFUN files (PNG, matplotlib Agg backend; Debian python3 with h5py + matplotlib).
+
+  taifun_plot.py history HISTORY.h5 [--point P] [--analysis FILE] [-o PNG]
+      w/h over tau at plot point P (1-based; default: 'Analyse sol. at point' of the run, else the
+      middle point) with the extrema and the envelope through them: the extrema of the history's
+      /analysis group (or of --analysis FILE) when stored, else detected from slope changes.
+  taifun_plot.py surface SURFACE.h5 [--times T1,T2,...] [-o PNG]
+      snapshots of w/h(xi, eta) at the frames nearest to the given times (default: 4 frames).
+  taifun_plot.py sweep STUDY.h5 [--quantity amplitude|frequency|log_decrement] [-o PNG]
+      LCO amplitude (or another quantity) over the swept parameter, coloured by classification.
+  taifun_plot.py boundary STUDY.h5|CURVE.csv ... [-o PNG]
+      critical lambda over Mach from several study files (schemas/study.json, one per Mach
+      number) or CSV files (columns mach, lambda_crit).
+  taifun_plot.py trajectory HISTORY.h5 [--critical CURVE.csv] [--point P] [-o PNG]
+      like thesis Fig. 5.18: deflection over M (left), lambda_actual and lambda_crit over M (right)
+      from a history with mach[time] and lambda[time].
+
+File layouts: schemas/*.json, docs/surface.md. Exit status 0, 1 for bad input (one line on stderr).
+"""
+import argparse
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+try:
+    import h5py
+except ImportError:  # pragma: no cover
+    h5py = None
+
+PROG = "taifun_plot.py"
+
+
+class PlotError(Exception):
+    pass
+
+
+def text(v):
+    if isinstance(v, (bytes, np.bytes_)):
+        return v.decode()
+    if isinstance(v, np.ndarray) and v.shape == ():
+        return text(v[()])
+    return v if isinstance(v, str) else str(v)
+
+
+def open_h5(path):
+    if h5py is None:
+        raise PlotError("h5py is not installed (Debian: python3-h5py)")
+    try:
+        return h5py.File(path, "r")
+    except OSError as e:
+        raise PlotError(f"{path}: cannot open ({e})")
+
+
+def need(f, name):
+    if name not in f:
+        raise PlotError(f"{f.filename}:/{name}: missing in the file")
+    return f[name]
+
+
+def extrema(t, w):
+    """Local maxima and minima (index arrays) from sign changes of the slope, plateaus skipped."""
+    d = np.diff(w)
+    nz = np.nonzero(d)[0]
+    if len(nz) < 2:
+        return np.array([], int), np.array([], int)
+    s = np.sign(d[nz])
+    change = np.nonzero(s[1:] != s[:-1])[0]
+    idx = nz[change + 1]  # first sample after the turning point
+    maxima = idx[s[change] > 0]
+    minima = idx[s[change] < 0]
+    return maxima, minima
+
+
+def analysis_extrema(f):
+    """Extrema of the oscillation analysis stored in a file (schemas/history.json: group
+    /analysis with extremum_tau, extremum_value, extremum_is_max [extremum]; 'Plot amplitudes').
+    Returns (tau_max, w_max, tau_min, w_min) or None."""
+    for g in (f.get("analysis"), f):
+        if isinstance(g, h5py.Group) and "extremum_tau" in g and "extremum_value" in g:
+            t, v = g["extremum_tau"][:], g["extremum_value"][:]
+            if "extremum_is_max" in g:
+                is_max = g["extremum_is_max"][:].astype(bool)
+            else:
+                is_max = v >= np.median(v)
+            return t[is_max], v[is_max], t[~is_max], v[~is_max]
+    return None
+
+
+def save(fig, out):
+    fig.tight_layout()
+    tmp = os.path.join(os.path.dirname(os.path.abspath(out)), "." + os.path.basename(out) + ".tmp.png")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, out)
+    print(f"{PROG}: wrote {out}", file=sys.stderr)
+
+
+def default_point(f, n):
+    p = None
+    if "input" in f and "Analyse sol. at point" in f["input"].attrs:
+        p = int(f["input"].attrs["Analyse sol. at point"])
+    if p is None or not 1 <= p <= n:
+        p = (n + 1) // 2
+    return p
+
+
+def cmd_history(a):
+    with open_h5(a.file) as f:
+        t = need(f, "time")[:]
+        w = need(f, "w")[:]
+        x = need(f, "x")[:]
+        p = a.point or default_point(f, len(x))
+        if not 1 <= p <= len(x):
+            raise PlotError(f"--point {p}: the file has plot points 1..{len(x)}")
+        wp = w[:, p - 1]
+        title = text(f.attrs.get("title", "TAIFUN history"))
+        found = analysis_extrema(f) if not a.analysis else None
+    if a.analysis:
+        with open_h5(a.analysis) as af:
+            found = analysis_extrema(af)
+        if found is None:
+            raise PlotError(f"{a.analysis}:/analysis/extremum_tau: missing (no extrema stored)")
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(t, wp, lw=0.8, color="0.2", label=f"w/h at xi = {x[p - 1]:.3g}")
+    if found is not None:
+        tmax, vmax, tmin, vmin = found
+        src = "analysis"
+    else:
+        imax, imin = extrema(t, wp)
+        tmax, vmax, tmin, vmin = t[imax], wp[imax], t[imin], wp[imin]
+        src = "detected"
+    ax.plot(tmax, vmax, "v", ms=4, color="tab:red", label=f"maxima ({len(tmax)}, {src})")
+    ax.plot(tmin, vmin, "^", ms=4, color="tab:blue", label=f"minima ({len(tmin)}, {src})")
+    if len(tmax) > 1:
+        ax.plot(tmax, vmax, "--", lw=0.8, color="tab:red", label="envelope")
+    if len(tmin) > 1:
+        ax.plot(tmin, vmin, "--", lw=0.8, color="tab:blue")
+    ax.set_xlabel("tau")
+    ax.set_ylabel("w/h")
+    ax.set_title(f"{title}: {os.path.basename(a.file)}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    save(fig, a.output or "history.png")
+
+
+def cmd_surface(a):
+    with open_h5(a.file) as f:
+        t = need(f, "time")[:]
+        x, y, wds = need(f, "x")[:], need(f, "y")[:], need(f, "w")
+        if len(t) == 0:
+            raise PlotError(f"{a.file}: the surface file has no frames")
+        if a.times:
+            want = [float(s) for s in a.times.split(",")]
+            frames = [int(np.argmin(np.abs(t - v))) for v in want]
+        else:
+            frames = sorted(set(np.linspace(0, len(t) - 1, min(4, len(t))).round().astype(int)))
+        snaps = [wds[k] for k in frames]
+    vmax = max(float(np.abs(s).max()) for s in snaps) or 1.0
+    n = len(frames)
+    cols = min(n, 2)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.6 * rows), squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.axis("off")
+    for ax, k, s in zip(axes.ravel(), frames, snaps):
+        m = ax.pcolormesh(x, y, s, shading="gouraud" if len(x) > 1 and len(y) > 1 else "auto",
+                          cmap="RdBu_r", vmin=-vmax, vmax=vmax)
+        ax.set_title(f"tau = {t[k]:.5g}")
+        ax.set_xlabel("xi = x/a")
+        ax.set_ylabel("eta = y/b")
+        ax.set_aspect("auto")
+        fig.colorbar(m, ax=ax, label="w/h")
+    save(fig, a.output or "surface.png")
+
+
+CLASS_NAMES = ["damped", "sustained", "excited", "undetermined"]  # schemas/study.json flags
+
+
+def read_study(path):
+    """A study file (schemas/study.json): parameter_value[run], classification[run] (int flags
+    0 damped, 1 sustained, 2 excited, 3 undetermined, or strings), log_decrement, amplitude,
+    frequency [run]; attributes parameter, critical_value / critical_lower / critical_upper
+    (adjustment); the Mach number in /derived (or a root attribute mach)."""
+    with open_h5(path) as f:
+        d = {}
+        for k in ("parameter_value", "classification", "log_decrement", "amplitude", "frequency"):
+            if k in f:
+                ds = f[k]
+                v = ds[:]
+                if k == "classification" and v.dtype.kind in "iu":
+                    names = CLASS_NAMES
+                    if "flag_meanings" in ds.attrs:
+                        names = text(ds.attrs["flag_meanings"]).split()
+                        vals = list(ds.attrs.get("flag_values", range(len(names))))
+                        lut = dict(zip((int(x) for x in vals), names))
+                    else:
+                        lut = dict(enumerate(names))
+                    v = np.array([lut.get(int(c), "undetermined") for c in v])
+                elif v.dtype.kind in "SOU":
+                    v = np.array([text(c) for c in v])
+                d[k] = v
+        if "parameter_value" not in d:
+            raise PlotError(f"{path}:/parameter_value: missing (not a study file)")
+        d["parameter"] = text(f.attrs.get("parameter", "parameter"))
+        mach = f.attrs.get("mach")
+        if mach is None and "derived" in f:
+            mach = f["derived"].attrs.get("mach")
+        d["mach"] = None if mach is None else float(mach)
+        for k in ("critical_value", "critical_lower", "critical_upper"):
+            d[k] = float(f.attrs[k]) if k in f.attrs else None
+    return d
+
+
+COLORS = {"damped": "tab:blue", "sustained": "tab:green", "lco": "tab:green",
+          "excited": "tab:red", "diverged": "black", "undetermined": "0.6", "undecided": "0.6"}
+
+
+def cmd_sweep(a):
+    d = read_study(a.file)
+    q = a.quantity
+    if q not in d:
+        raise PlotError(f"{a.file}:/{q}: missing in the study file")
+    pv, yv = d["parameter_value"], d[q]
+    order = np.argsort(pv)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(pv[order], yv[order], "-", lw=0.8, color="0.6")
+    cls = d.get("classification", np.array(["undetermined"] * len(pv)))
+    for c in sorted(set(cls)):
+        sel = cls == c
+        ax.plot(pv[sel], yv[sel], "o", color=COLORS.get(c.lower(), "tab:purple"), label=c)
+    if d["critical_value"] is not None:
+        ax.axvline(d["critical_value"], ls="--", color="k", lw=0.8, label="critical value")
+    ax.set_xlabel(d["parameter"])
+    ax.set_ylabel({"amplitude": "LCO amplitude a/h", "frequency": "frequency (per unit tau)",
+                   "log_decrement": "log. decrement"}.get(q, q))
+    ax.set_title(f"sweep of {d['parameter']}: {os.path.basename(a.file)}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, a.output or "sweep.png")
+
+
+def critical_from_study(d, path):
+    if d["critical_value"] is not None:
+        return d["critical_value"]
+    if d["critical_lower"] is not None and d["critical_upper"] is not None:
+        return 0.5 * (d["critical_lower"] + d["critical_upper"])
+    if "classification" not in d:
+        raise PlotError(f"{path}: no critical_value attribute and no classification")
+    pv, cls = d["parameter_value"], d["classification"]
+    o = np.argsort(pv)
+    pv, cls = pv[o], cls[o]
+    keep = np.array([c.lower() != "undetermined" for c in cls])
+    pv, cls = pv[keep], cls[keep]
+    stable = np.array([c.lower() == "damped" for c in cls])
+    for i in range(len(pv) - 1):
+        if stable[i] and not stable[i + 1]:
+            return 0.5 * (pv[i] + pv[i + 1])
+    raise PlotError(f"{path}: the classification does not change from damped to not damped")
+
+
+def read_curve(path):
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    if not rows:
+        raise PlotError(f"{path}: empty CSV")
+    head = [h.strip().lower() for h in rows[0]]
+    try:
+        im = head.index("mach")
+        il = next(i for i, h in enumerate(head) if h.startswith("lambda"))
+        rows = rows[1:]
+    except (ValueError, StopIteration):
+        im, il = 0, 1
+    try:
+        m = np.array([float(r[im]) for r in rows])
+        lam = np.array([float(r[il]) for r in rows])
+    except (ValueError, IndexError):
+        raise PlotError(f"{path}: expected columns mach, lambda_crit")
+    o = np.argsort(m)
+    return m[o], lam[o]
+
+
+def cmd_boundary(a):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    pts = []
+    for path in a.files:
+        if path.lower().endswith((".csv", ".txt", ".tsv")):
+            m, lam = read_curve(path)
+            ax.plot(m, lam, "-o", ms=3, label=os.path.basename(path))
+        else:
+            d = read_study(path)
+            if d["mach"] is None:
+                raise PlotError(f"{path}:/derived: no mach attribute (study file)")
+            pts.append((d["mach"], critical_from_study(d, path)))
+    if pts:
+        pts.sort()
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "-s", color="k", ms=4, label="studies")
+    ax.set_xlabel("Mach number M")
+    ax.set_ylabel("critical lambda")
+    ax.set_title("stability boundary")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, a.output or "boundary.png")
+
+
+def cmd_trajectory(a):
+    with open_h5(a.file) as f:
+        mach, lam = need(f, "mach")[:], need(f, "lambda")[:]
+        w, x = need(f, "w")[:], need(f, "x")[:]
+        p = a.point or default_point(f, len(x))
+        wp = w[:, p - 1]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    ax1.plot(mach, wp, lw=0.6, color="0.3", label=f"w/h at xi = {x[p - 1]:.3g}")
+    imax, imin = extrema(np.arange(len(wp)), wp)
+    if len(imax) > 1:
+        ax1.plot(mach[imax], wp[imax], ":", color="tab:red", label="maxima")
+    if len(imin) > 1:
+        ax1.plot(mach[imin], wp[imin], ":", color="tab:blue", label="minima")
+    ax1.set_xlabel("Mach number M")
+    ax1.set_ylabel("w/h")
+    ax1.set_title("deflection along the trajectory")
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=8)
+    ax2.plot(mach, lam, "-", color="k", label="lambda_act")
+    if a.critical:
+        m, lc = read_curve(a.critical)
+        ax2.plot(m, lc, "--", color="tab:red", label="lambda_crit*")
+    ax2.set_xlabel("Mach number M")
+    ax2.set_ylabel("lambda")
+    ax2.set_title("dynamic pressure")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8)
+    save(fig, a.output or "trajectory.png")
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    h = sub.add_parser("history", help="w/h over tau with extrema and envelope")
+    h.add_argument("file")
+    h.add_argument("--point", type=int)
+    h.add_argument("--analysis", help="file with /analysis/extremum_tau, extremum_value "
+                   "(default: the history's own /analysis group when present)")
+    s = sub.add_parser("surface", help="snapshots of the surface deflection")
+    s.add_argument("file")
+    s.add_argument("--times", help="comma-separated tau values (nearest frames)")
+    w = sub.add_parser("sweep", help="quantity over the swept parameter of a study")
+    w.add_argument("file")
+    w.add_argument("--quantity", default="amplitude",
+                   choices=["amplitude", "frequency", "log_decrement"])
+    b = sub.add_parser("boundary", help="critical lambda over Mach")
+    b.add_argument("files", nargs="+")
+    t = sub.add_parser("trajectory", help="deflection and lambda over M (thesis Fig. 5.18)")
+    t.add_argument("file")
+    t.add_argument("--critical", help="CSV mach, lambda_crit")
+    t.add_argument("--point", type=int)
+    for p in (h, s, w, b, t):
+        p.add_argument("-o", "--output", help="PNG file (default: <subcommand>.png)")
+    a = ap.parse_args(argv[1:])
+    try:
+        {"history": cmd_history, "surface": cmd_surface, "sweep": cmd_sweep,
+         "boundary": cmd_boundary, "trajectory": cmd_trajectory}[a.cmd](a)
+    except PlotError as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
+        return 1
+    except (OSError, KeyError, ValueError) as e:
+        print(f"{PROG}: {a.cmd}: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

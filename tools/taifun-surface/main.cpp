@@ -1,0 +1,146 @@
+// taifun-surface: the surface grid w(xi, eta, tau)/h of a time history (thesis 4.3, eq. 3.35),
+// written as a CF/netCDF-4 compatible HDF5 file (schemas/surface.json). main only parses options.
+#include <fmt/format.h>
+#include <malloc.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+#include <optional>
+
+#include "core/error.hpp"
+#include "io/hdf5.hpp"
+#include "io/output.hpp"
+#include "surface/surface.hpp"
+#include "taifun/version.hpp"
+
+namespace {
+
+taifun::surface::Window parse_window(const std::string& s) {
+  const auto colon = s.find(':');
+  auto bad = [&]() -> taifun::surface::Window {
+    throw taifun::Error(taifun::ErrorKind::Usage, "--window",
+                        fmt::format("'{}' is not START:END (two numbers)", s));
+  };
+  if (colon == std::string::npos) return bad();
+  try {
+    std::size_t n1 = 0, n2 = 0;
+    const std::string a = s.substr(0, colon), b = s.substr(colon + 1);
+    const double start = std::stod(a, &n1), end = std::stod(b, &n2);
+    if (n1 != a.size() || n2 != b.size()) return bad();
+    if (end < start)
+      throw taifun::Error(taifun::ErrorKind::Usage, "--window",
+                          fmt::format("'{}': END must be >= START", s));
+    return {start, end};
+  } catch (const std::logic_error&) {
+    return bad();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The deflate filter allocates its ~300 KiB state per chunk (one chunk per frame); above
+  // glibc's mmap threshold every allocation is an mmap/munmap pair with page faults, which
+  // doubled the run time (sys 3.2 s of 6.5 s for 10^4 frames of 50 x 50). Keep them on the heap.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  CLI::App app{
+      "taifun-surface: surface grid w/h(xi, eta, tau) of a time history (thesis 4.3, eq. 3.35)"};
+  std::string input, output;
+  std::optional<int> nx, ny, every, deflate;
+  std::optional<double> scale, start;
+  std::vector<std::string> windows;
+  bool all_times = false, version = false, quiet = false;
+  app.add_option("history", input, "history file of taifun-run (HDF5); '-' reads stdin");
+  app.add_option("-o,--output", output, "surface file (HDF5); '-' writes to stdout")->required();
+  app.add_option("--nx", nx, "grid points in x (default: No. of elements in x)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--ny", ny, "grid points in y (default: No. of elements in y)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--scale", scale, "factor on w/h (default: Scaling)");
+  app.add_option("--window", windows,
+                 "time window START:END, repeatable; replaces Start/End surface plot(k)");
+  app.add_flag("--all", all_times, "no time windows: every (selected) step from --start on");
+  app.add_option("--every", every, "write every n-th stored step (default: Surface plot period)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--start", start, "first time written (default: Start surface solution)");
+  app.add_option("--deflate", deflate, "gzip level of w, 0..9 (default 1)")
+      ->check(CLI::Range(0, 9));
+  app.add_flag("-q,--quiet", quiet, "no summary on stderr");
+  app.add_flag("--version", version, "print the version and exit");
+  app.footer(
+      "Grid: N points per direction, xi_i = i/(N-1) (edges included). Defaults come from the "
+      "/input parameters stored in the history. Exit status: 0 ok, 1 input or usage error, 2 I/O "
+      "error, 4 internal error.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+  }
+  if (version) {
+    std::cout << "taifun-surface " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
+    return 0;
+  }
+  try {
+    if (input.empty())
+      throw taifun::Error(taifun::ErrorKind::Usage, "", "no history file given (see --help)");
+    std::vector<taifun::surface::Window> ws;
+    for (const std::string& w : windows) ws.push_back(parse_window(w));
+    if (all_times && !ws.empty())
+      throw taifun::Error(taifun::ErrorKind::Usage, "--all", "cannot be combined with --window");
+
+    taifun::io::File h = taifun::io::open_input(input);
+    taifun::surface::SurfaceSpec spec = taifun::surface::spec_from_history(h);
+    if (nx) spec.nx = *nx;
+    if (ny) spec.ny = *ny;
+    if (scale) spec.scale = *scale;
+    if (every) spec.every = *every;
+    if (start) spec.start_tau = *start;
+    if (deflate) spec.deflate = *deflate;
+    if (!ws.empty()) spec.windows = ws;
+    if (all_times) spec.windows.clear();
+    spec.flush_file = false;  // the output is a temporary until commit
+    spec.validate();
+
+    const taifun::io::Dataset time = h.open_dataset("time"), q = h.open_dataset("q");
+    const taifun::io::Dims qd = q.dims();
+    const std::uint64_t rows = time.dims().at(0);
+    if (qd.size() != 2 || qd[0] < rows || qd[1] != static_cast<std::uint64_t>(spec.modes()))
+      throw taifun::Error(taifun::ErrorKind::Input, h.file_name() + ":/q",
+                          fmt::format("expected [time = {}, mode = {}]", rows, spec.modes()));
+
+    taifun::io::AtomicOutput out(output);
+    taifun::io::write_provenance(out.file(), "taifun-surface", argc, argv,
+                                 "TAIFUN panel surface deflection");
+    out.file().set_string_attr("history_file", input == "-" ? "<stdin>" : input);
+    std::uint64_t frames = 0;
+    {
+      taifun::surface::SurfaceRecorder rec(out.file(), spec);
+      constexpr std::uint64_t kBlock = 4096;
+      for (std::uint64_t first = 0; first < rows; first += kBlock) {
+        const std::uint64_t n = std::min(kBlock, rows - first);
+        const std::vector<double> t = time.read_rows(first, n);
+        if (rec.selector().finished(t.front())) break;
+        const std::vector<double> qv = q.read_rows(first, n);
+        rec.record_block(t, Eigen::Map<const taifun::io::RowMatrix>(
+                                qv.data(), static_cast<Eigen::Index>(n), spec.modes()));
+      }
+      rec.close();
+      frames = rec.frames();
+    }
+    out.commit();
+    if (!quiet)
+      std::cerr << fmt::format("taifun-surface: {} frames of {} x {} points from {} steps -> {}\n",
+                               frames, spec.nx, spec.ny, rows, output);
+    if (frames == 0)
+      std::cerr << "taifun-surface: warning: no time step falls into the selected windows\n";
+    return taifun::kExitOk;
+  } catch (const taifun::Error& e) {
+    std::cerr << "taifun-surface: " << e.what() << "\n";
+    return taifun::exit_code(e.kind());
+  } catch (const std::exception& e) {
+    std::cerr << "taifun-surface: internal error: " << e.what() << "\n";
+    return taifun::kExitInternal;
+  }
+}
