@@ -2,6 +2,8 @@
 // (lib/io/admittance_cache.hpp): round trip, stable keys, rejection of damaged files, the
 // mismatch messages, and cache hits / misses / damaged entries. Interop (h5py, xarray, ncdump,
 // schema) is checked on the real tool output in tests/cli/taifun_admittance.sh.
+#include "io/admittance_file.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -18,7 +20,6 @@
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "io/admittance_cache.hpp"
-#include "io/admittance_file.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
 
@@ -185,7 +186,7 @@ TEST(AdmittanceFile, KeyIsStableAndCoversEveryParameter) {
             "points_per_radian=0.59999999999999998\nmax_points=2000\n");
   // Fixed: a change of this value invalidates every cache (bump the algorithm version instead
   // of changing the canonical text).
-  EXPECT_EQ(io::cache_key(sp, acc), "57e0dbfdb13a9fa5");
+  EXPECT_EQ(io::cache_key(sp, acc), "eb8ec1f75d48aaad");
   // FNV-1a 64 reference vectors.
   EXPECT_EQ(io::fnv1a64_hex(""), "cbf29ce484222325");
   EXPECT_EQ(io::fnv1a64_hex("a"), "af63dc4c8601ec8c");
@@ -265,8 +266,10 @@ TEST(AdmittanceFile, DamagedFilesAreRejectedNamingTheFile) {
   EXPECT_NE(msg.find("key.h5"), std::string::npos) << msg;
   EXPECT_NE(msg.find("cache_key"), std::string::npos) << msg;
   // A parameter changed behind the key's back.
-  msg = read_error(altered("mach.h5", [](io::File& f) { f.set_double_attr("mach", 2.5); }));
+  msg = read_error(altered("acc.h5", [](io::File& f) { f.set_int_attr("min_points", 21); }));
   EXPECT_NE(msg.find("does not match the stored parameters"), std::string::npos) << msg;
+  msg = read_error(altered("mach.h5", [](io::File& f) { f.set_double_attr("mach", 2.5); }));
+  EXPECT_NE(msg.find("mach.h5: s_max = 2 does not equal M/(M-1)"), std::string::npos) << msg;
   // nsteps changed consistently with the key: the dimensions no longer fit.
   msg = read_error(altered("steps.h5", [](io::File& f) {
     AdmittanceSpec s = small_2d();
@@ -274,8 +277,7 @@ TEST(AdmittanceFile, DamagedFilesAreRejectedNamingTheFile) {
     f.set_int_attr("nsteps", 45);
     f.set_string_attr("cache_key", io::cache_key(s, {}));
   }));
-  EXPECT_NE(msg.find("steps.h5: dataset 's' has dimensions [41], expected [46]"),
-            std::string::npos)
+  EXPECT_NE(msg.find("steps.h5: dataset 's' has dimensions [41], expected [46]"), std::string::npos)
       << msg;
   // Wrong kind and schema version.
   msg = read_error(
@@ -343,8 +345,9 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
   const AccuracyOptions acc;
   const io::CacheOptions co;
   const std::string path = io::cache_path(sp, acc, co);
-  EXPECT_EQ(path, (tmp.dir / "cache" / "sub" / ("admittance-" + io::cache_key(sp, acc) + ".h5"))
-                      .string());
+  EXPECT_EQ(
+      path,
+      (tmp.dir / "cache" / "sub" / ("admittance-" + io::cache_key(sp, acc) + ".h5")).string());
 
   std::string origin;
   const AdmittanceTable first = io::load_or_compute(sp, acc, co, &origin);

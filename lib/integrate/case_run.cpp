@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "io/admittance_file.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
 #include "io/output.hpp"
@@ -70,6 +71,29 @@ struct MaybeLock {
 
 }  // namespace
 
+std::shared_ptr<const aero::AdmittanceTable> admittance_for(
+    const input::Case& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
+    const io::CacheOptions& cache, Log& log, bool verbose) {
+  const aero::AdmittanceSpec want = admittance_spec(c);
+  if (given) {
+    const std::string diff = io::describe_mismatch(want, given->spec);
+    if (!diff.empty())
+      throw Error(ErrorKind::Input, "--admittance", "the table does not match the case: " + diff);
+    return given;
+  }
+  std::string origin;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto table = std::make_shared<const aero::AdmittanceTable>(
+      io::load_or_compute(want, aero::AccuracyOptions{}, cache, &origin));
+  if (verbose)
+    log.info(fmt::format("admittance table: M = {}, {}x{} modes, ds = {:.6g}, {} steps, s_max = "
+                         "{:.4g} ({}, {:.2f} s)",
+                         want.mach, want.nx, want.ny, table->spec.ds, table->n_steps(),
+                         table->s_max, origin,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+  return table;
+}
+
 analysis::Options analysis_options(const input::Case& c) {
   const input::AnalysisOptions& a = c.analysis;
   analysis::Options o;
@@ -91,7 +115,12 @@ analysis::Options analysis_options(const input::Case& c) {
 CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
                        const std::string& raw_input, Log& log, const CaseRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  Simulation sim = assemble(c);
+  AeroResources res;
+  if (c.aero == input::AeroModelKind::Potential) {
+    MaybeLock lock(options.hdf5_lock);  // the cache reads and writes HDF5
+    res.table = admittance_for(c, options.admittance, options.cache, log, options.verbose);
+  }
+  Simulation sim = assemble(c, res);
   sim.options.divergence_bound = options.divergence_bound;
   for (const input::NamedValue& v : c.derived_values())
     log.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));

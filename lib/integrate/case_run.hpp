@@ -5,7 +5,9 @@
 #include <mutex>
 #include <string>
 
+#include "aero/potential/admittance.hpp"
 #include "analysis/analysis.hpp"
+#include "io/admittance_cache.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
@@ -21,6 +23,9 @@ struct CaseRunOptions {
   std::string tool = "taifun-run";
   int argc = 0;                    // command line, for the provenance attributes
   const char* const* argv = nullptr;
+  // Potential flow: a given admittance table (--admittance), else the cache (or computed).
+  std::shared_ptr<const aero::AdmittanceTable> admittance;
+  io::CacheOptions cache;
   bool verbose = true;             // model/flow lines in the log (off inside studies)
   // The HDF5 library of Debian is not thread-safe: concurrent runs of a study share this lock
   // around every HDF5 call (nullptr: no other thread touches HDF5).
@@ -39,6 +44,12 @@ struct CaseRunResult {
 
 // The analysis options of a case (Solution analysis section).
 analysis::Options analysis_options(const input::Case& c);
+
+// The admittance table of a potential-flow case: `given` when it matches the case (else
+// Error(Input) naming the difference), otherwise from the cache or computed.
+std::shared_ptr<const aero::AdmittanceTable> admittance_for(
+    const input::Case& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
+    const io::CacheOptions& cache, Log& log, bool verbose);
 
 // The output path a case writes to when no -o is given.
 std::string default_output_path(const input::Case& c);

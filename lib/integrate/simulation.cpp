@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
+#include "aero/potential_flow.hpp"
 #include "core/error.hpp"
 #include "stability/linear.hpp"
 
@@ -24,7 +27,20 @@ structure::PlateSpec plate_spec(const input::Case& c) {
   return s;
 }
 
-Simulation assemble(const input::Case& c) {
+aero::AdmittanceSpec admittance_spec(const input::Case& c) {
+  aero::AdmittanceSpec s;
+  s.mach = c.mach;
+  s.aspect_ratio = c.aspect_ratio;
+  s.edges = c.bc == input::EdgeCondition::Pinned ? aero::EdgeKind::Pinned : aero::EdgeKind::Clamped;
+  s.nx = c.modes_x;
+  s.ny = c.modes_y;
+  s.ds = c.admittance.set_ds ? c.admittance.ds
+                             : aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu});
+  s.nsteps = c.admittance.set_nsteps ? c.admittance.nsteps : 0;
+  return s;
+}
+
+Simulation assemble(const input::Case& c, const AeroResources& resources) {
   Simulation sim;
   sim.config = c;
   sim.plate = std::make_unique<structure::PlateModel>(plate_spec(c));
@@ -37,10 +53,32 @@ Simulation assemble(const input::Case& c) {
     case input::AeroModelKind::Piston:
       sim.aero = aero::make_piston(p);
       break;
-    case input::AeroModelKind::Potential:
-      throw Error(ErrorKind::Input, "Aerodynamic model",
-                  "'potential' (full linearized potential flow) is not available in this "
-                  "version yet; use 'piston' or 'none'");
+    case input::AeroModelKind::Potential: {
+      if (!resources.table)
+        throw Error(ErrorKind::Internal, "assemble", "potential flow without an admittance table");
+      aero::PotentialFlowOptions po;
+      po.dtau = c.dtau;
+      po.interpolation = c.admittance.interpolation == input::Interpolation::Linear
+                             ? aero::KernelInterpolation::Linear
+                             : aero::KernelInterpolation::Lagrange;
+      po.interpolation_nodes = c.admittance.interpolation_degree;
+      sim.aero = aero::make_potential(resources.table, po);
+      const aero::AdmittanceTable& t = *resources.table;
+      const double ds = aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu});
+      if (t.n_steps() * t.spec.ds < t.s_max * (1 - 1e-12))
+        sim.warnings.push_back(fmt::format(
+            "Number of time steps: the admittance table ends at s = {:.4g} before the memory "
+            "length s_max = {:.4g}: the memory is truncated",
+            t.n_steps() * t.spec.ds, t.s_max));
+      if (std::abs(t.spec.ds - ds) > 1e-12 * ds)
+        sim.warnings.push_back(fmt::format(
+            "Delta s: the admittance table has ds = {:.6g}, the run ds = dtau sqrt(lambda/mu) = "
+            "{:.6g}: kernels are interpolated ({})",
+            t.spec.ds, ds, po.interpolation == aero::KernelInterpolation::Linear
+                               ? std::string("linear")
+                               : fmt::format("Lagrange, {} nodes", po.interpolation_nodes)));
+      break;
+    }
   }
   sim.flow = {c.mach, c.lambda, c.mu};
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aero/aero_model.hpp"
+#include "aero/potential/admittance.hpp"
 #include "input/case.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "structure/plate.hpp"
@@ -29,8 +30,19 @@ struct Simulation {
 // The structural description of a case (edge conditions, modes, loads, membrane model).
 structure::PlateSpec plate_spec(const input::Case& c);
 
-// Builds the models. Throws Error(Input) for combinations that cannot run.
-Simulation assemble(const input::Case& c);
+// What a potential-flow run needs from outside (the admittance table, from a file or the cache).
+struct AeroResources {
+  std::shared_ptr<const aero::AdmittanceTable> table;
+};
+
+// The admittance table a potential-flow case asks for: its Mach number, aspect ratio, edges,
+// modes, and ds = Delta s (Set delta s) or the run's own ds = dtau sqrt(lambda/mu) (eq. 4.1),
+// length Number of time steps (Set nr. of time steps) or up to s_max.
+aero::AdmittanceSpec admittance_spec(const input::Case& c);
+
+// Builds the models. Throws Error(Input) for combinations that cannot run; 'potential' needs
+// resources.table (Error(Internal) otherwise).
+Simulation assemble(const input::Case& c, const AeroResources& resources = {});
 
 // Largest |s| dtau over the eigenvalues s of the linearized system (structure plus the
 // instantaneous aerodynamic operators) and the Adams–Bashforth bound it must stay below.

@@ -74,9 +74,8 @@ bool store(const std::string& path, const aero::AdmittanceTable& t,
   const fs::path target(path);
   // AtomicOutput's temporary is named after the pid only: a per-call intermediate name keeps
   // two threads of one process apart; both renames are atomic.
-  const fs::path part =
-      target.parent_path() /
-      fmt::format(".{}.{}.{}", target.filename().string(), ::getpid(), counter.fetch_add(1));
+  const fs::path part = target.parent_path() / fmt::format(".{}.{}.{}", target.filename().string(),
+                                                           ::getpid(), counter.fetch_add(1));
   try {
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
@@ -103,8 +102,7 @@ bool store(const std::string& path, const aero::AdmittanceTable& t,
   } catch (const std::exception& e) {
     std::error_code ec;
     fs::remove(part, ec);
-    warn(o, fmt::format("admittance cache: {}; the table is used without being cached",
-                        e.what()));
+    warn(o, fmt::format("admittance cache: {}; the table is used without being cached", e.what()));
     return false;
   }
 }

@@ -22,7 +22,7 @@ namespace taifun::io {
 
 struct CacheOptions {
   bool enabled = true;
-  std::string dir;  // empty: ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/taifun}
+  std::string dir;     // empty: ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/taifun}
   Log* log = nullptr;  // warnings go here; nullptr: stderr ("<program>: warning: ...")
 };
 

@@ -105,8 +105,8 @@ void write_admittance(const Group& root, const aero::AdmittanceTable& t,
   root.set_double_attr("points_per_radian", acc.points_per_radian);
   root.set_int_attr("max_points", acc.max_points);
 
-  Dataset s = root.write_vector("s", std::span<const double>(t.s), "1",
-                                "aerodynamic time s = U t / a");
+  Dataset s =
+      root.write_vector("s", std::span<const double>(t.s), "1", "aerodynamic time s = U t / a");
   s.make_scale("s");
   std::vector<std::int64_t> idx(static_cast<std::size_t>(n)), mm(idx.size()), nm(idx.size());
   for (int k = 0; k < n; ++k) {
@@ -168,9 +168,9 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   if (version != kAdmittanceSchemaVersion)
     bad(f, fmt::format("admittance schema version {} is not supported (this build reads {})",
                        version, kAdmittanceSchemaVersion));
-  for (const char* a : {"algorithm_version", "cache_key", "mach", "aspect_ratio", "edges", "nx",
-                        "ny", "ds", "nsteps", "s_max", "min_points", "points_per_radian",
-                        "max_points"})
+  for (const char* a :
+       {"algorithm_version", "cache_key", "mach", "aspect_ratio", "edges", "nx", "ny", "ds",
+        "nsteps", "s_max", "min_points", "points_per_radian", "max_points"})
     need_attr(a);
 
   aero::AdmittanceTable t;
@@ -278,8 +278,8 @@ std::string describe_mismatch(const aero::AdmittanceSpec& wanted,
                               const aero::AdmittanceSpec& table) {
   std::vector<std::string> diffs;
   if (!same_rel(wanted.mach, table.mach, 1e-12))
-    diffs.push_back(fmt::format("Mach number {} in the table, {} in the case", table.mach,
-                                wanted.mach));
+    diffs.push_back(
+        fmt::format("Mach number {} in the table, {} in the case", table.mach, wanted.mach));
   if (!same_rel(wanted.aspect_ratio, table.aspect_ratio, 1e-12))
     diffs.push_back(fmt::format("aspect ratio a/b {} in the table, {} in the case",
                                 table.aspect_ratio, wanted.aspect_ratio));

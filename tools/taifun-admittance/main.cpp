@@ -1,10 +1,10 @@
 // taifun-admittance: compute the potential-flow admittance table (S, D and the memory kernels
 // H(s), I(s), thesis eq. 3.36-3.41) of one panel and write it (HDF5, schemas/admittance.json)
 // or store it in the admittance cache. main only parses options and wires library stages.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -91,8 +91,7 @@ std::pair<int, int> parse_modes(const std::string& text) {
   };
   const auto x = text.find_first_of("xX");
   auto integer = [&](const std::string& s) {
-    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos)
-      bad();
+    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) bad();
     return std::stoi(s);
   };
   if (x == std::string::npos) return {integer(text), 1};
@@ -156,7 +155,8 @@ int main(int argc, char** argv) {
   app.add_option("--mach", mach, "Mach number M > 1");
   app.add_option("--aspect-ratio", aspect, "a/b (0: the 2-D panel)");
   app.add_option("--modes", modes_text, "modes NX or NXxNY (streamwise x spanwise), e.g. 12x1");
-  app.add_option("--bc", bc_text, "edges: pinned | clamped (default: the input file, else clamped)");
+  app.add_option("--bc", bc_text,
+                 "edges: pinned | clamped (default: the input file, else clamped)");
   app.add_option("--ds", ds,
                  "step of s = U t / a (default: the input file's Delta s with Set delta s, else "
                  "Delta tau sqrt(Lambda / Density ratio), eq. 4.1; without a file 0.01)");
@@ -206,8 +206,7 @@ int main(int argc, char** argv) {
 
     if (!case_file.empty()) {
       const std::string raw = read_text(case_file);
-      const taifun::input::ParameterSet params =
-          taifun::input::ParameterSet::parse(raw, case_file);
+      const taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
       for (const auto& d : params.diagnostics()) log.warning(d.to_string());
       const taifun::input::Case c = build_case_located(params, case_file);
       for (const auto& d : c.diagnostics) log.warning(d.to_string());
@@ -217,7 +216,7 @@ int main(int argc, char** argv) {
       p_nx.assign(c.modes_x, at("Number of modes"));
       p_ny.assign(c.modes_y, at("Spanwise modes"));
       p_edges.assign(c.bc == taifun::input::EdgeCondition::Pinned ? taifun::aero::EdgeKind::Pinned
-                                                                 : taifun::aero::EdgeKind::Clamped,
+                                                                  : taifun::aero::EdgeKind::Clamped,
                      at("Boundary constraints"));
       if (c.admittance.set_ds) {
         p_ds.assign(c.admittance.ds, at("Delta s"));
@@ -276,22 +275,25 @@ int main(int argc, char** argv) {
     const double smax = taifun::aero::admittance_memory_length(p_mach.value);
     check(p_steps.value >= 0, p_steps.where, fmt::format("must be >= 0 (got {})", p_steps.value));
     check(p_steps.value == 0 || p_steps.value * p_ds.value >= smax * (1.0 - 1e-12), p_steps.where,
-          fmt::format("{} steps of ds = {} reach s = {}, short of s_max = M/(M-1) = {} (the memory "
-                      "would be truncated; 0 = up to s_max)",
-                      p_steps.value, p_ds.value, p_steps.value * p_ds.value, smax));
-    const double rows = p_steps.value > 0 ? p_steps.value : std::ceil(smax / p_ds.value);
+          fmt::format(
+              "{} steps of ds = {} reach s = {:.6g}, short of s_max = M/(M-1) = {:.6g} (the memory "
+              "would be truncated; 0 = up to s_max)",
+              p_steps.value, p_ds.value, p_steps.value * p_ds.value, smax));
+    const double rows =
+        p_steps.value > 0 ? p_steps.value : std::ceil(smax / p_ds.value * (1.0 - 1e-14));
     check(rows <= 2e7, p_ds.where,
-          fmt::format("ds = {} needs {:.0f} steps up to s_max = {} (limit 2e7)", p_ds.value, rows,
-                      smax));
+          fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit 2e7)", p_ds.value,
+                      rows, smax));
 
     taifun::aero::AccuracyOptions acc;
     if (min_points) acc.min_points = *min_points;
     if (ppr) acc.points_per_radian = *ppr;
     if (max_points) acc.max_points = *max_points;
     if (threads) acc.threads = *threads;
-    check(acc.min_points >= 1, "--min-points", fmt::format("must be >= 1 (got {})", acc.min_points));
-    check(std::isfinite(acc.points_per_radian) && acc.points_per_radian >= 0,
-          "--points-per-radian", fmt::format("must be >= 0 (got {})", acc.points_per_radian));
+    check(acc.min_points >= 1, "--min-points",
+          fmt::format("must be >= 1 (got {})", acc.min_points));
+    check(std::isfinite(acc.points_per_radian) && acc.points_per_radian >= 0, "--points-per-radian",
+          fmt::format("must be >= 0 (got {})", acc.points_per_radian));
     check(acc.max_points >= acc.min_points, "--max-points",
           fmt::format("must be >= --min-points ({}) (got {})", acc.min_points, acc.max_points));
     check(acc.threads >= 0, "--threads", fmt::format("must be >= 0 (got {})", acc.threads));
@@ -308,15 +310,19 @@ int main(int argc, char** argv) {
     if (print_key) std::cout << key << std::endl;
     if (output.empty() && !use_cache) return taifun::kExitOk;
 
-    const std::string what =
-        fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})",
-                    spec.nx, spec.ny, taifun::io::edges_name(spec.edges), spec.mach,
-                    spec.aspect_ratio, spec.ds, static_cast<long>(rows), smax);
+    const auto describe = [&](long n) {
+      return fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})",
+                         spec.nx, spec.ny, taifun::io::edges_name(spec.edges), spec.mach,
+                         spec.aspect_ratio, spec.ds, n, smax);
+    };
     const auto t0 = std::chrono::steady_clock::now();
     taifun::aero::AdmittanceTable table;
     std::string origin = "computed";
     {
-      Ticker ticker("taifun-admittance: " + what, !quiet);
+      Ticker ticker(
+          fmt::format("taifun-admittance: computing {}x{} {}, M = {}, {} steps", spec.nx, spec.ny,
+                      taifun::io::edges_name(spec.edges), spec.mach, static_cast<long>(rows)),
+          !quiet);
       if (use_cache) {
         taifun::io::CacheOptions co;
         co.dir = cache_dir;
@@ -328,6 +334,7 @@ int main(int argc, char** argv) {
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string what = describe(table.spec.nsteps);
     if (use_cache) {
       taifun::io::CacheOptions co;
       co.dir = cache_dir;

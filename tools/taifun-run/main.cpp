@@ -15,6 +15,8 @@
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/case_run.hpp"
+#include "io/admittance_file.hpp"
+#include "io/output.hpp"
 #include "study/driver.hpp"
 #include "taifun/version.hpp"
 
@@ -86,6 +88,13 @@ int main(int argc, char** argv) {
   app.add_option("--divergence-bound", opt.divergence_bound,
                  "stop as diverged when the bound of |w/h| exceeds this")
       ->check(CLI::PositiveNumber);
+  std::string admittance;
+  bool no_cache = false;
+  app.add_option("--admittance", admittance,
+                 "admittance table (HDF5 from taifun-admittance) for potential flow; '-' = stdin");
+  app.add_flag("--no-cache", no_cache, "do not read or store admittance tables in the cache");
+  app.add_option("--cache-dir", opt.cache.dir,
+                 "admittance cache (default ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})");
   app.add_flag("--json", json, "print a one-object JSON summary on stdout (critical value, analysis)");
   app.add_option("--threads", dopt.threads, "parallel runs of a study (default: all cores)")
       ->check(CLI::NonNegativeNumber);
@@ -130,6 +139,13 @@ int main(int argc, char** argv) {
     note_studies(c, log);
     opt.argc = argc;
     opt.argv = argv;
+    opt.cache.enabled = !no_cache;
+    opt.cache.log = &log;
+    if (!admittance.empty()) {
+      taifun::io::File f = taifun::io::open_input(admittance);
+      opt.admittance = std::make_shared<const taifun::aero::AdmittanceTable>(
+          taifun::io::read_admittance(f));
+    }
     if (json && output == "-")
       throw taifun::Error(taifun::ErrorKind::Usage, "--json",
                           "stdout carries the HDF5 output with -o -; choose one");
