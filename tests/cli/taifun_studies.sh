@@ -76,4 +76,9 @@ h5check "search bracket recorded" search.h5 "f.attrs['critical_upper'] - f.attrs
 "$RUN" p2d.inp --set "Automatic adjustment = .true." --set "Lower range value = 600" --set "Upper range value = 650" --set "Expand upper range by = 0" -o nochange.h5 2>err.txt
 expect_rc "search without the change in range" 5 $?
 expect_grep "no-change reported" "does not contain the change" err.txt
+# Time resolution index (eq. 5.1) over halved time steps: critical value and LCO amplitude.
+sed 's/^Keep interim solutions = .true./Keep interim solutions = .false./' p2d.inp > tri.inp
+$PY "$SRC/scripts/tri.py" tri.inp --dtau 0.0004 --levels 3 --set "Lower range value = 600" --set "Upper range value = 700" --set "Range precision = 0.5" --taifun-run "$RUN" --json > tri.json 2>err.txt
+expect_rc "scripts/tri.py" 0 $?
+if $PY -c "import json,sys; j=json.load(open('tri.json')); assert len(j['critical'])==3 and len(j['tri_critical'])==2 and all(t>=0 for t in j['tri_critical']) and all(abs(c-687.3)<1 for c in j['critical']) and len(j['tri_amplitude'])==2 and j['amplitude'][0]>0.1" 2>py.err; then pass "TRI table"; else fail "TRI table: $(cat tri.json) $(tail -1 py.err)"; fi
 finish
