@@ -14,8 +14,12 @@
 namespace taifun::study {
 
 bool Evaluation::stable() const {
-  return status != integrate::Status::Diverged &&
-         classification == analysis::Classification::Damped;
+  if (status == integrate::Status::Diverged) return false;
+  // A run the analysis could not classify but whose global decrement is measured sits at the
+  // boundary within the analysis tolerance: its sign decides the side.
+  if (classification == analysis::Classification::Undetermined && std::isfinite(log_decrement))
+    return log_decrement > 0;
+  return classification == analysis::Classification::Damped;
 }
 
 std::string to_string(SearchStatus s) {
@@ -167,7 +171,8 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
   };
   auto undetermined = [&](const Evaluation& e) {
     return e.status != integrate::Status::Diverged &&
-           e.classification == analysis::Classification::Undetermined;
+           e.classification == analysis::Classification::Undetermined &&
+           !std::isfinite(e.log_decrement);
   };
   auto finish = [&](SearchStatus s, std::string msg) {
     res.status = s;

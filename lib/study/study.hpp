@@ -27,7 +27,8 @@ struct Evaluation {
   double wall_seconds = 0;
   std::string history;  // interim history file ("" when not kept)
   std::string reason;
-  // Damped: below the boundary. Excited, sustained and diverged: at or above it.
+  // Damped: below the boundary. Excited, sustained and diverged: at or above it. An
+  // undetermined run with a measured global decrement counts by the sign of the decrement.
   bool stable() const;
 };
 
