@@ -66,6 +66,14 @@ expect_rc "table at another ds" 0 $?
 expect_grep "interpolation announced" "kernels are interpolated" err.txt
 h5check "interpolated kernels give the same motion class" g.h5 "f['analysis'].attrs['classification'] in (b'excited', b'sustained')"
 
+# The appendix D example with the analysis switched on (and a stable time step, an initial
+# excitation and a long enough Max tau) runs its critical-value search to completion.
+"$RUN" "$SRC/examples/appendix-d.inp" --set "Analyse solution = .true." --set "Max tau = 60" \
+  --set "Delta tau = 0.00025" --set "Initial velocity (1) = 0.01" --set "Plot surface solution = .false." \
+  --set "Keep interim solutions = .false." --json -o appd.h5 > appd.json 2>appd.err
+expect_rc "appendix D search with potential flow" 0 $?
+expect_grep "appendix D critical value reported" '"critical": \{"parameter": "Lambda", "value": [0-9.]+, .*"status": "converged"' appd.json
+
 # Every file kind opens in h5py, xarray (netcdf4 and h5netcdf) and ncdump.
 "$AN" a.h5 -o an.h5 -q
 "$RUN" pot.inp --set "Iteration status = .true." --set "Iteration increment = 10" --set "Iteration limit = 40" --set "Keep interim solutions = .false." -q -o study.h5
