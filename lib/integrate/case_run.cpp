@@ -158,6 +158,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     writer.emplace(f, layout);
     io::write_case_metadata(f, parameters, c, raw_input);
     write_model(f, sim);
+    if (c.plot_admittance && res.table)  // "Plot adm. fcn.": the table used, in /admittance
+      io::write_admittance(f.require_group("admittance"), *res.table, aero::AccuracyOptions{});
     io::write_run_status(f, "running", "", 0, 0.0);
   } else if (options.verbose) {
     log.info("Plot solution = .false.: no time history is written");

@@ -39,7 +39,8 @@ void note_studies(const taifun::input::Case& c, taifun::Log& log) {
                               what));
   };
   later(c.trajectory.enabled, "Compute trajectory (time-variable flow)");
-  later(c.plot_admittance, "Plot adm. fcn. (admittance table of potential flow)");
+  if (c.plot_admittance && c.aero != taifun::input::AeroModelKind::Potential)
+    log.warning("Plot adm. fcn.: there is no admittance table without 'potential' aerodynamics");
   if (c.plot_amplitudes && !c.analysis.enabled)
     log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");
 }
