@@ -293,7 +293,7 @@ TEST(InputCase, OverrideAndStudyReachTheCase) {
 }
 
 TEST(InputCase, AppendixDExampleBuilds) {
-  const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/../shared/examples/appendix-d.inp";
+  const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/examples/appendix-d.inp";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << path;
   const Case c = build_case(ParameterSet::parse_file(path));
   EXPECT_DOUBLE_EQ(c.mach, 1.35);

@@ -98,7 +98,7 @@ TEST(InputRegistry, StudyParameters) {
 // Every "Identifier = value" line of the appendix-D example names a registry entry, and every
 // registry entry except the extensions appears in the example.
 TEST(InputRegistry, MatchesAppendixD) {
-  const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/../shared/examples/appendix-d.inp";
+  const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/examples/appendix-d.inp";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << path;
   std::ifstream in(path);
   const std::regex assignment(R"(^\s*([A-Za-z0-9][^=:]*?)\s*[=:]\s*\S)");

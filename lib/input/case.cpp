@@ -367,4 +367,23 @@ Case build_case(const ParameterSet& p) {
   return c;
 }
 
+Case build_case_located(const ParameterSet& p, const std::string& file) {
+  try {
+    return build_case(p);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Input) throw;
+    const std::string what = e.what();
+    const auto colon = what.find(": ");
+    const Entry* entry = colon == std::string::npos ? nullptr : p.find(what.substr(0, colon));
+    std::string where = file;
+    if (entry && entry->source == Source::File && entry->line > 0)
+      where = fmt::format("{}:{}", entry->file, entry->line);
+    else if (entry && entry->source == Source::Override)
+      where = "--set";
+    else if (entry && entry->source == Source::Default)
+      where = file + " (default value)";
+    throw Error(ErrorKind::Input, where, what);
+  }
+}
+
 }  // namespace taifun::input

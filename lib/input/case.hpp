@@ -171,6 +171,10 @@ struct Case {
 // Validates and converts. Throws Error(ErrorKind::Input, identifier, rule) on a violation.
 Case build_case(const ParameterSet& parameters);
 
+// As build_case, but the error also names where the offending value came from:
+// "<file>:<line>: <identifier>: <rule>", "--set: ...", or "<file> (default value): ...".
+Case build_case_located(const ParameterSet& parameters, const std::string& file);
+
 std::string_view to_string(EdgeCondition bc);    // "pinned", "clamped"
 std::string_view to_string(AeroModelKind aero);  // "none", "piston", "potential"
 std::string_view to_string(Interpolation kind);  // "linear", "polynomic"

@@ -34,6 +34,8 @@ expect_grep "first run computes the table" "admittance table: .*\(computed" firs
 "$RUN" pot.inp -o b.h5 2>second.txt
 expect_grep "second run reads the cache" "admittance table: .*\(cache" second.txt
 if [[ $(ls cache/admittance-*.h5 | wc -l) -eq 1 ]]; then pass "one cache entry"; else fail "cache entries: $(ls cache)"; fi
+key=$("$ADM" pot.inp --print-key -q)
+if [[ -f "cache/admittance-$key.h5" ]]; then pass "taifun-admittance and taifun-run agree on the cache key"; else fail "key $key not in $(ls cache)"; fi
 h5check "transonic dip: lambda = 30 at M = 1.2 is above the boundary" a.h5 "f['analysis'].attrs['classification'] in (b'excited', b'sustained')"
 "$RUN" pot.inp --set "Lambda = 12" -q --no-cache -o c.h5
 h5check "lambda = 12 at M = 1.2 is below the boundary" c.h5 "f['analysis'].attrs['classification'] == b'damped'"

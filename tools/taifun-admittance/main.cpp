@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "aero/potential/admittance.hpp"
+#include "aero/potential_flow.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
@@ -51,25 +52,6 @@ std::string located(const taifun::input::ParameterSet& p, const std::string& fil
   return fmt::format("{}: {}", file, identifier);
 }
 
-// build_case errors name the identifier; prefix the file and the line it was set on.
-taifun::input::Case build_case_located(const taifun::input::ParameterSet& p,
-                                       const std::string& file) {
-  try {
-    return taifun::input::build_case(p);
-  } catch (const Error& e) {
-    if (e.kind() != ErrorKind::Input) throw;
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    const taifun::input::Entry* entry =
-        colon == std::string::npos ? nullptr : p.find(what.substr(0, colon));
-    std::string where = file;
-    if (entry && entry->source == taifun::input::Source::File && entry->line > 0)
-      where = fmt::format("{}:{}", entry->file, entry->line);
-    else if (entry && entry->source == taifun::input::Source::Default)
-      where = file + " (default value)";
-    throw Error(ErrorKind::Input, where, what);
-  }
-}
 
 template <class T>
 struct Param {
@@ -208,7 +190,7 @@ int main(int argc, char** argv) {
       const std::string raw = read_text(case_file);
       const taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
       for (const auto& d : params.diagnostics()) log.warning(d.to_string());
-      const taifun::input::Case c = build_case_located(params, case_file);
+      const taifun::input::Case c = taifun::input::build_case_located(params, case_file);
       for (const auto& d : c.diagnostics) log.warning(d.to_string());
       auto at = [&](const char* id) { return located(params, case_file, id); };
       p_mach.assign(c.mach, at("Mach number"));
@@ -222,7 +204,8 @@ int main(int argc, char** argv) {
         p_ds.assign(c.admittance.ds, at("Delta s"));
       } else {
         // Thesis eq. (4.1): the run's step in s is ds = dtau sqrt(lambda / mu).
-        const double natural = c.mu > 0 ? c.dtau * std::sqrt(c.lambda / c.mu) : 0.0;
+        const double natural =
+            c.mu > 0 ? taifun::aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu}) : 0.0;
         p_ds.assign(natural,
                     fmt::format("{}: Delta s (Set delta s = .false.: natural ds = Delta tau "
                                 "sqrt(Lambda / Density ratio) = {} sqrt({} / {}), eq. 4.1)",

@@ -45,27 +45,6 @@ void note_studies(const taifun::input::Case& c, taifun::Log& log) {
     log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");
 }
 
-// Validation errors name the identifier; prefix the file and the line it was set on.
-taifun::input::Case build_case_located(const taifun::input::ParameterSet& params,
-                                       const std::string& file) {
-  try {
-    return taifun::input::build_case(params);
-  } catch (const taifun::Error& e) {
-    if (e.kind() != taifun::ErrorKind::Input) throw;
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    const taifun::input::Entry* entry =
-        colon == std::string::npos ? nullptr : params.find(what.substr(0, colon));
-    std::string where = file;
-    if (entry && entry->source == taifun::input::Source::File && entry->line > 0)
-      where = fmt::format("{}:{}", entry->file, entry->line);
-    else if (entry && entry->source == taifun::input::Source::Override)
-      where = "--set";
-    else if (entry && entry->source == taifun::input::Source::Default)
-      where = file + " (default value)";
-    throw taifun::Error(taifun::ErrorKind::Input, where, what);
-  }
-}
 
 }  // namespace
 
@@ -125,7 +104,7 @@ int main(int argc, char** argv) {
     const std::string raw = read_text(case_file);
     taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
     for (const std::string& s : sets) params.apply_override(s);
-    const taifun::input::Case c = build_case_located(params, case_file);
+    const taifun::input::Case c = taifun::input::build_case_located(params, case_file);
     log.set_stderr(!quiet && c.output_to_shell);
     opt.output = output;
     if (c.output_to_file && output != "-") {
