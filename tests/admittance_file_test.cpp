@@ -22,6 +22,7 @@
 #include "io/admittance_cache.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
+#include "test_util.hpp"
 
 namespace {
 
@@ -32,21 +33,7 @@ using aero::AdmittanceSpec;
 using aero::AdmittanceTable;
 using aero::EdgeKind;
 
-struct TempDir {
-  fs::path dir;
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir = fs::temp_directory_path() / ("taifun_adm_" + std::string(info->test_suite_name()) + "_" +
-                                       info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator/(const std::string& name) const { return (dir / name).string(); }
-};
+using taifun::test::TempDir;
 
 // Sets an environment variable for the scope of a test and restores it.
 struct EnvVar {

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/hdf5.hpp"
+#include "test_util.hpp"
 
 namespace {
 
@@ -20,21 +21,7 @@ using taifun::ErrorKind;
 using namespace taifun::io;
 
 // A fresh directory per test, removed at the end.
-struct TempDir {
-  fs::path dir;
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir = fs::temp_directory_path() / ("taifun_io_" + std::string(info->test_suite_name()) + "_" +
-                                       info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator/(const std::string& name) const { return (dir / name).string(); }
-};
+using taifun::test::TempDir;
 
 // The message of the taifun::Error thrown by f (kind checked), or "" if none is thrown.
 template <class F>

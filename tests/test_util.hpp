@@ -2,8 +2,12 @@
 // Shared helpers for the GoogleTest suite: named tolerances, printed expected vs actual.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 namespace taifun::test {
 
@@ -15,6 +19,26 @@ inline ::testing::AssertionResult near_rel(double actual, double expected, doubl
                                        << ", relative error " << err / std::abs(expected)
                                        << " > tolerance " << rel;
 }
+
+// A fresh directory per test (named after the test and the process), removed afterwards.
+struct TempDir {
+  std::filesystem::path dir;
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = std::filesystem::temp_directory_path() /
+          ("taifun_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+           std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string operator/(const std::string& name) const { return (dir / name).string(); }
+};
 
 inline std::string source_dir() { return TAIFUN_SOURCE_DIR; }
 inline std::string binary_dir() { return TAIFUN_BINARY_DIR; }
