@@ -37,8 +37,9 @@ void march(benchmark::State& state, double r, int nx, int ny) {
     auto s = integrate::integrate(p, *aero, {2.0, 1000.0, 0.02}, o, q0, v0, {});
     benchmark::DoNotOptimize(s.tau_end);
   }
-  state.counters["steps/s"] = benchmark::Counter(
-      static_cast<double>(integrate::step_count(o)) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(integrate::step_count(o)) * state.iterations(),
+                         benchmark::Counter::kIsRate);
 }
 }  // namespace
 
@@ -71,8 +72,9 @@ static void potential(benchmark::State& state, double mach, double lambda) {
     auto s = integrate::integrate(p, *aero, f, o, q0, v0, {});
     benchmark::DoNotOptimize(s.tau_end);
   }
-  state.counters["steps/s"] = benchmark::Counter(
-      static_cast<double>(integrate::step_count(o)) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(integrate::step_count(o)) * state.iterations(),
+                         benchmark::Counter::kIsRate);
   state.counters["memory_states"] = std::ceil(table->s_max / as.ds);
 }
 static void BM_Potential2D_12modes_M1_2(benchmark::State& s) { potential(s, 1.2, 30.0); }

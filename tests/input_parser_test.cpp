@@ -17,9 +17,7 @@ using taifun::input::Level;
 using taifun::input::ParameterSet;
 using taifun::input::Source;
 
-std::string example_path() {
-  return std::string(TAIFUN_SOURCE_DIR) + "/examples/appendix-d.inp";
-}
+std::string example_path() { return std::string(TAIFUN_SOURCE_DIR) + "/examples/appendix-d.inp"; }
 
 // The message of the Error thrown by f, or "" when nothing is thrown.
 template <class F>

@@ -82,12 +82,13 @@ TEST(IntegrateAdamsBashforth, OrderOfAccuracyOnFreeVibration) {
       double te = 0;
       q0 << 1.0;
       v0 << 0.0;
-      integrate::integrate(p, *none, {}, o, q0, v0,
-                           [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
-                             qe = q;
-                             te = t;
-                             return true;
-                           });
+      integrate::integrate(
+          p, *none, {}, o, q0, v0,
+          [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+            qe = q;
+            te = t;
+            return true;
+          });
       err[i] = std::abs(qe(0) - std::cos(w * te));
     }
     const double observed = std::log2(err[0] / err[1]);
@@ -108,7 +109,8 @@ TEST(IntegrateMarching, LinearFlutterOnsetConfirmedByTimeMarching) {
     const structure::PlateModel p(panel(c.f, c.r, c.nx, false));
     const auto onset = stability::piston_flutter_onset(p, 0.01);
     ASSERT_TRUE(onset.found);
-    const double dtau = 0.3 * integrate::stability_limit(4) / stability::natural_frequencies(p).maxCoeff();
+    const double dtau =
+        0.3 * integrate::stability_limit(4) / stability::natural_frequencies(p).maxCoeff();
     for (double factor : {0.97, 1.03}) {
       const double lm = factor * onset.value;
       const double ge = eigen_growth(p, lm, 0.01);
@@ -144,7 +146,8 @@ TEST(IntegrateMarching, LimitCycleConvergesInModesAndTimeStep) {
   // Independent reference: closed-form matrices and SciPy DOP853 (rtol 1e-10), from
   // `/usr/bin/python3 scripts/reference/lco_2d_pinned.py 4 6 8`.
   const double reference[3] = {0.783188, 0.758810, 0.756485};
-  for (int i = 0; i < 3; ++i) EXPECT_TRUE(near_rel(amp[i], reference[i], 2e-5)) << "modes " << 4 + 2 * i;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_TRUE(near_rel(amp[i], reference[i], 2e-5)) << "modes " << 4 + 2 * i;
   EXPECT_TRUE(near_rel(amp[1], amp[2], 5e-3)) << "6 vs 8 modes";
   EXPECT_GT(std::abs(amp[0] - amp[2]), std::abs(amp[1] - amp[2]));
   const structure::PlateModel p6(panel(modes::Family::Pinned, 0.0, 6, true));

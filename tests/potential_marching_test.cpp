@@ -52,14 +52,15 @@ double marched_growth(const structure::PlateModel& p, double mach, double lambda
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
   v0(0) = 1e-4;
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  integrate::integrate(p, *a, f, o, q0, v0,
-                       [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-                         if (t > 0.5 * T) {
-                           const double e = std::log(q.dot(p.stiffness() * q) + v.dot(p.mass() * v));
-                           n += 1, sx += t, sy += e, sxx += t * t, sxy += t * e;
-                         }
-                         return true;
-                       });
+  integrate::integrate(
+      p, *a, f, o, q0, v0,
+      [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+        if (t > 0.5 * T) {
+          const double e = std::log(q.dot(p.stiffness() * q) + v.dot(p.mass() * v));
+          n += 1, sx += t, sy += e, sxx += t * t, sxy += t * e;
+        }
+        return true;
+      });
   return 0.5 * (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
@@ -94,8 +95,9 @@ TEST(PotentialMarching, GrowthRatesMatchLaplaceDomainRoots) {
     const structure::PlateModel p = linear_panel(c.r, 4);
     const double expected = max_root_real(p, c.mach, c.lambda, 0.1);
     const double actual = marched_growth(p, c.mach, c.lambda, 0.1, 1e-4, c.T);
-    std::printf("[ p-method ] M=%g a/b=%g lambda=%g: Laplace-domain growth %.5f, time marching %.5f\n",
-                c.mach, c.r, c.lambda, expected, actual);
+    std::printf(
+        "[ p-method ] M=%g a/b=%g lambda=%g: Laplace-domain growth %.5f, time marching %.5f\n",
+        c.mach, c.r, c.lambda, expected, actual);
     EXPECT_NEAR(actual, expected, 0.01 + 0.01 * std::abs(expected))
         << "M = " << c.mach << " a/b = " << c.r << " lambda = " << c.lambda;
   }

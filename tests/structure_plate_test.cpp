@@ -84,7 +84,8 @@ TEST(StructurePlate, ClampedFirstFrequencyConverges) {
   const double exact = 22.37329;
   double prev = 1e9;
   for (int n : {4, 8, 16, 32, 48}) {
-    const double w1 = taifun::stability::natural_frequencies(PlateModel(spec(Family::Clamped, 0.0, n, 1)))(0);
+    const double w1 =
+        taifun::stability::natural_frequencies(PlateModel(spec(Family::Clamped, 0.0, n, 1)))(0);
     EXPECT_LE(w1, prev + 1e-9);  // Rayleigh–Ritz: monotone from above
     EXPECT_GE(w1, exact - 1e-4);
     prev = w1;
@@ -104,7 +105,8 @@ TEST(StructurePlate, TwoDimensionalStretchingMatchesEquation33) {
   Eigen::VectorXd f;
   p.nonlinear_force(q, f);
   for (int j = 0; j < 5; ++j)
-    EXPECT_TRUE(near_rel(f(j), 6 * (1 - 0.09) * integral * std::pow((j + 1) * kPi, 2) / 2 * q(j), 1e-12));
+    EXPECT_TRUE(
+        near_rel(f(j), 6 * (1 - 0.09) * integral * std::pow((j + 1) * kPi, 2) / 2 * q(j), 1e-12));
 }
 
 namespace {

@@ -21,17 +21,26 @@ namespace {
 std::string search_case(const std::string& edges, double r, int modes, double lo, double hi,
                         double dtau) {
   return "Aerodynamic model = 'piston'\n"
-         "Boundary constraints = '" + edges + "'\n"
-         "Aspect ratio = " + std::to_string(r) + "\n"
+         "Boundary constraints = '" +
+         edges +
+         "'\n"
+         "Aspect ratio = " +
+         std::to_string(r) +
+         "\n"
          "Mach number = 2\nDensity ratio = 0.01\nPoisson ratio = 0.3\n"
-         "Number of modes = " + std::to_string(modes) + "\n"
+         "Number of modes = " +
+         std::to_string(modes) +
+         "\n"
          "Nonlinear = .true.\nZero edge displacement = .true.\n"
-         "Delta tau = " + std::to_string(dtau) + "\nMax tau = 100\n"
+         "Delta tau = " +
+         std::to_string(dtau) +
+         "\nMax tau = 100\n"
          "Initial velocity (1) = 0.001\nOutput to file = .false.\n"
          "Analyse solution = .true.\nAnalyse sol. at point = 3\n"
          "Min. stable amplitudes = 20\nAnalysis increment = 250\n"
          "Automatic adjustment = .true.\nAdjustment parameter = Lambda\n"
-         "Lower range value = " + std::to_string(lo) + "\nUpper range value = " + std::to_string(hi) +
+         "Lower range value = " +
+         std::to_string(lo) + "\nUpper range value = " + std::to_string(hi) +
          "\nExpand upper range by = 50\nRange precision = 0.5\nMax. adjustment steps = 40\n"
          "Keep interim solutions = .false.\n";
 }
@@ -73,12 +82,14 @@ TEST(StudySearch, CriticalLambdaMatchesEigenvalues) {
     EXPECT_LE(r.upper - r.lower, 0.5);
     // Range precision plus 0.05% for the time discretization and the finite observation.
     const double tol = 0.5 + 5e-4 * eig;
-    EXPECT_NEAR(r.critical, eig, tol) << c.edges << " a/b = " << c.r << ": expected " << eig
-                                      << " (eigenvalues), actual " << r.critical
-                                      << " (time marching) after " << r.runs.size() << " runs";
+    EXPECT_NEAR(r.critical, eig, tol)
+        << c.edges << " a/b = " << c.r << ": expected " << eig << " (eigenvalues), actual "
+        << r.critical << " (time marching) after " << r.runs.size() << " runs";
     EXPECT_GT(r.runs.size(), 3u);
-    std::printf("[ search   ] %s a/b=%g: eigenvalue lambda_crit %.3f (lambda/M %.3f), search %.3f in [%.3f, %.3f], %zu runs\n",
-                c.edges, c.r, eig, eig / 2, r.critical, r.lower, r.upper, r.runs.size());
+    std::printf(
+        "[ search   ] %s a/b=%g: eigenvalue lambda_crit %.3f (lambda/M %.3f), search %.3f in "
+        "[%.3f, %.3f], %zu runs\n",
+        c.edges, c.r, eig, eig / 2, r.critical, r.lower, r.upper, r.runs.size());
   }
 }
 
@@ -100,6 +111,7 @@ TEST(StudySearch, IterationValues) {
 TEST(StudySearch, TimeResolutionIndexOfEquation51) {
   // eps = 1%, Fs = 3, r = 2, p = 1.75: 3 * 0.01 * 3.3636 / 2.3636 = 4.269%.
   const double rp = std::pow(2.0, 1.75);
-  EXPECT_TRUE(test::near_rel(study::time_resolution_index(1.01, 1.0, 3.0), 300 * 0.01 * rp / (rp - 1), 1e-12));
+  EXPECT_TRUE(test::near_rel(study::time_resolution_index(1.01, 1.0, 3.0),
+                             300 * 0.01 * rp / (rp - 1), 1e-12));
   EXPECT_NEAR(study::time_resolution_index(1.0, 1.0, 3.0), 0.0, 1e-15);
 }

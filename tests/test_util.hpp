@@ -1,7 +1,6 @@
 #pragma once
 // Shared helpers for the GoogleTest suite: named tolerances, printed expected vs actual.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -15,9 +14,9 @@ namespace taifun::test {
 inline ::testing::AssertionResult near_rel(double actual, double expected, double rel) {
   const double err = std::abs(actual - expected);
   if (err <= rel * std::abs(expected)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "expected " << expected << ", actual " << actual
-                                       << ", relative error " << err / std::abs(expected)
-                                       << " > tolerance " << rel;
+  return ::testing::AssertionFailure()
+         << "expected " << expected << ", actual " << actual << ", relative error "
+         << err / std::abs(expected) << " > tolerance " << rel;
 }
 
 // A fresh directory per test (named after the test and the process), removed afterwards.

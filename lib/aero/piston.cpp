@@ -11,7 +11,8 @@ class NoAero final : public AeroModel {
  public:
   explicit NoAero(int n) : n_(n) {}
   std::string name() const override { return "none"; }
-  void init(const FlowState& flow, double, const Eigen::VectorXd&, const Eigen::VectorXd&) override {
+  void init(const FlowState& flow, double, const Eigen::VectorXd&,
+            const Eigen::VectorXd&) override {
     flow_ = flow;
   }
   void set_flow(const FlowState& flow) override { flow_ = flow; }
@@ -34,7 +35,8 @@ class Piston final : public AeroModel {
  public:
   explicit Piston(const structure::PlateModel& plate) : S_(plate.slope()), D_(plate.mass()) {}
   std::string name() const override { return "piston"; }
-  void init(const FlowState& flow, double, const Eigen::VectorXd&, const Eigen::VectorXd&) override {
+  void init(const FlowState& flow, double, const Eigen::VectorXd&,
+            const Eigen::VectorXd&) override {
     set_flow(flow);
   }
   void set_flow(const FlowState& flow) override {

@@ -9,8 +9,9 @@ namespace taifun::aero {
 
 double aerodynamic_step(double dtau, const FlowState& flow) {
   if (!(flow.mu > 0) || !(flow.lambda > 0))
-    throw Error(ErrorKind::Input, "Density ratio",
-                "potential flow needs Lambda > 0 and Density ratio > 0 (ds = dtau sqrt(lambda/mu))");
+    throw Error(
+        ErrorKind::Input, "Density ratio",
+        "potential flow needs Lambda > 0 and Density ratio > 0 (ds = dtau sqrt(lambda/mu))");
   return dtau * std::sqrt(flow.lambda / flow.mu);
 }
 
@@ -59,7 +60,8 @@ class PotentialFlow final : public AeroModel {
 
   std::string name() const override { return "potential"; }
 
-  void init(const FlowState& flow, double, const Eigen::VectorXd&, const Eigen::VectorXd&) override {
+  void init(const FlowState& flow, double, const Eigen::VectorXd&,
+            const Eigen::VectorXd&) override {
     if (std::abs(flow.mach - table_->spec.mach) > 1e-12 * flow.mach)
       throw Error(ErrorKind::Input, "Mach number",
                   "the admittance table was computed for another Mach number");
@@ -102,7 +104,8 @@ class PotentialFlow final : public AeroModel {
     f.noalias() = Ks_ * q;
     f.noalias() += Cs_ * qdot;
     if (L_ > 0) {
-      const Eigen::Map<const Eigen::VectorXd> window(buf_.data() + head_, static_cast<Eigen::Index>(L_));
+      const Eigen::Map<const Eigen::VectorXd> window(buf_.data() + head_,
+                                                     static_cast<Eigen::Index>(L_));
       mem_.noalias() = G_ * window;
       f.noalias() += flow_.lambda * mem_;
     }

@@ -43,7 +43,9 @@ void Log::block(const std::string& text) {
 }
 
 Progress::Progress(std::string label, double total, bool enabled)
-    : label_(std::move(label)), total_(total), active_(enabled && isatty(STDERR_FILENO) && total > 0),
+    : label_(std::move(label)),
+      total_(total),
+      active_(enabled && isatty(STDERR_FILENO) && total > 0),
       start_(now_seconds()) {}
 
 Progress::~Progress() { finish(); }

@@ -133,8 +133,8 @@ RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
       summary.message = !q.allFinite() || !v.allFinite()
                             ? "non-finite state at tau = " + std::to_string(tau)
                             : "|w/h| bound " + std::to_string(bound) + " exceeds " +
-                                  std::to_string(o.divergence_bound) + " at tau = " +
-                                  std::to_string(tau);
+                                  std::to_string(o.divergence_bound) +
+                                  " at tau = " + std::to_string(tau);
       if (observer) observer(n + 1, tau, q, v);
       return summary;
     }

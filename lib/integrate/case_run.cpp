@@ -8,11 +8,11 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "integrate/simulation.hpp"
 #include "io/admittance_file.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
 #include "io/output.hpp"
-#include "integrate/simulation.hpp"
 #include "stability/linear.hpp"
 #include "surface/surface.hpp"
 
@@ -35,8 +35,9 @@ void write_model(const io::Group& root, const Simulation& sim) {
   g.set_double_attr("divergence_bound", sim.options.divergence_bound);
   const Eigen::VectorXd w = stability::natural_frequencies(p);
   io::Dataset mode = root.open_dataset("mode");
-  io::Dataset nf = g.write_vector("natural_frequency", std::span<const double>(w.data(), w.size()),
-                                  "1", "natural circular frequencies omega (per unit tau), ascending");
+  io::Dataset nf =
+      g.write_vector("natural_frequency", std::span<const double>(w.data(), w.size()), "1",
+                     "natural circular frequencies omega (per unit tau), ascending");
   nf.attach_scale(mode, 0);
   if (sim.config.plot_b && p.has_nonlinear()) {
     // The cubic membrane tensor ("Plot B"): f_j = sum_{m, pair} T[j*N+m, pair] q_m q_k q_l.
@@ -86,11 +87,11 @@ std::shared_ptr<const aero::AdmittanceTable> admittance_for(
   auto table = std::make_shared<const aero::AdmittanceTable>(
       io::load_or_compute(want, aero::AccuracyOptions{}, cache, &origin));
   if (verbose)
-    log.info(fmt::format("admittance table: M = {}, {}x{} modes, ds = {:.6g}, {} steps, s_max = "
-                         "{:.4g} ({}, {:.2f} s)",
-                         want.mach, want.nx, want.ny, table->spec.ds, table->n_steps(),
-                         table->s_max, origin,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+    log.info(fmt::format(
+        "admittance table: M = {}, {}x{} modes, ds = {:.6g}, {} steps, s_max = "
+        "{:.4g} ({}, {:.2f} s)",
+        want.mach, want.nx, want.ny, table->spec.ds, table->n_steps(), table->s_max, origin,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
   return table;
 }
 
@@ -125,15 +126,17 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   for (const input::NamedValue& v : c.derived_values())
     log.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
   for (const std::string& w : sim.warnings) log.warning(w);
-  if (options.verbose) log.info(fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
-                       "{} membrane forces",
-                       sim.plate->size(), c.modes_x, c.modes_y, input::to_string(c.bc),
-                       c.aspect_ratio, sim.aero->name(),
-                       sim.plate->has_nonlinear() ? "nonlinear" : "no"));
-  if (options.verbose) log.info(fmt::format("flow: M = {}, lambda = {}, mu = {}; Delta tau = {}, Max tau = {} ({} steps, "
-                       "Adams-Bashforth order {})",
-                       c.mach, c.lambda, c.mu, c.dtau, c.max_tau, step_count(sim.options),
-                       sim.options.order));
+  if (options.verbose)
+    log.info(
+        fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
+                    "{} membrane forces",
+                    sim.plate->size(), c.modes_x, c.modes_y, input::to_string(c.bc), c.aspect_ratio,
+                    sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
+  if (options.verbose)
+    log.info(fmt::format(
+        "flow: M = {}, lambda = {}, mu = {}; Delta tau = {}, Max tau = {} ({} steps, "
+        "Adams-Bashforth order {})",
+        c.mach, c.lambda, c.mu, c.dtau, c.max_tau, step_count(sim.options), sim.options.order));
 
   CaseRunResult result;
   std::optional<io::AtomicOutput> out;
@@ -147,7 +150,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     }
     out.emplace(result.output_path);
     io::File& f = out->file();
-    io::write_provenance(f, options.tool, options.argc, options.argv, "TAIFUN panel flutter time history");
+    io::write_provenance(f, options.tool, options.argc, options.argv,
+                         "TAIFUN panel flutter time history");
     io::HistoryLayout layout;
     layout.x = sim.xi;
     for (const auto& mi : sim.plate->index()) {
@@ -237,7 +241,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     }
     return true;
   };
-  result.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0, observer);
+  result.summary =
+      integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0, observer);
   progress.finish();
   if (writer && last_written != last_seen) write_state(last_tau, last_q, last_v);
   if (analyzer) result.analysis = analyzer->check();
@@ -264,12 +269,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     log.info("surface: " + result.surface_path);
   }
   if (analyzer)
-    log.info(fmt::format("analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
-                         "{:.4g}, frequency {:.4g}: {}",
-                         sim.xi[apoint], analysis::to_string(result.analysis.classification),
-                         result.analysis.attempt, result.analysis.log_decrement,
-                         result.analysis.amplitude, result.analysis.frequency,
-                         result.analysis.reason));
+    log.info(
+        fmt::format("analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
+                    "{:.4g}, frequency {:.4g}: {}",
+                    sim.xi[apoint], analysis::to_string(result.analysis.classification),
+                    result.analysis.attempt, result.analysis.log_decrement,
+                    result.analysis.amplitude, result.analysis.frequency, result.analysis.reason));
   log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
                        result.summary.steps, result.summary.tau_end, result.wall_seconds,
                        result.output_path.empty() ? "" : ", history: " + result.output_path));

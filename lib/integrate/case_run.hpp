@@ -7,11 +7,11 @@
 
 #include "aero/potential/admittance.hpp"
 #include "analysis/analysis.hpp"
-#include "io/admittance_cache.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/adams_bashforth.hpp"
+#include "io/admittance_cache.hpp"
 
 namespace taifun::integrate {
 
@@ -21,12 +21,12 @@ struct CaseRunOptions {
   double divergence_bound = 100.;  // |w/h| bound that declares divergence
   bool progress = true;            // progress bar on a terminal
   std::string tool = "taifun-run";
-  int argc = 0;                    // command line, for the provenance attributes
+  int argc = 0;  // command line, for the provenance attributes
   const char* const* argv = nullptr;
   // Potential flow: a given admittance table (--admittance), else the cache (or computed).
   std::shared_ptr<const aero::AdmittanceTable> admittance;
   io::CacheOptions cache;
-  bool verbose = true;             // model/flow lines in the log (off inside studies)
+  bool verbose = true;  // model/flow lines in the log (off inside studies)
   // The HDF5 library of Debian is not thread-safe: concurrent runs of a study share this lock
   // around every HDF5 call (nullptr: no other thread touches HDF5).
   std::mutex* hdf5_lock = nullptr;
@@ -38,7 +38,7 @@ struct CaseRunResult {
   std::string surface_path;  // surface grid file (Plot surface solution)
   std::uint64_t rows = 0;    // time samples written
   double wall_seconds = 0;
-  bool analysed = false;     // Analyse solution was on
+  bool analysed = false;      // Analyse solution was on
   analysis::Result analysis;  // its result (the run stops once the motion is identified)
 };
 

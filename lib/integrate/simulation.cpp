@@ -74,9 +74,10 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
         sim.warnings.push_back(fmt::format(
             "Delta s: the admittance table has ds = {:.6g}, the run ds = dtau sqrt(lambda/mu) = "
             "{:.6g}: kernels are interpolated ({})",
-            t.spec.ds, ds, po.interpolation == aero::KernelInterpolation::Linear
-                               ? std::string("linear")
-                               : fmt::format("Lagrange, {} nodes", po.interpolation_nodes)));
+            t.spec.ds, ds,
+            po.interpolation == aero::KernelInterpolation::Linear
+                ? std::string("linear")
+                : fmt::format("Lagrange, {} nodes", po.interpolation_nodes)));
       break;
     }
   }

@@ -16,15 +16,15 @@
 namespace taifun::integrate {
 
 struct Simulation {
-  input::Case config;                          // the case it was built from
+  input::Case config;  // the case it was built from
   std::unique_ptr<structure::PlateModel> plate;
   std::unique_ptr<aero::AeroModel> aero;
-  aero::FlowState flow;                        // constant flow of the case
+  aero::FlowState flow;  // constant flow of the case
   IntegratorOptions options;
-  Eigen::VectorXd q0, qdot0;                   // initial modal state
-  std::vector<double> xi;                      // plot points xi_i = i/(P+1), eta = 1/2
-  Eigen::MatrixXd shapes;                      // P x N: w/h at the plot points = shapes * q
-  std::vector<std::string> warnings;           // physics warnings found while assembling
+  Eigen::VectorXd q0, qdot0;          // initial modal state
+  std::vector<double> xi;             // plot points xi_i = i/(P+1), eta = 1/2
+  Eigen::MatrixXd shapes;             // P x N: w/h at the plot points = shapes * q
+  std::vector<std::string> warnings;  // physics warnings found while assembling
 };
 
 // The structural description of a case (edge conditions, modes, loads, membrane model).

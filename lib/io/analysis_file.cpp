@@ -47,12 +47,23 @@ void write_analysis(const Group& g, const analysis::Result& r, int point, double
     av[i] = r.amplitudes[i].value;
   }
   auto attach = [](Dataset d, const Dataset& s) { d.attach_scale(s, 0); };
-  attach(g.write_vector("extremum_tau", std::span<const double>(et), "1", "time of the extremum (parabolic refinement)"), de);
-  attach(g.write_vector("extremum_value", std::span<const double>(ev), "1", "w/h at the extremum"), de);
-  attach(g.write_vector("extremum_is_max", std::span<const std::int64_t>(emax), "1", "1 = maximum, 0 = minimum"), de);
-  attach(g.write_vector("extremum_sample", std::span<const std::int64_t>(ei), "1", "index of the extreme sample in the series"), de);
-  attach(g.write_vector("amplitude_tau", std::span<const double>(at), "1", "mean time of the two extrema of the amplitude"), da);
-  attach(g.write_vector("amplitude_value", std::span<const double>(av), "1", "amplitude: half peak-to-peak of successive extrema"), da);
+  attach(g.write_vector("extremum_tau", std::span<const double>(et), "1",
+                        "time of the extremum (parabolic refinement)"),
+         de);
+  attach(g.write_vector("extremum_value", std::span<const double>(ev), "1", "w/h at the extremum"),
+         de);
+  attach(g.write_vector("extremum_is_max", std::span<const std::int64_t>(emax), "1",
+                        "1 = maximum, 0 = minimum"),
+         de);
+  attach(g.write_vector("extremum_sample", std::span<const std::int64_t>(ei), "1",
+                        "index of the extreme sample in the series"),
+         de);
+  attach(g.write_vector("amplitude_tau", std::span<const double>(at), "1",
+                        "mean time of the two extrema of the amplitude"),
+         da);
+  attach(g.write_vector("amplitude_value", std::span<const double>(av), "1",
+                        "amplitude: half peak-to-peak of successive extrema"),
+         da);
 }
 
 std::string analysis_json(const analysis::Result& r, int point, double xi) {

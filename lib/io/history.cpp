@@ -129,8 +129,9 @@ void HistoryWriter::close() {
 void write_case_metadata(const Group& root, const input::ParameterSet& parameters,
                          const input::Case& c, std::string_view raw_input) {
   Group in = root.require_group("input");
-  in.set_string_attr("long_name", "input parameters: every identifier of the input file with "
-                                  "the value used (file, default, --set or study)");
+  in.set_string_attr("long_name",
+                     "input parameters: every identifier of the input file with "
+                     "the value used (file, default, --set or study)");
   in.set_string_attr("input_file", parameters.file());
   std::string json = "[\n";
   bool first = true;
@@ -159,8 +160,9 @@ void write_case_metadata(const Group& root, const input::ParameterSet& parameter
   in.write_text("text", raw_input, "raw text of the input file");
 
   Group d = root.require_group("derived");
-  d.set_string_attr("long_name", "values used by the run (non-dimensional) and, with "
-                                 "Dimensioned values, the quantities derived from SI input");
+  d.set_string_attr("long_name",
+                    "values used by the run (non-dimensional) and, with "
+                    "Dimensioned values, the quantities derived from SI input");
   d.set_double_attr("mach", c.mach);
   d.set_double_attr("lambda", c.lambda);
   d.set_double_attr("mu", c.mu);

@@ -9,9 +9,9 @@
 namespace taifun::io {
 
 struct HistoryData {
-  std::vector<double> time;    // tau
-  std::vector<double> x;       // xi of the plot points
-  RowMatrix w;                 // [time, x]
+  std::vector<double> time;        // tau
+  std::vector<double> x;           // xi of the plot points
+  RowMatrix w;                     // [time, x]
   input::ParameterSet parameters;  // the run's parameters (from /input), defaults if absent
   bool has_parameters = false;
 };

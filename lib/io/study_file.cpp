@@ -35,9 +35,9 @@ std::string runs_json(const std::vector<study::Evaluation>& runs) {
         "\"log_decrement\": {}, \"amplitude\": {}, \"frequency\": {}, \"tau_end\": {}, "
         "\"steps\": {}, \"wall_seconds\": {}, \"history\": {}, \"reason\": {}}}",
         i ? ", " : "", num(e.value), json_quote(analysis::to_string(e.classification)),
-        e.status == integrate::Status::Diverged ? "true" : "false", e.attempt,
-        num(e.log_decrement), num(e.amplitude), num(e.frequency), num(e.tau_end), e.steps,
-        num(e.wall_seconds), json_quote(e.history), json_quote(e.reason));
+        e.status == integrate::Status::Diverged ? "true" : "false", e.attempt, num(e.log_decrement),
+        num(e.amplitude), num(e.frequency), num(e.tau_end), e.steps, num(e.wall_seconds),
+        json_quote(e.history), json_quote(e.reason));
   }
   return s + "]";
 }
@@ -51,8 +51,8 @@ std::string adjustment_json(const study::AdjustmentResult& r) {
       runs_json(r.runs));
 }
 
-void write_study_runs(const Group& root, const std::string& study_kind, const std::string& parameter,
-                      const std::vector<study::Evaluation>& runs) {
+void write_study_runs(const Group& root, const std::string& study_kind,
+                      const std::string& parameter, const std::vector<study::Evaluation>& runs) {
   root.set_string_attr("taifun_file_kind", "study");
   root.set_int_attr("taifun_schema_version", kStudySchemaVersion);
   root.set_string_attr("study", study_kind);

@@ -14,8 +14,8 @@ inline constexpr int kStudySchemaVersion = 1;
 // Classification codes of the `classification` variable (CF flag_values / flag_meanings).
 inline constexpr const char* kClassificationMeanings = "damped sustained excited undetermined";
 
-void write_study_runs(const Group& root, const std::string& study_kind, const std::string& parameter,
-                      const std::vector<study::Evaluation>& runs);
+void write_study_runs(const Group& root, const std::string& study_kind,
+                      const std::string& parameter, const std::vector<study::Evaluation>& runs);
 void write_adjustment(const Group& root, const study::AdjustmentResult& r);
 
 // JSON summaries printed by taifun-run --json.

@@ -23,16 +23,16 @@ double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka
                    const Eigen::MatrixXd& Ca);
 
 struct OnsetOptions {
-  double start = 0.0;            // parameter value known to be stable
-  double step = 10.0;            // scan increment
-  double limit = 1e5;            // give up above this value
-  double rel_tolerance = 1e-9;   // bisection tolerance (relative)
+  double start = 0.0;           // parameter value known to be stable
+  double step = 10.0;           // scan increment
+  double limit = 1e5;           // give up above this value
+  double rel_tolerance = 1e-9;  // bisection tolerance (relative)
 };
 
 struct OnsetResult {
   bool found = false;
-  double value = 0.0;           // critical parameter value
-  double frequency = 0.0;       // |Im s| of the critical eigenvalue (rad per unit tau)
+  double value = 0.0;      // critical parameter value
+  double frequency = 0.0;  // |Im s| of the critical eigenvalue (rad per unit tau)
   int evaluations = 0;
 };
 

@@ -24,7 +24,9 @@ Eigen::MatrixXd integral2(const SampledFamily& A, int da, const SampledFamily& B
 struct Triple {
   int na = 0, nb = 0, nc = 0;
   std::vector<double> v;
-  double operator()(int a, int b, int c) const { return v[(static_cast<std::size_t>(a) * nb + b) * nc + c]; }
+  double operator()(int a, int b, int c) const {
+    return v[(static_cast<std::size_t>(a) * nb + b) * nc + c];
+  }
 };
 Triple integral3(const SampledFamily& A, int da, const SampledFamily& B, int db,
                  const SampledFamily& C, int dc, const Quadrature& q) {
@@ -41,7 +43,8 @@ Triple integral3(const SampledFamily& A, int da, const SampledFamily& B, int db,
     for (int b = 0; b < t.nb; ++b) {
       const Eigen::VectorXd ab = (va.col(a).array() * vb.col(b).array() * w.array()).matrix();
       const Eigen::VectorXd proj = vc.transpose() * ab;
-      for (int c = 0; c < t.nc; ++c) t.v[(static_cast<std::size_t>(a) * t.nb + b) * t.nc + c] = proj(c);
+      for (int c = 0; c < t.nc; ++c)
+        t.v[(static_cast<std::size_t>(a) * t.nb + b) * t.nc + c] = proj(c);
     }
   return t;
 }
@@ -78,7 +81,8 @@ void PlateModel::build_linear() {
                         x22 = integral2(X, 2, X, 2, qx), x01 = integral2(X, 0, X, 1, qx);
   const Eigen::MatrixXd y00 = integral2(Y, 0, Y, 0, qy), y11 = integral2(Y, 1, Y, 1, qy),
                         y22 = integral2(Y, 2, Y, 2, qy);
-  const Eigen::Map<const Eigen::VectorXd> wx(qx.w.data(), qx.w.size()), wy(qy.w.data(), qy.w.size());
+  const Eigen::Map<const Eigen::VectorXd> wx(qx.w.data(), qx.w.size()),
+      wy(qy.w.data(), qy.w.size());
   const Eigen::VectorXd x0 = X.values[0].transpose() * wx, y0 = Y.values[0].transpose() * wy;
 
   M_.resize(N, N);
@@ -98,7 +102,8 @@ void PlateModel::build_linear() {
       const int a = mj - 1, b = mk - 1, c = nj - 1, d = nk - 1;
       M_(j, k) = x00(a, b) * y00(c, d);
       // Weak form of int psi_j del^4 psi_k (boundary terms vanish for pinned and clamped).
-      Kb_(j, k) = x22(a, b) * y00(c, d) + 2.0 * r2 * x11(a, b) * y11(c, d) + r4 * x00(a, b) * y22(c, d);
+      Kb_(j, k) =
+          x22(a, b) * y00(c, d) + 2.0 * r2 * x11(a, b) * y11(c, d) + r4 * x00(a, b) * y22(c, d);
       A_(j, k) = x01(a, b) * y00(c, d);  // int psi_j d psi_k / dxi
       Gx_(j, k) = x11(a, b) * y00(c, d);
       Gy_(j, k) = x00(a, b) * y11(c, d);
@@ -179,11 +184,13 @@ void PlateModel::build_nonlinear() {
   for (int p = 0; p < P; ++p) {
     const auto [k, l] = pairs_[p];
     const double wkl = (k == l) ? 1.0 : 2.0;
-    const int mk = index_[k].m - 1, nk = index_[k].n - 1, ml = index_[l].m - 1, nl = index_[l].n - 1;
+    const int mk = index_[k].m - 1, nk = index_[k].n - 1, ml = index_[l].m - 1,
+              nl = index_[l].n - 1;
     for (int j = 0; j < sy_; ++j)
       for (int i = 0; i < sx_; ++i) {
-        const double rhs = x110(mk, ml, i) * y110(nk, nl, j) -
-                           0.5 * (x200(mk, ml, i) * y020(nk, nl, j) + x020(mk, ml, i) * y200(nk, nl, j));
+        const double rhs =
+            x110(mk, ml, i) * y110(nk, nl, j) -
+            0.5 * (x200(mk, ml, i) * y020(nk, nl, j) + x020(mk, ml, i) * y200(nk, nl, j));
         B(rid(i, j), p) = cb * wkl * rhs;
       }
   }
@@ -197,7 +204,8 @@ void PlateModel::build_nonlinear() {
   Eigen::MatrixXd L(static_cast<Eigen::Index>(N) * N, R);
   for (int j = 0; j < N; ++j)
     for (int m = 0; m < N; ++m) {
-      const int mm = index_[m].m - 1, nm = index_[m].n - 1, mj = index_[j].m - 1, nj = index_[j].n - 1;
+      const int mm = index_[m].m - 1, nm = index_[m].n - 1, mj = index_[j].m - 1,
+                nj = index_[j].n - 1;
       for (int jr = 0; jr < sy_; ++jr)
         for (int ir = 0; ir < sx_; ++ir) {
           L(static_cast<Eigen::Index>(j) * N + m, rid(ir, jr)) =
@@ -205,7 +213,8 @@ void PlateModel::build_nonlinear() {
               2.0 * lx101(mm, mj, ir) * ly101(nm, nj, jr);
         }
     }
-  // Force on the left-hand side: -r^2 [Phi_etaeta W_xixi + Phi_xixi W_etaeta - 2 Phi_xieta W_xieta].
+  // Force on the left-hand side: -r^2 [Phi_etaeta W_xixi + Phi_xixi W_etaeta - 2 Phi_xieta
+  // W_xieta].
   T_.noalias() += -r2 * (L * a);
 }
 

@@ -49,9 +49,11 @@ class PlateModel {
   modes::Family family_y() const { return fy_; }
 
   // Linear operators (row = test function j, column = mode k).
-  const Eigen::MatrixXd& mass() const { return M_; }       // int psi_j psi_k       (eq. 3.22)
-  const Eigen::MatrixXd& stiffness() const { return K_; }  // int psi_j del^4 psi_k (eq. 3.23)
-                                                           //   + pre-stress terms
+  const Eigen::MatrixXd& mass() const { return M_; }  // int psi_j psi_k       (eq. 3.22)
+  const Eigen::MatrixXd& stiffness() const {
+    return K_;
+  }  // int psi_j del^4 psi_k (eq. 3.23)
+     //   + pre-stress terms
   const Eigen::MatrixXd& bending_stiffness() const { return Kb_; }  // without pre-stress
   const Eigen::MatrixXd& damping() const { return C_; }             // g M
   const Eigen::VectorXd& load() const { return F_; }                // P int psi_j

@@ -25,7 +25,8 @@ std::string study_path(const input::Case& c, const std::string& output) {
 std::string interim_folder(const input::Case& c, const std::string& path) {
   if (!c.adjustment.keep_interim) return "";
   if (path == "-")
-    return (std::filesystem::path(c.output_folder.empty() ? "." : c.output_folder) / "runs").string();
+    return (std::filesystem::path(c.output_folder.empty() ? "." : c.output_folder) / "runs")
+        .string();
   std::filesystem::path p(path);
   return (p.parent_path() / (p.stem().string() + "_runs")).string();
 }
@@ -65,16 +66,18 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
       io::write_study_runs(root, "iteration", r.parameter, r.runs);
     });
     log.info(fmt::format("iteration: {} runs, study file {}", r.runs.size(), path));
-    outcome.json = fmt::format("{{\"iteration\": {{\"parameter\": {}, \"runs\": {}}}, \"evaluations\": {}}}",
-                               io::json_quote(r.parameter), r.runs.size(), io::runs_json(r.runs));
+    outcome.json =
+        fmt::format("{{\"iteration\": {{\"parameter\": {}, \"runs\": {}}}, \"evaluations\": {}}}",
+                    io::json_quote(r.parameter), r.runs.size(), io::runs_json(r.runs));
     return outcome;
   }
   // The critical-value search classifies its runs by the oscillation analysis; the thesis
   // couples it to "Analyse solution" (appendix D asks for the search with the analysis off,
   // which runs the single case).
   if (c.adjustment.enabled && !c.analysis.enabled)
-    log.warning("Automatic adjustment needs 'Analyse solution = .true.' to classify its runs; "
-                "running the single case as given");
+    log.warning(
+        "Automatic adjustment needs 'Analyse solution = .true.' to classify its runs; "
+        "running the single case as given");
   if (c.adjustment.enabled && c.analysis.enabled) {
     const std::string path = study_path(c, o.run.output);
     so.interim_folder = interim_folder(c, path);
@@ -82,9 +85,10 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
     write_study_file(path, parameters, c, raw_input, o,
                      [&](const io::Group& root) { io::write_adjustment(root, r); });
     if (r.status == SearchStatus::Converged)
-      log.info(fmt::format("critical value: {} = {:.8g} (bracket [{:.8g}, {:.8g}], {} runs), study "
-                           "file {}",
-                           r.parameter, r.critical, r.lower, r.upper, r.runs.size(), path));
+      log.info(
+          fmt::format("critical value: {} = {:.8g} (bracket [{:.8g}, {:.8g}], {} runs), study "
+                      "file {}",
+                      r.parameter, r.critical, r.lower, r.upper, r.runs.size(), path));
     else
       log.warning(fmt::format("critical-value search ended without convergence ({}): {}",
                               to_string(r.status), r.message));

@@ -88,7 +88,8 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
                        fmt::format("run_{:03d}_{}.h5", i, value_tag(values[i])))
                           .string();
         Log quiet("taifun-run", false);
-        const integrate::CaseRunResult r = integrate::run_case(sets[i], cases[i], raw_input, quiet, ro);
+        const integrate::CaseRunResult r =
+            integrate::run_case(sets[i], cases[i], raw_input, quiet, ro);
         Evaluation& e = out[i];
         e.value = values[i];
         e.classification = r.analysis.classification;
@@ -101,12 +102,14 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
         e.steps = r.summary.steps;
         e.wall_seconds = r.wall_seconds;
         e.history = r.output_path;
-        e.reason = r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
+        e.reason =
+            r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
         std::lock_guard<std::mutex> lk(logm);
-        log.info(fmt::format("  {} = {:.8g}: {}{} (log decrement {:.4g}, amplitude {:.4g}, tau {:.4g}, {:.1f} s)",
-                             identifier, values[i], analysis::to_string(e.classification),
-                             e.status == integrate::Status::Diverged ? ", diverged" : "",
-                             e.log_decrement, e.amplitude, e.tau_end, e.wall_seconds));
+        log.info(fmt::format(
+            "  {} = {:.8g}: {}{} (log decrement {:.4g}, amplitude {:.4g}, tau {:.4g}, {:.1f} s)",
+            identifier, values[i], analysis::to_string(e.classification),
+            e.status == integrate::Status::Diverged ? ", diverged" : "", e.log_decrement,
+            e.amplitude, e.tau_end, e.wall_seconds));
       } catch (...) {
         std::lock_guard<std::mutex> lk(logm);
         if (!failure) failure = std::current_exception();
@@ -160,8 +163,8 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
   res.parameter = a.parameter;
   double lo = a.lower, hi = a.upper;
   int budget = a.max_steps;
-  log.info(fmt::format("critical-value search: {} in [{}, {}] to {} (at most {} runs)",
-                       a.parameter, lo, hi, a.precision, a.max_steps));
+  log.info(fmt::format("critical-value search: {} in [{}, {}] to {} (at most {} runs)", a.parameter,
+                       lo, hi, a.precision, a.max_steps));
   auto eval = [&](std::vector<double> vals) {
     if (static_cast<int>(vals.size()) > budget) vals.resize(std::max(0, budget));
     budget -= static_cast<int>(vals.size());
@@ -185,7 +188,8 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
   // Both ends, expanding until the range contains the change.
   std::vector<Evaluation> ends = eval({lo, hi});
   while (true) {
-    if (ends.size() < 2) return finish(SearchStatus::MaxSteps, "run budget used up while bracketing");
+    if (ends.size() < 2)
+      return finish(SearchStatus::MaxSteps, "run budget used up while bracketing");
     for (const Evaluation& e : ends)
       if (undetermined(e))
         return finish(SearchStatus::Undetermined,
@@ -240,9 +244,8 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
     hi = new_hi;
     log.info(fmt::format("  bracket [{:.8g}, {:.8g}]", lo, hi));
   }
-  return finish(SearchStatus::Converged,
-                fmt::format("critical {} = {:.8g} in [{:.8g}, {:.8g}]", a.parameter,
-                            0.5 * (lo + hi), lo, hi));
+  return finish(SearchStatus::Converged, fmt::format("critical {} = {:.8g} in [{:.8g}, {:.8g}]",
+                                                     a.parameter, 0.5 * (lo + hi), lo, hi));
 }
 
 double time_resolution_index(double coarse, double fine, double fs, double r, double p) {

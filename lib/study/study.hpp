@@ -33,8 +33,8 @@ struct Evaluation {
 };
 
 struct StudyOptions {
-  int threads = 0;               // 0 = hardware concurrency
-  std::string interim_folder;    // where interim histories go ("" = not kept)
+  int threads = 0;             // 0 = hardware concurrency
+  std::string interim_folder;  // where interim histories go ("" = not kept)
   bool progress = true;
   std::string tool = "taifun-run";
   int argc = 0;
@@ -64,8 +64,8 @@ std::string to_string(SearchStatus s);
 struct AdjustmentResult {
   std::string parameter;
   SearchStatus status = SearchStatus::NoChange;
-  double lower = 0, upper = 0;  // final bracket: lower damped, upper not damped
-  double critical = 0;          // midpoint of the final bracket
+  double lower = 0, upper = 0;   // final bracket: lower damped, upper not damped
+  double critical = 0;           // midpoint of the final bracket
   std::vector<Evaluation> runs;  // every evaluation, in the order made
   std::string message;
 };

@@ -52,7 +52,6 @@ std::string located(const taifun::input::ParameterSet& p, const std::string& fil
   return fmt::format("{}: {}", file, identifier);
 }
 
-
 template <class T>
 struct Param {
   T value{};

@@ -1,8 +1,8 @@
 // taifun-analyze: oscillation analysis of a time history (thesis 4.4): extrema, amplitudes,
 // logarithmic decrements, classification damped | sustained | excited | undetermined.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
 
@@ -55,7 +55,8 @@ int main(int argc, char** argv) {
   taifun::Log log("taifun-analyze", !quiet);
   try {
     if (json && output == "-")
-      throw taifun::Error(taifun::ErrorKind::Usage, "--json", "stdout carries the HDF5 output with -o -");
+      throw taifun::Error(taifun::ErrorKind::Usage, "--json",
+                          "stdout carries the HDF5 output with -o -");
     taifun::io::HistoryData h;
     {
       taifun::io::File f = taifun::io::open_input(input);
@@ -80,10 +81,11 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), point - 1);
     const taifun::analysis::Result r = taifun::analysis::analyze(h.time, w, o);
     const double xi = h.x[point - 1];
-    log.info(fmt::format("{} at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
-                         "frequency {:.4g}; {}",
-                         input, xi, taifun::analysis::to_string(r.classification), r.attempt,
-                         r.log_decrement, r.amplitude, r.frequency, r.reason));
+    log.info(
+        fmt::format("{} at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
+                    "frequency {:.4g}; {}",
+                    input, xi, taifun::analysis::to_string(r.classification), r.attempt,
+                    r.log_decrement, r.amplitude, r.frequency, r.reason));
     if (!output.empty()) {
       taifun::io::AtomicOutput out(output);
       taifun::io::write_provenance(out.file(), "taifun-analyze", argc, argv,

@@ -1,10 +1,9 @@
 // taifun-run: march one panel-flutter case from a legacy input file and write its time
 // history (HDF5). main only parses options and wires library stages.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-
 #include <malloc.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -34,9 +33,10 @@ std::string read_text(const std::string& path) {
 void note_studies(const taifun::input::Case& c, taifun::Log& log) {
   auto later = [&](bool on, const char* what) {
     if (on)
-      log.warning(fmt::format("{} is requested but not available in this version; running the "
-                              "single case as given",
-                              what));
+      log.warning(
+          fmt::format("{} is requested but not available in this version; running the "
+                      "single case as given",
+                      what));
   };
   later(c.trajectory.enabled, "Compute trajectory (time-variable flow)");
   if (c.plot_admittance && c.aero != taifun::input::AeroModelKind::Potential)
@@ -44,7 +44,6 @@ void note_studies(const taifun::input::Case& c, taifun::Log& log) {
   if (c.plot_amplitudes && !c.analysis.enabled)
     log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");
 }
-
 
 }  // namespace
 
@@ -73,9 +72,11 @@ int main(int argc, char** argv) {
   app.add_option("--admittance", admittance,
                  "admittance table (HDF5 from taifun-admittance) for potential flow; '-' = stdin");
   app.add_flag("--no-cache", no_cache, "do not read or store admittance tables in the cache");
-  app.add_option("--cache-dir", opt.cache.dir,
-                 "admittance cache (default ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})");
-  app.add_flag("--json", json, "print a one-object JSON summary on stdout (critical value, analysis)");
+  app.add_option(
+      "--cache-dir", opt.cache.dir,
+      "admittance cache (default ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})");
+  app.add_flag("--json", json,
+               "print a one-object JSON summary on stdout (critical value, analysis)");
   app.add_option("--threads", dopt.threads, "parallel runs of a study (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("-q,--quiet", quiet, "no log on stderr (overrides Output to shell)");
@@ -123,8 +124,8 @@ int main(int argc, char** argv) {
     opt.cache.log = &log;
     if (!admittance.empty()) {
       taifun::io::File f = taifun::io::open_input(admittance);
-      opt.admittance = std::make_shared<const taifun::aero::AdmittanceTable>(
-          taifun::io::read_admittance(f));
+      opt.admittance =
+          std::make_shared<const taifun::aero::AdmittanceTable>(taifun::io::read_admittance(f));
     }
     if (json && output == "-")
       throw taifun::Error(taifun::ErrorKind::Usage, "--json",
