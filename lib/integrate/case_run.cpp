@@ -117,6 +117,21 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
                        const std::string& raw_input, Log& log, const CaseRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   AeroResources res;
+  if (c.trajectory.enabled) {
+    // Relative paths: from the working directory, else from the input file's folder.
+    std::filesystem::path tp(c.trajectory.file);
+    if (tp.is_relative() && !std::filesystem::exists(tp) && !parameters.file().empty()) {
+      const auto alt = std::filesystem::path(parameters.file()).parent_path() / tp;
+      if (std::filesystem::exists(alt)) tp = alt;
+    }
+    res.trajectory = std::make_shared<const trajectory::Trajectory>(
+        trajectory::read(tp.string(), c.trajectory.first_data_line));
+    const trajectory::Trajectory& t = *res.trajectory;
+    log.info(fmt::format("trajectory {}: {} rows, tau {} .. {}, M {} .. {}, lambda {} .. {} ({})",
+                         t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
+                         t.mach.back(), t.lambda.front(), t.lambda.back(),
+                         c.trajectory.polynomial_interpolation ? "Lagrange, 4 nodes" : "linear"));
+  }
   if (c.aero == input::AeroModelKind::Potential) {
     MaybeLock lock(options.hdf5_lock);  // the cache reads and writes HDF5
     res.table = admittance_for(c, options.admittance, options.cache, log, options.verbose);
@@ -159,6 +174,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
       layout.mode_n.push_back(mi.n);
     }
     layout.participation = c.plot_modal_participation;
+    layout.flow = static_cast<bool>(sim.schedule);
     writer.emplace(f, layout);
     io::write_case_metadata(f, parameters, c, raw_input);
     write_model(f, sim);
@@ -209,7 +225,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
       pp = &part;
     }
     MaybeLock lock(options.hdf5_lock);
-    writer->append(tau, q, v, w, wd, pp);
+    const aero::FlowState fs = sim.schedule ? sim.schedule(tau) : sim.flow;
+    writer->append(tau, q, v, w, wd, pp, fs.mach, fs.lambda);
   };
   // The last state is always written, also when the run ends early (divergence).
   std::size_t last_written = static_cast<std::size_t>(-1), last_seen = 0;
@@ -241,8 +258,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     }
     return true;
   };
-  result.summary =
-      integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0, observer);
+  result.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
+                             observer, sim.schedule);
   progress.finish();
   if (writer && last_written != last_seen) write_state(last_tau, last_q, last_v);
   if (analyzer) result.analysis = analyzer->check();

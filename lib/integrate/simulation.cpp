@@ -82,6 +82,36 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
     }
   }
   sim.flow = {c.mach, c.lambda, c.mu};
+  if (c.trajectory.enabled) {
+    if (!resources.trajectory)
+      throw Error(ErrorKind::Internal, "assemble", "Compute trajectory without a trajectory");
+    if (c.aero == input::AeroModelKind::Potential)
+      throw Error(ErrorKind::Input, "Compute trajectory",
+                  "time-variable flow with 'potential' aerodynamics is not available in this "
+                  "version; use 'piston' (or 'none')");
+    const trajectory::Trajectory& t = *resources.trajectory;
+    for (std::size_t i = 0; i < t.tau.size(); ++i)
+      if (c.aero == input::AeroModelKind::Piston && t.mach[i] < 1.0)
+        throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
+                    fmt::format("M = {} < 1: piston theory needs supersonic flow", t.mach[i]));
+    if (c.max_tau > t.tau.back())
+      sim.warnings.push_back(fmt::format(
+          "Compute trajectory: the trajectory ends at tau = {} before Max tau = {}; its last "
+          "values are held",
+          t.tau.back(), c.max_tau));
+    sim.trajectory = resources.trajectory;
+    sim.trajectory_interpolation = c.trajectory.polynomial_interpolation
+                                       ? trajectory::Interpolation::Lagrange
+                                       : trajectory::Interpolation::Linear;
+    const auto traj = sim.trajectory;
+    const auto kind = sim.trajectory_interpolation;
+    const double mu = c.mu;
+    sim.schedule = [traj, kind, mu](double tau) {
+      const trajectory::Point p = trajectory::at(*traj, tau, kind);
+      return aero::FlowState{p.mach, p.lambda, mu};
+    };
+    sim.flow = sim.schedule(0.0);
+  }
 
   sim.options.dtau = c.dtau;
   sim.options.max_tau = c.max_tau;

@@ -12,6 +12,7 @@
 #include "input/case.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "structure/plate.hpp"
+#include "trajectory/trajectory.hpp"
 
 namespace taifun::integrate {
 
@@ -25,6 +26,10 @@ struct Simulation {
   std::vector<double> xi;             // plot points xi_i = i/(P+1), eta = 1/2
   Eigen::MatrixXd shapes;             // P x N: w/h at the plot points = shapes * q
   std::vector<std::string> warnings;  // physics warnings found while assembling
+  // Time-variable flow (Compute trajectory): M(tau), lambda(tau) from the table; mu constant.
+  std::shared_ptr<const trajectory::Trajectory> trajectory;
+  trajectory::Interpolation trajectory_interpolation = trajectory::Interpolation::Lagrange;
+  FlowSchedule schedule;  // empty for constant flow
 };
 
 // The structural description of a case (edge conditions, modes, loads, membrane model).
@@ -33,6 +38,7 @@ structure::PlateSpec plate_spec(const input::Case& c);
 // What a potential-flow run needs from outside (the admittance table, from a file or the cache).
 struct AeroResources {
   std::shared_ptr<const aero::AdmittanceTable> table;
+  std::shared_ptr<const trajectory::Trajectory> trajectory;  // Compute trajectory
 };
 
 // The admittance table a potential-flow case asks for: its Mach number, aspect ratio, edges,

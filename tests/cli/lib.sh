@@ -3,7 +3,7 @@ set -u
 BUILD="$(cd "$1" && pwd)"
 SRC="$(cd "$2" && pwd)"
 WORK="$(mktemp -d)"
-trap 'rm -rf "$WORK"' EXIT
+trap '[[ -n "${KEEP_WORK:-}" ]] || rm -rf "$WORK"' EXIT
 PY=/usr/bin/python3
 failures=0
 passes=0

@@ -120,6 +120,23 @@ expect_rc "dimensioned input" 0 $?
 h5check "dimensioned conversion (eq. 5.2, 5.3) recorded" si.h5 "abs(f['derived'].attrs['lambda'] - 0.5*(2*(1.4*287*220)**0.5)**2*0.5**3/(70e9*1e-9/(12*0.91)))<1e-9*f['derived'].attrs['lambda'] and abs(f['derived'].attrs['mu'] - 0.5*0.5/2.7)<1e-12 and f['derived'].attrs['aspect_ratio']==2.0 and abs(f['derived'].attrs['si_time_scale'] - (2.7*0.5**4/(70e9*1e-9/(12*0.91)))**0.5)<1e-12"
 expect_grep "derived values logged" "derived from SI input: bending_stiffness = 6.41026 N m" err.txt
 
+# Time-variable flow (piston theory): a constant trajectory reproduces the constant flow run,
+# the history records mach[time] and lambda[time]; bad trajectories are refused before work.
+printf 'Saturn V like\ntau M Lamda\n0 2 100\n0.2 2 100\n0.6 2 100\n' > const.traj
+"$RUN" diverge.inp --set "Lambda = 100" --set "Max tau = 0.5" --set "Compute trajectory = .true." --set "Trajectory file = const.traj" --set "1st line of data = 3" -o traj.h5 2>err.txt
+expect_rc "constant trajectory" 0 $?
+h5check "constant trajectory equals constant flow" traj.h5 "abs(f['q'][:] - __import__('h5py').File('piped.h5')['q'][:]).max() < 1e-12 and abs(f['mach'][:] - 2).max() < 1e-12 and abs(f['lambda'][:] - 100).max() < 1e-10"
+schema_check "trajectory history matches the schema" traj.h5
+printf 'x\n0 2 100\n0.2 2 oops\n' > bad.traj
+"$RUN" diverge.inp --set "Compute trajectory = .true." --set "Trajectory file = bad.traj" --set "1st line of data = 2" -o badtraj.h5 2>err.txt
+expect_rc "malformed trajectory" 1 $?
+expect_grep "malformed trajectory names file and line" "bad.traj:3: expected three numbers" err.txt
+expect_no_file "no output after a malformed trajectory" badtraj.h5
+printf 'x\n0 1.5 100\n0.2 0.9 100\n' > sub.traj
+"$RUN" diverge.inp --set "Compute trajectory = .true." --set "Trajectory file = sub.traj" --set "1st line of data = 2" -o sub.h5 2>err.txt
+expect_rc "subsonic trajectory with piston theory" 1 $?
+expect_grep "subsonic row named" "sub.traj:3: M = 0.9 < 1" err.txt
+
 "$RUN" --help > help.txt
 expect_rc "--help" 0 $?
 expect_grep "--help lists --set" "--set" help.txt

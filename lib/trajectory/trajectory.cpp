@@ -1,0 +1,85 @@
+#include "trajectory/trajectory.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace taifun::trajectory {
+
+Trajectory parse(std::string_view text, const std::string& file, int first_data_line) {
+  Trajectory t;
+  t.file = file;
+  std::istringstream in{std::string(text)};
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    if (no < first_data_line) continue;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream ls(line);
+    double v[3];
+    for (double& x : v) {
+      std::string tok;
+      char* end = nullptr;
+      if (!(ls >> tok) || (x = std::strtod(tok.c_str(), &end), *end != '\0') || !std::isfinite(x))
+        throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
+                    fmt::format("expected three numbers tau, M, lambda, got '{}' (1st line of "
+                                "data = {})",
+                                line, first_data_line));
+    }
+    if (!t.tau.empty() && !(v[0] > t.tau.back()))
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
+                  fmt::format("tau = {} does not increase (previous {})", v[0], t.tau.back()));
+    if (v[1] < 0 || v[2] < 0)
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no), "M and lambda must be >= 0");
+    t.tau.push_back(v[0]);
+    t.mach.push_back(v[1]);
+    t.lambda.push_back(v[2]);
+    t.line.push_back(no);
+  }
+  if (t.tau.size() < 2)
+    throw Error(ErrorKind::Input, file,
+                fmt::format("a trajectory needs at least two data rows from line {}", first_data_line));
+  return t;
+}
+
+Trajectory read(const std::string& path, int first_data_line) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorKind::Io, path, "cannot read the trajectory file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path, first_data_line);
+}
+
+Point at(const Trajectory& t, double tau, Interpolation kind) {
+  const std::size_t n = t.tau.size();
+  if (tau <= t.tau.front()) return {t.mach.front(), t.lambda.front()};
+  if (tau >= t.tau.back()) return {t.mach.back(), t.lambda.back()};
+  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
+  const std::size_t lo = hi - 1;
+  if (kind == Interpolation::Linear || n < 3) {  // eq. (4.2)
+    const double w = (tau - t.tau[lo]) / (t.tau[hi] - t.tau[lo]);
+    return {t.mach[lo] + w * (t.mach[hi] - t.mach[lo]),
+            t.lambda[lo] + w * (t.lambda[hi] - t.lambda[lo])};
+  }
+  // eq. (4.3) through the kLagrangeNodes rows around tau.
+  const int m = std::min<int>(kLagrangeNodes, static_cast<int>(n));
+  std::size_t first = lo >= static_cast<std::size_t>((m - 1) / 2) ? lo - (m - 1) / 2 : 0;
+  first = std::min(first, n - m);
+  Point p{0, 0};
+  for (int a = 0; a < m; ++a) {
+    double w = 1;
+    for (int b = 0; b < m; ++b)
+      if (b != a) w *= (tau - t.tau[first + b]) / (t.tau[first + a] - t.tau[first + b]);
+    p.mach += w * t.mach[first + a];
+    p.lambda += w * t.lambda[first + a];
+  }
+  return p;
+}
+
+}  // namespace taifun::trajectory
