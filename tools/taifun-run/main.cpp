@@ -29,16 +29,8 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// Study options are parsed and validated, but the studies themselves come later.
+// Output options that have no effect in the combination asked for.
 void note_studies(const taifun::input::Case& c, taifun::Log& log) {
-  auto later = [&](bool on, const char* what) {
-    if (on)
-      log.warning(
-          fmt::format("{} is requested but not available in this version; running the "
-                      "single case as given",
-                      what));
-  };
-  later(c.trajectory.enabled, "Compute trajectory (time-variable flow)");
   if (c.plot_admittance && c.aero != taifun::input::AeroModelKind::Potential)
     log.warning("Plot adm. fcn.: there is no admittance table without 'potential' aerodynamics");
   if (c.plot_amplitudes && !c.analysis.enabled)
