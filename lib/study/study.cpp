@@ -67,6 +67,9 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
     c.iteration.enabled = false;
     c.adjustment.enabled = false;
     c.plot_solution = !o.interim_folder.empty();
+    // Surfaces only beside kept interim histories (their paths are unique per run; without
+    // them all runs would share <Output folder>/surface.h5).
+    c.plot_surface = c.plot_surface && c.plot_solution;
     cases.push_back(std::move(c));
   }
   if (!o.interim_folder.empty()) std::filesystem::create_directories(o.interim_folder);
