@@ -371,9 +371,9 @@ TEST(InputParser, AppendixDExampleParsesCleanly) {
   EXPECT_TRUE(p.flag("Automatic adjustment"));
   EXPECT_DOUBLE_EQ(p.real("End surface plot(4)"), 50.1);
   EXPECT_EQ(p.indexed("Initial velocity (k)").size(), 12u);
-  // Every registry identifier except the two TAIFUN extensions is in the example file.
+  // Every registry identifier except the TAIFUN extensions is in the example file.
   for (const auto* e : p.entries()) {
-    if (e->identifier == "Spanwise modes" || e->identifier == "Integration order") {
+    if (e->spec->description.find("TAIFUN extension") != std::string::npos) {
       EXPECT_EQ(e->source, Source::Default);
     } else {
       EXPECT_EQ(e->source, Source::File) << e->identifier;

@@ -1,4 +1,4 @@
-// The identifier registry: one table, every identifier of appendix D plus the two extensions.
+// The identifier registry: one table, every identifier of appendix D plus the TAIFUN extensions.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,8 +15,8 @@ namespace {
 using namespace taifun::input;
 
 TEST(InputRegistry, SizeAndUniqueKeys) {
-  // 86 scalar identifiers of appendix D, 4 indexed ones, 2 TAIFUN extensions.
-  EXPECT_EQ(registry().size(), 92u);
+  // 86 scalar identifiers of appendix D, 4 indexed ones, 5 TAIFUN extensions.
+  EXPECT_EQ(registry().size(), 95u);
   std::set<std::string> keys;
   for (const auto& s : registry()) {
     EXPECT_TRUE(keys.insert(s.key + (s.indexed ? "(k)" : "")).second) << s.identifier;
@@ -115,7 +115,7 @@ TEST(InputRegistry, MatchesAppendixD) {
   }
   EXPECT_EQ(n, 118);  // 86 scalars + 24 initial conditions + 8 surface windows
   for (const auto& s : registry()) {
-    const bool extension = s.identifier == "Spanwise modes" || s.identifier == "Integration order";
+    const bool extension = s.description.find("TAIFUN extension") != std::string::npos;
     EXPECT_EQ(seen.count(&s) == 1, !extension) << s.identifier;
   }
 }

@@ -26,7 +26,8 @@ TEST(TrajectoryFile, ParsesAppendixC) {
   const auto p = trajectory::at(t, 0.5 * 13.19785979, trajectory::Interpolation::Linear);
   EXPECT_NEAR(p.mach, 1.10, 1e-12);
   // Lagrange (eq. 4.3) reproduces the rows and a cubic exactly.
-  EXPECT_NEAR(trajectory::at(t, t.tau[5], trajectory::Interpolation::Lagrange).lambda, t.lambda[5], 1e-12);
+  EXPECT_NEAR(trajectory::at(t, t.tau[5], trajectory::Interpolation::Lagrange).lambda, t.lambda[5],
+              1e-12);
 }
 
 TEST(TrajectoryFile, LagrangeIsExactForCubics) {
@@ -50,14 +51,16 @@ TEST(TrajectoryFile, MalformedLinesNameFileAndLine) {
     return std::string();
   };
   EXPECT_NE(message("h\n0 1.2 20\n1 1.3 x\n").find("bad.traj:3"), std::string::npos);
-  EXPECT_NE(message("h\n0 1.2 20\n0 1.3 21\n").find("bad.traj:3: tau = 0 does not increase"), std::string::npos);
+  EXPECT_NE(message("h\n0 1.2 20\n0 1.3 21\n").find("bad.traj:3: tau = 0 does not increase"),
+            std::string::npos);
   EXPECT_NE(message("h\n0 1.2 20\n").find("at least two"), std::string::npos);
 }
 
 namespace {
 // 2-D pinned, nonlinear, piston theory, M = 2, mu = 0.02; lambda follows lambda(tau).
 struct Ramp {
-  double envelope_at_crossing = 0;  // max |w/h| at xi = 0.75 over the period after lambda < 0.95 lambda_c
+  double envelope_at_crossing =
+      0;  // max |w/h| at xi = 0.75 over the period after lambda < 0.95 lambda_c
 };
 Ramp ramp(double lambda0, double lambda1, double T, double lambda_c) {
   structure::PlateSpec s;
@@ -87,7 +90,9 @@ Ramp ramp(double lambda0, double lambda1, double T, double lambda_c) {
           r.envelope_at_crossing = std::max(r.envelope_at_crossing, std::abs(row.dot(q)));
         return true;
       },
-      [&](double tau) { return aero::FlowState{2.0, lam(tau), 0.02}; });
+      [&](double tau) {
+        return aero::FlowState{2.0, lam(tau), 0.02};
+      });
   return r;
 }
 }  // namespace
@@ -102,8 +107,58 @@ TEST(TrajectoryFlow, DecayAfterCrossingLagsTheSteadyResult) {
   // (thesis 5.4.2), and more so the faster the ramp (5.4.6).
   const Ramp fast = ramp(1.4 * lc, 0.8 * lc, 2.0, lc);
   const Ramp slow = ramp(1.4 * lc, 0.8 * lc, 40.0, lc);
-  std::printf("[ delay    ] lambda_c %.2f: |w/h| after crossing 0.95 lambda_c: fast %.4f, slow %.4f\n", lc,
-              fast.envelope_at_crossing, slow.envelope_at_crossing);
+  std::printf(
+      "[ delay    ] lambda_c %.2f: |w/h| after crossing 0.95 lambda_c: fast %.4f, slow %.4f\n", lc,
+      fast.envelope_at_crossing, slow.envelope_at_crossing);
   EXPECT_GT(fast.envelope_at_crossing, 0.05);
   EXPECT_GT(fast.envelope_at_crossing, slow.envelope_at_crossing);
+}
+
+// Dimensional trajectories (eq. 5.2, 5.3) and the a^3/D shift of 5.4.1, by hand:
+//   a = 0.5 m, E = 70 GPa, h = 2 mm, nu = 0.3, rho_m = 2700 kg/m^3
+//   D = E h^3 / (12 (1 - nu^2)) = 70e9 * 8e-9 / 10.92 = 51.282 N m, m = 5.4 kg/m^2
+//   t0 = sqrt(m a^4 / D) = sqrt(5.4 * 0.0625 / 51.282) = 0.081125 s per unit tau
+//   dynamic q = 30 kPa: lambda = 2 q a^3 / D = 60000 * 0.125 / 51.282 = 146.25
+//   static p = 20 kPa at M = 1.5, kappa = 1.4: lambda = 1.4 * 2.25 * 20000 * 0.125 / 51.282
+TEST(TrajectoryFile, DimensionalRowsAndShiftFactor) {
+  const std::string text = "t M p\n0 1.2 30000\n10 1.5 20000\n";
+  trajectory::Scaling s;
+  s.dimensional = true;
+  s.edge_a = 0.5;
+  s.bending_stiffness = 70e9 * 8e-9 / (12 * (1 - 0.09));
+  s.mass_per_area = 2700 * 2e-3;
+  const double D = s.bending_stiffness, t0 = std::sqrt(5.4 * 0.0625 / D);
+  trajectory::Trajectory dyn = trajectory::parse(text, "si.traj", 2);
+  trajectory::apply(dyn, s);
+  EXPECT_NEAR(dyn.seconds_per_tau, t0, 1e-15);
+  EXPECT_NEAR(t0, 0.081125, 1e-6);
+  EXPECT_NEAR(dyn.tau[1], 10 / t0, 1e-9);
+  EXPECT_NEAR(dyn.lambda[0], 2 * 30000 * 0.125 / D, 1e-9);
+  EXPECT_NEAR(dyn.lambda[0], 146.25, 1e-2);
+  EXPECT_DOUBLE_EQ(dyn.time_s[1], 10.0);
+  s.static_pressure = true;
+  s.isentropic_exponent = 1.4;
+  trajectory::Trajectory st = trajectory::parse(text, "si.traj", 2);
+  trajectory::apply(st, s);
+  EXPECT_NEAR(st.lambda[1], 1.4 * 2.25 * 20000 * 0.125 / D, 1e-9);
+  // The shift: a^3/D x 2 through D / 2: lambda doubles, tau shrinks by sqrt(2), in both forms.
+  s.static_pressure = false;
+  s.a3_over_d_factor = 2;
+  trajectory::Trajectory shifted = trajectory::parse(text, "si.traj", 2);
+  trajectory::apply(shifted, s);
+  EXPECT_NEAR(shifted.lambda[0], 2 * dyn.lambda[0], 1e-9);
+  EXPECT_NEAR(shifted.tau[1], dyn.tau[1] / std::sqrt(2.0), 1e-9);  // t0 grows by sqrt(2)
+  trajectory::Trajectory nd = trajectory::parse("h\n0 1.2 20\n4 1.3 22\n", "nd.traj", 2);
+  trajectory::Scaling f;
+  f.a3_over_d_factor = 4;
+  trajectory::apply(nd, f);
+  EXPECT_DOUBLE_EQ(nd.lambda[1], 88.0);
+  EXPECT_DOUBLE_EQ(nd.tau[1], 2.0);
+  // A negative pressure names its row.
+  try {
+    trajectory::parse("t M p\n0 1.2 1\n1 1.3 -5\n", "neg.traj", 2);
+    ADD_FAILURE() << "negative pressure accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("neg.traj:3"), std::string::npos) << e.what();
+  }
 }

@@ -331,10 +331,33 @@ Case build_case(const ParameterSet& p) {
   tr.file = p.text("Trajectory file");
   tr.first_data_line = p.integer("1st line of data");
   tr.polynomial_interpolation = p.flag("Polyn. interpolation");
+  tr.dimensional = p.text("Trajectory units") == "dimensional";
+  tr.static_pressure = p.text("Trajectory pressure") == "static";
+  tr.a3_over_d_factor = p.real("Trajectory a3/D factor");
+  tr.edge_a = d.edge_a;
+  tr.youngs_modulus = d.youngs_modulus;
+  tr.thickness = d.thickness;
+  tr.structure_density = d.structure_density;
+  tr.isentropic_exponent = d.isentropic_exponent;
   if (tr.enabled) {
     if (tr.file.empty())
       violate("Trajectory file", "must not be empty with Compute trajectory = .true.");
     at_least("1st line of data", tr.first_data_line, 1);
+    greater("Trajectory a3/D factor", tr.a3_over_d_factor, 0);
+    if (tr.dimensional) {
+      const std::pair<const char*, double> need[] = {{"Edge a", d.edge_a},
+                                                     {"Youngs modulus", d.youngs_modulus},
+                                                     {"Thickness", d.thickness},
+                                                     {"Structure density", d.structure_density}};
+      for (const auto& [id, v] : need)
+        if (!(v > 0))
+          violate(id, fmt::format("must be > 0 with Trajectory units = 'dimensional' (got {})",
+                                  num(v)));
+      if (tr.static_pressure && !(d.isentropic_exponent > 0))
+        violate("Isentropic exponent",
+                fmt::format("must be > 0 with Trajectory pressure = 'static' (got {})",
+                            num(d.isentropic_exponent)));
+    }
   }
 
   // ---- Surface deformations

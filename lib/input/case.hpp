@@ -98,6 +98,12 @@ struct TrajectoryOptions {
   std::string file;                      // Trajectory file (as given)
   int first_data_line = 6;               // 1st line of data
   bool polynomial_interpolation = true;  // Polyn. interpolation
+  bool dimensional = false;              // Trajectory units = 'dimensional'
+  bool static_pressure = false;          // Trajectory pressure = 'static'
+  double a3_over_d_factor = 1.0;         // Trajectory a3/D factor
+  // Dimensional trajectories: the panel's SI data (from the Dimensioned values section).
+  double edge_a = 0, youngs_modulus = 0, thickness = 0, structure_density = 0;
+  double isentropic_exponent = 0;
 };
 
 struct SurfaceWindow {

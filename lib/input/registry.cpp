@@ -245,6 +245,28 @@ std::vector<ParameterSpec> build_registry() {
            {"Polyn. interpolation", VT::Bool, ".true.", "-",
             "Lagrange (.true.) or linear interpolation of the trajectory",
             "trajectory.polynomial_interpolation (time-variable flow, lib/integrate)"},
+           {"Trajectory units",
+            VT::Choice,
+            "'nondimensional'",
+            "-",
+            "Trajectory columns: (tau, M, lambda) or (t [s], M, pressure [Pa]) converted with the "
+            "panel's SI properties, eq. 5.2/5.3 (TAIFUN extension)",
+            "trajectory.dimensional (trajectory reader, lib/trajectory)",
+            {"nondimensional", "dimensional"}},
+           {"Trajectory pressure",
+            VT::Choice,
+            "'dynamic'",
+            "-",
+            "Dimensional trajectories: the third column is the dynamic pressure q = rho U^2/2 "
+            "(lambda = 2 q a^3/D) or the static pressure p (lambda = kappa M^2 p a^3/D, eq. 5.2) "
+            "(TAIFUN extension)",
+            "trajectory.static_pressure (trajectory reader, lib/trajectory)",
+            {"dynamic", "static"}},
+           {"Trajectory a3/D factor", VT::Real, "1", "-",
+            "Shift of the trajectory (thesis 5.4.1): a^3/D is multiplied by this factor through "
+            "the bending stiffness D (a and mass fixed): lambda x f, tau x 1/sqrt(f) (TAIFUN "
+            "extension)",
+            "trajectory.a3_over_d_factor (trajectory reader, lib/trajectory)"},
        }},
       {kSectionPlot,
        {

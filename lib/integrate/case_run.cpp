@@ -95,6 +95,30 @@ std::shared_ptr<const aero::AdmittanceTable> admittance_for(
   return table;
 }
 
+aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::Trajectory& t,
+                                       const CaseRunOptions& options, Log& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<aero::AdmittanceSpec> specs = trajectory_admittance_specs(c, t);
+  aero::MachNodeTables nodes;
+  int computed = 0;
+  for (const aero::AdmittanceSpec& s : specs) {
+    std::string origin;
+    MaybeLock lock(options.hdf5_lock);
+    nodes.mach.push_back(s.mach);
+    nodes.tables.push_back(std::make_shared<const aero::AdmittanceTable>(
+        io::load_or_compute(s, aero::AccuracyOptions{}, options.cache, &origin)));
+    computed += origin == "computed";
+  }
+  if (options.verbose)
+    log.info(fmt::format(
+        "admittance tables along the trajectory: {} Mach nodes {:.4g} .. {:.4g}, ds = {:.6g} "
+        "({} computed, {} from the cache, {:.2f} s)",
+        specs.size(), specs.front().mach, specs.back().mach, specs.front().ds, computed,
+        static_cast<int>(specs.size()) - computed,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+  return nodes;
+}
+
 analysis::Options analysis_options(const input::Case& c) {
   const input::AnalysisOptions& a = c.analysis;
   analysis::Options o;
@@ -118,21 +142,30 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   const auto t0 = std::chrono::steady_clock::now();
   AeroResources res;
   if (c.trajectory.enabled) {
-    // Relative paths: from the working directory, else from the input file's folder.
-    std::filesystem::path tp(c.trajectory.file);
-    if (tp.is_relative() && !std::filesystem::exists(tp) && !parameters.file().empty()) {
-      const auto alt = std::filesystem::path(parameters.file()).parent_path() / tp;
-      if (std::filesystem::exists(alt)) tp = alt;
-    }
-    res.trajectory = std::make_shared<const trajectory::Trajectory>(
-        trajectory::read(tp.string(), c.trajectory.first_data_line));
+    res.trajectory = load_trajectory(c, parameters.file());
     const trajectory::Trajectory& t = *res.trajectory;
     log.info(fmt::format("trajectory {}: {} rows, tau {} .. {}, M {} .. {}, lambda {} .. {} ({})",
                          t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
                          t.mach.back(), t.lambda.front(), t.lambda.back(),
                          c.trajectory.polynomial_interpolation ? "Lagrange, 4 nodes" : "linear"));
+    if (t.seconds_per_tau > 0)
+      log.info(
+          fmt::format("trajectory converted from SI rows (eq. 5.2/5.3): {:.6g} s per unit "
+                      "tau, {} pressure, a^3/D factor {}",
+                      t.seconds_per_tau, c.trajectory.static_pressure ? "static" : "dynamic",
+                      c.trajectory.a3_over_d_factor));
+    else if (c.trajectory.a3_over_d_factor != 1.0)
+      log.info(fmt::format("trajectory shifted: a^3/D factor {} (lambda x {}, tau x {:.6g})",
+                           c.trajectory.a3_over_d_factor, c.trajectory.a3_over_d_factor,
+                           1.0 / std::sqrt(c.trajectory.a3_over_d_factor)));
   }
-  if (c.aero == input::AeroModelKind::Potential) {
+  if (c.aero == input::AeroModelKind::Potential && c.trajectory.enabled) {
+    if (options.admittance)
+      throw Error(ErrorKind::Input, "--admittance",
+                  "a potential-flow trajectory run needs tables at several Mach numbers; they "
+                  "come from the cache (drop --admittance)");
+    res.mach_nodes = trajectory_tables(c, *res.trajectory, options, log);
+  } else if (c.aero == input::AeroModelKind::Potential) {
     MaybeLock lock(options.hdf5_lock);  // the cache reads and writes HDF5
     res.table = admittance_for(c, options.admittance, options.cache, log, options.verbose);
   }
@@ -149,9 +182,10 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
                     sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
   if (options.verbose)
     log.info(fmt::format(
-        "flow: M = {}, lambda = {}, mu = {}; Delta tau = {}, Max tau = {} ({} steps, "
+        "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({} steps, "
         "Adams-Bashforth order {})",
-        c.mach, c.lambda, c.mu, c.dtau, c.max_tau, step_count(sim.options), sim.options.order));
+        sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
+        c.dtau, c.max_tau, step_count(sim.options), sim.options.order));
 
   CaseRunResult result;
   std::optional<io::AtomicOutput> out;

@@ -6,12 +6,14 @@
 #include <string>
 
 #include "aero/potential/admittance.hpp"
+#include "aero/potential_trajectory.hpp"
 #include "analysis/analysis.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "io/admittance_cache.hpp"
+#include "trajectory/trajectory.hpp"
 
 namespace taifun::integrate {
 
@@ -50,6 +52,11 @@ analysis::Options analysis_options(const input::Case& c);
 std::shared_ptr<const aero::AdmittanceTable> admittance_for(
     const input::Case& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
     const io::CacheOptions& cache, Log& log, bool verbose);
+
+// The admittance tables at the Mach nodes of a potential-flow trajectory run, from the cache
+// (or computed), integrate::trajectory_admittance_specs.
+aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::Trajectory& t,
+                                       const CaseRunOptions& options, Log& log);
 
 // The output path a case writes to when no -o is given.
 std::string default_output_path(const input::Case& c);

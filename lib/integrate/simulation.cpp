@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
+#include <limits>
 
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
@@ -40,6 +42,102 @@ aero::AdmittanceSpec admittance_spec(const input::Case& c) {
   return s;
 }
 
+namespace {
+
+trajectory::Interpolation trajectory_kind(const input::Case& c) {
+  return c.trajectory.polynomial_interpolation ? trajectory::Interpolation::Lagrange
+                                               : trajectory::Interpolation::Linear;
+}
+
+// The row of `t` nearest to tau (for messages).
+std::size_t nearest_row(const trajectory::Trajectory& t, double tau) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < t.tau.size(); ++i)
+    if (std::abs(t.tau[i] - tau) < std::abs(t.tau[best] - tau)) best = i;
+  return best;
+}
+
+}  // namespace
+
+std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case& c,
+                                                              const std::string& input_file) {
+  std::filesystem::path tp(c.trajectory.file);
+  if (tp.is_relative() && !std::filesystem::exists(tp) && !input_file.empty()) {
+    const auto alt = std::filesystem::path(input_file).parent_path() / tp;
+    if (std::filesystem::exists(alt)) tp = alt;
+  }
+  trajectory::Trajectory t = trajectory::read(tp.string(), c.trajectory.first_data_line);
+  trajectory::Scaling s;
+  s.dimensional = c.trajectory.dimensional;
+  s.static_pressure = c.trajectory.static_pressure;
+  s.a3_over_d_factor = c.trajectory.a3_over_d_factor;
+  if (s.dimensional) {
+    const double h = c.trajectory.thickness;
+    s.edge_a = c.trajectory.edge_a;
+    s.bending_stiffness =
+        c.trajectory.youngs_modulus * h * h * h / (12.0 * (1.0 - c.poisson * c.poisson));
+    s.mass_per_area = c.trajectory.structure_density * h;
+    s.isentropic_exponent = c.trajectory.isentropic_exponent;
+  }
+  trajectory::apply(t, s);
+  return std::make_shared<const trajectory::Trajectory>(std::move(t));
+}
+
+TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Trajectory& t) {
+  IntegratorOptions o;
+  o.dtau = c.dtau;
+  o.max_tau = c.max_tau;
+  const std::size_t n = step_count(o);
+  const auto kind = trajectory_kind(c);
+  TrajectoryRange r;
+  r.mach_min = r.lambda_min = std::numeric_limits<double>::infinity();
+  r.mach_max = r.lambda_max = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k <= n; ++k) {
+    const trajectory::Point p = trajectory::at(t, static_cast<double>(k) * c.dtau, kind);
+    r.mach_min = std::min(r.mach_min, p.mach);
+    r.mach_max = std::max(r.mach_max, p.mach);
+    r.lambda_min = std::min(r.lambda_min, p.lambda);
+    r.lambda_max = std::max(r.lambda_max, p.lambda);
+  }
+  return r;
+}
+
+std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
+                                                              const trajectory::Trajectory& t) {
+  IntegratorOptions o;
+  o.dtau = c.dtau;
+  o.max_tau = c.max_tau;
+  const std::size_t n = step_count(o);
+  const auto kind = trajectory_kind(c);
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double tau = static_cast<double>(k) * c.dtau;
+    const trajectory::Point p = trajectory::at(t, tau, kind);
+    if (!(p.mach > 1.0) || !(p.lambda > 0.0)) {
+      const std::size_t row = nearest_row(t, tau);
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[row]),
+                  fmt::format("{} = {:.6g} at tau = {:.6g}: potential flow needs M > 1 and "
+                              "lambda > 0 along the whole run (up to Max tau = {})",
+                              p.mach > 1.0 ? "lambda" : "M", p.mach > 1.0 ? p.lambda : p.mach, tau,
+                              c.max_tau));
+    }
+  }
+  const TrajectoryRange r = trajectory_range(c, t);
+  double h = aero::trajectory_grid_spacing(c.dtau, r.lambda_max, c.mu);
+  if (c.admittance.set_ds && c.admittance.ds > h) h = c.admittance.ds;
+  std::vector<double> rows;
+  for (std::size_t i = 0; i < t.mach.size(); ++i) rows.push_back(t.mach[i]);
+  std::vector<aero::AdmittanceSpec> specs;
+  for (double m : aero::mach_nodes(r.mach_min, r.mach_max, rows)) {
+    input::Case cm = c;
+    cm.mach = m;
+    aero::AdmittanceSpec s = admittance_spec(cm);
+    s.ds = h;
+    s.nsteps = 0;  // each table up to its own s_max
+    specs.push_back(s);
+  }
+  return specs;
+}
+
 Simulation assemble(const input::Case& c, const AeroResources& resources) {
   Simulation sim;
   sim.config = c;
@@ -54,6 +152,15 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
       sim.aero = aero::make_piston(p);
       break;
     case input::AeroModelKind::Potential: {
+      if (c.trajectory.enabled) {
+        if (resources.mach_nodes.tables.empty())
+          throw Error(ErrorKind::Internal, "assemble",
+                      "potential flow along a trajectory without Mach node tables");
+        aero::TrajectoryFlowOptions to;
+        to.dtau = c.dtau;
+        sim.aero = aero::make_potential_trajectory(resources.mach_nodes, to);
+        break;
+      }
       if (!resources.table)
         throw Error(ErrorKind::Internal, "assemble", "potential flow without an admittance table");
       aero::PotentialFlowOptions po;
@@ -85,10 +192,6 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
   if (c.trajectory.enabled) {
     if (!resources.trajectory)
       throw Error(ErrorKind::Internal, "assemble", "Compute trajectory without a trajectory");
-    if (c.aero == input::AeroModelKind::Potential)
-      throw Error(ErrorKind::Input, "Compute trajectory",
-                  "time-variable flow with 'potential' aerodynamics is not available in this "
-                  "version; use 'piston' (or 'none')");
     const trajectory::Trajectory& t = *resources.trajectory;
     for (std::size_t i = 0; i < t.tau.size(); ++i)
       if (c.aero == input::AeroModelKind::Piston && t.mach[i] < 1.0)
@@ -100,9 +203,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
           "values are held",
           t.tau.back(), c.max_tau));
     sim.trajectory = resources.trajectory;
-    sim.trajectory_interpolation = c.trajectory.polynomial_interpolation
-                                       ? trajectory::Interpolation::Lagrange
-                                       : trajectory::Interpolation::Linear;
+    sim.trajectory_interpolation = trajectory_kind(c);
     const auto traj = sim.trajectory;
     const auto kind = sim.trajectory_interpolation;
     const double mu = c.mu;

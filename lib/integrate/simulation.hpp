@@ -9,6 +9,7 @@
 
 #include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
+#include "aero/potential_trajectory.hpp"
 #include "input/case.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "structure/plate.hpp"
@@ -39,7 +40,29 @@ structure::PlateSpec plate_spec(const input::Case& c);
 struct AeroResources {
   std::shared_ptr<const aero::AdmittanceTable> table;
   std::shared_ptr<const trajectory::Trajectory> trajectory;  // Compute trajectory
+  // Potential flow along a trajectory: tables at the Mach nodes (trajectory_admittance_specs).
+  aero::MachNodeTables mach_nodes;
 };
+
+// The trajectory of a case (Compute trajectory): the file (relative paths from the working
+// directory, else from the folder of `input_file`), converted with the case's Trajectory units,
+// Trajectory pressure and Trajectory a3/D factor (trajectory::apply).
+std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case& c,
+                                                              const std::string& input_file);
+
+// The flow a trajectory run sees: M and lambda at every step tau_n = n dtau, n = 0..N, with
+// the case's interpolation (what the run itself evaluates).
+struct TrajectoryRange {
+  double mach_min = 0, mach_max = 0, lambda_min = 0, lambda_max = 0;
+};
+TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Trajectory& t);
+
+// The admittance tables a potential-flow trajectory run needs: one per Mach node
+// (aero::mach_nodes over the run's Mach range, the trajectory's Mach numbers as base nodes),
+// all on the s-grid h = the run's largest ds (or Delta s when set and larger). Error(Input)
+// naming the trajectory file and line when the run meets M <= 1 or lambda <= 0.
+std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
+                                                              const trajectory::Trajectory& t);
 
 // The admittance table a potential-flow case asks for: its Mach number, aspect ratio, edges,
 // modes, and ds = Delta s (Set delta s) or the run's own ds = dtau sqrt(lambda/mu) (eq. 4.1),

@@ -43,8 +43,9 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
     t.line.push_back(no);
   }
   if (t.tau.size() < 2)
-    throw Error(ErrorKind::Input, file,
-                fmt::format("a trajectory needs at least two data rows from line {}", first_data_line));
+    throw Error(
+        ErrorKind::Input, file,
+        fmt::format("a trajectory needs at least two data rows from line {}", first_data_line));
   return t;
 }
 
@@ -56,11 +57,41 @@ Trajectory read(const std::string& path, int first_data_line) {
   return parse(ss.str(), path, first_data_line);
 }
 
+void apply(Trajectory& t, const Scaling& s) {
+  if (!(s.a3_over_d_factor > 0))
+    throw Error(ErrorKind::Input, "Trajectory a3/D factor", "must be > 0");
+  const double f = s.a3_over_d_factor;
+  if (!s.dimensional) {
+    if (f == 1.0) return;
+    for (double& x : t.tau) x /= std::sqrt(f);
+    for (double& x : t.lambda) x *= f;
+    return;
+  }
+  if (!(s.edge_a > 0) || !(s.bending_stiffness > 0) || !(s.mass_per_area > 0) ||
+      (s.static_pressure && !(s.isentropic_exponent > 0)))
+    throw Error(ErrorKind::Internal, "trajectory::apply", "incomplete panel data");
+  const double D = s.bending_stiffness / f, a = s.edge_a;
+  t.seconds_per_tau = std::sqrt(s.mass_per_area * a * a * a * a / D);  // eq. (5.3)
+  t.time_s = t.tau;
+  t.pressure_pa = t.lambda;
+  for (std::size_t i = 0; i < t.tau.size(); ++i) {
+    t.tau[i] = t.time_s[i] / t.seconds_per_tau;
+    const double p = t.pressure_pa[i];
+    if (!(p >= 0))
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
+                  fmt::format("pressure = {} Pa: must be >= 0", p));
+    t.lambda[i] = s.static_pressure
+                      ? s.isentropic_exponent * t.mach[i] * t.mach[i] * p * a * a * a / D  // (5.2)
+                      : 2.0 * p * a * a * a / D;  // rho U^2 a^3 / D with q = rho U^2 / 2
+  }
+}
+
 Point at(const Trajectory& t, double tau, Interpolation kind) {
   const std::size_t n = t.tau.size();
   if (tau <= t.tau.front()) return {t.mach.front(), t.lambda.front()};
   if (tau >= t.tau.back()) return {t.mach.back(), t.lambda.back()};
-  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
+  const std::size_t hi =
+      static_cast<std::size_t>(std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
   const std::size_t lo = hi - 1;
   if (kind == Interpolation::Linear || n < 3) {  // eq. (4.2)
     const double w = (tau - t.tau[lo]) / (t.tau[hi] - t.tau[lo]);

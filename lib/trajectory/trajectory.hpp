@@ -12,7 +12,27 @@ struct Trajectory {
   std::string file;
   std::vector<double> tau, mach, lambda;
   std::vector<int> line;  // file line of each row
+  // Dimensional input (Scaling::dimensional): the file's time [s] and third column [Pa].
+  std::vector<double> time_s, pressure_pa;
+  double seconds_per_tau = 0;  // t0 = sqrt(m a^4 / D) when converted
 };
+
+// Conversion of a trajectory table before the run (thesis 5.4.1, eq. 5.2, 5.3):
+//  * dimensional: rows (t [s], M, p [Pa]) become tau = t sqrt(D/(m a^4)) and
+//      lambda = 2 q a^3 / D             (p = dynamic pressure q = rho U^2 / 2), or
+//      lambda = kappa M^2 p a^3 / D     (p = static pressure, eq. 5.2);
+//  * the shift of 5.4.1: a^3/D times `a3_over_d_factor` f, through D -> D/f at fixed a and
+//    mass per area, so lambda -> f lambda and tau -> tau / sqrt(f) (for either kind of table).
+struct Scaling {
+  bool dimensional = false;
+  bool static_pressure = false;
+  double a3_over_d_factor = 1.0;
+  double edge_a = 0;               // a [m]
+  double bending_stiffness = 0;    // D [N m] (before the factor)
+  double mass_per_area = 0;        // m = rho_m h [kg/m^2]
+  double isentropic_exponent = 0;  // kappa [-] (static pressure)
+};
+void apply(Trajectory& t, const Scaling& s);
 
 // Parses the table: lines before `first_data_line` (1-based) are header and comment lines;
 // from there on every non-blank line holds tau, M and lambda (blank or tab separated; more

@@ -1,0 +1,96 @@
+// Per-step cost of potential flow along a trajectory against the constant-flow model of the
+// same case (issue: at most ~3x). 2-D pinned panel, mu = 0.1, lambda = 20, dtau = 0.3/omega_max
+// (4 modes: ds = 0.0067), linear structure; the trajectory runs M from 1.20 to 1.26 over the run (a
+// launch-like rate, thesis appendix C), the constant case stays at M = 1.2. Arguments: modes,
+// moment order (trajectory). Run: build/trajectory_bench
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <memory>
+
+#include "aero/potential/admittance.hpp"
+#include "aero/potential_flow.hpp"
+#include "aero/potential_trajectory.hpp"
+#include "integrate/adams_bashforth.hpp"
+#include "structure/plate.hpp"
+
+using namespace taifun;
+
+namespace {
+
+constexpr double kLambda = 20, kMu = 0.1, kTau = 4.0;
+// AB4-stable step: |omega_max| dtau = 0.3 (omega_max = pi^2 n^2).
+double step(int n) { return 0.3 / (9.8696044 * n * n); }
+
+structure::PlateModel panel(int n) {
+  structure::PlateSpec s;
+  s.modes_x = n;
+  s.nonlinear = false;
+  return structure::PlateModel(s);
+}
+
+aero::AdmittanceSpec spec(double mach, int n, double ds) {
+  aero::AdmittanceSpec a;
+  a.mach = mach;
+  a.nx = n;
+  a.ds = ds;
+  return a;
+}
+
+void march(benchmark::State& state, aero::AeroModel& model, const structure::PlateModel& p,
+           const integrate::FlowSchedule& schedule) {
+  integrate::IntegratorOptions o;
+  o.dtau = step(p.size());
+  o.max_tau = kTau;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  v0(0) = 0.01;
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    const auto s = integrate::integrate(p, model, {1.2, kLambda, kMu}, o, q0, v0, {}, schedule);
+    steps += s.steps;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(steps));  // items/s = steps per second
+}
+
+void constant_flow(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const structure::PlateModel p = panel(n);
+  const double ds = aero::aerodynamic_step(step(n), {1.2, kLambda, kMu});
+  auto t =
+      std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(1.2, n, ds)));
+  aero::PotentialFlowOptions po;
+  po.dtau = step(n);
+  auto model = aero::make_potential(t, po);
+  march(state, *model, p, {});
+}
+
+void trajectory_flow(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const structure::PlateModel p = panel(n);
+  const double h = aero::trajectory_grid_spacing(step(n), kLambda, kMu);
+  aero::MachNodeTables nodes;
+  for (double m : aero::mach_nodes(1.2, 1.26, {}, 0.1)) {
+    nodes.mach.push_back(m);
+    nodes.tables.push_back(
+        std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(m, n, h))));
+  }
+  aero::TrajectoryFlowOptions to;
+  to.dtau = step(n);
+  to.moment_order = static_cast<int>(state.range(1));
+  auto model = aero::make_potential_trajectory(nodes, to);
+  march(state, *model, p, [](double tau) {
+    return aero::FlowState{1.2 + 0.06 * tau / kTau, kLambda, kMu};
+  });
+  state.counters["nodes"] = static_cast<double>(nodes.mach.size());
+}
+
+}  // namespace
+
+BENCHMARK(constant_flow)->Arg(4)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(trajectory_flow)
+    ->Args({4, 3})
+    ->Args({4, 2})
+    ->Args({12, 3})
+    ->Args({12, 2})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

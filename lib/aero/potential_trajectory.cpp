@@ -1,0 +1,420 @@
+#include "aero/potential_trajectory.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+
+#include "aero/potential_flow.hpp"
+#include "core/error.hpp"
+
+namespace taifun::aero {
+
+std::vector<double> mach_nodes(double m_lo, double m_hi, const std::vector<double>& rows,
+                               double relative_spacing) {
+  if (!(m_lo > 1.0))
+    throw Error(ErrorKind::Input, "Mach number",
+                fmt::format("potential flow needs M > 1 along the whole run (M = {})", m_lo));
+  if (!(relative_spacing > 0))
+    throw Error(ErrorKind::Internal, "mach_nodes", "relative spacing must be > 0");
+  const double tol = 1e-12 * m_hi;
+  if (m_hi - m_lo <= tol) return {m_lo};
+  std::vector<double> base{m_lo, m_hi};
+  for (double m : rows)
+    if (m > m_lo + tol && m < m_hi - tol) base.push_back(m);
+  std::sort(base.begin(), base.end());
+  base.erase(std::unique(base.begin(), base.end(),
+                         [tol](double a, double b) { return std::abs(a - b) <= tol; }),
+             base.end());
+  // Refine every gap: the spacing allowed at its left end is relative_spacing (M - 1); a gap
+  // is cut into equal parts. Three parts at least overall, so the cubic in M has its 4 nodes.
+  std::vector<double> out;
+  for (std::size_t k = 0; k + 1 < base.size(); ++k) {
+    const double a = base[k], b = base[k + 1];
+    int parts = static_cast<int>(std::ceil((b - a) / (relative_spacing * (a - 1.0)) - 1e-9));
+    parts = std::max(parts, 1);
+    for (int j = 0; j < parts; ++j) out.push_back(a + (b - a) * j / parts);
+  }
+  out.push_back(base.back());
+  while (out.size() < 4) {  // halve the widest gap
+    std::size_t w = 0;
+    for (std::size_t k = 1; k + 1 < out.size(); ++k)
+      if (out[k + 1] - out[k] > out[w + 1] - out[w]) w = k;
+    out.insert(out.begin() + static_cast<std::ptrdiff_t>(w) + 1, 0.5 * (out[w] + out[w + 1]));
+  }
+  return out;
+}
+
+double trajectory_grid_spacing(double dtau, double lambda_max, double mu) {
+  return aerodynamic_step(dtau, {2.0, lambda_max, mu});
+}
+
+namespace {
+
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+constexpr int kLmin = -1, kLmax = 3;    // P_l kept for l = -1..3
+constexpr int kNP = kLmax - kLmin + 1;  // 5 vectors
+constexpr double kGridTol = 1e-9;       // relative: a state this close to a grid point is on it
+
+// Cubic Lagrange weights at x for the nodes x0, x0+1, x0+2, x0+3 (eq. 4.3).
+std::array<double, 4> lagrange4(double x, int x0) {
+  std::array<double, 4> w{};
+  for (int a = 0; a < 4; ++a) {
+    double v = 1.0;
+    for (int b = 0; b < 4; ++b)
+      if (b != a) v *= (x - (x0 + b)) / static_cast<double>(a - b);
+    w[a] = v;
+  }
+  return w;
+}
+
+class PotentialTrajectory final : public AeroModel {
+ public:
+  PotentialTrajectory(MachNodeTables nodes, const TrajectoryFlowOptions& o)
+      : nodes_(std::move(nodes)), opt_(o) {
+    if (nodes_.mach.empty() || nodes_.mach.size() != nodes_.tables.size())
+      throw Error(ErrorKind::Internal, "make_potential_trajectory", "no Mach node tables");
+    const AdmittanceTable& t0 = *nodes_.tables.front();
+    n_ = t0.n_modes();
+    h_ = t0.spec.ds;
+    rows_max_ = 0;
+    for (std::size_t j = 0; j < nodes_.tables.size(); ++j) {
+      const AdmittanceTable& t = *nodes_.tables[j];
+      if (t.n_modes() != n_ || std::abs(t.spec.ds - h_) > 1e-12 * h_ ||
+          std::abs(t.spec.mach - nodes_.mach[j]) > 1e-12 * nodes_.mach[j] ||
+          (j > 0 && !(nodes_.mach[j] > nodes_.mach[j - 1])))
+        throw Error(ErrorKind::Internal, "make_potential_trajectory",
+                    "node tables must share modes and ds and have increasing Mach numbers");
+      rows_max_ = std::max(rows_max_, t.n_steps() + 1);
+    }
+    if (rows_max_ < 4)
+      throw Error(ErrorKind::Input, "Delta s", "the admittance tables need at least 4 rows");
+    S1_ = t0.spec.mach * t0.S;  // S(M) = S(1)/M, D(M) = D(1)/M
+    D1_ = t0.spec.mach * t0.D;
+    P_ = nodes_.mach.size() == 1 ? 0 : std::clamp(opt_.moment_order, 0, 3);
+    P_ = std::min<int>(P_, static_cast<int>(nodes_.mach.size()) - 1);
+    W_ = 2 * n_ * (P_ + 1);
+    cap_ = rows_max_ + 8;  // samples older than every table are never kept
+    B_.setZero(n_, static_cast<Eigen::Index>(rows_max_ + 1) * W_);
+    buf_.assign(2 * cap_ * static_cast<std::size_t>(W_) + W_, 0.0);
+    raw_.assign(cap_ * 2 * static_cast<std::size_t>(n_), 0.0);
+    smach_.assign(cap_, 0.0);
+    smax_.assign(cap_, 0.0);
+    for (auto& p : Pv_) p.setZero(n_);
+    e_.setZero(W_);
+    x_.setZero(2 * n_);
+    tmp_.setZero(n_);
+  }
+
+  std::string name() const override { return "potential"; }
+
+  void init(const FlowState& flow, double, const Eigen::VectorXd&,
+            const Eigen::VectorXd&) override {
+    count_ = 0;
+    head_ = 0;
+    J_ = -1;
+    for (auto& p : Pv_) p.setZero();
+    recent_.clear();
+    set_ref_ = -1;
+    apply_flow(flow);
+  }
+
+  void set_flow(const FlowState& flow) override { apply_flow(flow); }
+  const FlowState& flow() const override { return flow_; }
+
+  void force(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+             Eigen::VectorXd& f) override {
+    f.noalias() = Ks_ * q;
+    f.noalias() += Cs_ * qdot;
+    if (J_ < 0) return;
+    const double s = recent_.back().s + (tau - recent_.back().tau) * r_;
+    const double theta = snap((s - J_ * h_) / h_);
+    // Grid part: P_l combined with the cubic weights in s at theta, eq. (4.3).
+    const int l0 = std::clamp(static_cast<int>(std::floor(theta)) - 1, kLmin, kLmax - 3);
+    const std::array<double, 4> w = lagrange4(theta, l0);
+    tmp_.setZero();
+    for (int a = 0; a < 4; ++a) tmp_ += w[a] * Pv_[l0 + a - kLmin];
+    // Trapezoid: the newest sample carries h/2 on the grid side; the rest of [sigma_J, s] is
+    // covered by the marched states since sigma_J (the current one has age 0 and H(0) = 0).
+    const double a_J = theta * h_;
+    double prev_age = a_J;
+    const double* prev_x = newest_raw();
+    double prev_m = smach_[slot(0)];
+    add_kernel(a_J, prev_m, prev_x, -0.5 * h_, tmp_);
+    for (std::size_t k = 0; k < recent_.size(); ++k) {
+      const State& st = recent_[k];
+      if (st.s <= J_ * h_ * (1 + kGridTol) + kGridTol * h_) continue;
+      const double age = s - st.s;
+      const double len = prev_age - age;
+      add_kernel(prev_age, prev_m, prev_x, 0.5 * len, tmp_);
+      add_kernel(age, st.mach, st.x.data(), 0.5 * len, tmp_);
+      prev_age = age;
+      prev_x = st.x.data();
+      prev_m = st.mach;
+    }
+    add_kernel(prev_age, prev_m, prev_x, 0.5 * prev_age, tmp_);
+    f.noalias() += flow_.lambda * tmp_;
+  }
+
+  void commit(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) override {
+    State st;
+    st.tau = tau;
+    st.r = r_;
+    st.mach = flow_.mach;
+    st.x.resize(2 * n_);
+    st.qdot = qdot;
+    for (int i = 0; i < n_; ++i) {
+      st.x[i] = q(i);
+      st.x[n_ + i] = qdot(i) / r_;  // q_s = dq/ds
+    }
+    if (recent_.empty()) {
+      st.s = 0.0;
+      recent_.push_back(std::move(st));
+      push_sample(recent_.back().x.data(), recent_.back().mach);
+      return;
+    }
+    const State& pv = recent_.back();
+    st.s = pv.s + (tau - pv.tau) * pv.r;
+    // Grid points in (s_prev, s]: cubic Hermite in tau from (q, qdot) at both ends.
+    for (;;) {
+      const double sig = (J_ + 1) * h_;
+      if (sig > st.s + kGridTol * h_) break;
+      const double t = std::clamp((sig - pv.s) / (st.s - pv.s), 0.0, 1.0);
+      if (t > 1 - kGridTol) {
+        push_sample(st.x.data(), st.mach);
+        continue;
+      }
+      const double dt = st.tau - pv.tau;
+      const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t);
+      const double h01 = t * t * (3 - 2 * t), h11 = t * t * (t - 1);
+      const double d00 = 6 * t * t - 6 * t, d10 = 3 * t * t - 4 * t + 1;
+      const double d01 = -d00, d11 = 3 * t * t - 2 * t;
+      const double rr = pv.r + t * (st.r - pv.r);
+      for (int i = 0; i < n_; ++i) {
+        const double q0 = pv.x[i], q1 = st.x[i], v0 = pv.qdot(i), v1 = st.qdot(i);
+        x_(i) = h00 * q0 + h10 * dt * v0 + h01 * q1 + h11 * dt * v1;
+        const double v = (d00 * q0 + d10 * dt * v0 + d01 * q1 + d11 * dt * v1) / dt;
+        x_(n_ + i) = v / rr;
+      }
+      push_sample(x_.data(), pv.mach + t * (st.mach - pv.mach));
+    }
+    recent_.push_back(std::move(st));
+    // Keep the marched states after the newest grid point, and the last one before it.
+    while (recent_.size() > 1 && recent_[1].s <= J_ * h_ * (1 + kGridTol) + kGridTol * h_)
+      recent_.pop_front();
+  }
+
+  void linearization(Eigen::MatrixXd& Ks, Eigen::MatrixXd& Cs) const override {
+    Ks = Ks_;
+    Cs = Cs_;
+  }
+
+ private:
+  struct State {
+    double tau = 0, s = 0, r = 1, mach = 0;
+    std::vector<double> x;  // q, q_s
+    Eigen::VectorXd qdot;
+  };
+
+  static double snap(double x) {
+    const double r = std::round(x);
+    return std::abs(x - r) < kGridTol ? r : x;
+  }
+
+  std::size_t slot(int t) const { return (head_ / W_ + static_cast<std::size_t>(t)) % cap_; }
+  const double* newest_raw() const { return raw_.data() + slot(0) * 2 * n_; }
+
+  void apply_flow(const FlowState& flow) {
+    if (!(flow.mach > 1.0))
+      throw Error(ErrorKind::Input, "Mach number",
+                  fmt::format("potential flow needs M > 1 (M = {})", flow.mach));
+    if (flow.mach < nodes_.mach.front() * (1 - 1e-9) || flow.mach > nodes_.mach.back() * (1 + 1e-9))
+      throw Error(ErrorKind::Internal, "potential trajectory",
+                  fmt::format("M = {} outside the Mach nodes [{}, {}]", flow.mach,
+                              nodes_.mach.front(), nodes_.mach.back()));
+    flow_ = flow;
+    r_ = std::sqrt(flow.lambda / flow.mu);
+    if (!(r_ > 0))
+      throw Error(ErrorKind::Input, "Lambda", "potential flow needs lambda > 0 and mu > 0");
+    Ks_ = (flow.lambda / flow.mach) * S1_;
+    Cs_ = (std::sqrt(flow.lambda * flow.mu) / flow.mach) * D1_;
+    maybe_refresh(flow.mach);
+  }
+
+  // The 4 consecutive nodes around M (fewer when there are fewer nodes).
+  int node_set(double m) const {
+    const int N = static_cast<int>(nodes_.mach.size());
+    if (N <= 4) return 0;
+    const int hi = static_cast<int>(std::upper_bound(nodes_.mach.begin(), nodes_.mach.end(), m) -
+                                    nodes_.mach.begin());
+    return std::clamp(hi - 2, 0, N - 4);
+  }
+
+  void maybe_refresh(double m) {
+    const int set = node_set(m);
+    const int N = static_cast<int>(nodes_.mach.size());
+    const int cnt = std::min(N, 4);
+    double spacing = 0;
+    if (cnt > 1) spacing = (nodes_.mach[set + cnt - 1] - nodes_.mach[set]) / (cnt - 1);
+    if (set == set_ref_ && std::abs(m - mref_) <= 0.25 * spacing) return;
+    set_ref_ = set;
+    mref_ = cnt > 1 ? m : nodes_.mach.front();
+    build_blended(set, cnt);
+    // Moments of the kept samples about the new M_ref, and the P_l from scratch.
+    for (int t = 0; t < count_; ++t) write_entry(t);
+    for (int l = kLmin; l <= kLmax; ++l) Pv_[l - kLmin] = convolution(l);
+  }
+
+  // B block(row) = [B_0 | ... | B_P] at row (-1..rows_max-1); B_p = sum_j a_jp T_j with
+  // c_j(M) = sum_p a_jp (M - M_ref)^p the Lagrange basis over the node set (eq. 4.3).
+  void build_blended(int set, int cnt) {
+    B_.setZero();
+    const int nn = n_ * n_;
+    for (int j = 0; j < cnt; ++j) {
+      // Coefficients of c_j(M_ref + d) in powers of d: product of (d - (m_b - M_ref))/(m_j - m_b).
+      std::array<double, 4> poly{1, 0, 0, 0};
+      double denom = 1;
+      for (int b = 0; b < cnt; ++b) {
+        if (b == j) continue;
+        const double root = nodes_.mach[set + b] - mref_;
+        std::array<double, 4> next{0, 0, 0, 0};
+        for (int p = 0; p < 3; ++p) {
+          next[p + 1] += poly[p];
+          next[p] -= root * poly[p];
+        }
+        poly = next;
+        denom *= nodes_.mach[set + j] - nodes_.mach[set + b];
+      }
+      const AdmittanceTable& T = *nodes_.tables[set + j];
+      const int rows = T.n_steps() + 1;
+      for (int p = 0; p <= P_; ++p) {
+        const double a = poly[p] / denom;
+        if (a == 0) continue;
+        for (int m = 0; m < rows; ++m) {
+          const double* H = T.H.data() + static_cast<std::size_t>(m) * nn;
+          const double* I = T.I.data() + static_cast<std::size_t>(m) * nn;
+          const Eigen::Index c0 = static_cast<Eigen::Index>(m + 1) * W_ + p * 2 * n_;
+          for (int r = 0; r < n_; ++r)
+            for (int c = 0; c < n_; ++c) {
+              B_(r, c0 + c) += a * H[r * n_ + c];
+              B_(r, c0 + n_ + c) += a * I[r * n_ + c];
+            }
+        }
+      }
+    }
+    // Row -1 continues the cubic through rows 0..3 (the kernels are smooth at s = 0+), so
+    // that the 4 nodes -1..2 interpolate ages in [0, h) like the centred nodes elsewhere.
+    B_.middleCols(0, W_) = 4 * B_.middleCols(W_, W_) - 6 * B_.middleCols(2 * W_, W_) +
+                           4 * B_.middleCols(3 * W_, W_) - B_.middleCols(4 * W_, W_);
+  }
+
+  // The stacked moment vector [u, d u, d^2 u, ...] of sample t (0 = newest), both ring copies.
+  void write_entry(int t) {
+    const std::size_t sl = slot(t);
+    const double d = smach_[sl] - mref_;
+    const double* u = raw_.data() + sl * 2 * n_;
+    double* e1 = buf_.data() + sl * W_;
+    double* e2 = e1 + cap_ * static_cast<std::size_t>(W_);
+    double pw = 1;
+    for (int p = 0; p <= P_; ++p) {
+      for (int i = 0; i < 2 * n_; ++i) e1[p * 2 * n_ + i] = e2[p * 2 * n_ + i] = pw * u[i];
+      pw *= d;
+    }
+  }
+
+  bool included(int t, int row) const {
+    return row >= -1 && row < rows_max_ && row * h_ < smax_[slot(t)];
+  }
+
+  // h sum_t K[t + l] e_t over the kept samples whose row t + l is inside their own memory.
+  Eigen::VectorXd convolution(int l) const {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(n_);
+    int prefix = 0;  // leading samples that are all included: one contiguous product
+    while (prefix < count_ && included(prefix, prefix + l)) ++prefix;
+    if (prefix > 0) {
+      const Eigen::Map<const Eigen::VectorXd> win(buf_.data() + head_,
+                                                  static_cast<Eigen::Index>(prefix) * W_);
+      out.noalias() = B_.middleCols(static_cast<Eigen::Index>(l + 1) * W_,
+                                    static_cast<Eigen::Index>(prefix) * W_) *
+                      win;
+    }
+    for (int t = prefix; t < count_; ++t)
+      if (included(t, t + l)) {
+        const Eigen::Map<const Eigen::VectorXd> e(
+            buf_.data() + head_ + static_cast<std::size_t>(t) * W_, W_);
+        out.noalias() += B_.middleCols(static_cast<Eigen::Index>(t + l + 1) * W_, W_) * e;
+      }
+    return h_ * out;
+  }
+
+  void push_sample(const double* x, double mach) {
+    ++J_;
+    // Newest first: the head moves back one entry.
+    head_ = (head_ + cap_ * W_ - W_) % (cap_ * W_);
+    const std::size_t sl = slot(0);
+    std::copy_n(x, 2 * n_, raw_.data() + sl * 2 * n_);
+    smach_[sl] = mach;
+    smax_[sl] = admittance_memory_length(mach);
+    count_ = std::min(count_ + 1, static_cast<int>(cap_));
+    write_entry(0);
+    // P_l(J+1) = P_l+1(J) + h K[l] e_new (l = -1..2); P_3 from the full product.
+    const Eigen::Map<const Eigen::VectorXd> e(buf_.data() + head_, W_);
+    for (int l = kLmin; l < kLmax; ++l) {
+      Pv_[l - kLmin].swap(Pv_[l + 1 - kLmin]);
+      if (included(0, l))
+        Pv_[l - kLmin].noalias() +=
+            h_ * (B_.middleCols(static_cast<Eigen::Index>(l + 1) * W_, W_) * e);
+    }
+    Pv_[kLmax - kLmin] = convolution(kLmax);
+    // Forget samples whose age exceeds their own s_max for every row still to come.
+    while (count_ > 1 && (count_ - 1 - 1) * h_ >= smax_[slot(count_ - 1)]) --count_;
+  }
+
+  // out += weight * K(age; mach) x, K by the cubic in s (rows around age/h) of the blended
+  // moments -- the same interpolation as the grid part.
+  void add_kernel(double age, double mach, const double* x, double weight, Eigen::VectorXd& out) {
+    if (weight == 0 || age <= 0) return;
+    const double d = mach - mref_;
+    double pw = 1;
+    for (int p = 0; p <= P_; ++p) {
+      for (int i = 0; i < 2 * n_; ++i) e_(p * 2 * n_ + i) = pw * x[i];
+      pw *= d;
+    }
+    const double xs = snap(age / h_);
+    const int m0 = std::clamp(static_cast<int>(std::floor(xs)) - 1, -1, rows_max_ - 4);
+    const std::array<double, 4> w = lagrange4(xs, m0);
+    for (int a = 0; a < 4; ++a)
+      out.noalias() +=
+          (weight * w[a]) * (B_.middleCols(static_cast<Eigen::Index>(m0 + a + 1) * W_, W_) * e_);
+  }
+
+  MachNodeTables nodes_;
+  TrajectoryFlowOptions opt_;
+  int n_ = 0, P_ = 0, W_ = 0, rows_max_ = 0;
+  double h_ = 0;
+  Eigen::MatrixXd S1_, D1_, Ks_, Cs_;
+  FlowState flow_;
+  double r_ = 1;
+  int set_ref_ = -1;
+  double mref_ = 0;
+  RowMat B_;
+  std::size_t cap_ = 0, head_ = 0;
+  int count_ = 0;
+  long J_ = -1;
+  std::vector<double> buf_, raw_, smach_, smax_;
+  std::array<Eigen::VectorXd, kNP> Pv_;
+  Eigen::VectorXd e_, x_, tmp_;
+  std::deque<State> recent_;
+};
+
+}  // namespace
+
+std::unique_ptr<AeroModel> make_potential_trajectory(MachNodeTables nodes,
+                                                     const TrajectoryFlowOptions& options) {
+  return std::make_unique<PotentialTrajectory>(std::move(nodes), options);
+}
+
+}  // namespace taifun::aero

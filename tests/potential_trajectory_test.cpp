@@ -1,0 +1,374 @@
+// Potential flow along a trajectory (thesis 4.2, Fig. 4.2): the memory of past states with
+// their own Mach number, lambda and ds. Checked against the constant-flow model (a constant
+// trajectory must reproduce it) and against the exact kernels of every past state's own Mach
+// number (an independent quadrature of the memory integral).
+#include "aero/potential_trajectory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "aero/potential/admittance.hpp"
+#include "aero/potential_flow.hpp"
+#include "core/error.hpp"
+#include "input/case.hpp"
+#include "input/parameters.hpp"
+#include "integrate/adams_bashforth.hpp"
+#include "integrate/simulation.hpp"
+#include "stability/potential.hpp"
+#include "structure/plate.hpp"
+#include "test_util.hpp"
+#include "trajectory/trajectory.hpp"
+
+using namespace taifun;
+
+namespace {
+
+structure::PlateModel panel(int n) {
+  structure::PlateSpec s;
+  s.edges = modes::Family::Pinned;
+  s.modes_x = n;
+  s.nonlinear = false;
+  return structure::PlateModel(s);
+}
+
+aero::AdmittanceSpec spec(double mach, int n, double ds) {
+  aero::AdmittanceSpec a;
+  a.mach = mach;
+  a.nx = n;
+  a.ds = ds;
+  return a;
+}
+
+aero::MachNodeTables node_tables(const std::vector<double>& machs, int n, double ds) {
+  aero::MachNodeTables t;
+  for (double m : machs) {
+    t.mach.push_back(m);
+    t.tables.push_back(
+        std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(m, n, ds))));
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST(MachNodes, RefineNearMachOneAndKeepTrajectoryRows) {
+  const std::vector<double> rows{1.07, 1.13, 1.19, 1.27, 1.35};
+  const std::vector<double> m = aero::mach_nodes(1.07, 1.35, rows, 0.1);
+  ASSERT_GE(m.size(), 4u);
+  EXPECT_DOUBLE_EQ(m.front(), 1.07);
+  EXPECT_DOUBLE_EQ(m.back(), 1.35);
+  for (double r : rows)  // every trajectory row is a node
+    EXPECT_TRUE(std::any_of(m.begin(), m.end(), [r](double x) { return std::abs(x - r) < 1e-12; }))
+        << r;
+  for (std::size_t k = 0; k + 1 < m.size(); ++k) {
+    EXPECT_GT(m[k + 1], m[k]);
+    EXPECT_LE(m[k + 1] - m[k], 0.1 * (m[k] - 1) * (1 + 1e-9) + 1e-12) << "gap at M = " << m[k];
+  }
+  EXPECT_EQ(aero::mach_nodes(1.5, 1.5, rows).size(), 1u);  // constant Mach number: one table
+  EXPECT_THROW(aero::mach_nodes(1.0, 1.2, rows), Error);
+}
+
+// A trajectory with constant M and lambda is the constant-flow run: same grid, same kernels.
+// Adams-Bashforth order 1 has no Runge-Kutta start-up, so the two agree to round-off; with the
+// default order 4 the start-up stages differ: the constant-flow model takes the state just
+// accepted at age ds at every stage, the trajectory model at its true age c ds (c = 1/2, 1).
+double constant_trajectory_difference(int order) {
+  const int n = 4;
+  const structure::PlateModel p = panel(n);
+  const aero::FlowState f{1.8, 300.0, 0.1};
+  const double dtau = 5e-4;
+  const double ds = aero::aerodynamic_step(dtau, f);
+  auto table =
+      std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(f.mach, n, ds)));
+  aero::PotentialFlowOptions po;
+  po.dtau = dtau;
+  auto constant = aero::make_potential(table, po);
+  aero::MachNodeTables nodes;
+  nodes.mach = {f.mach};
+  nodes.tables = {table};
+  aero::TrajectoryFlowOptions to;
+  to.dtau = dtau;
+  auto along = aero::make_potential_trajectory(nodes, to);
+
+  integrate::IntegratorOptions o;
+  o.dtau = order == 1 ? 2e-5 : dtau;  // Euler needs the small step to stay bounded
+  o.max_tau = order == 1 ? 0.2 : 2.0;
+  o.order = order;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(n), v0 = q0;
+  v0(0) = 0.01;
+  std::vector<Eigen::VectorXd> qa, qb;
+  if (order == 1) {  // the models must see the step of the run
+    po.dtau = to.dtau = o.dtau;
+    table = std::make_shared<const aero::AdmittanceTable>(
+        aero::compute_admittance(spec(f.mach, n, aero::aerodynamic_step(o.dtau, f))));
+    constant = aero::make_potential(table, po);
+    nodes.tables = {table};
+    along = aero::make_potential_trajectory(nodes, to);
+  }
+  integrate::integrate(p, *constant, f, o, q0, v0,
+                       [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+                         qa.push_back(q);
+                         return true;
+                       });
+  integrate::integrate(
+      p, *along, f, o, q0, v0,
+      [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+        qb.push_back(q);
+        return true;
+      },
+      [&](double) { return f; });
+  EXPECT_EQ(qa.size(), qb.size());
+  double diff = 0, scale = 0;
+  for (std::size_t k = 0; k < qa.size() && k < qb.size(); ++k) {
+    diff = std::max(diff, (qa[k] - qb[k]).cwiseAbs().maxCoeff());
+    scale = std::max(scale, qa[k].cwiseAbs().maxCoeff());
+  }
+  return diff / scale;
+}
+
+TEST(PotentialTrajectory, ConstantTrajectoryReproducesConstantFlow) {
+  const double exact = constant_trajectory_difference(1);
+  const double startup = constant_trajectory_difference(4);
+  const double roundoff = 1e-10, start_up_tolerance = 1e-4;
+  std::printf(
+      "[ constant ] max |q_traj - q_const| / max |q|: AB1 %.3g (tolerance %.1g), AB4 %.3g "
+      "(tolerance %.1g)\n",
+      exact, roundoff, startup, start_up_tolerance);
+  EXPECT_LT(exact, roundoff);
+  EXPECT_LT(startup, start_up_tolerance);
+}
+
+namespace {
+
+// The memory part of the force for a prescribed motion q(tau) along M(tau), lambda constant:
+// the model (fed by commits) against an independent quadrature with the exact kernels of each
+// past state's own Mach number.
+struct MemoryCheck {
+  double rel_error = 0, magnitude = 0;
+};
+MemoryCheck memory_against_exact(double m0, double dmdtau, int moment_order) {
+  const int n = 3;
+  const double lambda = 200, mu = 0.1, dtau = 2e-4, T = 0.12;
+  const double r = std::sqrt(lambda / mu);
+  auto mach = [&](double tau) { return m0 + dmdtau * tau; };
+  auto q = [&](double tau, int i) { return std::sin(9.0 * (i + 1) * tau + i) * (1.0 + tau); };
+  auto qd = [&](double tau, int i) {
+    return 9.0 * (i + 1) * std::cos(9.0 * (i + 1) * tau + i) * (1.0 + tau) +
+           std::sin(9.0 * (i + 1) * tau + i);
+  };
+  const double mlo = std::min(mach(0), mach(T)), mhi = std::max(mach(0), mach(T));
+  const double h = aero::trajectory_grid_spacing(dtau, lambda, mu);
+  aero::TrajectoryFlowOptions to;
+  to.dtau = dtau;
+  to.moment_order = moment_order;
+  auto model =
+      aero::make_potential_trajectory(node_tables(aero::mach_nodes(mlo, mhi, {}, 0.1), n, h), to);
+  const int N = static_cast<int>(std::lround(T / dtau));
+  Eigen::VectorXd qv(n), vv(n), f(n);
+  auto state = [&](double tau) {
+    for (int i = 0; i < n; ++i) qv(i) = q(tau, i), vv(i) = qd(tau, i);
+  };
+  state(0);
+  model->init({mach(0), lambda, mu}, 0.0, qv, vv);
+  for (int k = 0; k < N; ++k) {
+    const double tau = k * dtau;
+    model->set_flow({mach(tau), lambda, mu});
+    state(tau);
+    model->commit(tau, qv, vv);
+  }
+  const double tend = N * dtau;
+  model->set_flow({mach(tend), lambda, mu});
+  model->force(tend, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), f);
+  const Eigen::VectorXd memory = f / lambda;
+
+  // Reference: int H(s_end - s(tau); M(tau)) q(tau) + I(...) q_s(tau) ds, Gauss-Legendre
+  // (4 points) on every step interval, exact kernels at each point's own Mach number.
+  const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                        0.8611363115940526};
+  const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                        0.3478548451374538};
+  Eigen::VectorXd ref = Eigen::VectorXd::Zero(n), x(2 * n);
+  Eigen::MatrixXd H, I;
+  const double send = tend * r;
+  for (int k = 0; k < N; ++k) {
+    for (int g = 0; g < 4; ++g) {
+      const double tau = (k + 0.5 + 0.5 * gx[g]) * dtau;
+      const double age = send - tau * r;
+      const double m = mach(tau);
+      if (age >= m / (m - 1)) continue;
+      const aero::AdmittanceKernels ker(spec(m, n, 0.01));
+      ker.evaluate(age, H, I);
+      for (int i = 0; i < n; ++i) x(i) = q(tau, i), x(n + i) = qd(tau, i) / r;
+      ref += (0.5 * gw[g] * dtau * r) * (H * x.head(n) + I * x.tail(n));
+    }
+  }
+  MemoryCheck c;
+  c.magnitude = ref.cwiseAbs().maxCoeff();
+  c.rel_error = (memory - ref).cwiseAbs().maxCoeff() / c.magnitude;
+  return c;
+}
+
+}  // namespace
+
+TEST(PotentialTrajectory, MemoryMatchesExactKernelsOfEachPastMach) {
+  // Constant M: the error of the grid quadrature and the s-interpolation alone.
+  const MemoryCheck flat = memory_against_exact(1.6, 0.0, 2);
+  // M from 1.6 to 1.36 within the 0.12 time units of memory (s_max 2.7 .. 3.8 panel lengths):
+  // far faster than any launch trajectory, so the Mach interpolation is exercised hard.
+  const MemoryCheck fast2 = memory_against_exact(1.6, -2.0, 2);
+  const MemoryCheck fast3 = memory_against_exact(1.6, -2.0, 3);
+  const MemoryCheck fast1 = memory_against_exact(1.6, -2.0, 1);
+  std::printf(
+      "[ memory   ] rel. error vs exact kernels: constant M %.2e; M(tau) moments<=1 %.2e, "
+      "<=2 %.2e, <=3 %.2e (|memory| %.3g)\n",
+      flat.rel_error, fast1.rel_error, fast2.rel_error, fast3.rel_error, fast2.magnitude);
+  // The quadrature error of the constant-M case sets the scale; the exact cubic in M
+  // (moment order 3, the default) must stay within a few times it.
+  const double tolerance = 2e-3;
+  EXPECT_LT(flat.rel_error, tolerance);
+  EXPECT_LT(fast3.rel_error, tolerance);
+  EXPECT_LT(fast3.rel_error, fast2.rel_error);  // the cubic term matters at this rate
+}
+
+namespace {
+
+// The appendix C trajectory through the transonic dip (thesis 5.4.3, Fig. 5.20), run from the
+// shipped example input: the envelope of w/h at xi = 0.75 per unit of tau, with M and lambda.
+struct DipRun {
+  std::vector<double> tau, mach, lambda, envelope;
+};
+DipRun run_dip() {
+  const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
+  const input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
+  integrate::AeroResources res;
+  res.trajectory = std::make_shared<const trajectory::Trajectory>(trajectory::read(
+      test::source_dir() + "/examples/" + c.trajectory.file, c.trajectory.first_data_line));
+  for (const aero::AdmittanceSpec& s : integrate::trajectory_admittance_specs(c, *res.trajectory)) {
+    res.mach_nodes.mach.push_back(s.mach);
+    res.mach_nodes.tables.push_back(
+        std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(s)));
+  }
+  integrate::Simulation sim = integrate::assemble(c, res);
+  DipRun d;
+  const Eigen::RowVectorXd row = sim.shapes.row(2);  // xi = 0.75
+  double peak = 0;
+  int window = 0;
+  integrate::integrate(
+      *sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
+      [&](std::size_t, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+        peak = std::max(peak, std::abs(row.dot(q)));
+        if (tau >= window + 1 - 1e-9) {
+          d.tau.push_back(window + 0.5);
+          const aero::FlowState f = sim.schedule(window + 0.5);
+          d.mach.push_back(f.mach);
+          d.lambda.push_back(f.lambda);
+          d.envelope.push_back(peak);
+          peak = 0;
+          ++window;
+        }
+        return true;
+      },
+      sim.schedule);
+  return d;
+}
+
+// Steady limit cycle of the same case at constant (M, lambda): max |w/h| at xi = 0.75 over
+// 100 <= tau < 150 (settled: the same to 4 digits over 100..400 in a longer run).
+double steady_lco(double mach, double lambda) {
+  const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
+  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
+  c.trajectory.enabled = false;
+  c.mach = mach;
+  c.lambda = lambda;
+  c.max_tau = 150;
+  integrate::AeroResources res;
+  res.table = std::make_shared<const aero::AdmittanceTable>(
+      aero::compute_admittance(integrate::admittance_spec(c)));
+  integrate::Simulation sim = integrate::assemble(c, res);
+  const Eigen::RowVectorXd row = sim.shapes.row(2);
+  double amp = 0;
+  integrate::integrate(
+      *sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
+      [&](std::size_t, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+        if (tau >= 100) amp = std::max(amp, std::abs(row.dot(q)));
+        return true;
+      });
+  return amp;
+}
+
+}  // namespace
+
+// Appendix C: the excitation decays while the panel is below the boundary, grows once the
+// trajectory is above it (M ~ 1.115 in the thesis) and decays after it leaves (M ~ 1.315).
+// Checked against the p-method (independent: exact kernels in the Laplace domain) at the
+// trajectory's own (M, lambda): the envelope's growth rate must follow the instantaneous
+// growth rate, and the Mach numbers where the envelope turns must lie just after the
+// p-method's crossings (the motion lags the flow: thesis 5.4.2).
+TEST(PotentialTrajectory, AppendixCTransonicDip) {
+  const DipRun d = run_dip();
+  ASSERT_GE(d.envelope.size(), 79u);
+  // Envelope growth rate per unit tau, central differences of log(envelope) over 4 tau.
+  auto growth = [&](std::size_t k) {
+    return (std::log(d.envelope[k + 2]) - std::log(d.envelope[k - 2])) /
+           (d.tau[k + 2] - d.tau[k - 2]);
+  };
+  structure::PlateSpec ps;
+  ps.modes_x = 4;
+  ps.nonlinear = false;
+  const structure::PlateModel linear(ps);
+  auto pmethod = [&](double mach, double lambda) {
+    const aero::AdmittanceKernels k(spec(mach, 4, 0.01));
+    double g = -1e300;
+    for (const auto& r : stability::potential_roots(linear, k, lambda, 0.1))
+      g = std::max(g, r.real());
+    return g;
+  };
+  // Crossings of the quasi-steady boundary along the path (sign changes of the p-method
+  // growth), and the turning points of the envelope.
+  double cross_in = 0, cross_out = 0, turn_up = 0, turn_down = 0, prev_g = 0, prev_e = 0;
+  for (std::size_t k = 4; k + 4 < d.envelope.size(); k += 2) {
+    const double g = pmethod(d.mach[k], d.lambda[k]);
+    const double e = growth(k);
+    if (k > 4 && prev_g < 0 && g >= 0 && cross_in == 0) cross_in = d.mach[k];
+    if (k > 4 && prev_g >= 0 && g < 0 && cross_in > 0 && cross_out == 0) cross_out = d.mach[k];
+    if (k > 4 && prev_e < 0 && e >= 0 && turn_up == 0) turn_up = d.mach[k];
+    if (k > 4 && prev_e >= 0 && e < 0 && turn_up > 0 && turn_down == 0) turn_down = d.mach[k];
+    if (k % 8 == 0)
+      std::printf(
+          "[ dip      ] tau %5.1f M %.4f lambda %.3f: max|w/h| %.3e, growth %+.4f, "
+          "p-method %+.4f\n",
+          d.tau[k], d.mach[k], d.lambda[k], d.envelope[k], e, g);
+    prev_g = g;
+    prev_e = e;
+  }
+  double peak = 0, peak_mach = 0;
+  for (std::size_t k = 10; k < d.envelope.size(); ++k)
+    if (d.envelope[k] > peak) peak = d.envelope[k], peak_mach = d.mach[k];
+  std::printf(
+      "[ dip      ] p-method boundary crossed at M %.3f and %.3f (thesis 1.115, 1.315); "
+      "envelope turns at M %.3f and %.3f; peak %.3e at M %.3f; start %.3e\n",
+      cross_in, cross_out, turn_up, turn_down, peak, peak_mach, d.envelope[0]);
+  // Our boundaries lie 3-5% above the thesis' (table 5.4); the trajectory runs nearly
+  // parallel to the boundary in the dip, so that shifts the crossings by about 0.03 in M.
+  EXPECT_NEAR(cross_in, 1.115, 0.04);
+  EXPECT_NEAR(cross_out, 1.315, 0.04);
+  // The motion lags the flow: it turns after the boundary, within a short Mach interval.
+  EXPECT_GE(turn_up, cross_in - 0.005);
+  EXPECT_LT(turn_up, cross_in + 0.05);
+  EXPECT_GE(turn_down, cross_out - 0.005);
+  EXPECT_LT(turn_down, cross_out + 0.05);
+  // The initial excitation has decayed before the growth starts; the peak stays a small
+  // fraction of it and of the steady LCO at the point of fastest growth (5.4.3).
+  EXPECT_LT(peak, 0.2 * d.envelope[0]);
+  const double lco = steady_lco(1.18, 19.531);
+  std::printf(
+      "[ dip      ] steady LCO at M 1.18, lambda 19.531: max|w/h| %.4f; trajectory peak "
+      "%.2e = %.3f%% of it (thesis: about 2%%)\n",
+      lco, peak, 100 * peak / lco);
+  EXPECT_GT(lco, 0.05);
+  EXPECT_LT(peak, 0.02 * lco);
+}
