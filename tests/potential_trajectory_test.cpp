@@ -241,13 +241,16 @@ namespace {
 struct DipRun {
   std::vector<double> tau, mach, lambda, envelope;
 };
-DipRun run_dip() {
+DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = 3) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  const input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
+  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
+  if (dtau > 0) c.dtau = dtau;
   integrate::AeroResources res;
+  res.moment_order = moment_order;
   res.trajectory = std::make_shared<const trajectory::Trajectory>(trajectory::read(
       test::source_dir() + "/examples/" + c.trajectory.file, c.trajectory.first_data_line));
-  for (const aero::AdmittanceSpec& s : integrate::trajectory_admittance_specs(c, *res.trajectory)) {
+  for (const aero::AdmittanceSpec& s :
+       integrate::trajectory_admittance_specs(c, *res.trajectory, node_spacing)) {
     res.mach_nodes.mach.push_back(s.mach);
     res.mach_nodes.tables.push_back(
         std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(s)));
@@ -371,4 +374,49 @@ TEST(PotentialTrajectory, AppendixCTransonicDip) {
       lco, peak, 100 * peak / lco);
   EXPECT_GT(lco, 0.05);
   EXPECT_LT(peak, 0.02 * lco);
+}
+
+namespace {
+struct Peak {
+  double amplitude = 0, mach = 0, minimum = 1e300, minimum_mach = 0;
+};
+Peak peak_of(const DipRun& d) {
+  Peak p;
+  for (std::size_t k = 10; k < d.envelope.size(); ++k) {
+    if (d.envelope[k] > p.amplitude) p.amplitude = d.envelope[k], p.mach = d.mach[k];
+    if (d.mach[k] < 1.2 && d.envelope[k] < p.minimum)
+      p.minimum = d.envelope[k], p.minimum_mach = d.mach[k];
+  }
+  return p;
+}
+}  // namespace
+
+// The appendix C result converges: halving Delta tau, halving the Mach-node spacing and
+// dropping the cubic Mach term each change the peak and the minimum of the envelope by less
+// than the stated tolerance.
+TEST(PotentialTrajectory, AppendixCConvergesInStepNodesAndMoments) {
+  const Peak base = peak_of(run_dip());
+  const Peak fine_step = peak_of(run_dip(5e-4));
+  const Peak fine_nodes = peak_of(run_dip(0, 0.05));
+  const Peak quadratic = peak_of(run_dip(0, 0.1, 2));
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
+  std::printf(
+      "[ converge ] peak max|w/h| (M) / minimum (M): base %.5e (%.3f) / %.5e (%.3f)\n"
+      "[ converge ] dtau/2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
+      "[ converge ] nodes/2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
+      "[ converge ] moments<=2 %.5e (%.3f) / %.5e: %.2e / %.2e\n",
+      base.amplitude, base.mach, base.minimum, base.minimum_mach, fine_step.amplitude,
+      fine_step.mach, fine_step.minimum, rel(base.amplitude, fine_step.amplitude),
+      rel(base.minimum, fine_step.minimum), fine_nodes.amplitude, fine_nodes.mach,
+      fine_nodes.minimum, rel(base.amplitude, fine_nodes.amplitude),
+      rel(base.minimum, fine_nodes.minimum), quadratic.amplitude, quadratic.mach, quadratic.minimum,
+      rel(base.amplitude, quadratic.amplitude), rel(base.minimum, quadratic.minimum));
+  // The envelope is exp(int growth dtau) over ~60 units of tau: 1% in it is 1.7e-4 in the
+  // mean growth rate, a tenth of a percent of the rates along the path.
+  const double tolerance = 0.01;
+  for (const Peak& p : {fine_step, fine_nodes, quadratic}) {
+    EXPECT_LT(rel(p.amplitude, base.amplitude), tolerance);
+    EXPECT_LT(rel(p.minimum, base.minimum), tolerance);
+    EXPECT_NEAR(p.mach, base.mach, 0.011);
+  }
 }

@@ -102,7 +102,9 @@ class PotentialTrajectory final : public AeroModel {
     buf_.assign(2 * cap_ * static_cast<std::size_t>(W_) + W_, 0.0);
     raw_.assign(cap_ * 2 * static_cast<std::size_t>(n_), 0.0);
     smach_.assign(cap_, 0.0);
-    smax_.assign(cap_, 0.0);
+    erow_.assign(cap_, 0);
+    xexp_.assign(cap_, 0);
+    flag_.assign(cap_, 0);
     for (auto& p : Pv_) p.setZero(n_);
     e_.setZero(W_);
     x_.setZero(2 * n_);
@@ -115,6 +117,8 @@ class PotentialTrajectory final : public AeroModel {
             const Eigen::VectorXd&) override {
     count_ = 0;
     head_ = 0;
+    descents_ = 0;
+    std::fill(flag_.begin(), flag_.end(), 0);
     J_ = -1;
     for (auto& p : Pv_) p.setZero();
     recent_.clear();
@@ -325,15 +329,21 @@ class PotentialTrajectory final : public AeroModel {
     }
   }
 
-  bool included(int t, int row) const {
-    return row >= -1 && row < rows_max_ && row * h_ < smax_[slot(t)];
-  }
+  // Row `row` of sample t is inside the sample's own memory: row h < s_max(M_t).
+  bool included(int t, int row) const { return row >= -1 && row < erow_[slot(t)]; }
 
   // h sum_t K[t + l] e_t over the kept samples whose row t + l is inside their own memory.
   Eigen::VectorXd convolution(int l) const {
     Eigen::VectorXd out = Eigen::VectorXd::Zero(n_);
-    int prefix = 0;  // leading samples that are all included: one contiguous product
-    while (prefix < count_ && included(prefix, prefix + l)) ++prefix;
+    // Leading samples that are all included: one contiguous product. Without descents the
+    // excluded samples are the oldest ones only, found from the old end.
+    int prefix = 0;
+    if (descents_ == 0) {
+      prefix = count_;
+      while (prefix > 0 && !included(prefix - 1, prefix - 1 + l)) --prefix;
+    } else {
+      while (prefix < count_ && included(prefix, prefix + l)) ++prefix;
+    }
     if (prefix > 0) {
       const Eigen::Map<const Eigen::VectorXd> win(buf_.data() + head_,
                                                   static_cast<Eigen::Index>(prefix) * W_);
@@ -357,8 +367,16 @@ class PotentialTrajectory final : public AeroModel {
     const std::size_t sl = slot(0);
     std::copy_n(x, 2 * n_, raw_.data() + sl * 2 * n_);
     smach_[sl] = mach;
-    smax_[sl] = admittance_memory_length(mach);
+    // First row outside the sample's own memory: the smallest row with row h >= s_max.
+    const double smax = admittance_memory_length(mach);
+    int first_out = static_cast<int>(std::min<double>(rows_max_, std::ceil(smax / h_)));
+    while (first_out > 0 && (first_out - 1) * h_ >= smax) --first_out;
+    while (first_out < rows_max_ && first_out * h_ < smax) ++first_out;
+    erow_[sl] = first_out;
+    xexp_[sl] = J_ + first_out;  // excluded from every P_l with J + l >= J_i + e
     count_ = std::min(count_ + 1, static_cast<int>(cap_));
+    flag_[sl] = count_ > 1 && xexp_[sl] < xexp_[slot(1)];
+    descents_ += flag_[sl];
     write_entry(0);
     // P_l(J+1) = P_l+1(J) + h K[l] e_new (l = -1..2); P_3 from the full product.
     const Eigen::Map<const Eigen::VectorXd> e(buf_.data() + head_, W_);
@@ -370,7 +388,13 @@ class PotentialTrajectory final : public AeroModel {
     }
     Pv_[kLmax - kLmin] = convolution(kLmax);
     // Forget samples whose age exceeds their own s_max for every row still to come.
-    while (count_ > 1 && (count_ - 1 - 1) * h_ >= smax_[slot(count_ - 1)]) --count_;
+    while (count_ > 1 && !included(count_ - 1, count_ - 2)) {
+      --count_;
+      if (flag_[slot(count_ - 1)]) {  // its older partner is gone
+        flag_[slot(count_ - 1)] = 0;
+        --descents_;
+      }
+    }
   }
 
   // out += weight * K(age; mach) x, K by the cubic in s (rows around age/h) of the blended
@@ -404,7 +428,10 @@ class PotentialTrajectory final : public AeroModel {
   std::size_t cap_ = 0, head_ = 0;
   int count_ = 0;
   long J_ = -1;
-  std::vector<double> buf_, raw_, smach_, smax_;
+  std::vector<double> buf_, raw_, smach_;
+  std::vector<int> erow_, flag_;  // first row outside the memory; descent marker
+  std::vector<long> xexp_;        // J at push + erow
+  int descents_ = 0;              // samples newer than their neighbour yet expiring earlier
   std::array<Eigen::VectorXd, kNP> Pv_;
   Eigen::VectorXd e_, x_, tmp_;
   std::deque<State> recent_;

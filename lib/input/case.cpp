@@ -31,9 +31,17 @@ void between(std::string_view id, double v, double lo, double hi) {
 }
 
 // A study (iteration / adjustment) must vary a parameter that has an effect.
-void check_study_parameter(std::string_view id, const std::string& parameter, bool dimensioned) {
+void check_study_parameter(std::string_view id, const std::string& parameter, bool dimensioned,
+                           const ParameterSet& p) {
   const ParameterSpec& s = spec(parameter);
-  if (s.section == kSectionDimensioned && !dimensioned) {
+  const bool trajectory = p.flag("Compute trajectory");
+  const bool si_trajectory = trajectory && p.text("Trajectory units") == "dimensional";
+  if (trajectory && (s.identifier == "Lambda" || s.identifier == "Mach number")) {
+    violate(id, fmt::format("'{}' follows the trajectory when Compute trajectory = .true.; vary "
+                            "'Trajectory a3/D factor' (the shift of thesis 5.4.1) instead",
+                            parameter));
+  }
+  if (s.section == kSectionDimensioned && !dimensioned && !si_trajectory) {
     violate(id, fmt::format("'{}' has no effect unless Dimensioned values = .true.", parameter));
   }
   if (dimensioned && (s.identifier == "Lambda" || s.identifier == "Density ratio" ||
@@ -248,7 +256,7 @@ Case build_case(const ParameterSet& p) {
   it.multiply = p.flag("Multiplication");
   it.limit = p.real("Iteration limit");
   if (it.enabled) {
-    check_study_parameter("Iteration parameter", it.parameter, c.dimensioned);
+    check_study_parameter("Iteration parameter", it.parameter, c.dimensioned, p);
     if (it.increment == 0) violate("Iteration increment", "must be != 0 (got 0)");
     if (it.multiply && !(it.increment > 0)) {
       violate("Iteration increment",
@@ -315,7 +323,7 @@ Case build_case(const ParameterSet& p) {
   adj.precision = p.real("Range precision");
   adj.max_steps = p.integer("Max. adjustment steps");
   if (adj.enabled) {
-    check_study_parameter("Adjustment parameter", adj.parameter, c.dimensioned);
+    check_study_parameter("Adjustment parameter", adj.parameter, c.dimensioned, p);
     if (!(adj.lower < adj.upper)) {
       violate("Lower range value", fmt::format("must be < Upper range value ({}) (got {})",
                                                num(adj.upper), num(adj.lower)));

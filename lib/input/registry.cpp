@@ -478,7 +478,8 @@ std::string indexed_identifier(const ParameterSpec& s, int k) {
 
 bool is_study_parameter(const ParameterSpec& s) {
   return !s.indexed && (s.type == ValueType::Real || s.type == ValueType::Int) &&
-         (s.section == kSectionNonDimensional || s.section == kSectionDimensioned);
+         (s.section == kSectionNonDimensional || s.section == kSectionDimensioned ||
+          s.identifier == "Trajectory a3/D factor");
 }
 
 std::string registry_markdown_table() {

@@ -103,7 +103,8 @@ TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Traject
 }
 
 std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
-                                                              const trajectory::Trajectory& t) {
+                                                              const trajectory::Trajectory& t,
+                                                              double relative_spacing) {
   IntegratorOptions o;
   o.dtau = c.dtau;
   o.max_tau = c.max_tau;
@@ -127,7 +128,7 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case&
   std::vector<double> rows;
   for (std::size_t i = 0; i < t.mach.size(); ++i) rows.push_back(t.mach[i]);
   std::vector<aero::AdmittanceSpec> specs;
-  for (double m : aero::mach_nodes(r.mach_min, r.mach_max, rows)) {
+  for (double m : aero::mach_nodes(r.mach_min, r.mach_max, rows, relative_spacing)) {
     input::Case cm = c;
     cm.mach = m;
     aero::AdmittanceSpec s = admittance_spec(cm);
@@ -158,6 +159,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
                       "potential flow along a trajectory without Mach node tables");
         aero::TrajectoryFlowOptions to;
         to.dtau = c.dtau;
+        to.moment_order = resources.moment_order;
         sim.aero = aero::make_potential_trajectory(resources.mach_nodes, to);
         break;
       }

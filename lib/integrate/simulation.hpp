@@ -42,6 +42,7 @@ struct AeroResources {
   std::shared_ptr<const trajectory::Trajectory> trajectory;  // Compute trajectory
   // Potential flow along a trajectory: tables at the Mach nodes (trajectory_admittance_specs).
   aero::MachNodeTables mach_nodes;
+  int moment_order = 3;  // aero::TrajectoryFlowOptions::moment_order
 };
 
 // The trajectory of a case (Compute trajectory): the file (relative paths from the working
@@ -61,8 +62,10 @@ TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Traject
 // (aero::mach_nodes over the run's Mach range, the trajectory's Mach numbers as base nodes),
 // all on the s-grid h = the run's largest ds (or Delta s when set and larger). Error(Input)
 // naming the trajectory file and line when the run meets M <= 1 or lambda <= 0.
+// `relative_spacing`: aero::mach_nodes (neighbouring nodes at most relative_spacing (M - 1) apart).
 std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
-                                                              const trajectory::Trajectory& t);
+                                                              const trajectory::Trajectory& t,
+                                                              double relative_spacing = 0.1);
 
 // The admittance table a potential-flow case asks for: its Mach number, aspect ratio, edges,
 // modes, and ds = Delta s (Set delta s) or the run's own ds = dtau sqrt(lambda/mu) (eq. 4.1),

@@ -52,6 +52,16 @@ expect_grep "non-increasing tau names the line" "flat.traj:4: tau = 5 does not i
 expect_rc "--admittance with a trajectory" 1 $?
 expect_grep "explains why" "--admittance: a potential-flow trajectory run needs tables at several Mach numbers" err.txt
 
+# Studies along a trajectory: Lambda and Mach number follow the trajectory and cannot be varied;
+# the shift factor can (a sweep of trajectories shifted in lambda, thesis 5.4.1).
+"$RUN" appendix-c-dip.inp --set "Iteration status = .true." --set "Iteration parameter = Lambda" -o it.h5 2>err.txt
+expect_rc "Lambda sweep along a trajectory" 1 $?
+expect_grep "refused with the reason" "Iteration parameter: 'Lambda' follows the trajectory" err.txt
+"$RUN" appendix-c-dip.inp --set "Iteration status = .true." --set "Iteration parameter = Trajectory a3/D factor" --set "Iteration increment = 0.5" --set "Iteration limit = 1.5" --set "Max tau = 2" -o it.h5 2>err.txt
+expect_rc "sweep of the a^3/D factor" 0 $?
+expect_grep "each run shifts the trajectory" "Trajectory a3/D factor = 1.5: " err.txt
+schema_check "sweep study file matches the schema" it.h5
+
 # Dimensional trajectory (t [s], M, q [Pa]) with the panel's SI data, piston theory:
 #   a = 0.5 m, E = 70 GPa, h = 2 mm, nu = 0.3, rho_m = 2700: D = 51.282 N m, m = 5.4 kg/m^2,
 #   t0 = sqrt(m a^4 / D) = 0.081125 s, lambda = 2 q a^3 / D: q = 20 kPa -> 97.50.
