@@ -20,6 +20,8 @@ def attr_type_ok(value, kind):
         return isinstance(value, (int, np.integer))
     if kind == "float":
         return isinstance(value, (float, np.floating))
+    if kind == "float[]":
+        return isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind == "f"
     return True
 
 

@@ -18,6 +18,7 @@
 #include "input/parameters.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "integrate/simulation.hpp"
+#include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
 #include "test_util.hpp"
@@ -419,4 +420,79 @@ TEST(PotentialTrajectory, AppendixCConvergesInStepNodesAndMoments) {
     EXPECT_LT(rel(p.minimum, base.minimum), tolerance);
     EXPECT_NEAR(p.mach, base.mach, 0.011);
   }
+}
+
+namespace {
+
+// lambda ramp at M = 1.8 (2-D pinned, 4 modes, mu = 0.1, immovable edges), potential flow:
+// lambda0 for tau < 10 (the LCO settles), then linearly to lambda1 over T, then held.
+struct RampResult {
+  double at_crossing = 0;  // max |w/h| at xi = 0.75 within 0.5 after lambda < 0.95 lambda_c
+  double at_probe = 0;     // max |w/h| within +-0.5 of the time lambda passes `probe`
+};
+RampResult potential_ramp(double lambda0, double lambda1, double T, double lambda_c,
+                          double probe) {
+  structure::PlateSpec ps;
+  ps.modes_x = 4;
+  ps.nonlinear = true;
+  ps.immovable_edges = true;
+  const structure::PlateModel p(ps);
+  const double mu = 0.1, dtau = 5e-4, mach = 1.8;
+  const double h = aero::trajectory_grid_spacing(dtau, std::max(lambda0, lambda1), mu);
+  aero::TrajectoryFlowOptions to;
+  to.dtau = dtau;
+  auto model = aero::make_potential_trajectory(node_tables({mach}, 4, h), to);
+  auto lam = [&](double tau) {
+    return tau < 10 ? lambda0 : lambda0 + (lambda1 - lambda0) * std::min(1.0, (tau - 10) / T);
+  };
+  integrate::IntegratorOptions o;
+  o.dtau = dtau;
+  o.max_tau = 10 + T + 1;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(4), v0 = q0;
+  v0(0) = 0.01;
+  const Eigen::RowVectorXd row = p.shape_row(0.75, 0.5);
+  double crossed = -1, probe_time = -1;
+  for (double t = 10; t <= 10 + T; t += 1e-3)
+    if (probe_time < 0 && lam(t) <= probe) probe_time = t;
+  RampResult r;
+  integrate::integrate(
+      p, *model, {mach, lambda0, mu}, o, q0, v0,
+      [&](std::size_t, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+        const double w = std::abs(row.dot(q));
+        if (crossed < 0 && lam(tau) < 0.95 * lambda_c) crossed = tau;
+        if (crossed >= 0 && tau < crossed + 0.5) r.at_crossing = std::max(r.at_crossing, w);
+        if (std::abs(tau - probe_time) < 0.5) r.at_probe = std::max(r.at_probe, w);
+        return true;
+      },
+      [&](double tau) { return aero::FlowState{mach, lam(tau), mu}; });
+  return r;
+}
+
+}  // namespace
+
+// The delay of 5.4.2 with potential flow: ramping lambda down through the boundary, the panel
+// still oscillates when the steady result (below the boundary: at rest) says it should not, and
+// more so for a fast ramp; a slow ramp follows the steady LCO.
+TEST(PotentialTrajectory, SlowRampFollowsTheLcoFastRampLags) {
+  structure::PlateSpec ps;
+  ps.modes_x = 4;
+  ps.nonlinear = false;
+  const aero::AdmittanceKernels k(spec(1.8, 4, 0.01));
+  stability::OnsetOptions oo;
+  oo.start = 300;
+  oo.step = 50;
+  oo.limit = 2000;
+  oo.rel_tolerance = 1e-5;
+  const double lc = stability::potential_flutter_onset(structure::PlateModel(ps), k, 0.1, oo).value;
+  const double probe = 1.2 * lc;
+  const RampResult steady = potential_ramp(probe, probe, 30.0, lc, probe);  // constant 1.2 lc
+  const RampResult fast = potential_ramp(1.4 * lc, 0.8 * lc, 2.0, lc, probe);
+  const RampResult slow = potential_ramp(1.4 * lc, 0.8 * lc, 40.0, lc, probe);
+  std::printf("[ delay    ] M 1.8, lambda_c %.2f: steady LCO at 1.2 lambda_c %.4f; slow ramp "
+              "there %.4f; |w/h| after crossing 0.95 lambda_c: fast %.4f, slow %.4f\n",
+              lc, steady.at_probe, slow.at_probe, fast.at_crossing, slow.at_crossing);
+  EXPECT_NEAR(slow.at_probe, steady.at_probe, 0.1 * steady.at_probe);
+  // The steady result there is 0; the fast ramp still carries a tenth of the LCO or more.
+  EXPECT_GT(fast.at_crossing, 0.1 * steady.at_probe);
+  EXPECT_GT(fast.at_crossing, 3 * slow.at_crossing);
 }

@@ -154,6 +154,16 @@ TEST(TrajectoryFile, DimensionalRowsAndShiftFactor) {
   trajectory::apply(nd, f);
   EXPECT_DOUBLE_EQ(nd.lambda[1], 88.0);
   EXPECT_DOUBLE_EQ(nd.tau[1], 2.0);
+  // The atmosphere form (t, M, rho, p): lambda by eq. 5.2, mu = rho a / m per row, and mu is
+  // interpolated like M and lambda.
+  s.a3_over_d_factor = 1;
+  trajectory::Trajectory atm =
+      trajectory::parse("t M rho p\n0 1.2 0.4 20000\n10 1.5 0.2 10000\n", "atm.traj", 2, 4);
+  trajectory::apply(atm, s);
+  EXPECT_NEAR(atm.lambda[1], 1.4 * 2.25 * 10000 * 0.125 / D, 1e-9);
+  EXPECT_NEAR(atm.mu[0], 0.4 * 0.5 / 5.4, 1e-15);
+  EXPECT_NEAR(trajectory::at(atm, 0.5 * atm.tau[1], trajectory::Interpolation::Linear).mu,
+              0.3 * 0.5 / 5.4, 1e-15);
   // A negative pressure names its row.
   try {
     trajectory::parse("t M p\n0 1.2 1\n1 1.3 -5\n", "neg.traj", 2);

@@ -51,8 +51,8 @@ struct TrajectoryFlowOptions {
 std::vector<double> mach_nodes(double m_lo, double m_hi, const std::vector<double>& rows,
                                double relative_spacing = 0.1);
 
-// The s-grid spacing for a run with time step dtau and lambda up to lambda_max: the run's
-// largest ds (eq. 4.1), so that at most one grid point falls into a step.
+// The s-grid spacing for a run with time step dtau and lambda/mu up to lambda_max/mu: the
+// run's largest ds (eq. 4.1), so that at most one grid point falls into a step.
 double trajectory_grid_spacing(double dtau, double lambda_max, double mu);
 
 std::unique_ptr<AeroModel> make_potential_trajectory(MachNodeTables nodes,

@@ -340,7 +340,8 @@ Case build_case(const ParameterSet& p) {
   tr.first_data_line = p.integer("1st line of data");
   tr.polynomial_interpolation = p.flag("Polyn. interpolation");
   tr.dimensional = p.text("Trajectory units") == "dimensional";
-  tr.static_pressure = p.text("Trajectory pressure") == "static";
+  tr.atmosphere = p.text("Trajectory pressure") == "atmosphere";
+  tr.static_pressure = tr.atmosphere || p.text("Trajectory pressure") == "static";
   tr.a3_over_d_factor = p.real("Trajectory a3/D factor");
   tr.edge_a = d.edge_a;
   tr.youngs_modulus = d.youngs_modulus;
@@ -363,8 +364,11 @@ Case build_case(const ParameterSet& p) {
                                   num(v)));
       if (tr.static_pressure && !(d.isentropic_exponent > 0))
         violate("Isentropic exponent",
-                fmt::format("must be > 0 with Trajectory pressure = 'static' (got {})",
-                            num(d.isentropic_exponent)));
+                fmt::format("must be > 0 with Trajectory pressure = '{}' (got {})",
+                            tr.atmosphere ? "atmosphere" : "static", num(d.isentropic_exponent)));
+    } else if (tr.atmosphere) {
+      violate("Trajectory pressure",
+              "'atmosphere' needs Trajectory units = 'dimensional' (rows t, M, rho, p)");
     }
   }
 

@@ -99,7 +99,8 @@ struct TrajectoryOptions {
   int first_data_line = 6;               // 1st line of data
   bool polynomial_interpolation = true;  // Polyn. interpolation
   bool dimensional = false;              // Trajectory units = 'dimensional'
-  bool static_pressure = false;          // Trajectory pressure = 'static'
+  bool static_pressure = false;          // Trajectory pressure = 'static' (or 'atmosphere')
+  bool atmosphere = false;               // Trajectory pressure = 'atmosphere': t, M, rho, p
   double a3_over_d_factor = 1.0;         // Trajectory a3/D factor
   // Dimensional trajectories: the panel's SI data (from the Dimensioned values section).
   double edge_a = 0, youngs_modulus = 0, thickness = 0, structure_density = 0;

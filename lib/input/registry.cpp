@@ -258,10 +258,11 @@ std::vector<ParameterSpec> build_registry() {
             "'dynamic'",
             "-",
             "Dimensional trajectories: the third column is the dynamic pressure q = rho U^2/2 "
-            "(lambda = 2 q a^3/D) or the static pressure p (lambda = kappa M^2 p a^3/D, eq. 5.2) "
-            "(TAIFUN extension)",
-            "trajectory.static_pressure (trajectory reader, lib/trajectory)",
-            {"dynamic", "static"}},
+            "(lambda = 2 q a^3/D) or the static pressure p (lambda = kappa M^2 p a^3/D, eq. 5.2); "
+            "'atmosphere': four columns t, M, rho [kg/m^3], p [Pa] of the altitude, lambda by "
+            "eq. 5.2 and mu = rho a/m along the path (TAIFUN extension)",
+            "trajectory.static_pressure, trajectory.atmosphere (trajectory reader, lib/trajectory)",
+            {"dynamic", "static", "atmosphere"}},
            {"Trajectory a3/D factor", VT::Real, "1", "-",
             "Shift of the trajectory (thesis 5.4.1): a^3/D is multiplied by this factor through "
             "the bending stiffness D (a and mass fixed): lambda x f, tau x 1/sqrt(f) (TAIFUN "

@@ -33,6 +33,11 @@ void write_model(const io::Group& root, const Simulation& sim) {
   g.set_string_attr("aerodynamic_model", sim.aero->name());
   g.set_int_attr("adams_bashforth_order", sim.options.order);
   g.set_double_attr("divergence_bound", sim.options.divergence_bound);
+  if (!sim.mach_nodes.empty()) {
+    g.set_doubles_attr("trajectory_mach_nodes", sim.mach_nodes);
+    g.set_double_attr("trajectory_grid_ds", sim.trajectory_grid_ds);
+    g.set_int_attr("trajectory_moment_order", sim.trajectory_moment_order);
+  }
   const Eigen::VectorXd w = stability::natural_frequencies(p);
   io::Dataset mode = root.open_dataset("mode");
   io::Dataset nf =

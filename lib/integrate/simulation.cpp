@@ -66,7 +66,8 @@ std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case&
     const auto alt = std::filesystem::path(input_file).parent_path() / tp;
     if (std::filesystem::exists(alt)) tp = alt;
   }
-  trajectory::Trajectory t = trajectory::read(tp.string(), c.trajectory.first_data_line);
+  trajectory::Trajectory t = trajectory::read(tp.string(), c.trajectory.first_data_line,
+                                              c.trajectory.atmosphere ? 4 : 3);
   trajectory::Scaling s;
   s.dimensional = c.trajectory.dimensional;
   s.static_pressure = c.trajectory.static_pressure;
@@ -98,6 +99,8 @@ TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Traject
     r.mach_max = std::max(r.mach_max, p.mach);
     r.lambda_min = std::min(r.lambda_min, p.lambda);
     r.lambda_max = std::max(r.lambda_max, p.lambda);
+    const double mu = t.mu.empty() ? c.mu : p.mu;
+    if (mu > 0) r.lambda_over_mu_max = std::max(r.lambda_over_mu_max, p.lambda / mu);
   }
   return r;
 }
@@ -113,6 +116,11 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case&
   for (std::size_t k = 0; k <= n; ++k) {
     const double tau = static_cast<double>(k) * c.dtau;
     const trajectory::Point p = trajectory::at(t, tau, kind);
+    if (!t.mu.empty() && !(p.mu > 0.0)) {
+      const std::size_t row = nearest_row(t, tau);
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[row]),
+                  fmt::format("mu = rho a/m = {:.6g} at tau = {:.6g}: must be > 0", p.mu, tau));
+    }
     if (!(p.mach > 1.0) || !(p.lambda > 0.0)) {
       const std::size_t row = nearest_row(t, tau);
       throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[row]),
@@ -123,7 +131,7 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case&
     }
   }
   const TrajectoryRange r = trajectory_range(c, t);
-  double h = aero::trajectory_grid_spacing(c.dtau, r.lambda_max, c.mu);
+  double h = aero::trajectory_grid_spacing(c.dtau, r.lambda_over_mu_max, 1.0);
   if (c.admittance.set_ds && c.admittance.ds > h) h = c.admittance.ds;
   std::vector<double> rows;
   for (std::size_t i = 0; i < t.mach.size(); ++i) rows.push_back(t.mach[i]);
@@ -161,6 +169,12 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
         to.dtau = c.dtau;
         to.moment_order = resources.moment_order;
         sim.aero = aero::make_potential_trajectory(resources.mach_nodes, to);
+        sim.mach_nodes = resources.mach_nodes.mach;
+        sim.trajectory_grid_ds = resources.mach_nodes.tables.front()->spec.ds;
+        sim.trajectory_moment_order = resources.mach_nodes.mach.size() == 1
+                                          ? 0
+                                          : std::min<int>(resources.moment_order,
+                                                          static_cast<int>(sim.mach_nodes.size()) - 1);
         break;
       }
       if (!resources.table)
@@ -211,7 +225,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
     const double mu = c.mu;
     sim.schedule = [traj, kind, mu](double tau) {
       const trajectory::Point p = trajectory::at(*traj, tau, kind);
-      return aero::FlowState{p.mach, p.lambda, mu};
+      return aero::FlowState{p.mach, p.lambda, traj->mu.empty() ? mu : p.mu};
     };
     sim.flow = sim.schedule(0.0);
   }

@@ -31,6 +31,11 @@ struct Simulation {
   std::shared_ptr<const trajectory::Trajectory> trajectory;
   trajectory::Interpolation trajectory_interpolation = trajectory::Interpolation::Lagrange;
   FlowSchedule schedule;  // empty for constant flow
+  // Potential flow along a trajectory: the Mach nodes of the tables, their s-grid spacing and
+  // the order of the Mach expansion (empty / 0 otherwise).
+  std::vector<double> mach_nodes;
+  double trajectory_grid_ds = 0;
+  int trajectory_moment_order = 0;
 };
 
 // The structural description of a case (edge conditions, modes, loads, membrane model).
@@ -51,10 +56,12 @@ struct AeroResources {
 std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case& c,
                                                               const std::string& input_file);
 
-// The flow a trajectory run sees: M and lambda at every step tau_n = n dtau, n = 0..N, with
+// The flow a trajectory run sees: M, lambda (and mu when the trajectory has densities) at every
+// step tau_n = n dtau, n = 0..N, with
 // the case's interpolation (what the run itself evaluates).
 struct TrajectoryRange {
   double mach_min = 0, mach_max = 0, lambda_min = 0, lambda_max = 0;
+  double lambda_over_mu_max = 0;  // largest (ds/dtau)^2 = lambda/mu
 };
 TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Trajectory& t);
 

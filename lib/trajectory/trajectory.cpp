@@ -11,7 +11,10 @@
 
 namespace taifun::trajectory {
 
-Trajectory parse(std::string_view text, const std::string& file, int first_data_line) {
+Trajectory parse(std::string_view text, const std::string& file, int first_data_line,
+                 int columns) {
+  if (columns != 3 && columns != 4)
+    throw Error(ErrorKind::Internal, "trajectory::parse", "3 or 4 columns");
   Trajectory t;
   t.file = file;
   std::istringstream in{std::string(text)};
@@ -22,24 +25,28 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
     if (no < first_data_line) continue;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::istringstream ls(line);
-    double v[3];
-    for (double& x : v) {
+    double v[4] = {0, 0, 0, 0};
+    for (int c = 0; c < columns; ++c) {
+      double& x = v[c];
       std::string tok;
       char* end = nullptr;
       if (!(ls >> tok) || (x = std::strtod(tok.c_str(), &end), *end != '\0') || !std::isfinite(x))
         throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
-                    fmt::format("expected three numbers tau, M, lambda, got '{}' (1st line of "
-                                "data = {})",
+                    fmt::format("expected {}, got '{}' (1st line of data = {})",
+                                columns == 3 ? "three numbers tau, M, lambda"
+                                             : "four numbers t, M, rho, p",
                                 line, first_data_line));
     }
     if (!t.tau.empty() && !(v[0] > t.tau.back()))
       throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
                   fmt::format("tau = {} does not increase (previous {})", v[0], t.tau.back()));
-    if (v[1] < 0 || v[2] < 0)
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no), "M and lambda must be >= 0");
+    if (v[1] < 0 || v[2] < 0 || v[3] < 0)
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
+                  columns == 3 ? "M and lambda must be >= 0" : "M, rho and p must be >= 0");
     t.tau.push_back(v[0]);
     t.mach.push_back(v[1]);
-    t.lambda.push_back(v[2]);
+    t.lambda.push_back(columns == 3 ? v[2] : v[3]);
+    if (columns == 4) t.density.push_back(v[2]);
     t.line.push_back(no);
   }
   if (t.tau.size() < 2)
@@ -49,12 +56,12 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
   return t;
 }
 
-Trajectory read(const std::string& path, int first_data_line) {
+Trajectory read(const std::string& path, int first_data_line, int columns) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorKind::Io, path, "cannot read the trajectory file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse(ss.str(), path, first_data_line);
+  return parse(ss.str(), path, first_data_line, columns);
 }
 
 void apply(Trajectory& t, const Scaling& s) {
@@ -68,7 +75,7 @@ void apply(Trajectory& t, const Scaling& s) {
     return;
   }
   if (!(s.edge_a > 0) || !(s.bending_stiffness > 0) || !(s.mass_per_area > 0) ||
-      (s.static_pressure && !(s.isentropic_exponent > 0)))
+      ((s.static_pressure || !t.density.empty()) && !(s.isentropic_exponent > 0)))
     throw Error(ErrorKind::Internal, "trajectory::apply", "incomplete panel data");
   const double D = s.bending_stiffness / f, a = s.edge_a;
   t.seconds_per_tau = std::sqrt(s.mass_per_area * a * a * a * a / D);  // eq. (5.3)
@@ -80,35 +87,47 @@ void apply(Trajectory& t, const Scaling& s) {
     if (!(p >= 0))
       throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
                   fmt::format("pressure = {} Pa: must be >= 0", p));
-    t.lambda[i] = s.static_pressure
+    t.lambda[i] = s.static_pressure || !t.density.empty()
                       ? s.isentropic_exponent * t.mach[i] * t.mach[i] * p * a * a * a / D  // (5.2)
                       : 2.0 * p * a * a * a / D;  // rho U^2 a^3 / D with q = rho U^2 / 2
+  }
+  if (!t.density.empty()) {  // mu = rho a / m at every row
+    t.mu.resize(t.density.size());
+    for (std::size_t i = 0; i < t.density.size(); ++i) {
+      if (!(t.density[i] > 0))
+        throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
+                    fmt::format("rho = {} kg/m^3: must be > 0", t.density[i]));
+      t.mu[i] = t.density[i] * a / s.mass_per_area;
+    }
   }
 }
 
 Point at(const Trajectory& t, double tau, Interpolation kind) {
   const std::size_t n = t.tau.size();
-  if (tau <= t.tau.front()) return {t.mach.front(), t.lambda.front()};
-  if (tau >= t.tau.back()) return {t.mach.back(), t.lambda.back()};
-  const std::size_t hi =
-      static_cast<std::size_t>(std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
+  const bool has_mu = !t.mu.empty();
+  if (tau <= t.tau.front()) return {t.mach.front(), t.lambda.front(), has_mu ? t.mu.front() : 0};
+  if (tau >= t.tau.back()) return {t.mach.back(), t.lambda.back(), has_mu ? t.mu.back() : 0};
+  const std::size_t hi = static_cast<std::size_t>(
+      std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
   const std::size_t lo = hi - 1;
   if (kind == Interpolation::Linear || n < 3) {  // eq. (4.2)
     const double w = (tau - t.tau[lo]) / (t.tau[hi] - t.tau[lo]);
     return {t.mach[lo] + w * (t.mach[hi] - t.mach[lo]),
-            t.lambda[lo] + w * (t.lambda[hi] - t.lambda[lo])};
+            t.lambda[lo] + w * (t.lambda[hi] - t.lambda[lo]),
+            has_mu ? t.mu[lo] + w * (t.mu[hi] - t.mu[lo]) : 0};
   }
   // eq. (4.3) through the kLagrangeNodes rows around tau.
   const int m = std::min<int>(kLagrangeNodes, static_cast<int>(n));
   std::size_t first = lo >= static_cast<std::size_t>((m - 1) / 2) ? lo - (m - 1) / 2 : 0;
   first = std::min(first, n - m);
-  Point p{0, 0};
+  Point p{0, 0, 0};
   for (int a = 0; a < m; ++a) {
     double w = 1;
     for (int b = 0; b < m; ++b)
       if (b != a) w *= (tau - t.tau[first + b]) / (t.tau[first + a] - t.tau[first + b]);
     p.mach += w * t.mach[first + a];
     p.lambda += w * t.lambda[first + a];
+    if (has_mu) p.mu += w * t.mu[first + a];
   }
   return p;
 }

@@ -14,6 +14,8 @@ struct Trajectory {
   std::vector<int> line;  // file line of each row
   // Dimensional input (Scaling::dimensional): the file's time [s] and third column [Pa].
   std::vector<double> time_s, pressure_pa;
+  std::vector<double> density;  // rho [kg/m^3] of 4-column files (t, M, rho, p)
+  std::vector<double> mu;       // rho a / m per row when the density is given (else empty)
   double seconds_per_tau = 0;  // t0 = sqrt(m a^4 / D) when converted
 };
 
@@ -21,6 +23,8 @@ struct Trajectory {
 //  * dimensional: rows (t [s], M, p [Pa]) become tau = t sqrt(D/(m a^4)) and
 //      lambda = 2 q a^3 / D             (p = dynamic pressure q = rho U^2 / 2), or
 //      lambda = kappa M^2 p a^3 / D     (p = static pressure, eq. 5.2);
+//  * 4-column rows (t [s], M, rho [kg/m^3], p [Pa]), the atmosphere at the altitude:
+//      lambda = kappa M^2 p a^3 / D (eq. 5.2) and mu = rho a / m at every row;
 //  * the shift of 5.4.1: a^3/D times `a3_over_d_factor` f, through D -> D/f at fixed a and
 //    mass per area, so lambda -> f lambda and tau -> tau / sqrt(f) (for either kind of table).
 struct Scaling {
@@ -38,8 +42,10 @@ void apply(Trajectory& t, const Scaling& s);
 // from there on every non-blank line holds tau, M and lambda (blank or tab separated; more
 // columns are ignored). A malformed line, tau not strictly increasing or fewer than two rows
 // is an Error(Input) naming file and line.
-Trajectory parse(std::string_view text, const std::string& file, int first_data_line);
-Trajectory read(const std::string& path, int first_data_line);
+// `columns` = 4: rows t, M, rho, p (dimensional, with the density of the altitude).
+Trajectory parse(std::string_view text, const std::string& file, int first_data_line,
+                 int columns = 3);
+Trajectory read(const std::string& path, int first_data_line, int columns = 3);
 
 enum class Interpolation { Linear, Lagrange };
 
@@ -49,6 +55,7 @@ inline constexpr int kLagrangeNodes = 4;
 // M and lambda at tau; outside the table the end values are held.
 struct Point {
   double mach, lambda;
+  double mu;  // interpolated rho a / m when the trajectory has densities, else 0
 };
 Point at(const Trajectory& t, double tau, Interpolation kind);
 

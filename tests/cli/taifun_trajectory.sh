@@ -15,6 +15,7 @@ expect_rc "appendix C example (potential flow along the trajectory)" 0 $?
 expect_grep "tables at the Mach nodes are computed" "admittance tables along the trajectory: [0-9]+ Mach nodes 1.07 .. 1.1[0-9]*, .*computed, 0 from the cache" err.txt
 h5check "history records the trajectory's M and lambda" dip.h5 "abs(f['mach'][0] - 1.07) < 1e-12 and abs(f['lambda'][0] - 18.74230633) < 1e-9 and 1.15 < f['mach'][-1] < 1.17 and f['mach'].dims[0][0].name == '/time'"
 h5check "the initial excitation decays below the boundary" dip.h5 "abs(f['w'][8000:10000, 2]).max() < 0.2 * abs(f['w'][:2000, 2]).max()"
+h5check "the model records the Mach nodes, grid and moment order" dip.h5 "f['model'].attrs['trajectory_mach_nodes'][0] == 1.07 and len(f['model'].attrs['trajectory_mach_nodes']) >= 4 and f['model'].attrs['trajectory_moment_order'] == 3 and 0.013 < f['model'].attrs['trajectory_grid_ds'] < 0.015"
 h5check "run status completed" dip.h5 "f.attrs['status'] == b'completed'"
 schema_check "potential trajectory history matches the schema" dip.h5
 "$RUN" appendix-c-dip.inp --set "Max tau = 20" -o dip2.h5 2>err.txt
@@ -95,6 +96,17 @@ h5check "tau from t (eq. 5.3): M reaches 2.2 at t = 0.1 s" si.h5 "abs(f['mach'][
 "$RUN" si.inp --set "Trajectory a3/D factor = 2" -o si2.h5 2>err.txt
 expect_rc "a^3/D shift" 0 $?
 h5check "the shift doubles lambda" si2.h5 "abs(f['lambda'][0] - 2 * 97.50) < 0.02"
+# The atmosphere form (t, M, rho, p) with potential flow: lambda = kappa M^2 p a^3/D and
+# mu = rho a/m follow the altitude. Row 1: 1.4 * 4 * 20000 * 0.125 / 51.2821 = 272.99,
+# mu = 0.4 * 0.5 / 5.4 = 0.037037.
+printf 't M rho p\n0 2.0 0.4 20000\n0.1 2.2 0.3 15000\n' > atm.traj
+"$RUN" si.inp --set "Trajectory file = atm.traj" --set "Trajectory pressure = 'atmosphere'" --set "Isentropic exponent = 1.4" --set "Aerodynamic model = 'potential'" --set "Max tau = 0.3" -o atm.h5 2>err.txt
+expect_rc "atmosphere trajectory with potential flow" 0 $?
+h5check "lambda from the static pressure (eq. 5.2)" atm.h5 "abs(f['lambda'][0] - 272.99) < 0.01"
+expect_grep "tables at the Mach nodes" "admittance tables along the trajectory: [0-9]+ Mach nodes 2 .. 2.049" err.txt
+"$RUN" si.inp --set "Trajectory pressure = 'atmosphere'" --set "Trajectory units = 'nondimensional'" -o x.h5 2>err.txt
+expect_rc "atmosphere without SI units" 1 $?
+expect_grep "says what is missing" "Trajectory pressure: 'atmosphere' needs Trajectory units = 'dimensional'" err.txt
 "$RUN" si.inp --set "Thickness = 0" -o si3.h5 2>err.txt
 expect_rc "dimensional trajectory without the panel data" 1 $?
 expect_grep "names the identifier and rule" "Thickness: must be > 0 with Trajectory units = 'dimensional'" err.txt
