@@ -2,7 +2,7 @@
 // same case (issue: at most ~3x). 2-D pinned panel, mu = 0.1, lambda = 20, dtau = 0.3/omega_max
 // (4 modes: ds = 0.0067), linear structure; the trajectory runs M from 1.20 to 1.26 over the run (a
 // launch-like rate, thesis appendix C), the constant case stays at M = 1.2. Arguments: modes,
-// moment order (trajectory). Run: build/trajectory_bench
+// moment order, s-grid / ds (trajectory). Run: build/trajectory_bench
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -67,7 +67,9 @@ void constant_flow(benchmark::State& state) {
 void trajectory_flow(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const structure::PlateModel p = panel(n);
-  const double h = aero::trajectory_grid_spacing(step(n), kLambda, kMu);
+  // Third argument: the s-grid as a multiple of the run's ds (2: what 'Set delta s' with twice
+  // the step gives -- half the samples).
+  const double h = state.range(2) * aero::trajectory_grid_spacing(step(n), kLambda, kMu);
   aero::MachNodeTables nodes;
   for (double m : aero::mach_nodes(1.2, 1.26, {}, 0.1)) {
     nodes.mach.push_back(m);
@@ -88,9 +90,11 @@ void trajectory_flow(benchmark::State& state) {
 
 BENCHMARK(constant_flow)->Arg(4)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(trajectory_flow)
-    ->Args({4, 3})
-    ->Args({4, 2})
-    ->Args({12, 3})
-    ->Args({12, 2})
+    ->Args({4, 3, 1})
+    ->Args({4, 2, 1})
+    ->Args({4, 3, 2})
+    ->Args({12, 3, 1})
+    ->Args({12, 2, 1})
+    ->Args({12, 3, 2})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
