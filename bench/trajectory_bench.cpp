@@ -1,10 +1,12 @@
 // Per-step cost of potential flow along a trajectory against the constant-flow model of the
 // same case (issue: at most ~3x). 2-D pinned panel, mu = 0.1, lambda = 20, dtau = 0.3/omega_max
-// (4 modes: ds = 0.0067), linear structure; the trajectory runs M from 1.20 to 1.26 over the run (a
-// launch-like rate, thesis appendix C), the constant case stays at M = 1.2. Arguments: modes,
-// moment order, s-grid / ds (trajectory). Run: build/trajectory_bench
+// (4 modes: ds = 0.0067), linear structure; the trajectory runs M from 1.20 to 1.22 over tau = 4
+// (the rate of appendix C near M = 1.2, 0.005 per unit tau), the constant case stays at M = 1.2.
+// Arguments: modes, moment order (-1: adaptive, the default), s-grid / ds (trajectory). Run:
+// build/trajectory_bench
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -71,7 +73,7 @@ void trajectory_flow(benchmark::State& state) {
   // the step gives -- half the samples).
   const double h = state.range(2) * aero::trajectory_grid_spacing(step(n), kLambda, kMu);
   aero::MachNodeTables nodes;
-  for (double m : aero::mach_nodes(1.2, 1.26, {}, 0.1)) {
+  for (double m : aero::mach_nodes(1.2, 1.22, {}, 0.1)) {
     nodes.mach.push_back(m);
     nodes.tables.push_back(
         std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(m, n, h))));
@@ -81,18 +83,74 @@ void trajectory_flow(benchmark::State& state) {
   to.moment_order = static_cast<int>(state.range(1));
   auto model = aero::make_potential_trajectory(nodes, to);
   march(state, *model, p, [](double tau) {
-    return aero::FlowState{1.2 + 0.06 * tau / kTau, kLambda, kMu};
+    return aero::FlowState{1.2 + 0.02 * tau / kTau, kLambda, kMu};
   });
   state.counters["nodes"] = static_cast<double>(nodes.mach.size());
 }
 
+// Both models in alternation, so that the ratio is immune to the machine's drift (shared
+// virtual machines change speed by tens of percent between runs). Arguments as above.
+void ratio(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const structure::PlateModel p = panel(n);
+  const double ds = aero::aerodynamic_step(step(n), {1.2, kLambda, kMu});
+  auto t =
+      std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(1.2, n, ds)));
+  aero::PotentialFlowOptions po;
+  po.dtau = step(n);
+  auto constant = aero::make_potential(t, po);
+  const double h = state.range(2) * aero::trajectory_grid_spacing(step(n), kLambda, kMu);
+  aero::MachNodeTables nodes;
+  for (double m : aero::mach_nodes(1.2, 1.22, {}, 0.1)) {
+    nodes.mach.push_back(m);
+    nodes.tables.push_back(
+        std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(m, n, h))));
+  }
+  aero::TrajectoryFlowOptions to;
+  to.dtau = step(n);
+  to.moment_order = static_cast<int>(state.range(1));
+  auto along = aero::make_potential_trajectory(nodes, to);
+  integrate::IntegratorOptions o;
+  o.dtau = step(n);
+  o.max_tau = kTau;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  v0(0) = 0.01;
+  const integrate::FlowSchedule schedule = [](double tau) {
+    return aero::FlowState{1.2 + 0.02 * tau / kTau, kLambda, kMu};
+  };
+  double tc = 0, tt = 0;
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    auto a = std::chrono::steady_clock::now();
+    steps += integrate::integrate(p, *constant, {1.2, kLambda, kMu}, o, q0, v0, {}).steps;
+    auto b = std::chrono::steady_clock::now();
+    integrate::integrate(p, *along, {1.2, kLambda, kMu}, o, q0, v0, {}, schedule);
+    auto c = std::chrono::steady_clock::now();
+    tc += std::chrono::duration<double>(b - a).count();
+    tt += std::chrono::duration<double>(c - b).count();
+  }
+  state.counters["us_step_const"] = 1e6 * tc / static_cast<double>(steps);
+  state.counters["us_step_traj"] = 1e6 * tt / static_cast<double>(steps);
+  state.counters["ratio"] = tt / tc;
+}
+
 }  // namespace
 
+BENCHMARK(ratio)
+    ->Args({4, -1, 1})
+    ->Args({4, 3, 1})
+    ->Args({4, -1, 2})
+    ->Args({12, -1, 1})
+    ->Args({12, 3, 1})
+    ->Args({12, -1, 2})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(constant_flow)->Arg(4)->Arg(12)->Unit(benchmark::kMillisecond);
 BENCHMARK(trajectory_flow)
+    ->Args({4, -1, 1})
     ->Args({4, 3, 1})
     ->Args({4, 2, 1})
     ->Args({4, 3, 2})
+    ->Args({12, -1, 1})
     ->Args({12, 3, 1})
     ->Args({12, 2, 1})
     ->Args({12, 3, 2})

@@ -223,16 +223,19 @@ TEST(PotentialTrajectory, MemoryMatchesExactKernelsOfEachPastMach) {
   const MemoryCheck fast2 = memory_against_exact(1.6, -2.0, 2);
   const MemoryCheck fast3 = memory_against_exact(1.6, -2.0, 3);
   const MemoryCheck fast1 = memory_against_exact(1.6, -2.0, 1);
+  const MemoryCheck adaptive = memory_against_exact(1.6, -2.0, -1);  // the default
   std::printf(
       "[ memory   ] rel. error vs exact kernels: constant M %.2e; M(tau) moments<=1 %.2e, "
-      "<=2 %.2e, <=3 %.2e (|memory| %.3g)\n",
-      flat.rel_error, fast1.rel_error, fast2.rel_error, fast3.rel_error, fast2.magnitude);
+      "<=2 %.2e, <=3 %.2e, adaptive %.2e (|memory| %.3g)\n",
+      flat.rel_error, fast1.rel_error, fast2.rel_error, fast3.rel_error, adaptive.rel_error,
+      fast2.magnitude);
   // The quadrature error of the constant-M case sets the scale; the exact cubic in M
-  // (moment order 3, the default) must stay within a few times it.
+  // (moment order 3) and the adaptive order (the default) must stay within a few times it.
   const double tolerance = 2e-3;
   EXPECT_LT(flat.rel_error, tolerance);
   EXPECT_LT(fast3.rel_error, tolerance);
   EXPECT_LT(fast3.rel_error, fast2.rel_error);  // the cubic term matters at this rate
+  EXPECT_LT(adaptive.rel_error, tolerance);     // and the adaptive order sees that
 }
 
 namespace {
@@ -242,7 +245,7 @@ namespace {
 struct DipRun {
   std::vector<double> tau, mach, lambda, envelope;
 };
-DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = 3) {
+DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = -1) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
   input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
   if (dtau > 0) c.dtau = dtau;
@@ -393,25 +396,32 @@ Peak peak_of(const DipRun& d) {
 }  // namespace
 
 // The appendix C result converges: halving Delta tau, halving the Mach-node spacing and
-// dropping the cubic Mach term each change the peak and the minimum of the envelope by less
-// than the stated tolerance.
+// always dropping the cubic Mach term each change the peak and the minimum of the envelope by
+// less than the stated tolerance; the adaptive Mach order (default) equals the exact cubic.
 TEST(PotentialTrajectory, AppendixCConvergesInStepNodesAndMoments) {
   const Peak base = peak_of(run_dip());
   const Peak fine_step = peak_of(run_dip(5e-4));
   const Peak fine_nodes = peak_of(run_dip(0, 0.05));
   const Peak quadratic = peak_of(run_dip(0, 0.1, 2));
+  const Peak exact = peak_of(run_dip(0, 0.1, 3));
   auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
   std::printf(
       "[ converge ] peak max|w/h| (M) / minimum (M): base %.5e (%.3f) / %.5e (%.3f)\n"
       "[ converge ] dtau/2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
       "[ converge ] nodes/2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
-      "[ converge ] moments<=2 %.5e (%.3f) / %.5e: %.2e / %.2e\n",
+      "[ converge ] moments<=2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
+      "[ converge ] moments<=3 (exact cubic) %.5e / %.5e: %.2e / %.2e\n",
       base.amplitude, base.mach, base.minimum, base.minimum_mach, fine_step.amplitude,
       fine_step.mach, fine_step.minimum, rel(base.amplitude, fine_step.amplitude),
       rel(base.minimum, fine_step.minimum), fine_nodes.amplitude, fine_nodes.mach,
       fine_nodes.minimum, rel(base.amplitude, fine_nodes.amplitude),
       rel(base.minimum, fine_nodes.minimum), quadratic.amplitude, quadratic.mach, quadratic.minimum,
-      rel(base.amplitude, quadratic.amplitude), rel(base.minimum, quadratic.minimum));
+      rel(base.amplitude, quadratic.amplitude), rel(base.minimum, quadratic.minimum),
+      exact.amplitude, exact.minimum, rel(base.amplitude, exact.amplitude),
+      rel(base.minimum, exact.minimum));
+  // The adaptive order (the default, base) equals the exact cubic far inside the tolerance.
+  EXPECT_LT(rel(exact.amplitude, base.amplitude), 1e-4);
+  EXPECT_LT(rel(exact.minimum, base.minimum), 1e-4);
   // The envelope is exp(int growth dtau) over ~60 units of tau: 1% in it is 1.7e-4 in the
   // mean growth rate, a tenth of a percent of the rates along the path.
   const double tolerance = 0.01;
@@ -430,8 +440,7 @@ struct RampResult {
   double at_crossing = 0;  // max |w/h| at xi = 0.75 within 0.5 after lambda < 0.95 lambda_c
   double at_probe = 0;     // max |w/h| within +-0.5 of the time lambda passes `probe`
 };
-RampResult potential_ramp(double lambda0, double lambda1, double T, double lambda_c,
-                          double probe) {
+RampResult potential_ramp(double lambda0, double lambda1, double T, double lambda_c, double probe) {
   structure::PlateSpec ps;
   ps.modes_x = 4;
   ps.nonlinear = true;
@@ -464,7 +473,9 @@ RampResult potential_ramp(double lambda0, double lambda1, double T, double lambd
         if (std::abs(tau - probe_time) < 0.5) r.at_probe = std::max(r.at_probe, w);
         return true;
       },
-      [&](double tau) { return aero::FlowState{mach, lam(tau), mu}; });
+      [&](double tau) {
+        return aero::FlowState{mach, lam(tau), mu};
+      });
   return r;
 }
 
@@ -488,9 +499,10 @@ TEST(PotentialTrajectory, SlowRampFollowsTheLcoFastRampLags) {
   const RampResult steady = potential_ramp(probe, probe, 30.0, lc, probe);  // constant 1.2 lc
   const RampResult fast = potential_ramp(1.4 * lc, 0.8 * lc, 2.0, lc, probe);
   const RampResult slow = potential_ramp(1.4 * lc, 0.8 * lc, 40.0, lc, probe);
-  std::printf("[ delay    ] M 1.8, lambda_c %.2f: steady LCO at 1.2 lambda_c %.4f; slow ramp "
-              "there %.4f; |w/h| after crossing 0.95 lambda_c: fast %.4f, slow %.4f\n",
-              lc, steady.at_probe, slow.at_probe, fast.at_crossing, slow.at_crossing);
+  std::printf(
+      "[ delay    ] M 1.8, lambda_c %.2f: steady LCO at 1.2 lambda_c %.4f; slow ramp "
+      "there %.4f; |w/h| after crossing 0.95 lambda_c: fast %.4f, slow %.4f\n",
+      lc, steady.at_probe, slow.at_probe, fast.at_crossing, slow.at_crossing);
   EXPECT_NEAR(slow.at_probe, steady.at_probe, 0.1 * steady.at_probe);
   // The steady result there is 0; the fast ramp still carries a tenth of the LCO or more.
   EXPECT_GT(fast.at_crossing, 0.1 * steady.at_probe);

@@ -40,6 +40,8 @@ class AeroModel {
   virtual void commit(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) = 0;
   // Instantaneous linear part f = Ks q + Cs qdot (exact for piston theory), for eigenvalues.
   virtual void linearization(Eigen::MatrixXd& Ks, Eigen::MatrixXd& Cs) const = 0;
+  // One line on what the model did during the run (for the log); "" when nothing to say.
+  virtual std::string summary() const { return {}; }
 };
 
 // No aerodynamic load ('none').

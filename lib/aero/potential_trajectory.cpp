@@ -94,19 +94,24 @@ class PotentialTrajectory final : public AeroModel {
       throw Error(ErrorKind::Input, "Delta s", "the admittance tables need at least 4 rows");
     S1_ = t0.spec.mach * t0.S;  // S(M) = S(1)/M, D(M) = D(1)/M
     D1_ = t0.spec.mach * t0.D;
-    P_ = nodes_.mach.size() == 1 ? 0 : std::clamp(opt_.moment_order, 0, 3);
-    P_ = std::min<int>(P_, static_cast<int>(nodes_.mach.size()) - 1);
-    W_ = 2 * n_ * (P_ + 1);
+    // Moments kept: all the cubic across the node set has (Pmax_); used: P_ <= Pmax_, fixed by
+    // the option or chosen at every refresh from the truncation estimate.
+    Pmax_ = std::min<int>(3, static_cast<int>(nodes_.mach.size()) - 1);
+    if (opt_.moment_order >= 0) Pmax_ = std::min(Pmax_, opt_.moment_order);
+    P_ = Pmax_;
+    W_ = 2 * n_;
     cap_ = rows_max_ + 8;  // samples older than every table are never kept
-    B_.setZero(n_, static_cast<Eigen::Index>(rows_max_ + 1) * W_);
-    buf_.assign(2 * cap_ * static_cast<std::size_t>(W_) + W_, 0.0);
+    for (int p = 0; p <= Pmax_; ++p) {
+      B_[p].setZero(n_, static_cast<Eigen::Index>(rows_max_ + 1) * W_);
+      buf_[p].assign(2 * cap_ * static_cast<std::size_t>(W_) + W_, 0.0);
+      ep_[p].setZero(W_);
+    }
     raw_.assign(cap_ * 2 * static_cast<std::size_t>(n_), 0.0);
     smach_.assign(cap_, 0.0);
     erow_.assign(cap_, 0);
     xexp_.assign(cap_, 0);
     flag_.assign(cap_, 0);
     for (auto& p : Pv_) p.setZero(n_);
-    e_.setZero(W_);
     x_.setZero(2 * n_);
     tmp_.setZero(n_);
   }
@@ -216,6 +221,17 @@ class PotentialTrajectory final : public AeroModel {
     Cs = Cs_;
   }
 
+  std::string summary() const override {
+    std::string orders;
+    for (int p = 0; p <= Pmax_; ++p)
+      if (order_steps_[p] > 0)
+        orders += fmt::format("{}{} x order {}", orders.empty() ? "" : ", ", order_steps_[p], p);
+    return fmt::format(
+        "potential flow along the trajectory: {} Mach nodes, s-grid {:.6g}, {} "
+        "samples kept at most; {} reference Mach numbers ({})",
+        nodes_.mach.size(), h_, cap_, refreshes_, orders);
+  }
+
  private:
   struct State {
     double tau = 0, s = 0, r = 1, mach = 0;
@@ -268,14 +284,31 @@ class PotentialTrajectory final : public AeroModel {
     mref_ = cnt > 1 ? m : nodes_.mach.front();
     build_blended(set, cnt);
     // Moments of the kept samples about the new M_ref, and the P_l from scratch.
-    for (int t = 0; t < count_; ++t) write_entry(t);
+    double dmax = 0.25 * spacing;  // new samples stay this close until the next refresh
+    for (int t = 0; t < count_; ++t) {
+      write_entry(t);
+      dmax = std::max(dmax, std::abs(smach_[slot(t)] - mref_));
+    }
+    // Active order: the smallest whose dropped terms sum_p>P |d|^p max|B_p| stay below
+    // moment_tolerance max|B_0| for every sample until the next refresh.
+    P_ = Pmax_;
+    if (opt_.moment_order < 0) {
+      while (P_ > 0) {
+        double dropped = 0;
+        for (int p = P_; p <= Pmax_; ++p) dropped += std::pow(dmax, p) * bmax_[p];
+        if (dropped > opt_.moment_tolerance * bmax_[0]) break;
+        --P_;
+      }
+    }
+    ++refreshes_;
+    order_steps_[P_] += 1;
     for (int l = kLmin; l <= kLmax; ++l) Pv_[l - kLmin] = convolution(l);
   }
 
-  // B block(row) = [B_0 | ... | B_P] at row (-1..rows_max-1); B_p = sum_j a_jp T_j with
+  // B_p block(row) at row -1..rows_max-1; B_p = sum_j a_jp T_j with
   // c_j(M) = sum_p a_jp (M - M_ref)^p the Lagrange basis over the node set (eq. 4.3).
   void build_blended(int set, int cnt) {
-    B_.setZero();
+    for (int p = 0; p <= Pmax_; ++p) B_[p].setZero();
     const int nn = n_ * n_;
     for (int j = 0; j < cnt; ++j) {
       // Coefficients of c_j(M_ref + d) in powers of d: product of (d - (m_b - M_ref))/(m_j - m_b).
@@ -294,37 +327,42 @@ class PotentialTrajectory final : public AeroModel {
       }
       const AdmittanceTable& T = *nodes_.tables[set + j];
       const int rows = T.n_steps() + 1;
-      for (int p = 0; p <= P_; ++p) {
+      for (int p = 0; p <= Pmax_; ++p) {
         const double a = poly[p] / denom;
         if (a == 0) continue;
+        RowMat& B = B_[p];
         for (int m = 0; m < rows; ++m) {
           const double* H = T.H.data() + static_cast<std::size_t>(m) * nn;
           const double* I = T.I.data() + static_cast<std::size_t>(m) * nn;
-          const Eigen::Index c0 = static_cast<Eigen::Index>(m + 1) * W_ + p * 2 * n_;
+          const Eigen::Index c0 = static_cast<Eigen::Index>(m + 1) * W_;
           for (int r = 0; r < n_; ++r)
             for (int c = 0; c < n_; ++c) {
-              B_(r, c0 + c) += a * H[r * n_ + c];
-              B_(r, c0 + n_ + c) += a * I[r * n_ + c];
+              B(r, c0 + c) += a * H[r * n_ + c];
+              B(r, c0 + n_ + c) += a * I[r * n_ + c];
             }
         }
       }
     }
-    // Row -1 continues the cubic through rows 0..3 (the kernels are smooth at s = 0+), so
-    // that the 4 nodes -1..2 interpolate ages in [0, h) like the centred nodes elsewhere.
-    B_.middleCols(0, W_) = 4 * B_.middleCols(W_, W_) - 6 * B_.middleCols(2 * W_, W_) +
-                           4 * B_.middleCols(3 * W_, W_) - B_.middleCols(4 * W_, W_);
+    for (int p = 0; p <= Pmax_; ++p) {
+      RowMat& B = B_[p];
+      // Row -1 continues the cubic through rows 0..3 (the kernels are smooth at s = 0+), so
+      // that the 4 nodes -1..2 interpolate ages in [0, h) like the centred nodes elsewhere.
+      B.middleCols(0, W_) = 4 * B.middleCols(W_, W_) - 6 * B.middleCols(2 * W_, W_) +
+                            4 * B.middleCols(3 * W_, W_) - B.middleCols(4 * W_, W_);
+      bmax_[p] = B.cwiseAbs().maxCoeff();
+    }
   }
 
-  // The stacked moment vector [u, d u, d^2 u, ...] of sample t (0 = newest), both ring copies.
+  // The moments d^p u of sample t (0 = newest) in every moment ring, both copies.
   void write_entry(int t) {
     const std::size_t sl = slot(t);
     const double d = smach_[sl] - mref_;
     const double* u = raw_.data() + sl * 2 * n_;
-    double* e1 = buf_.data() + sl * W_;
-    double* e2 = e1 + cap_ * static_cast<std::size_t>(W_);
     double pw = 1;
-    for (int p = 0; p <= P_; ++p) {
-      for (int i = 0; i < 2 * n_; ++i) e1[p * 2 * n_ + i] = e2[p * 2 * n_ + i] = pw * u[i];
+    for (int p = 0; p <= Pmax_; ++p) {
+      double* e1 = buf_[p].data() + sl * W_;
+      double* e2 = e1 + cap_ * static_cast<std::size_t>(W_);
+      for (int i = 0; i < 2 * n_; ++i) e1[i] = e2[i] = pw * u[i];
       pw *= d;
     }
   }
@@ -344,19 +382,21 @@ class PotentialTrajectory final : public AeroModel {
     } else {
       while (prefix < count_ && included(prefix, prefix + l)) ++prefix;
     }
-    if (prefix > 0) {
-      const Eigen::Map<const Eigen::VectorXd> win(buf_.data() + head_,
-                                                  static_cast<Eigen::Index>(prefix) * W_);
-      out.noalias() = B_.middleCols(static_cast<Eigen::Index>(l + 1) * W_,
-                                    static_cast<Eigen::Index>(prefix) * W_) *
-                      win;
-    }
-    for (int t = prefix; t < count_; ++t)
-      if (included(t, t + l)) {
-        const Eigen::Map<const Eigen::VectorXd> e(
-            buf_.data() + head_ + static_cast<std::size_t>(t) * W_, W_);
-        out.noalias() += B_.middleCols(static_cast<Eigen::Index>(t + l + 1) * W_, W_) * e;
+    for (int p = 0; p <= P_; ++p) {
+      if (prefix > 0) {
+        const Eigen::Map<const Eigen::VectorXd> win(buf_[p].data() + head_,
+                                                    static_cast<Eigen::Index>(prefix) * W_);
+        out.noalias() += B_[p].middleCols(static_cast<Eigen::Index>(l + 1) * W_,
+                                          static_cast<Eigen::Index>(prefix) * W_) *
+                         win;
       }
+      for (int t = prefix; t < count_; ++t)
+        if (included(t, t + l)) {
+          const Eigen::Map<const Eigen::VectorXd> e(
+              buf_[p].data() + head_ + static_cast<std::size_t>(t) * W_, W_);
+          out.noalias() += B_[p].middleCols(static_cast<Eigen::Index>(t + l + 1) * W_, W_) * e;
+        }
+    }
     return h_ * out;
   }
 
@@ -379,12 +419,14 @@ class PotentialTrajectory final : public AeroModel {
     descents_ += flag_[sl];
     write_entry(0);
     // P_l(J+1) = P_l+1(J) + h K[l] e_new (l = -1..2); P_3 from the full product.
-    const Eigen::Map<const Eigen::VectorXd> e(buf_.data() + head_, W_);
     for (int l = kLmin; l < kLmax; ++l) {
       Pv_[l - kLmin].swap(Pv_[l + 1 - kLmin]);
-      if (included(0, l))
+      if (!included(0, l)) continue;
+      for (int p = 0; p <= P_; ++p) {
+        const Eigen::Map<const Eigen::VectorXd> e(buf_[p].data() + head_, W_);
         Pv_[l - kLmin].noalias() +=
-            h_ * (B_.middleCols(static_cast<Eigen::Index>(l + 1) * W_, W_) * e);
+            h_ * (B_[p].middleCols(static_cast<Eigen::Index>(l + 1) * W_, W_) * e);
+      }
     }
     Pv_[kLmax - kLmin] = convolution(kLmax);
     // Forget samples whose age exceeds their own s_max for every row still to come.
@@ -404,36 +446,43 @@ class PotentialTrajectory final : public AeroModel {
     const double d = mach - mref_;
     double pw = 1;
     for (int p = 0; p <= P_; ++p) {
-      for (int i = 0; i < 2 * n_; ++i) e_(p * 2 * n_ + i) = pw * x[i];
+      for (int i = 0; i < 2 * n_; ++i) ep_[p](i) = pw * x[i];
       pw *= d;
     }
     const double xs = snap(age / h_);
     const int m0 = std::clamp(static_cast<int>(std::floor(xs)) - 1, -1, rows_max_ - 4);
     const std::array<double, 4> w = lagrange4(xs, m0);
-    for (int a = 0; a < 4; ++a)
-      out.noalias() +=
-          (weight * w[a]) * (B_.middleCols(static_cast<Eigen::Index>(m0 + a + 1) * W_, W_) * e_);
+    for (int p = 0; p <= P_; ++p)
+      for (int a = 0; a < 4; ++a)
+        out.noalias() +=
+            (weight * w[a]) *
+            (B_[p].middleCols(static_cast<Eigen::Index>(m0 + a + 1) * W_, W_) * ep_[p]);
   }
 
   MachNodeTables nodes_;
   TrajectoryFlowOptions opt_;
-  int n_ = 0, P_ = 0, W_ = 0, rows_max_ = 0;
+  int n_ = 0, P_ = 0, Pmax_ = 0, W_ = 0, rows_max_ = 0;
   double h_ = 0;
   Eigen::MatrixXd S1_, D1_, Ks_, Cs_;
   FlowState flow_;
   double r_ = 1;
   int set_ref_ = -1;
   double mref_ = 0;
-  RowMat B_;
+  std::array<RowMat, 4> B_;                 // blended moment tables B_p, p <= Pmax_
+  std::array<std::vector<double>, 4> buf_;  // moment rings d^p u, newest first, doubled
+  std::array<Eigen::VectorXd, 4> ep_;       // scratch moments of one state
+  std::array<double, 4> bmax_{};            // max |B_p|
+  long refreshes_ = 0;
+  std::array<long, 4> order_steps_{};  // refreshes that chose each order
   std::size_t cap_ = 0, head_ = 0;
   int count_ = 0;
   long J_ = -1;
-  std::vector<double> buf_, raw_, smach_;
+  std::vector<double> raw_, smach_;
   std::vector<int> erow_, flag_;  // first row outside the memory; descent marker
   std::vector<long> xexp_;        // J at push + erow
   int descents_ = 0;              // samples newer than their neighbour yet expiring earlier
   std::array<Eigen::VectorXd, kNP> Pv_;
-  Eigen::VectorXd e_, x_, tmp_;
+  Eigen::VectorXd x_, tmp_;
   std::deque<State> recent_;
 };
 

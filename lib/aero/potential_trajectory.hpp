@@ -38,10 +38,12 @@ struct MachNodeTables {
 
 struct TrajectoryFlowOptions {
   double dtau = 1e-3;  // time step of the run
-  // Terms (M_i - M_ref)^p, p <= moment_order: 3 is the exact cubic across the 4 Mach nodes
-  // (the thesis' interpolation, reorganised); 2 drops its cubic term (about 20% faster, but
-  // only accurate while a memory window spans much less than one node spacing).
-  int moment_order = 3;
+  // Terms (M_i - M_ref)^p of the Mach expansion. -1 (default): chosen at every refresh of M_ref
+  // as the smallest order whose dropped terms stay below moment_tolerance relative to the
+  // kernels for every remembered sample (up to 3, the exact cubic across the 4 nodes, the
+  // thesis' interpolation reorganised). 0..3: fixed (3 = always exact).
+  int moment_order = -1;
+  double moment_tolerance = 1e-4;
 };
 
 // Mach nodes for a run whose Mach number stays within [m_lo, m_hi]: the trajectory's own Mach

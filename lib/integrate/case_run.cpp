@@ -331,6 +331,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
                     sim.xi[apoint], analysis::to_string(result.analysis.classification),
                     result.analysis.attempt, result.analysis.log_decrement,
                     result.analysis.amplitude, result.analysis.frequency, result.analysis.reason));
+  if (options.verbose && !sim.aero->summary().empty()) log.info(sim.aero->summary());
   log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
                        result.summary.steps, result.summary.tau_end, result.wall_seconds,
                        result.output_path.empty() ? "" : ", history: " + result.output_path));

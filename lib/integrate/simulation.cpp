@@ -66,8 +66,8 @@ std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case&
     const auto alt = std::filesystem::path(input_file).parent_path() / tp;
     if (std::filesystem::exists(alt)) tp = alt;
   }
-  trajectory::Trajectory t = trajectory::read(tp.string(), c.trajectory.first_data_line,
-                                              c.trajectory.atmosphere ? 4 : 3);
+  trajectory::Trajectory t =
+      trajectory::read(tp.string(), c.trajectory.first_data_line, c.trajectory.atmosphere ? 4 : 3);
   trajectory::Scaling s;
   s.dimensional = c.trajectory.dimensional;
   s.static_pressure = c.trajectory.static_pressure;
@@ -171,10 +171,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
         sim.aero = aero::make_potential_trajectory(resources.mach_nodes, to);
         sim.mach_nodes = resources.mach_nodes.mach;
         sim.trajectory_grid_ds = resources.mach_nodes.tables.front()->spec.ds;
-        sim.trajectory_moment_order = resources.mach_nodes.mach.size() == 1
-                                          ? 0
-                                          : std::min<int>(resources.moment_order,
-                                                          static_cast<int>(sim.mach_nodes.size()) - 1);
+        sim.trajectory_moment_order = resources.moment_order;
         break;
       }
       if (!resources.table)

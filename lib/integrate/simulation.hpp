@@ -32,7 +32,7 @@ struct Simulation {
   trajectory::Interpolation trajectory_interpolation = trajectory::Interpolation::Lagrange;
   FlowSchedule schedule;  // empty for constant flow
   // Potential flow along a trajectory: the Mach nodes of the tables, their s-grid spacing and
-  // the order of the Mach expansion (empty / 0 otherwise).
+  // the order option of the Mach expansion (-1 adaptive; empty / 0 otherwise).
   std::vector<double> mach_nodes;
   double trajectory_grid_ds = 0;
   int trajectory_moment_order = 0;
@@ -47,7 +47,7 @@ struct AeroResources {
   std::shared_ptr<const trajectory::Trajectory> trajectory;  // Compute trajectory
   // Potential flow along a trajectory: tables at the Mach nodes (trajectory_admittance_specs).
   aero::MachNodeTables mach_nodes;
-  int moment_order = 3;  // aero::TrajectoryFlowOptions::moment_order
+  int moment_order = -1;  // aero::TrajectoryFlowOptions::moment_order (-1: adaptive)
 };
 
 // The trajectory of a case (Compute trajectory): the file (relative paths from the working

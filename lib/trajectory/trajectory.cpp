@@ -11,8 +11,7 @@
 
 namespace taifun::trajectory {
 
-Trajectory parse(std::string_view text, const std::string& file, int first_data_line,
-                 int columns) {
+Trajectory parse(std::string_view text, const std::string& file, int first_data_line, int columns) {
   if (columns != 3 && columns != 4)
     throw Error(ErrorKind::Internal, "trajectory::parse", "3 or 4 columns");
   Trajectory t;
@@ -31,11 +30,11 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
       std::string tok;
       char* end = nullptr;
       if (!(ls >> tok) || (x = std::strtod(tok.c_str(), &end), *end != '\0') || !std::isfinite(x))
-        throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
-                    fmt::format("expected {}, got '{}' (1st line of data = {})",
-                                columns == 3 ? "three numbers tau, M, lambda"
-                                             : "four numbers t, M, rho, p",
-                                line, first_data_line));
+        throw Error(
+            ErrorKind::Input, fmt::format("{}:{}", file, no),
+            fmt::format("expected {}, got '{}' (1st line of data = {})",
+                        columns == 3 ? "three numbers tau, M, lambda" : "four numbers t, M, rho, p",
+                        line, first_data_line));
     }
     if (!t.tau.empty() && !(v[0] > t.tau.back()))
       throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
@@ -107,8 +106,8 @@ Point at(const Trajectory& t, double tau, Interpolation kind) {
   const bool has_mu = !t.mu.empty();
   if (tau <= t.tau.front()) return {t.mach.front(), t.lambda.front(), has_mu ? t.mu.front() : 0};
   if (tau >= t.tau.back()) return {t.mach.back(), t.lambda.back(), has_mu ? t.mu.back() : 0};
-  const std::size_t hi = static_cast<std::size_t>(
-      std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
+  const std::size_t hi =
+      static_cast<std::size_t>(std::upper_bound(t.tau.begin(), t.tau.end(), tau) - t.tau.begin());
   const std::size_t lo = hi - 1;
   if (kind == Interpolation::Linear || n < 3) {  // eq. (4.2)
     const double w = (tau - t.tau[lo]) / (t.tau[hi] - t.tau[lo]);

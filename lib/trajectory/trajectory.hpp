@@ -16,7 +16,7 @@ struct Trajectory {
   std::vector<double> time_s, pressure_pa;
   std::vector<double> density;  // rho [kg/m^3] of 4-column files (t, M, rho, p)
   std::vector<double> mu;       // rho a / m per row when the density is given (else empty)
-  double seconds_per_tau = 0;  // t0 = sqrt(m a^4 / D) when converted
+  double seconds_per_tau = 0;   // t0 = sqrt(m a^4 / D) when converted
 };
 
 // Conversion of a trajectory table before the run (thesis 5.4.1, eq. 5.2, 5.3):

@@ -15,7 +15,7 @@ expect_rc "appendix C example (potential flow along the trajectory)" 0 $?
 expect_grep "tables at the Mach nodes are computed" "admittance tables along the trajectory: [0-9]+ Mach nodes 1.07 .. 1.1[0-9]*, .*computed, 0 from the cache" err.txt
 h5check "history records the trajectory's M and lambda" dip.h5 "abs(f['mach'][0] - 1.07) < 1e-12 and abs(f['lambda'][0] - 18.74230633) < 1e-9 and 1.15 < f['mach'][-1] < 1.17 and f['mach'].dims[0][0].name == '/time'"
 h5check "the initial excitation decays below the boundary" dip.h5 "abs(f['w'][8000:10000, 2]).max() < 0.2 * abs(f['w'][:2000, 2]).max()"
-h5check "the model records the Mach nodes, grid and moment order" dip.h5 "f['model'].attrs['trajectory_mach_nodes'][0] == 1.07 and len(f['model'].attrs['trajectory_mach_nodes']) >= 4 and f['model'].attrs['trajectory_moment_order'] == 3 and 0.013 < f['model'].attrs['trajectory_grid_ds'] < 0.015"
+h5check "the model records the Mach nodes, grid and moment order" dip.h5 "f['model'].attrs['trajectory_mach_nodes'][0] == 1.07 and len(f['model'].attrs['trajectory_mach_nodes']) >= 4 and f['model'].attrs['trajectory_moment_order'] == -1 and 0.013 < f['model'].attrs['trajectory_grid_ds'] < 0.015"
 h5check "run status completed" dip.h5 "f.attrs['status'] == b'completed'"
 schema_check "potential trajectory history matches the schema" dip.h5
 "$RUN" appendix-c-dip.inp --set "Max tau = 20" -o dip2.h5 2>err.txt
