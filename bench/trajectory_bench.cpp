@@ -54,24 +54,23 @@ void march(benchmark::State& state, aero::AeroModel& model, const structure::Pla
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));  // items/s = steps per second
 }
 
-void constant_flow(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const structure::PlateModel p = panel(n);
+// M(tau) of the trajectory runs.
+aero::FlowState along_path(double tau) { return {1.2 + 0.02 * tau / kTau, kLambda, kMu}; }
+
+// The constant-flow model at M = 1.2 with the table at the run's ds.
+std::unique_ptr<aero::AeroModel> constant_model(int n) {
   const double ds = aero::aerodynamic_step(step(n), {1.2, kLambda, kMu});
   auto t =
       std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(1.2, n, ds)));
   aero::PotentialFlowOptions po;
   po.dtau = step(n);
-  auto model = aero::make_potential(t, po);
-  march(state, *model, p, {});
+  return aero::make_potential(t, po);
 }
 
-void trajectory_flow(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const structure::PlateModel p = panel(n);
-  // Third argument: the s-grid as a multiple of the run's ds (2: what 'Set delta s' with twice
-  // the step gives -- half the samples).
-  const double h = state.range(2) * aero::trajectory_grid_spacing(step(n), kLambda, kMu);
+// The trajectory model: moment order (-1 adaptive) and the s-grid as a multiple of the run's
+// ds (2: what 'Set delta s' with twice the step gives -- half the samples).
+std::unique_ptr<aero::AeroModel> trajectory_model(int n, int order, int grid) {
+  const double h = grid * aero::trajectory_grid_spacing(step(n), kLambda, kMu);
   aero::MachNodeTables nodes;
   for (double m : aero::mach_nodes(1.2, 1.22, {}, 0.1)) {
     nodes.mach.push_back(m);
@@ -80,12 +79,23 @@ void trajectory_flow(benchmark::State& state) {
   }
   aero::TrajectoryFlowOptions to;
   to.dtau = step(n);
-  to.moment_order = static_cast<int>(state.range(1));
-  auto model = aero::make_potential_trajectory(nodes, to);
-  march(state, *model, p, [](double tau) {
-    return aero::FlowState{1.2 + 0.02 * tau / kTau, kLambda, kMu};
-  });
-  state.counters["nodes"] = static_cast<double>(nodes.mach.size());
+  to.moment_order = order;
+  return aero::make_potential_trajectory(nodes, to);
+}
+
+void constant_flow(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const structure::PlateModel p = panel(n);
+  auto model = constant_model(n);
+  march(state, *model, p, {});
+}
+
+void trajectory_flow(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const structure::PlateModel p = panel(n);
+  auto model =
+      trajectory_model(n, static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  march(state, *model, p, along_path);
 }
 
 // Both models in alternation, so that the ratio is immune to the machine's drift (shared
@@ -93,31 +103,15 @@ void trajectory_flow(benchmark::State& state) {
 void ratio(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const structure::PlateModel p = panel(n);
-  const double ds = aero::aerodynamic_step(step(n), {1.2, kLambda, kMu});
-  auto t =
-      std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(1.2, n, ds)));
-  aero::PotentialFlowOptions po;
-  po.dtau = step(n);
-  auto constant = aero::make_potential(t, po);
-  const double h = state.range(2) * aero::trajectory_grid_spacing(step(n), kLambda, kMu);
-  aero::MachNodeTables nodes;
-  for (double m : aero::mach_nodes(1.2, 1.22, {}, 0.1)) {
-    nodes.mach.push_back(m);
-    nodes.tables.push_back(
-        std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(m, n, h))));
-  }
-  aero::TrajectoryFlowOptions to;
-  to.dtau = step(n);
-  to.moment_order = static_cast<int>(state.range(1));
-  auto along = aero::make_potential_trajectory(nodes, to);
+  auto constant = constant_model(n);
+  auto along =
+      trajectory_model(n, static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   integrate::IntegratorOptions o;
   o.dtau = step(n);
   o.max_tau = kTau;
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
   v0(0) = 0.01;
-  const integrate::FlowSchedule schedule = [](double tau) {
-    return aero::FlowState{1.2 + 0.02 * tau / kTau, kLambda, kMu};
-  };
+  const integrate::FlowSchedule schedule = along_path;
   double tc = 0, tt = 0;
   std::size_t steps = 0;
   for (auto _ : state) {

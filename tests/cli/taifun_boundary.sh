@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Whole-tool tests of taifun-boundary: the linear flutter boundary lambda_crit(M), checked
+# against the eigenvalue onset (piston theory) and against time marching just below and just
+# above it (potential flow), along a trajectory, and its errors.
+source "$(dirname "$0")/lib.sh"
+BND="$BUILD/taifun-boundary"
+RUN="$BUILD/taifun-run"
+AN="$BUILD/taifun-analyze"
+cd "$WORK"
+export TAIFUN_CACHE_DIR="$WORK/cache"
+cp "$SRC/examples/appendix-c-dip.inp" "$SRC/examples/saturn-v-dip-ab0.traj" .
+
+# Piston theory, 2-D pinned, 6 modes, M = 2, mu = 0.01: the eigenvalue onset 687.26
+# (issue 4's critical-value search: 687.32 with range precision 0.5).
+cat > pist.inp <<'INP'
+Aerodynamic model = 'piston'
+Boundary constraints = 'pinned'
+Aspect ratio = 0
+Density ratio = 0.01
+Number of modes = 6
+Nonlinear = .false.
+Output to file = .false.
+INP
+"$BND" pist.inp --mach 2 -o pist.csv 2>err.txt
+expect_rc "piston boundary" 0 $?
+expect_grep "CSV records the program and command line" "^# taifun-boundary .*pist.inp --mach 2" pist.csv
+expect_grep "piston lambda_crit at M = 2" "^2,687\.2[0-9]*," pist.csv
+
+# Potential flow, appendix C panel at M = 1.3: lambda_crit from the p-method, then time
+# marching (linear, 4 modes) at 0.97 and 1.03 times it must decay and grow.
+"$BND" appendix-c-dip.inp --mach 1.3 -q -o dip.csv
+expect_rc "potential boundary" 0 $?
+lc=$(awk -F, '/^1.3,/ {print $2}' dip.csv)
+expect_grep "dip value at M = 1.3 (issue 3: 22.20)" "^1.3,22\.[12][0-9]*," dip.csv
+for f in 0.97 1.03; do
+  lam=$(awk -v a="$lc" -v b="$f" 'BEGIN {printf "%.6f", a * b}')
+  "$RUN" appendix-c-dip.inp --set "Compute trajectory = .false." --set "Mach number = 1.3" \
+    --set "Lambda = $lam" --set "Nonlinear = .false." --set "Max tau = 60" -q -o "m$f.h5"
+  "$AN" "m$f.h5" --json -q --start-at 20 --skip-until 20 > "m$f.json"
+done
+expect_grep "3% below lambda_crit decays" '"classification": "damped"' m0.97.json
+expect_grep "3% above lambda_crit grows" '"classification": "excited"' m1.03.json
+
+# Along the trajectory (Mach range up to Max tau), for the --critical curve of the plot.
+"$BND" appendix-c-dip.inp --along-trajectory --points 3 --set "Max tau = 14" -q -o along.csv
+expect_rc "boundary along the trajectory" 0 $?
+rows=$(grep -c '^1\.' along.csv)
+if [[ "$rows" == 3 ]]; then pass "three Mach numbers from 1.07 to M(14)"; else fail "rows: $rows"; fi
+
+# Errors.
+"$BND" pist.inp --set "Aerodynamic model = 'none'" -o x.csv 2>err.txt
+expect_rc "no aerodynamics" 1 $?
+expect_grep "says why" "Aerodynamic model: 'none' has no flutter boundary" err.txt
+expect_no_file "no output on error" x.csv
+"$BND" pist.inp --along-trajectory -o x.csv 2>err.txt
+expect_rc "--along-trajectory without a trajectory" 1 $?
+expect_grep "names the option" "--along-trajectory: the case has Compute trajectory = .false." err.txt
+finish

@@ -1,0 +1,132 @@
+// taifun-boundary: the linear flutter boundary lambda_crit(M) of a case (the lambda_crit*
+// curve of thesis Fig. 5.18-5.21), for a list of Mach numbers or across the Mach range of the
+// case's trajectory; CSV for scripts/taifun_plot.py trajectory --critical and boundary.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "input/case.hpp"
+#include "input/parameters.hpp"
+#include "integrate/simulation.hpp"
+#include "io/output.hpp"
+#include "stability/boundary.hpp"
+#include "taifun/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "taifun-boundary: linear flutter boundary lambda_crit(M) of a case (eigenvalues for "
+      "piston theory, the p-method with the exact kernels for potential flow)"};
+  std::string input, output = "-";
+  std::vector<std::string> sets;
+  std::vector<double> machs;
+  double from = 0, to = 0;
+  int points = 0;
+  bool along = false, quiet = false, version = false;
+  taifun::stability::BoundaryOptions bo;
+  app.add_option("case", input, "input file (thesis appendix D format)")->required();
+  app.add_option("--set", sets, "override an input line, e.g. --set 'Density ratio = 0.1'");
+  app.add_option("--mach", machs, "Mach numbers (comma separated)")->delimiter(',');
+  app.add_option("--from", from, "first Mach number of a range");
+  app.add_option("--to", to, "last Mach number of a range");
+  app.add_option("--points", points, "points of the range (or along the trajectory; default 21)");
+  app.add_flag("--along-trajectory", along,
+               "the Mach range the case's trajectory covers up to Max tau (Compute trajectory)");
+  app.add_option("--lambda-start", bo.lambda_start, "first lambda of the scan (stable)");
+  app.add_option("--lambda-limit", bo.lambda_limit, "give up above this lambda");
+  app.add_option("-o,--output", output,
+                 "CSV file (mach,lambda_crit,frequency,root_failures), '-' for stdout");
+  app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  app.add_flag("--version", version, "print the version and exit");
+  app.footer(
+      "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "
+      "with lambda_crit = nan), 1 usage/input error, 2 I/O error, 4 internal error.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+  }
+  if (version) {
+    std::cout << "taifun-boundary " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
+    return 0;
+  }
+  taifun::Log log("taifun-boundary", !quiet);
+  try {
+    taifun::input::ParameterSet p = taifun::input::ParameterSet::parse_file(input);
+    for (const std::string& s : sets) p.apply_override(s);
+    const taifun::input::Case c = taifun::input::build_case_located(p, input);
+    const int n = points > 0 ? points : 21;
+    if (along) {
+      if (!c.trajectory.enabled)
+        throw taifun::Error(taifun::ErrorKind::Usage, "--along-trajectory",
+                            "the case has Compute trajectory = .false.");
+      const auto t = taifun::integrate::load_trajectory(c, input);
+      const taifun::integrate::TrajectoryRange r = taifun::integrate::trajectory_range(c, *t);
+      from = r.mach_min;
+      to = r.mach_max;
+    }
+    if (along || from > 0 || to > 0) {
+      if (!(to > from) || n < 2)
+        throw taifun::Error(
+            taifun::ErrorKind::Usage, "--from/--to/--points",
+            fmt::format("need from < to and points >= 2 (got {}, {}, {})", from, to, n));
+      for (int i = 0; i < n; ++i) machs.push_back(from + (to - from) * i / (n - 1));
+    }
+    if (machs.empty()) machs.push_back(c.mach);
+    std::ostringstream csv;
+    csv << "# taifun-boundary " << taifun::kVersion << " (" << taifun::kGitCommit << "):";
+    for (int i = 0; i < argc; ++i) csv << ' ' << argv[i];
+    csv << fmt::format("\n# {} aerodynamics, {} edges, aspect ratio {}, {} modes, mu = {}\n",
+                       taifun::input::to_string(c.aero), taifun::input::to_string(c.bc),
+                       c.aspect_ratio, c.modes_x * c.modes_y, c.mu);
+    csv << "mach,lambda_crit,frequency,root_failures\n";
+    taifun::Progress progress("taifun-boundary", static_cast<double>(machs.size()), !quiet);
+    std::vector<taifun::stability::BoundaryPoint> curve;
+    for (double m : machs) {  // one at a time: progress, and continuation from the last point
+      taifun::stability::BoundaryOptions o = bo;
+      if (!curve.empty() && curve.back().found && curve.back().lambda_crit > 0)
+        o.lambda_start = std::max(bo.lambda_start, curve.back().lambda_crit / 1.3);
+      const auto b = taifun::stability::flutter_boundary(c, {m}, o).front();
+      curve.push_back(b);
+      csv << fmt::format("{},{},{},{}\n", m, b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
+                         b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures);
+      if (b.root_failures > 0)
+        log.warning(fmt::format(
+            "M = {:.6g}: {} p-method root iterations ran away during the scan and were left "
+            "out; treat lambda_crit there with care",
+            m, b.root_failures));
+      log.info(fmt::format("M = {:.6g}: lambda_crit = {}", m,
+                           b.found ? fmt::format("{:.6g}", b.lambda_crit)
+                                   : fmt::format("none below {}", bo.lambda_limit)));
+      progress.update(static_cast<double>(curve.size()));
+    }
+    progress.finish();
+    if (output == "-") {
+      std::cout << csv.str() << std::flush;
+    } else {
+      // Written beside the target and renamed: a reader never sees a partial file.
+      const std::string tmp = fmt::format("{}.tmp.{}", output, ::getpid());
+      {
+        std::ofstream f(tmp, std::ios::binary);
+        f << csv.str();
+        if (!f) throw taifun::Error(taifun::ErrorKind::Io, output, "cannot write");
+      }
+      if (std::rename(tmp.c_str(), output.c_str()) != 0)
+        throw taifun::Error(taifun::ErrorKind::Io, output, "cannot rename the temporary file");
+    }
+    return 0;
+  } catch (const taifun::Error& e) {
+    log.error(e.what());
+    return taifun::exit_code(e.kind());
+  } catch (const std::exception& e) {
+    log.error(std::string("internal error: ") + e.what());
+    return taifun::kExitInternal;
+  }
+}
