@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
         o.lambda_start = std::max(bo.lambda_start, curve.back().lambda_crit / 1.3);
       const auto b = taifun::stability::flutter_boundary(c, {m}, o).front();
       curve.push_back(b);
-      csv << fmt::format("{},{},{},{}\n", m, b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
+      csv << fmt::format("{:.10g},{},{},{}\n", m,
+                         b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
                          b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures);
       if (b.root_failures > 0)
         log.warning(fmt::format(
