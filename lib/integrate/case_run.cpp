@@ -214,6 +214,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     }
     layout.participation = c.plot_modal_participation;
     layout.flow = static_cast<bool>(sim.schedule);
+    layout.flow_mu = sim.trajectory && !sim.trajectory->mu.empty();
     writer.emplace(f, layout);
     io::write_case_metadata(f, parameters, c, raw_input);
     write_model(f, sim);
@@ -265,7 +266,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     }
     MaybeLock lock(options.hdf5_lock);
     const aero::FlowState fs = sim.schedule ? sim.schedule(tau) : sim.flow;
-    writer->append(tau, q, v, w, wd, pp, fs.mach, fs.lambda);
+    writer->append(tau, q, v, w, wd, pp, fs.mach, fs.lambda, fs.mu);
   };
   // The last state is always written, also when the run ends early (divergence).
   std::size_t last_written = static_cast<std::size_t>(-1), last_seen = 0;

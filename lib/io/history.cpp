@@ -102,11 +102,16 @@ HistoryWriter::HistoryWriter(const Group& root, const HistoryLayout& layout) : l
                                      "non-dimensional dynamic pressure lambda(tau)", opt);
     lambda_.dataset().attach_scale(time_.dataset(), 0);
   }
+  if (layout.flow_mu) {
+    mu_ = root.create_appendable("mu", {}, "1", "density ratio mu(tau) = rho a / m", opt);
+    mu_.dataset().attach_scale(time_.dataset(), 0);
+  }
 }
 
 void HistoryWriter::append(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                            const Eigen::VectorXd& w, const Eigen::VectorXd& wdot,
-                           const Eigen::VectorXd* participation, double mach, double lambda) {
+                           const Eigen::VectorXd* participation, double mach, double lambda,
+                           double mu) {
   time_.append(tau);
   q_.append_row(q.data(), static_cast<std::size_t>(q.size()));
   qdot_.append_row(qdot.data(), static_cast<std::size_t>(qdot.size()));
@@ -118,10 +123,11 @@ void HistoryWriter::append(double tau, const Eigen::VectorXd& q, const Eigen::Ve
     mach_.append(mach);
     lambda_.append(lambda);
   }
+  if (layout_.flow_mu) mu_.append(mu);
 }
 
 void HistoryWriter::close() {
-  for (AppendableDataset* a : {&q_, &qdot_, &w_, &wdot_, &part_, &mach_, &lambda_})
+  for (AppendableDataset* a : {&q_, &qdot_, &w_, &wdot_, &part_, &mach_, &lambda_, &mu_})
     if (a->valid()) a->close();
   if (time_.valid()) time_.close();
 }

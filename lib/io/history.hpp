@@ -23,6 +23,7 @@ struct HistoryLayout {
   std::vector<int> mode_m, mode_n;  // streamwise / spanwise index of each mode
   bool participation = false;       // modal participation series
   bool flow = false;                // mach[time], lambda[time] (time-variable flow)
+  bool flow_mu = false;             // and mu[time] (trajectories with densities)
   int deflate = 4;                  // gzip level of the series (0 = none)
 };
 
@@ -30,17 +31,17 @@ class HistoryWriter {
  public:
   HistoryWriter(const Group& root, const HistoryLayout& layout);
   // One accepted state. `participation` is required when the layout asks for it;
-  // mach/lambda only matter when layout.flow.
+  // mach/lambda only matter when layout.flow, mu when layout.flow_mu.
   void append(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
               const Eigen::VectorXd& w, const Eigen::VectorXd& wdot,
               const Eigen::VectorXd* participation = nullptr, double mach = 0.0,
-              double lambda = 0.0);
+              double lambda = 0.0, double mu = 0.0);
   std::uint64_t rows() const { return time_.rows(); }
   void close();
 
  private:
   HistoryLayout layout_;
-  AppendableDataset time_, q_, qdot_, w_, wdot_, part_, mach_, lambda_;
+  AppendableDataset time_, q_, qdot_, w_, wdot_, part_, mach_, lambda_, mu_;
 };
 
 // Parameters of the run: /input (every identifier with value, source and line as JSON, typed

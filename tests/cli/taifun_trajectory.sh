@@ -103,7 +103,16 @@ printf 't M rho p\n0 2.0 0.4 20000\n0.1 2.2 0.3 15000\n' > atm.traj
 "$RUN" si.inp --set "Trajectory file = atm.traj" --set "Trajectory pressure = 'atmosphere'" --set "Isentropic exponent = 1.4" --set "Aerodynamic model = 'potential'" --set "Max tau = 0.3" -o atm.h5 2>err.txt
 expect_rc "atmosphere trajectory with potential flow" 0 $?
 h5check "lambda from the static pressure (eq. 5.2)" atm.h5 "abs(f['lambda'][0] - 272.99) < 0.01"
+h5check "mu[time] follows the density" atm.h5 "abs(f['mu'][0] - 0.4 * 0.5 / 5.4) < 1e-12 and f['mu'][-1] < f['mu'][0] and f['mu'].dims[0][0].name == '/time'"
+schema_check "atmosphere history matches the schema" atm.h5
 expect_grep "tables at the Mach nodes" "admittance tables along the trajectory: [0-9]+ Mach nodes 2 .. 2.049" err.txt
+"$RUN" si.inp --set "Trajectory a3/D factor = 0" -o x.h5 2>err.txt
+expect_rc "a^3/D factor 0" 1 $?
+expect_grep "factor rule named" "Trajectory a3/D factor: must be > 0" err.txt
+printf 't M rho p\n0 2.0 0.4 20000\n0.1 2.2 0.3\n' > atmbad.traj
+"$RUN" si.inp --set "Trajectory file = atmbad.traj" --set "Trajectory pressure = 'atmosphere'" --set "Isentropic exponent = 1.4" -o x.h5 2>err.txt
+expect_rc "short atmosphere row" 1 $?
+expect_grep "names the line and the columns" "atmbad.traj:3: expected four numbers t, M, rho, p" err.txt
 "$RUN" si.inp --set "Trajectory pressure = 'atmosphere'" --set "Trajectory units = 'nondimensional'" -o x.h5 2>err.txt
 expect_rc "atmosphere without SI units" 1 $?
 expect_grep "says what is missing" "Trajectory pressure: 'atmosphere' needs Trajectory units = 'dimensional'" err.txt
