@@ -78,7 +78,6 @@ std::unique_ptr<aero::AeroModel> trajectory_model(int n, int order, int grid) {
         std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(spec(m, n, h))));
   }
   aero::TrajectoryFlowOptions to;
-  to.dtau = step(n);
   to.moment_order = order;
   return aero::make_potential_trajectory(nodes, to);
 }

@@ -92,7 +92,6 @@ double constant_trajectory_difference(int order) {
   nodes.mach = {f.mach};
   nodes.tables = {table};
   aero::TrajectoryFlowOptions to;
-  to.dtau = dtau;
   auto along = aero::make_potential_trajectory(nodes, to);
 
   integrate::IntegratorOptions o;
@@ -103,7 +102,7 @@ double constant_trajectory_difference(int order) {
   v0(0) = 0.01;
   std::vector<Eigen::VectorXd> qa, qb;
   if (order == 1) {  // the models must see the step of the run
-    po.dtau = to.dtau = o.dtau;
+    po.dtau = o.dtau;
     table = std::make_shared<const aero::AdmittanceTable>(
         aero::compute_admittance(spec(f.mach, n, aero::aerodynamic_step(o.dtau, f))));
     constant = aero::make_potential(table, po);
@@ -164,7 +163,6 @@ MemoryCheck memory_against_exact(double m0, double dmdtau, int moment_order) {
   const double mlo = std::min(mach(0), mach(T)), mhi = std::max(mach(0), mach(T));
   const double h = aero::trajectory_grid_spacing(dtau, lambda, mu);
   aero::TrajectoryFlowOptions to;
-  to.dtau = dtau;
   to.moment_order = moment_order;
   auto model =
       aero::make_potential_trajectory(node_tables(aero::mach_nodes(mlo, mhi, {}, 0.1), n, h), to);
@@ -449,7 +447,6 @@ RampResult potential_ramp(double lambda0, double lambda1, double T, double lambd
   const double mu = 0.1, dtau = 5e-4, mach = 1.8;
   const double h = aero::trajectory_grid_spacing(dtau, std::max(lambda0, lambda1), mu);
   aero::TrajectoryFlowOptions to;
-  to.dtau = dtau;
   auto model = aero::make_potential_trajectory(node_tables({mach}, 4, h), to);
   auto lam = [&](double tau) {
     return tau < 10 ? lambda0 : lambda0 + (lambda1 - lambda0) * std::min(1.0, (tau - 10) / T);

@@ -20,8 +20,9 @@
 //   sum_l L_l(theta) P_l,   P_l = h sum_i K[J - i + l] u_i   (l = -1..3),
 // and P_l(J+1) = P_{l+1}(J) + h K[l] u_{J+1}: one full convolution per grid point, as for
 // constant flow. The Mach dependence of a sample's kernel is expanded about a reference Mach
-// number in powers of (M_i - M_ref) (exact for the cubic with `moment_order` 3), so the moments
-// (M_i - M_ref)^p u_i enter the same single product.
+// number in powers of (M_i - M_ref) (exact for the cubic with all 4 terms); the moments
+// (M_i - M_ref)^p u_i are kept in rings of their own, one contiguous product each, and the
+// number of terms used is chosen from the truncation estimate at every new M_ref.
 #include <memory>
 #include <vector>
 
@@ -37,7 +38,6 @@ struct MachNodeTables {
 };
 
 struct TrajectoryFlowOptions {
-  double dtau = 1e-3;  // time step of the run
   // Terms (M_i - M_ref)^p of the Mach expansion. -1 (default): chosen at every refresh of M_ref
   // as the smallest order whose dropped terms stay below moment_tolerance relative to the
   // kernels for every remembered sample (up to 3, the exact cubic across the 4 nodes, the

@@ -166,7 +166,6 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
           throw Error(ErrorKind::Internal, "assemble",
                       "potential flow along a trajectory without Mach node tables");
         aero::TrajectoryFlowOptions to;
-        to.dtau = c.dtau;
         to.moment_order = resources.moment_order;
         sim.aero = aero::make_potential_trajectory(resources.mach_nodes, to);
         sim.mach_nodes = resources.mach_nodes.mach;
