@@ -22,7 +22,7 @@ static void BM_CriticalSearch_2DPinnedPiston6(benchmark::State& state) {
   const input::Case c = input::build_case(p);
   Log log("bench", false);
   study::StudyOptions so;
-  so.progress = false;
+  so.run.progress = false;
   std::size_t runs = 0;
   double critical = 0;
   for (auto _ : state) {

@@ -76,7 +76,7 @@ TEST(StudySearch, CriticalLambdaMatchesEigenvalues) {
     const input::Case cs = input::build_case(p);
     Log log("test", false);
     study::StudyOptions so;
-    so.progress = false;
+    so.run.progress = false;
     const study::AdjustmentResult r = study::run_adjustment(p, cs, text, log, so);
     ASSERT_EQ(r.status, study::SearchStatus::Converged) << r.message;
     EXPECT_LE(r.upper - r.lower, 0.5);

@@ -52,11 +52,8 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
                     const std::string& raw_input, Log& log, const DriverOptions& o) {
   DriverOutcome outcome;
   StudyOptions so;
+  so.run = o.run;  // every option of the single run (only the output path is the study's)
   so.threads = o.threads;
-  so.tool = o.run.tool;
-  so.argc = o.run.argc;
-  so.argv = o.run.argv;
-  so.progress = o.run.progress;
 
   if (c.iteration.enabled) {
     const std::string path = study_path(c, o.run.output);

@@ -52,6 +52,19 @@ int thread_count(const StudyOptions& o, std::size_t jobs) {
 
 }  // namespace
 
+integrate::CaseRunOptions study_run_options(const StudyOptions& o, std::size_t index,
+                                            double value) {
+  integrate::CaseRunOptions ro = o.run;  // the whole struct: no option can be forgotten
+  ro.verbose = false;
+  ro.progress = false;
+  ro.output.clear();
+  if (!o.interim_folder.empty())
+    ro.output = (std::filesystem::path(o.interim_folder) /
+                 fmt::format("run_{:03d}_{}.h5", index, value_tag(value)))
+                    .string();
+  return ro;
+}
+
 std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::string& raw_input,
                                  const std::string& identifier, const std::vector<double>& values,
                                  Log& log, const StudyOptions& o) {
@@ -79,17 +92,10 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
   auto worker = [&] {
     for (std::size_t i = next++; i < values.size(); i = next++) {
       try {
-        integrate::CaseRunOptions ro;
-        ro.verbose = false;
-        ro.progress = false;
+        integrate::CaseRunOptions ro = study_run_options(o, i, values[i]);
+        // The runs share HDF5 (one lock); the cache's warnings go to the study's log under
+        // that lock too (the cache is only used while it is held), so log lines here take it.
         ro.hdf5_lock = &hdf5;
-        ro.tool = o.tool;
-        ro.argc = o.argc;
-        ro.argv = o.argv;
-        if (!o.interim_folder.empty())
-          ro.output = (std::filesystem::path(o.interim_folder) /
-                       fmt::format("run_{:03d}_{}.h5", i, value_tag(values[i])))
-                          .string();
         Log quiet("taifun-run", false);
         const integrate::CaseRunResult r =
             integrate::run_case(sets[i], cases[i], raw_input, quiet, ro);
@@ -107,7 +113,7 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
         e.history = r.output_path;
         e.reason =
             r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
-        std::lock_guard<std::mutex> lk(logm);
+        std::lock_guard<std::mutex> lk(hdf5);
         log.info(fmt::format(
             "  {} = {:.8g}: {}{} (log decrement {:.4g}, amplitude {:.4g}, tau {:.4g}, {:.1f} s)",
             identifier, values[i], analysis::to_string(e.classification),

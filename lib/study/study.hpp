@@ -12,6 +12,7 @@
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/adams_bashforth.hpp"
+#include "integrate/case_run.hpp"
 
 namespace taifun::study {
 
@@ -33,13 +34,19 @@ struct Evaluation {
 };
 
 struct StudyOptions {
+  // The options of the single run (taifun-run's command line: divergence bound, output-every,
+  // cache, admittance table, provenance, ...). Every run of the study gets a COPY of the whole
+  // struct with only its output path, verbosity, progress bar and HDF5 lock changed, so that a
+  // study run behaves exactly as the single run with the same options; a new field of
+  // CaseRunOptions reaches the studies without any change here.
+  integrate::CaseRunOptions run;
   int threads = 0;             // 0 = hardware concurrency
   std::string interim_folder;  // where interim histories go ("" = not kept)
-  bool progress = true;
-  std::string tool = "taifun-run";
-  int argc = 0;
-  const char* const* argv = nullptr;
 };
+
+// The options of run `index` of a study: a copy of o.run with the output path (an interim
+// history in o.interim_folder, or none), verbosity and progress changed for a study run.
+integrate::CaseRunOptions study_run_options(const StudyOptions& o, std::size_t index, double value);
 
 // Runs the case with `identifier` set to each value (in parallel), analysis forced on.
 // Results come back in the order of `values`.
