@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "input/registry.hpp"
+#include "io/layout_check.hpp"
 
 namespace taifun::io {
 
@@ -39,11 +40,20 @@ HistoryData read_history(const File& f) {
     if (!f.exists(name))
       throw Error(ErrorKind::Io, f.file_name(),
                   fmt::format("not a TAIFUN history: no dataset '{}'", name));
+  // Every dataset against its dimensions (w of [time, x], q of [time, mode], ...), before
+  // anything is indexed.
+  check_dimensions(f, history_layout());
   h.time = f.open_dataset("time").read_doubles();
   h.x = f.open_dataset("x").read_doubles();
   h.w = f.open_dataset("w").read_matrix();
-  if (static_cast<std::size_t>(h.w.rows()) != h.time.size())
-    throw Error(ErrorKind::Io, f.file_name() + ":/w", "rows do not match the time series");
+  if (static_cast<std::size_t>(h.w.rows()) != h.time.size() ||
+      static_cast<std::size_t>(h.w.cols()) != h.x.size())
+    throw Error(ErrorKind::Io, f.file_name() + ":/w",
+                fmt::format("shape {} does not match time [{}], x [{}]",
+                            dims_text({static_cast<std::uint64_t>(h.w.rows()),
+                                       static_cast<std::uint64_t>(h.w.cols())}),
+                            h.time.size(), h.x.size()));
+  if (f.has_attr("status")) h.status = f.string_attr("status");
   if (f.exists("input")) {
     h.parameters = read_parameters(f.open_group("input"));
     h.has_parameters = true;

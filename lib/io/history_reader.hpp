@@ -14,10 +14,12 @@ struct HistoryData {
   RowMatrix w;                     // [time, x]
   input::ParameterSet parameters;  // the run's parameters (from /input), defaults if absent
   bool has_parameters = false;
+  std::string status;  // the run's final status ("completed", "diverged", ...; "" if absent)
 };
 
-// Reads time, x and w (and the parameters). Throws Error(Io) naming the file and the missing
-// object when the file is not a TAIFUN history.
+// Reads time, x and w (and the parameters and status). Throws Error(Io) naming the file and
+// the missing object when the file is not a TAIFUN history, and naming the dataset when a
+// dataset does not match its dimensions (io/layout_check.hpp: w of [time, x], ...).
 HistoryData read_history(const File& f);
 
 // Rebuilds the parameter set from the typed attributes of an /input group.

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "input/case.hpp"
+#include "io/layout_check.hpp"
 
 namespace taifun::surface {
 
@@ -227,6 +228,7 @@ SurfaceSpec spec_from_history(const io::File& h) {
                     : fmt::format("not a TAIFUN history file (taifun_file_kind = '{}')", kind));
   for (const char* p : {"model", "derived", "mode_m", "mode_n", "q", "time"})
     if (!h.exists(p)) throw Error(ErrorKind::Input, file + ":/" + p, "missing in the history file");
+  io::check_dimensions(h, io::history_layout());  // q of [time, mode], mode_m/mode_n of [mode]
   SurfaceSpec s;
   const io::Group model = h.open_group("model");
   s.edges = parse_edges(model.string_attr("edges"), file + ":/model");

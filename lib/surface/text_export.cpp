@@ -11,6 +11,7 @@
 #include <iterator>
 
 #include "core/error.hpp"
+#include "io/layout_check.hpp"
 
 namespace taifun::surface {
 
@@ -30,6 +31,7 @@ void require(const io::File& f, std::initializer_list<const char*> names) {
 
 std::uint64_t export_history(const io::File& f, std::ostream& out, bool header, int digits) {
   require(f, {"time", "x", "w", "wdot"});
+  io::check_dimensions(f, io::history_layout());
   const io::Dataset time = f.open_dataset("time"), w = f.open_dataset("w"),
                     wd = f.open_dataset("wdot");
   const std::vector<double> x = f.open_dataset("x").read_doubles();
@@ -67,6 +69,7 @@ std::uint64_t export_history(const io::File& f, std::ostream& out, bool header, 
 
 std::uint64_t export_surface(const io::File& f, std::ostream& out, bool header, int digits) {
   require(f, {"time", "x", "y", "w"});
+  io::check_dimensions(f, io::surface_layout());
   const io::Dataset time = f.open_dataset("time"), w = f.open_dataset("w");
   const std::vector<double> x = f.open_dataset("x").read_doubles(),
                             y = f.open_dataset("y").read_doubles();
