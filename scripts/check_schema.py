@@ -82,6 +82,7 @@ def check_group(group, spec, where, errors):
                 errors.append(f"{where}/{name}: missing attribute '{a}'")
         if "units" in v and "units" in ds.attrs and text(ds.attrs["units"]) != v["units"]:
             errors.append(f"{where}/{name}: units {text(ds.attrs['units'])!r}, expected {v['units']!r}")
+        check_attributes(ds, v.get("attributes", {}), f"{where}/{name}", errors)
         if v.get("coordinate") and not h5py.h5ds.is_scale(ds.id):
             errors.append(f"{where}/{name}: should be a dimension scale")
     groups = spec.get("groups", {})

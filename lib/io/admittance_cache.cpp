@@ -147,6 +147,10 @@ aero::AdmittanceTable load_or_compute(const aero::AdmittanceSpec& spec,
         File f = File::open_read(path);
         t = read_admittance(f, &info);
       }
+      // An entry written before checksums (admittance schema version 1) cannot be verified:
+      // recomputed (and replaced by a checksummed one) like a damaged entry.
+      if (!info.checksummed)
+        throw Error(ErrorKind::Io, path, "written without checksums (admittance schema version 1)");
       if (info.cache_key != key || info.algorithm_version != kAdmittanceAlgorithmVersion ||
           cache_key_text(t.spec, info.accuracy) != text)
         throw Error(ErrorKind::Io, path,

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/layout_check.hpp"
 
 namespace taifun::io {
 
@@ -44,6 +46,18 @@ std::string fnv1a64_hex(std::string_view bytes) {
     h *= 1099511628211ull;  // FNV prime
   }
   return fmt::format("{:016x}", h);
+}
+
+std::string values_checksum(std::span<const double> values) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const double v : values) {
+    const auto u = std::bit_cast<std::uint64_t>(v);
+    for (int b = 0; b < 64; b += 8) {
+      h ^= (u >> b) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  }
+  return fmt::format("fnv1a64:{:016x}", h);
 }
 
 namespace {
@@ -108,6 +122,7 @@ void write_admittance(const Group& root, const aero::AdmittanceTable& t,
   Dataset s =
       root.write_vector("s", std::span<const double>(t.s), "1", "aerodynamic time s = U t / a");
   s.make_scale("s");
+  s.set_string_attr("checksum", values_checksum(t.s));
   std::vector<std::int64_t> idx(static_cast<std::size_t>(n)), mm(idx.size()), nm(idx.size());
   for (int k = 0; k < n; ++k) {
     idx[static_cast<std::size_t>(k)] = k + 1;
@@ -132,6 +147,7 @@ void write_admittance(const Group& root, const aero::AdmittanceTable& t,
   const Dims cube{rows, static_cast<std::uint64_t>(n), static_cast<std::uint64_t>(n)};
   auto kernel = [&](const char* name, const std::vector<double>& v, const char* long_name) {
     Dataset d = root.write_array(name, std::span<const double>(v), cube, "1", long_name);
+    d.set_string_attr("checksum", values_checksum(v));
     d.attach_scale(s, 0);
     d.attach_scale(mode, 1);
     d.attach_scale(mode_col, 2);
@@ -144,6 +160,9 @@ void write_admittance(const Group& root, const aero::AdmittanceTable& t,
          "Q_j += int_0^s I_jk(s - sigma) dq_k/ds(sigma) dsigma");
   auto matrix = [&](const char* name, const Eigen::MatrixXd& m, const char* long_name) {
     Dataset d = root.write_matrix(name, m, "1", long_name);
+    const RowMatrix rm = m;  // the row-major order of the file
+    d.set_string_attr("checksum", values_checksum(std::span<const double>(
+                                      rm.data(), static_cast<std::size_t>(rm.size()))));
     d.attach_scale(mode, 0);
     d.attach_scale(mode_col, 1);
   };
@@ -165,7 +184,7 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
     bad(f, fmt::format("not a TAIFUN admittance file (taifun_file_kind = '{}')", kind));
   need_attr("taifun_schema_version");
   const std::int64_t version = f.int_attr("taifun_schema_version");
-  if (version != kAdmittanceSchemaVersion)
+  if (version != kAdmittanceSchemaVersion && version != 1)
     bad(f, fmt::format("admittance schema version {} is not supported (this build reads {})",
                        version, kAdmittanceSchemaVersion));
   for (const char* a :
@@ -214,6 +233,9 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
                        "file was altered or damaged",
                        stored_key, key));
 
+  // The datasets against each other (H and I of [s, mode, mode_col], ...), then against the
+  // parameters.
+  check_dimensions(f, admittance_layout());
   const int n = sp.nx * sp.ny;
   const std::uint64_t rows = static_cast<std::uint64_t>(sp.nsteps) + 1,
                       un = static_cast<std::uint64_t>(n);
@@ -238,8 +260,25 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
       bad(f, fmt::format("dataset '{}' holds a non-finite value at flat index {}", name,
                          it - v.begin()));
   };
+  // Schema version 2: the values as written (bit rot, a truncated write, an edit of the
+  // values by another program). Version 1 files have no checksums.
+  const bool checksummed = version >= 2;
+  auto verify = [&](const char* name, std::span<const double> v) {
+    if (!checksummed) return;
+    const Dataset d = f.open_dataset(name);
+    if (!d.has_attr("checksum"))
+      throw Error(ErrorKind::Io, f.file_name() + ":/" + name,
+                  "no checksum attribute (required by admittance schema version 2)");
+    const std::string stored = d.string_attr("checksum"), got = values_checksum(v);
+    if (stored != got)
+      throw Error(ErrorKind::Io, f.file_name() + ":/" + name,
+                  fmt::format("values do not match the stored checksum ({} stored, {} computed): "
+                              "the file was damaged or altered",
+                              stored, got));
+  };
 
   t.s = open("s", {rows}).read_doubles();
+  verify("s", t.s);
   for (std::size_t i = 0; i < t.s.size(); ++i) {
     const double want = static_cast<double>(i) * sp.ds;
     if (!same_rel(t.s[i], want, 1e-12))
@@ -257,19 +296,24 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   }
   t.H = open("H", {rows, un, un}).read_doubles();
   finite("H", t.H);
+  verify("H", t.H);
   t.I = open("I", {rows, un, un}).read_doubles();
   finite("I", t.I);
+  verify("I", t.I);
   const RowMatrix S = open("S", {un, un}).read_matrix();
   const RowMatrix D = open("D", {un, un}).read_matrix();
   t.S = S;
   t.D = D;
   finite("S", std::vector<double>(S.data(), S.data() + S.size()));
   finite("D", std::vector<double>(D.data(), D.data() + D.size()));
+  verify("S", std::span<const double>(S.data(), static_cast<std::size_t>(S.size())));
+  verify("D", std::span<const double>(D.data(), static_cast<std::size_t>(D.size())));
 
   if (info) {
     info->accuracy = acc;
     info->cache_key = stored_key;
     info->algorithm_version = algorithm;
+    info->checksummed = checksummed;
   }
   return t;
 }

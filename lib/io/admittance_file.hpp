@@ -16,6 +16,7 @@
 //   min_points, points_per_radian, max_points (+ provenance and CF globals from the caller's
 //   io::write_provenance; write_admittance adds Conventions/title when they are missing).
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "aero/potential/admittance.hpp"
@@ -23,7 +24,9 @@
 
 namespace taifun::io {
 
-inline constexpr int kAdmittanceSchemaVersion = 1;
+// Version 2 adds the `checksum` attribute of s, H, I, S and D (files of version 1 are still
+// read: AdmittanceFileInfo::checksummed = false).
+inline constexpr int kAdmittanceSchemaVersion = 2;
 // Version of the kernel algorithm (lib/aero/potential/admittance.cpp, correlation.cpp). Part of
 // the cache key: bump it whenever a change of the kernel computation can change the values, so
 // that cached tables of the old algorithm are never served again.
@@ -39,6 +42,12 @@ std::string cache_key_text(const aero::AdmittanceSpec& spec, const aero::Accurac
 std::string cache_key(const aero::AdmittanceSpec& spec, const aero::AccuracyOptions& acc);
 // FNV-1a 64-bit of arbitrary bytes as 16 hex digits (exposed for tests).
 std::string fnv1a64_hex(std::string_view bytes);
+// Checksum of stored values, "fnv1a64:" + 16 hex digits: FNV-1a 64 over the IEEE-754 binary64
+// bytes of the values, least significant byte first, in row-major order (independent of the
+// host's byte order and of the file's storage layout and filters). Any change of the values
+// confined to one byte changes it; it is not a cryptographic hash (it detects damage and
+// edits, not a forger who recomputes it).
+std::string values_checksum(std::span<const double> values);
 
 // Writes the table on `root` (normally the root group of a new file). `acc` are the options the
 // table was computed with. Throws Error(Io) on HDF5 failures, Error(Internal) for an
@@ -50,11 +59,17 @@ struct AdmittanceFileInfo {
   aero::AccuracyOptions accuracy;  // as stored (threads: the default)
   std::string cache_key;           // as stored (verified)
   int algorithm_version = 0;       // as stored (may differ from kAdmittanceAlgorithmVersion)
+  // The values were verified against their stored checksums (schema version 2); false for a
+  // file of schema version 1, written before checksums existed (the caller decides: the cache
+  // recomputes such an entry, --admittance accepts it with a warning).
+  bool checksummed = false;
 };
 
-// Reads and verifies a table: kind, schema version, dimensions consistent with nx*ny and
-// nsteps, s_i = i ds, the stored cache_key equal to the key recomputed from the stored
-// parameters, finite values. Anything else: Error(Io, "<file>", "<what is wrong>").
+// Reads and verifies a table: kind, schema version, dimensions consistent with each other and
+// with nx*ny and nsteps, s_i = i ds, the stored cache_key equal to the key recomputed from the
+// stored parameters, finite values, and (schema version 2) the values of s, H, I, S and D equal
+// to their `checksum` attributes. Anything else: Error(Io, "<file>", "<what is wrong>"), a
+// checksum failure as Error(Io, "<file>:/H", "values do not match the stored checksum ...").
 aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info = nullptr);
 
 // "" when a table computed for `table` serves a run that wants `wanted` (same Mach number to

@@ -116,8 +116,13 @@ int main(int argc, char** argv) {
     opt.cache.log = &log;
     if (!admittance.empty()) {
       taifun::io::File f = taifun::io::open_input(admittance);
-      opt.admittance =
-          std::make_shared<const taifun::aero::AdmittanceTable>(taifun::io::read_admittance(f));
+      taifun::io::AdmittanceFileInfo info;
+      opt.admittance = std::make_shared<const taifun::aero::AdmittanceTable>(
+          taifun::io::read_admittance(f, &info));
+      if (!info.checksummed)  // schema version 1: written before checksums
+        log.warning(admittance +
+                    ": the admittance table has no checksums (written by an older TAIFUN): its "
+                    "values cannot be verified");
     }
     if (json && output == "-")
       throw taifun::Error(taifun::ErrorKind::Usage, "--json",
