@@ -545,4 +545,22 @@ Result analyze(std::span<const double> tau, std::span<const double> w, const Opt
   return an.check();
 }
 
+Result analyze_finite(std::span<const double> tau, std::span<const double> w,
+                      const Options& options) {
+  if (tau.size() != w.size())
+    throw Error(ErrorKind::Input, "w", fmt::format("{} values for {} times", w.size(), tau.size()));
+  std::size_t n = 0;
+  while (n < w.size() && std::isfinite(w[n])) ++n;
+  Result r = analyze(tau.first(n), w.first(n), options);
+  if (n < w.size()) {
+    r.diverged = true;
+    r.diverged_at_tau = tau[n];
+    r.reason += fmt::format(
+        "; diverged: w is not finite from tau = {} on (sample {} of {}), the {} "
+        "samples before were analysed",
+        tau[n], n, w.size(), n);
+  }
+  return r;
+}
+
 }  // namespace taifun::analysis

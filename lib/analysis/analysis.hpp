@@ -95,6 +95,10 @@ struct Result {
                                          // at most stop_analysis_at)
   std::vector<double> local_decrements;  // ln(a_k / a_{k+1}), size amplitudes.size() - 1
   std::string reason;                    // short human-readable explanation
+  // The history diverged (analyze_finite: a non-finite w, or the caller knows the run ended
+  // diverged): only the samples before diverged_at_tau were analysed.
+  bool diverged = false;
+  double diverged_at_tau = kNaN;  // time of the first non-finite sample (NaN: all finite)
 
   bool decided() const { return classification != Classification::Undetermined; }
   // The caller may stop the run: the state is identified or the analysis gave up.
@@ -180,5 +184,12 @@ class Analyzer {
 // Batch analysis of a whole history: equivalent to pushing every sample into an Analyzer and
 // calling check() once. Throws Error(Input, "w", ...) if the sizes differ.
 Result analyze(std::span<const double> tau, std::span<const double> w, const Options& options = {});
+
+// Batch analysis of a history that may end in a divergence (a run that diverged to NaN or
+// infinity keeps the non-finite states it reached): the samples before the first non-finite w
+// are analysed as by analyze(), and Result::diverged / diverged_at_tau report the cut (the
+// reason says so). A non-finite or non-increasing tau is still an error (Error(Input)).
+Result analyze_finite(std::span<const double> tau, std::span<const double> w,
+                      const Options& options = {});
 
 }  // namespace taifun::analysis

@@ -28,6 +28,8 @@ void write_analysis(const Group& g, const analysis::Result& r, int point, double
   g.set_int_attr("n_extrema", static_cast<std::int64_t>(r.extrema.size()));
   g.set_int_attr("n_amplitudes", static_cast<std::int64_t>(r.amplitudes.size()));
   g.set_string_attr("reason", r.reason);
+  g.set_int_attr("diverged", r.diverged ? 1 : 0);
+  if (r.diverged) g.set_double_attr("diverged_at_tau", r.diverged_at_tau);
   g.set_int_attr("point", point);
   g.set_double_attr("xi", xi);
   if (!tables) return;
@@ -70,11 +72,13 @@ std::string analysis_json(const analysis::Result& r, int point, double xi) {
   return fmt::format(
       "{{\"classification\": {}, \"attempt\": {}, \"final\": {}, \"log_decrement\": {}, "
       "\"amplitude\": {}, \"frequency\": {}, \"frequency_crossings\": {}, \"n_extrema\": {}, "
-      "\"n_amplitudes\": {}, \"point\": {}, \"xi\": {}, \"reason\": {}}}",
+      "\"n_amplitudes\": {}, \"point\": {}, \"xi\": {}, \"diverged\": {}, "
+      "\"diverged_at_tau\": {}, \"reason\": {}}}",
       json_quote(analysis::to_string(r.classification)), r.attempt, r.final ? "true" : "false",
       json_number(r.log_decrement), json_number(r.amplitude), json_number(r.frequency),
       json_number(r.frequency_crossings), r.extrema.size(), r.amplitudes.size(), point,
-      json_number(xi), json_quote(r.reason));
+      json_number(xi), r.diverged ? "true" : "false", json_number(r.diverged_at_tau),
+      json_quote(r.reason));
 }
 
 }  // namespace taifun::io

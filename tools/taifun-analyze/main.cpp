@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   CLI::App app{"taifun-analyze: classify the motion of a TAIFUN time history (thesis 4.4)"};
   std::string input = "-", output;
   bool json = false, quiet = false, version = false;
-  int point = 0;
+  std::optional<int> point;  // unset: the run's `Analyse sol. at point`
   taifun::analysis::Options o;
   std::vector<std::function<void()>> overrides;
   app.add_option("history", input, "history file (HDF5) from taifun-run, '-' for stdin");
@@ -73,19 +73,28 @@ int main(int argc, char** argv) {
     if (fl) o.max_amp_fluctuation = *fl;
     if (st) o.start_analyse_at_tau = *st;
     if (sk) o.skip_until_tau = *sk;
-    if (point == 0) point = c.analysis.point;
-    if (point < 1 || point > static_cast<int>(h.x.size()))
-      throw taifun::Error(taifun::ErrorKind::Usage, "--point",
-                          fmt::format("must be 1..{} (the plot points of {})", h.x.size(), input));
+    // A given --point is never replaced by the default (0 is out of range, not "default").
+    const int p = point ? *point : c.analysis.point;
+    if (p < 1 || static_cast<std::size_t>(p) > h.x.size())
+      throw taifun::Error(
+          point ? taifun::ErrorKind::Usage : taifun::ErrorKind::Input,
+          point ? "--point" : input + ": Analyse sol. at point",
+          fmt::format("must be 1..{} (the plot points of {}) (got {})", h.x.size(), input, p));
     std::vector<double> w(h.time.size());
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), point - 1);
-    const taifun::analysis::Result r = taifun::analysis::analyze(h.time, w, o);
-    const double xi = h.x[point - 1];
-    log.info(
-        fmt::format("{} at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
-                    "frequency {:.4g}; {}",
-                    input, xi, taifun::analysis::to_string(r.classification), r.attempt,
-                    r.log_decrement, r.amplitude, r.frequency, r.reason));
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), p - 1);
+    // A run that diverged keeps the non-finite states it reached: the finite part is analysed
+    // and the result says `diverged` (also when the run stopped at the divergence bound).
+    taifun::analysis::Result r = taifun::analysis::analyze_finite(h.time, w, o);
+    if (h.status == "diverged" && !r.diverged) {
+      r.diverged = true;
+      r.reason += "; the run diverged (status of the history)";
+    }
+    const double xi = h.x[static_cast<std::size_t>(p - 1)];
+    log.info(fmt::format(
+        "{} at xi = {}: {}{} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
+        "frequency {:.4g}; {}",
+        input, xi, taifun::analysis::to_string(r.classification), r.diverged ? ", diverged" : "",
+        r.attempt, r.log_decrement, r.amplitude, r.frequency, r.reason));
     if (!output.empty()) {
       taifun::io::AtomicOutput out(output);
       taifun::io::write_provenance(out.file(), "taifun-analyze", argc, argv,
@@ -93,10 +102,10 @@ int main(int argc, char** argv) {
       out.file().set_string_attr("taifun_file_kind", "analysis");
       out.file().set_int_attr("taifun_schema_version", taifun::io::kAnalysisSchemaVersion);
       out.file().set_string_attr("analysed_history", input);
-      taifun::io::write_analysis(out.file(), r, point, xi, true);
+      taifun::io::write_analysis(out.file(), r, p, xi, true);
       out.commit();
     }
-    if (json) std::cout << taifun::io::analysis_json(r, point, xi) << std::endl;
+    if (json) std::cout << taifun::io::analysis_json(r, p, xi) << std::endl;
     return taifun::kExitOk;
   } catch (const taifun::Error& e) {
     log.error(e.what());
