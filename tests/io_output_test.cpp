@@ -71,8 +71,9 @@ TEST(IoOutput, AtomicOutputAppearsOnlyAtCommit) {
   TempDir tmp;
   const std::string path = tmp / "run.h5";
   AtomicOutput out(path);
-  const std::string temp = tmp / (".run.h5.tmp." + std::to_string(::getpid()));
-  EXPECT_EQ(out.temp_path(), temp);
+  // .<name>.tmp.<pid>.<random> beside the target (tests/io_atomic_test.cpp checks the form).
+  const std::string temp = out.temp_path();
+  EXPECT_EQ(temp.rfind(tmp / (".run.h5.tmp." + std::to_string(::getpid()) + "."), 0), 0u);
   out.file().write_vector("x", std::vector<double>{1, 2}, "m", "x");
   out.file().flush();
   EXPECT_FALSE(fs::exists(path));

@@ -26,10 +26,28 @@ namespace {
 
 // HDF5's automatic error printing is silenced once per thread (error stacks are per thread in
 // a thread-safe build); the stack is walked instead to build messages.
+// HDF5's clean-up at exit is ours (see Handle::reset): it runs H5close() unless a file could
+// not be closed.
+std::atomic<bool> g_file_close_failed{false};
+
+extern "C" void terminate_hdf5() {
+  if (!g_file_close_failed.load()) H5close();
+}
+
 void ensure_init() {
+  static const bool library = [] {
+    // Fails (and HDF5 keeps its own atexit clean-up) only if the library was initialised
+    // before, outside taifun::io.
+    if (H5dont_atexit() >= 0) {
+      H5open();
+      std::atexit(terminate_hdf5);
+    }
+    H5open();
+    return true;
+  }();
+  (void)library;
   thread_local bool done = false;
   if (!done) {
-    H5open();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     done = true;
   }
@@ -88,6 +106,53 @@ std::string where_of(const std::string& file, std::string_view path) {
 bool is_ascii(std::string_view s) {
   return std::all_of(s.begin(), s.end(),
                      [](char c) { return static_cast<unsigned char>(c) < 128; });
+}
+
+// Length of the valid UTF-8 sequence at s[i] (1..4), or 0 when the bytes there are not one
+// (stray continuation byte, overlong form, surrogate, beyond U+10FFFF, truncated).
+std::size_t utf8_sequence(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  const unsigned char c = b(0);
+  if (c < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 2;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    if (c == 0xE0) lo = 0xA0;
+    if (c == 0xED) hi = 0x9F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  if (b(1) < lo || b(1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (b(k) < 0x80 || b(k) > 0xBF) return 0;
+  return n;
+}
+
+// Text as it is stored: unchanged when it is valid UTF-8 (ASCII included); otherwise every byte
+// that is not part of a valid sequence becomes U+FFFD, so that a string declared UTF-8 is UTF-8
+// (h5py, netCDF and xarray decode it).
+std::string valid_utf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8_sequence(s, i);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
 }
 
 std::uint64_t product(const Dims& d) {
@@ -154,6 +219,10 @@ bool Handle::reset() noexcept {
   switch (kind_) {
     case HandleKind::File:
       r = H5Fclose(id_);
+      // A failed H5Fclose (e.g. the final flush on a full disk) leaves the identifier
+      // registered over a half-destroyed file in HDF5 1.10: closing it again, here or in the
+      // library's clean-up at exit, crashes. It is left alone, and the clean-up is skipped.
+      if (r < 0 && H5Iis_valid(id_) > 0) g_file_close_failed.store(true);
       break;
     case HandleKind::Group:
       r = H5Gclose(id_);
@@ -525,8 +594,8 @@ void Object::set_string_attr(std::string_view name, std::string_view value) cons
                 fmt::format("attribute '{}' is {} bytes; attributes must stay below 64 KiB "
                             "(store large text with write_text)",
                             name, value.size()));
-  Datatype t = Datatype::fixed_string(value.size(), !is_ascii(value));
-  std::string buf(value);  // null-terminated copy
+  const std::string buf = valid_utf8(value);  // null-terminated, valid UTF-8
+  Datatype t = Datatype::fixed_string(buf.size(), !is_ascii(buf));
   write_attr(name, t.id(), t.id(), Dataspace::scalar(), buf.c_str());
 }
 
@@ -748,10 +817,10 @@ Dataset Group::write_array(std::string_view name, std::span<const double> values
 
 Dataset Group::write_text(std::string_view name, std::string_view text,
                           std::string_view long_name) const {
-  Datatype t = Datatype::fixed_string(text.size(), !is_ascii(text));
+  const std::string buf = valid_utf8(text);  // null-terminated, valid UTF-8
+  Datatype t = Datatype::fixed_string(buf.size(), !is_ascii(buf));
   Handle dcpl = make_dcpl(file_name(), child_path(name));
   Dataset ds = create_dataset(name, t.id(), Dataspace::scalar(), dcpl.id());
-  std::string buf(text);
   ds.write_raw(t.id(), buf.c_str());
   ds.set_string_attr("long_name", long_name);
   return ds;
@@ -1078,6 +1147,59 @@ File File::create(const std::string& path, const std::string& display_name) {
   return File(std::move(ctx), std::move(fh), std::move(root));
 }
 
+File File::create_new(const std::string& path, const std::string& display_name, bool private_file,
+                      bool* name_taken) {
+  ensure_init();
+  if (name_taken) *name_taken = false;
+  auto ctx = new_context(display_name.empty() ? path : display_name);
+  Handle fcpl = make_gcpl(H5P_FILE_CREATE, ctx->name, "");
+  Handle fapl = make_fapl(ctx->name);
+  // H5F_ACC_EXCL opens with O_CREAT|O_EXCL: an existing name (file or symlink) fails.
+  struct stat st;
+  if (name_taken && ::lstat(path.c_str(), &st) == 0) {
+    *name_taken = true;
+    return File();
+  }
+  hid_t f = H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.id(), fapl.id());
+  if (f < 0) {
+    const std::string raw = innermost_hdf5_raw();
+    if (name_taken && raw.find("errno = 17,") != std::string::npos) {  // EEXIST: a race
+      *name_taken = true;
+      return File();
+    }
+    // HDF5 may have created the file before failing (no space for the superblock): remove it.
+    if (::lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == ::geteuid())
+      ::unlink(path.c_str());
+    const std::string inner = simplify_system_message(raw);
+    throw Error(
+        ErrorKind::Io, ctx->name,
+        inner.empty() ? std::string("cannot create file") : "cannot create file (" + inner + ")");
+  }
+  Handle fh(f, HandleKind::File);
+  if (private_file) {
+    void* vh = nullptr;
+    if (H5Fget_vfd_handle(f, H5P_DEFAULT, &vh) < 0 || !vh ||
+        ::fchmod(*static_cast<int*>(vh), 0600) != 0)
+      throw_hdf5(ctx->name, "", "cannot make the file private");
+  }
+  Handle root = open_root(f, ctx->name);
+  return File(std::move(ctx), std::move(fh), std::move(root));
+}
+
+bool File::disk_identity(std::uint64_t* dev, std::uint64_t* ino) const {
+  if (!fh_.valid() || in_memory()) return false;
+  void* vh = nullptr;
+  struct stat st;
+  if (H5Fget_vfd_handle(fh_.id(), H5P_DEFAULT, &vh) < 0 || !vh ||
+      ::fstat(*static_cast<int*>(vh), &st) != 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return false;
+  }
+  *dev = static_cast<std::uint64_t>(st.st_dev);
+  *ino = static_cast<std::uint64_t>(st.st_ino);
+  return true;
+}
+
 File File::open_read(const std::string& path, const std::string& display_name) {
   ensure_init();
   auto ctx = new_context(display_name.empty() ? path : display_name);
@@ -1170,6 +1292,12 @@ void File::close_impl(bool check_open) {
 }
 
 void File::close() { close_impl(true); }
+
+void File::abandon() noexcept {
+  h_.reset();
+  fh_.reset();
+  H5Eclear2(H5E_DEFAULT);
+}
 
 Bytes File::close_to_image() {
   if (!ctx_ || !ctx_->sink)

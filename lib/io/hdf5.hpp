@@ -12,7 +12,9 @@
 //    Matrices cross the boundary as Eigen row-major (`RowMatrix`); a column-major Eigen matrix
 //    passed to write_matrix() is converted (copied) by Eigen::Ref, never reinterpreted.
 //  * Strings are FIXED-length, null-terminated (H5T_STR_NULLTERM, size = bytes + 1), ASCII when
-//    all bytes are 7-bit, else UTF-8. No variable-length or compound types are written (except
+//    all bytes are 7-bit, else UTF-8. Bytes that are not valid UTF-8 (e.g. a Latin-1 input file,
+//    a command line with binary arguments) are stored as U+FFFD, so every string declared UTF-8
+//    decodes. No variable-length or compound types are written (except
 //    the DIMENSION_LIST/REFERENCE_LIST attributes that the HL dimension-scale API maintains).
 //  * Every dataset write takes `units` and `long_name` (written as attributes). Text datasets
 //    (write_text) carry only `long_name`: CF gives strings no units.
@@ -333,6 +335,11 @@ class File : public Group {
 
   // Create (truncate) a file on disk. `display_name` (default: path) names it in errors.
   static File create(const std::string& path, const std::string& display_name = "");
+  // Create a file that must not exist yet (O_CREAT|O_EXCL, so a planted file or symlink at
+  // `path` is never opened); mode 0666 & ~umask, or 0600 when `private_file`. When the name is
+  // taken, *name_taken is set and an empty File returned (nullptr: an Error instead).
+  static File create_new(const std::string& path, const std::string& display_name,
+                         bool private_file, bool* name_taken);
   static File open_read(const std::string& path, const std::string& display_name = "");
   static File open_rw(const std::string& path, const std::string& display_name = "");
   // In-memory file (core driver, no backing store); take its bytes with close_to_image().
@@ -350,6 +357,12 @@ class File : public Group {
   // Close now. Throws if other handles into the file are still open (destroy them first), so
   // that "closed" always means "complete on disk".
   void close();
+  // Close ignoring errors (a file being thrown away, e.g. after a failed write). Unlike a failed
+  // close(), it leaves no identifier registered with HDF5: a file whose close failed would
+  // otherwise be closed again by HDF5's clean-up at exit, which crashes (HDF5 1.10).
+  void abandon() noexcept;
+  // Device and inode of a file on disk (sec2 driver); false for in-memory files.
+  bool disk_identity(std::uint64_t* dev, std::uint64_t* ino) const;
   // In-memory files only: close and return the complete image, taken when HDF5 releases its
   // buffer at the final close (superblock and EOF final), trimmed to the stored EOF.
   Bytes close_to_image();
