@@ -1,10 +1,12 @@
 #include "io/admittance_cache.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -67,41 +69,60 @@ std::shared_ptr<std::mutex> key_mutex(const std::string& key) {
   return m;
 }
 
-// Stores `t` at `path` atomically; returns false (with a warning) when it could not be stored.
+// Creates the cache directory (0700, parents as usual) and checks that nobody else can plant
+// entries in it, as ssh does with ~/.ssh: it must be a directory owned by us (or root) and not
+// group- or world-writable. Anything else is refused (Error Io): a planted table would be served
+// as ours. Returns why the directory cannot be created or used (empty when it is usable): that
+// is only a warning, the table is then computed and not stored.
+std::string check_cache_dir(const std::string& dir) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0) {
+    if (errno != ENOENT)
+      return fmt::format("{}: cannot use the cache directory ({})", dir, std::strerror(errno));
+    const fs::path parent = fs::path(dir).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) fs::create_directories(parent, ec);
+    if (ec)
+      return fmt::format("{}: cannot create the cache directory ({})", parent.string(),
+                         ec.message());
+    if (::mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
+      return fmt::format("{}: cannot create the cache directory ({})", dir, std::strerror(errno));
+    if (::stat(dir.c_str(), &st) != 0)
+      return fmt::format("{}: cannot use the cache directory ({})", dir, std::strerror(errno));
+  }
+  if (!S_ISDIR(st.st_mode))
+    throw Error(ErrorKind::Io, dir, "the cache directory is not a directory");
+  if (st.st_uid != ::geteuid() && st.st_uid != 0)
+    throw Error(ErrorKind::Io, dir,
+                fmt::format("refusing the cache directory: owned by uid {}, not by you (uid {}); "
+                            "use --cache-dir or --no-cache",
+                            st.st_uid, ::geteuid()));
+  if ((st.st_mode & 022) != 0)
+    throw Error(ErrorKind::Io, dir,
+                fmt::format("refusing the cache directory: group- or world-writable (mode {:04o}); "
+                            "chmod go-w it, or use --cache-dir or --no-cache",
+                            st.st_mode & 07777));
+  return "";
+}
+
+// Stores `t` at `path` atomically (a private temporary renamed onto the entry); returns false
+// (with a warning) when it could not be stored.
 bool store(const std::string& path, const aero::AdmittanceTable& t,
            const aero::AccuracyOptions& acc, const CacheOptions& o) {
-  static std::atomic<unsigned> counter{0};
-  const fs::path target(path);
-  // AtomicOutput's temporary is named after the pid only: a per-call intermediate name keeps
-  // two threads of one process apart; both renames are atomic.
-  const fs::path part = target.parent_path() / fmt::format(".{}.{}.{}", target.filename().string(),
-                                                           ::getpid(), counter.fetch_add(1));
   try {
-    std::error_code ec;
-    fs::create_directories(target.parent_path(), ec);
-    if (ec)
-      throw Error(ErrorKind::Io, target.parent_path().string(),
-                  "cannot create the cache directory (" + ec.message() + ")");
-    {
-      AtomicOutput out(part.string());
-      const std::vector<std::string> args = own_command_line();
-      std::vector<const char*> argv;
-      for (const std::string& a : args) argv.push_back(a.c_str());
-      argv.push_back(nullptr);
-      write_provenance(out.file(), fs::path(args.front()).filename().string(),
-                       static_cast<int>(args.size()), argv.data(), "TAIFUN admittance functions");
-      write_admittance(out.file(), t, acc);
-      out.commit();
-    }
-    fs::rename(part, target, ec);
-    if (ec) {
-      fs::remove(part, ec);
-      throw Error(ErrorKind::Io, path, "cannot store the cache entry (" + ec.message() + ")");
-    }
+    OutputOptions oo;
+    oo.private_file = true;
+    AtomicOutput out(path, oo);
+    const std::vector<std::string> args = own_command_line();
+    std::vector<const char*> argv;
+    for (const std::string& a : args) argv.push_back(a.c_str());
+    argv.push_back(nullptr);
+    write_provenance(out.file(), fs::path(args.front()).filename().string(),
+                     static_cast<int>(args.size()), argv.data(), "TAIFUN admittance functions");
+    write_admittance(out.file(), t, acc);
+    out.commit();
     return true;
-  } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(part, ec);
+  } catch (const Error& e) {
     warn(o, fmt::format("admittance cache: {}; the table is used without being cached", e.what()));
     return false;
   }
@@ -138,8 +159,20 @@ aero::AdmittanceTable load_or_compute(const aero::AdmittanceSpec& spec,
   const std::shared_ptr<std::mutex> m = key_mutex(key);
   std::lock_guard<std::mutex> lk(*m);
 
-  std::error_code ec;
-  if (fs::exists(path, ec)) {
+  if (const std::string why = check_cache_dir(cache_dir(o)); !why.empty()) {
+    warn(o, fmt::format("admittance cache: {}; the table is used without being cached", why));
+    aero::AdmittanceTable t = aero::compute_admittance(spec, acc);
+    if (origin) *origin = "computed";
+    return t;
+  }
+  struct stat st {};
+  const bool present = ::lstat(path.c_str(), &st) == 0;
+  if (present && !S_ISREG(st.st_mode)) {
+    // Never followed: a link could point at a table the user did not compute. The entry is
+    // recomputed and the link replaced by a regular entry (rename does not follow it).
+    warn(o, fmt::format("admittance cache: {} is {}, not a regular file; not used, recomputing it",
+                        path, S_ISLNK(st.st_mode) ? "a symbolic link" : "special"));
+  } else if (present) {
     try {
       AdmittanceFileInfo info;
       aero::AdmittanceTable t;

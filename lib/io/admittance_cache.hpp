@@ -7,7 +7,12 @@
 //    recomputed (and replaced), never used.
 //  * A miss is computed with aero::compute_admittance and stored atomically (written to a
 //    temporary in the same directory and renamed), so concurrent runs never see a partial table;
-//    the directory is created. A failure to store is a warning: the computed table is returned.
+//    the directory is created (mode 0700). A failure to store is a warning: the computed table
+//    is returned. Entries are private (0600).
+//  * The directory must be ours (or root's) and not group- or world-writable, as ssh asks of
+//    ~/.ssh: otherwise the run is refused (Error Io), since anyone who can write there can plant
+//    a table. An entry that is a symbolic link (or not a regular file) is never followed: it is
+//    a miss with a warning and is replaced by a regular entry.
 //  * Within one process, concurrent look-ups of the same key are serialised (the second one is
 //    a hit).
 #include <string>
