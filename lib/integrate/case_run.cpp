@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/signals.hpp"
 #include "integrate/simulation.hpp"
 #include "io/admittance_file.hpp"
 #include "io/analysis_file.hpp"
@@ -198,10 +199,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   if (c.plot_solution) {
     MaybeLock lock(options.hdf5_lock);
     result.output_path = options.output.empty() ? default_output_path(c) : options.output;
-    if (result.output_path != "-") {
-      const auto dir = std::filesystem::path(result.output_path).parent_path();
-      if (!dir.empty()) std::filesystem::create_directories(dir);
-    }
+    io::create_parent_directories(result.output_path);
     out.emplace(result.output_path);
     io::File& f = out->file();
     io::write_provenance(f, options.tool, options.argc, options.argv,
@@ -231,9 +229,10 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   std::optional<surface::SurfaceRecorder> srec;
   if (c.plot_surface) {
     MaybeLock lock(options.hdf5_lock);
-    const std::string sp = surface::surface_output_path(c, options.output);
-    if (auto d = std::filesystem::path(sp).parent_path(); !d.empty())
-      std::filesystem::create_directories(d);
+    // Named after the history, unless that is a device or FIFO (-o /dev/null): then as for -o -.
+    const std::string sp = surface::surface_output_path(
+        c, io::is_special_target(options.output) ? std::string("-") : options.output);
+    io::create_parent_directories(sp);
     sout.emplace(sp);
     io::write_provenance(sout->file(), options.tool, options.argc, options.argv,
                          "TAIFUN panel surface deflection");
@@ -274,6 +273,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   Eigen::VectorXd last_q, last_v;
   auto observer = [&](std::size_t n, double tau, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& v) {
+    if (interrupted()) {  // SIGINT/SIGTERM/SIGHUP: stop here, the history is kept (below)
+      last_q = q;
+      last_v = v;
+      last_tau = tau;
+      return false;
+    }
     if (writer && (n % every == 0 || n == nsteps)) {
       write_state(tau, q, v);
       last_written = n;
@@ -301,7 +306,16 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   result.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
                              observer, sim.schedule);
   progress.finish();
-  if (writer && last_written != last_seen) write_state(last_tau, last_q, last_v);
+  // A signal stops the run like a divergence: the states so far are kept, the file closed
+  // as a valid history with status "interrupted", then the tool exits 128 + signal.
+  const int signal_received = interrupted();
+  const bool stopped_by_signal = signal_received != 0 && result.summary.status == Status::Stopped;
+  if (stopped_by_signal) {
+    result.summary.message = "interrupted by " + signal_name(signal_received);
+    last_seen = result.summary.steps;
+  }
+  if (writer && last_written != last_seen && last_q.size() > 0)
+    write_state(last_tau, last_q, last_v);
   if (analyzer) result.analysis = analyzer->check();
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -314,16 +328,24 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     if (analyzer)
       io::write_analysis(out->file().require_group("analysis"), result.analysis, c.analysis.point,
                          sim.xi[apoint], c.plot_amplitudes);
-    io::write_run_status(out->file(), to_string(result.summary.status), result.summary.message,
-                         result.summary.steps, result.summary.tau_end);
-    out->commit();
+    io::write_run_status(out->file(),
+                         stopped_by_signal ? "interrupted" : to_string(result.summary.status),
+                         result.summary.message, result.summary.steps, result.summary.tau_end);
+    out->commit(io::Commit::EvenIfInterrupted);
   }
   if (srec) {
     MaybeLock lock(options.hdf5_lock);
     srec->close();
     srec.reset();
-    sout->commit();
+    sout->commit(io::Commit::EvenIfInterrupted);
     log.info("surface: " + result.surface_path);
+  }
+  if (signal_received) {
+    if (!result.output_path.empty() && result.output_path != "-")
+      log.info(fmt::format("{} after {} steps, tau = {}; history kept: {}",
+                           result.summary.message.empty() ? "interrupted" : result.summary.message,
+                           result.summary.steps, result.summary.tau_end, result.output_path));
+    throw Interrupted(signal_received);
   }
   if (analyzer)
     log.info(

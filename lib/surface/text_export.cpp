@@ -1,16 +1,13 @@
 #include "surface/text_export.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <iterator>
 
 #include "core/error.hpp"
+#include "core/signals.hpp"
+#include "io/output.hpp"
 
 namespace taifun::surface {
 
@@ -61,6 +58,8 @@ std::uint64_t export_history(const io::File& f, std::ostream& out, bool header, 
     }
     out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     buf.clear();
+    if (!out) break;  // a write error (full disk, closed pipe): reported by the writer
+    throw_if_interrupted();
   }
   return rows;
 }
@@ -102,7 +101,9 @@ std::uint64_t export_surface(const io::File& f, std::ostream& out, bool header, 
       rows += nx * ny;
       out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
       buf.clear();
+      if (!out) return rows;  // a write error: reported by the writer
     }
+    throw_if_interrupted();
   }
   return rows;
 }
@@ -138,38 +139,9 @@ std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOpti
 }
 
 void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  if (path == "-") {
-    write(std::cout);
-    std::cout.flush();
-    if (!std::cout) throw Error(ErrorKind::Io, "-", "cannot write to stdout");
-    return;
-  }
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  std::error_code ec;
-  if (!p.has_filename() || fs::is_directory(p, ec))
-    throw Error(ErrorKind::Io, path, "output path is a directory");
-  const fs::path tmp =
-      p.parent_path() / fmt::format(".{}.tmp.{}", p.filename().string(), ::getpid());
-  struct Remove {
-    fs::path p;
-    bool armed = true;
-    ~Remove() {
-      std::error_code e;
-      if (armed) fs::remove(p, e);
-    }
-  } guard{tmp};
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw Error(ErrorKind::Io, path, "cannot create the temporary output file");
-    write(os);
-    os.flush();
-    if (!os) throw Error(ErrorKind::Io, path, "cannot write (disk full?)");
-  }
-  fs::rename(tmp, p, ec);
-  if (ec)
-    throw Error(ErrorKind::Io, path, "cannot rename the temporary file (" + ec.message() + ")");
-  guard.armed = false;
+  io::AtomicTextOutput out(path);
+  write(out.stream());
+  out.commit();
 }
 
 }  // namespace taifun::surface

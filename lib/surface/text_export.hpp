@@ -29,8 +29,8 @@ bool tecplot_header(const io::File& f, const ExportOptions& options);
 // Writes the text of `f` to `out`; returns the number of data rows written.
 std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOptions& options);
 
-// Writes `path` atomically: `write` fills a temporary next to it, which is renamed on success and
-// removed on failure. "-" writes to stdout directly.
+// Writes `path` through io::AtomicTextOutput (atomic, checked; "-" = stdout): `write` fills the
+// stream; any lost byte is an Error(Io), the temporary is removed on failure.
 void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace taifun::surface

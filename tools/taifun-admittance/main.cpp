@@ -10,6 +10,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -21,6 +22,7 @@
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/signals.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "io/admittance_cache.hpp"
@@ -169,7 +171,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   taifun::Log log("taifun-admittance", !quiet);
+  taifun::install_signal_handlers();
   try {
+    taifun::io::refuse_output_overwriting_input(output, {case_file});
     if (!cache_dir.empty()) use_cache = true;
     if (output.empty() && !use_cache && !print_key)
       throw Error(ErrorKind::Usage, "-o", "no output: give -o FILE, -o - or --cache (see --help)");
@@ -289,7 +293,7 @@ int main(int argc, char** argv) {
     spec.ds = p_ds.value;
     spec.nsteps = p_steps.value;
     const std::string key = taifun::io::cache_key(spec, acc);
-    if (print_key) std::cout << key << std::endl;
+    if (print_key) taifun::io::write_text_output("-", key + "\n");  // checked
     if (output.empty() && !use_cache) return taifun::kExitOk;
 
     const auto describe = [&](long n) {
@@ -337,9 +341,15 @@ int main(int argc, char** argv) {
       if (output != "-") log.info(fmt::format("written to {}", output));
     }
     return taifun::kExitOk;
+  } catch (const taifun::Interrupted& e) {
+    log.error(e.what());
+    return taifun::interrupt_exit_code(taifun::kExitIo);
   } catch (const Error& e) {
     log.error(e.what());
-    return taifun::exit_code(e.kind());
+    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
+  } catch (const std::filesystem::filesystem_error& e) {
+    log.error(taifun::io::filesystem_error_text(e));
+    return taifun::kExitIo;
   } catch (const std::exception& e) {
     log.error(std::string("internal error: ") + e.what());
     return taifun::kExitInternal;

@@ -6,13 +6,13 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/signals.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/simulation.hpp"
@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "
-      "with lambda_crit = nan), 1 usage/input error, 2 I/O error, 4 internal error.");
+      "with lambda_crit = nan), 1 usage/input error, 2 I/O error (also a full disk or a closed "
+      "pipe), 4 internal error, 128+N killed by signal N (SIGINT, SIGTERM, SIGHUP).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -58,7 +59,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   taifun::Log log("taifun-boundary", !quiet);
+  taifun::install_signal_handlers();
   try {
+    taifun::io::refuse_output_overwriting_input(output, {input});
     taifun::input::ParameterSet p = taifun::input::ParameterSet::parse_file(input);
     for (const std::string& s : sets) p.apply_override(s);
     const taifun::input::Case c = taifun::input::build_case_located(p, input);
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
     taifun::Progress progress("taifun-boundary", static_cast<double>(machs.size()), !quiet);
     std::vector<taifun::stability::BoundaryPoint> curve;
     for (double m : machs) {  // one at a time: progress, and continuation from the last point
+      taifun::throw_if_interrupted();
       taifun::stability::BoundaryOptions o = bo;
       if (!curve.empty() && curve.back().found && curve.back().lambda_crit > 0)
         o.lambda_start = std::max(bo.lambda_start, curve.back().lambda_crit / 1.3);
@@ -109,23 +113,18 @@ int main(int argc, char** argv) {
       progress.update(static_cast<double>(curve.size()));
     }
     progress.finish();
-    if (output == "-") {
-      std::cout << csv.str() << std::flush;
-    } else {
-      // Written beside the target and renamed: a reader never sees a partial file.
-      const std::string tmp = fmt::format("{}.tmp.{}", output, ::getpid());
-      {
-        std::ofstream f(tmp, std::ios::binary);
-        f << csv.str();
-        if (!f) throw taifun::Error(taifun::ErrorKind::Io, output, "cannot write");
-      }
-      if (std::rename(tmp.c_str(), output.c_str()) != 0)
-        throw taifun::Error(taifun::ErrorKind::Io, output, "cannot rename the temporary file");
-    }
+    // Atomic and checked: a full disk or a closed pipe is exit 2, never a silent loss.
+    taifun::io::write_text_output(output, csv.str());
     return 0;
+  } catch (const taifun::Interrupted& e) {
+    log.error(e.what());
+    return taifun::interrupt_exit_code(taifun::kExitIo);
   } catch (const taifun::Error& e) {
     log.error(e.what());
-    return taifun::exit_code(e.kind());
+    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
+  } catch (const std::filesystem::filesystem_error& e) {
+    log.error(taifun::io::filesystem_error_text(e));
+    return taifun::kExitIo;
   } catch (const std::exception& e) {
     log.error(std::string("internal error: ") + e.what());
     return taifun::kExitInternal;

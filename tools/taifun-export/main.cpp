@@ -1,10 +1,12 @@
 // taifun-export: the legacy column text format (Tecplot / Gnuplot) of a history or surface file.
 // main only parses options.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/signals.hpp"
 #include "io/output.hpp"
 #include "surface/text_export.hpp"
 #include "taifun/version.hpp"
@@ -24,7 +26,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Default header: the file's /input attribute 'Write tecplot header'. history: tau, w/h at "
       "each plot point, d(w/h)/dtau at each plot point; surface: one ordered zone (x, y, w) per "
-      "time step. Exit status: 0 ok, 1 input or usage error, 2 I/O error, 4 internal error.");
+      "time step. Exit status: 0 ok, 1 input or usage error, 2 I/O error (also a full disk or a "
+      "closed pipe), 4 internal error, 128+N killed by signal N.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -34,9 +37,11 @@ int main(int argc, char** argv) {
     std::cout << "taifun-export " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
     return 0;
   }
+  taifun::install_signal_handlers();
   try {
     if (input.empty())
       throw taifun::Error(taifun::ErrorKind::Usage, "", "no input file given (see --help)");
+    taifun::io::refuse_output_overwriting_input(output, {input});
     if (header && no_header)
       throw taifun::Error(taifun::ErrorKind::Usage, "--tecplot-header",
                           "cannot be combined with --no-tecplot-header");
@@ -48,9 +53,15 @@ int main(int argc, char** argv) {
     taifun::surface::write_text_file(
         output, [&](std::ostream& os) { taifun::surface::export_text(f, os, opt); });
     return taifun::kExitOk;
+  } catch (const taifun::Interrupted& e) {
+    std::cerr << "taifun-export: " << e.what() << "\n";
+    return taifun::interrupt_exit_code(taifun::kExitIo);
   } catch (const taifun::Error& e) {
     std::cerr << "taifun-export: " << e.what() << "\n";
-    return taifun::exit_code(e.kind());
+    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "taifun-export: " << taifun::io::filesystem_error_text(e) << "\n";
+    return taifun::kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "taifun-export: internal error: " << e.what() << "\n";
     return taifun::kExitInternal;

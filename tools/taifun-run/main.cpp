@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/signals.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/case_run.hpp"
@@ -77,7 +78,9 @@ int main(int argc, char** argv) {
       "Studies: with 'Iteration status' or 'Automatic adjustment' the output (-o) is the study "
       "file; interim histories go to <study>_runs/ when 'Keep interim solutions'.\n"
       "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged (the history up "
-      "to the divergence is kept), 4 internal error, 5 critical-value search not converged.");
+      "to the divergence is kept), 4 internal error, 5 critical-value search not converged, "
+      "128+N interrupted by signal N (SIGINT, SIGTERM, SIGHUP; a single run's history is kept "
+      "with status 'interrupted').");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +96,7 @@ int main(int argc, char** argv) {
   }
 
   taifun::Log log("taifun-run", !quiet);
+  taifun::install_signal_handlers();
   try {
     const std::string raw = read_text(case_file);
     taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
@@ -100,12 +104,24 @@ int main(int argc, char** argv) {
     const taifun::input::Case c = taifun::input::build_case_located(params, case_file);
     log.set_stderr(!quiet && c.output_to_shell);
     opt.output = output;
-    if (c.output_to_file && output != "-") {
+    {
+      // An output that is one of the inputs would replace it (the case file, the trajectory,
+      // the admittance table).
       const std::string target =
           output.empty() ? taifun::integrate::default_output_path(c) : output;
-      std::filesystem::path lp(target);
-      if (!lp.parent_path().empty()) std::filesystem::create_directories(lp.parent_path());
-      log.open_file(lp.replace_extension(".log").string());
+      std::string traj, traj_beside;
+      if (c.trajectory.enabled && !c.trajectory.file.empty()) {
+        traj = c.trajectory.file;
+        traj_beside = (std::filesystem::path(case_file).parent_path() / c.trajectory.file).string();
+      }
+      taifun::io::refuse_output_overwriting_input(target,
+                                                  {case_file, traj, traj_beside, admittance});
+    }
+    if (c.output_to_file && output != "-" && !taifun::io::is_special_target(output)) {
+      const std::string target =
+          output.empty() ? taifun::integrate::default_output_path(c) : output;
+      taifun::io::create_parent_directories(target);
+      log.open_file(std::filesystem::path(target).replace_extension(".log").string());
     }
     log.block(params.report());
     for (const auto& d : c.diagnostics) log.warning(d.to_string());
@@ -123,11 +139,17 @@ int main(int argc, char** argv) {
       throw taifun::Error(taifun::ErrorKind::Usage, "--json",
                           "stdout carries the HDF5 output with -o -; choose one");
     const auto outcome = taifun::study::drive(params, c, raw, log, dopt);
-    if (json) std::cout << outcome.json << std::endl;
+    if (json) taifun::io::write_text_output("-", outcome.json + "\n");  // checked: exit 2 on loss
     return outcome.exit_code;
+  } catch (const taifun::Interrupted& e) {
+    log.error(e.what());
+    return taifun::interrupt_exit_code(taifun::kExitIo);
   } catch (const taifun::Error& e) {
     log.error(e.what());
-    return taifun::exit_code(e.kind());
+    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
+  } catch (const std::filesystem::filesystem_error& e) {
+    log.error(taifun::io::filesystem_error_text(e));
+    return taifun::kExitIo;
   } catch (const std::exception& e) {
     log.error(std::string("internal error: ") + e.what());
     return taifun::kExitInternal;

@@ -5,10 +5,12 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include "core/error.hpp"
+#include "core/signals.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
 #include "surface/surface.hpp"
@@ -82,9 +84,11 @@ int main(int argc, char** argv) {
     std::cout << "taifun-surface " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
     return 0;
   }
+  taifun::install_signal_handlers();
   try {
     if (input.empty())
       throw taifun::Error(taifun::ErrorKind::Usage, "", "no history file given (see --help)");
+    taifun::io::refuse_output_overwriting_input(output, {input});
     std::vector<taifun::surface::Window> ws;
     for (const std::string& w : windows) ws.push_back(parse_window(w));
     if (all_times && !ws.empty())
@@ -119,6 +123,7 @@ int main(int argc, char** argv) {
       taifun::surface::SurfaceRecorder rec(out.file(), spec);
       constexpr std::uint64_t kBlock = 4096;
       for (std::uint64_t first = 0; first < rows; first += kBlock) {
+        taifun::throw_if_interrupted();  // the temporary is removed on the way out
         const std::uint64_t n = std::min(kBlock, rows - first);
         const std::vector<double> t = time.read_rows(first, n);
         if (rec.selector().finished(t.front())) break;
@@ -136,9 +141,15 @@ int main(int argc, char** argv) {
     if (frames == 0)
       std::cerr << "taifun-surface: warning: no time step falls into the selected windows\n";
     return taifun::kExitOk;
+  } catch (const taifun::Interrupted& e) {
+    std::cerr << "taifun-surface: " << e.what() << "\n";
+    return taifun::interrupt_exit_code(taifun::kExitIo);
   } catch (const taifun::Error& e) {
     std::cerr << "taifun-surface: " << e.what() << "\n";
-    return taifun::exit_code(e.kind());
+    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "taifun-surface: " << taifun::io::filesystem_error_text(e) << "\n";
+    return taifun::kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "taifun-surface: internal error: " << e.what() << "\n";
     return taifun::kExitInternal;
