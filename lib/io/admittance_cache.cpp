@@ -77,7 +77,7 @@ std::shared_ptr<std::mutex> key_mutex(const std::string& key) {
 std::string check_cache_dir(const std::string& dir) {
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0) {
-    if (errno != ENOENT)
+    if (errno != ENOENT && errno != ENOTDIR)
       return fmt::format("{}: cannot use the cache directory ({})", dir, std::strerror(errno));
     const fs::path parent = fs::path(dir).parent_path();
     std::error_code ec;

@@ -93,7 +93,7 @@ expect_rc "taifun-boundary stdout to a full device" 2 $?
 expect_rc "taifun-export stdout to a full device" 2 $?
 # A FIFO: the reader gets the complete file, the FIFO stays a FIFO.
 mkfifo fifo
-cat fifo >from_fifo.h5 &
+timeout 60 cat fifo >from_fifo.h5 &  # bounded: a build that replaces the FIFO never opens it
 reader=$!
 "$RUN" "$EX" "${PIST[@]}" -q -o fifo
 expect_rc "taifun-run -o FIFO" 0 $?
