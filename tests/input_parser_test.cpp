@@ -88,9 +88,9 @@ TEST(InputParser, WrongTypeIsReportedAndIgnored) {
   EXPECT_EQ(d.file, "case.inp");
   EXPECT_EQ(d.line, 2);
   EXPECT_EQ(d.identifier, "Number of modes");
-  EXPECT_EQ(d.message, "'twelve' is not an integer");
-  EXPECT_EQ(d.to_string(), "case.inp:2: Number of modes: 'twelve' is not an integer");
-  EXPECT_EQ(p.diagnostics()[1].to_string(), "case.inp:3: Lambda: 'lots' is not a real number");
+  EXPECT_EQ(d.message, "not an integer (got 'twelve')");
+  EXPECT_EQ(d.to_string(), "case.inp:2: Number of modes: not an integer (got 'twelve')");
+  EXPECT_EQ(p.diagnostics()[1].to_string(), "case.inp:3: Lambda: not a real number (got 'lots')");
   EXPECT_TRUE(p.has_errors());
 }
 
@@ -100,7 +100,7 @@ TEST(InputParser, InvalidLaterOccurrenceKeepsEarlierValue) {
   ASSERT_EQ(p.diagnostics().size(), 1u);
   EXPECT_EQ(p.diagnostics()[0].line, 2);
   EXPECT_EQ(p.diagnostics()[0].message,
-            "'maybe' is not a boolean (.true./.false., true/false, T/F)");
+            "not a boolean (.true./.false., true/false, T/F) (got 'maybe')");
 }
 
 TEST(InputParser, MissingIdentifierTakesDefault) {
@@ -119,7 +119,9 @@ TEST(InputParser, Booleans) {
   for (const char* v : truthy) {
     const auto p = ParameterSet::parse(std::string("Nonlinear = .false.\nNonlinear = ") + v, "c");
     EXPECT_TRUE(p.flag("Nonlinear")) << v;
-    EXPECT_TRUE(p.diagnostics().empty()) << v;
+    // Only the note that line 2 repeats line 1 (issue 14: duplicates are noted).
+    ASSERT_EQ(p.diagnostics().size(), 1u) << v;
+    EXPECT_EQ(p.diagnostics()[0].kind, taifun::input::Kind::Duplicate) << v;
   }
   const char* falsy[] = {".false.", ".False.", "false", "FALSE", "F", "f"};
   for (const char* v : falsy) {
@@ -144,9 +146,9 @@ TEST(InputParser, RealsAcceptFortranExponents) {
   EXPECT_TRUE(p.diagnostics().empty());
   const auto bad = ParameterSet::parse("Lambda = 1.0d\nMach number = inf\nEdge b = 3 m\n", "c");
   ASSERT_EQ(bad.diagnostics().size(), 3u);
-  EXPECT_EQ(bad.diagnostics()[0].message, "'1.0d' is not a real number");
-  EXPECT_EQ(bad.diagnostics()[1].message, "'inf' is not a real number");
-  EXPECT_EQ(bad.diagnostics()[2].message, "'3 m' is not a real number");
+  EXPECT_EQ(bad.diagnostics()[0].message, "not a real number (got '1.0d')");
+  EXPECT_EQ(bad.diagnostics()[1].message, "not a real number (got 'inf')");
+  EXPECT_EQ(bad.diagnostics()[2].message, "not a real number (got '3 m')");
 }
 
 TEST(InputParser, Integers) {
@@ -154,7 +156,7 @@ TEST(InputParser, Integers) {
   EXPECT_EQ(p.integer("Number of modes"), 6);
   EXPECT_EQ(p.integer("Plot points"), 3);
   ASSERT_EQ(p.diagnostics().size(), 1u);
-  EXPECT_EQ(p.diagnostics()[0].to_string(), "c.inp:2: Plot points: '4.0' is not an integer");
+  EXPECT_EQ(p.diagnostics()[0].to_string(), "c.inp:2: Plot points: not an integer (got '4.0')");
 }
 
 TEST(InputParser, StringsQuotedOrBare) {
@@ -167,7 +169,7 @@ TEST(InputParser, StringsQuotedOrBare) {
   p = ParameterSet::parse("Output folder = 'open\n", "c");
   EXPECT_EQ(p.text("Output folder"), "output");
   ASSERT_EQ(p.diagnostics().size(), 1u);
-  EXPECT_EQ(p.diagnostics()[0].message, "''open' has an unterminated quote");
+  EXPECT_EQ(p.diagnostics()[0].message, "unterminated quote (got ''open')");
 }
 
 TEST(InputParser, ChoicesAreCanonical) {
@@ -184,7 +186,7 @@ TEST(InputParser, ChoicesAreCanonical) {
   EXPECT_EQ(p.text("Boundary constraints"), "clamped");
   ASSERT_EQ(p.diagnostics().size(), 1u);
   EXPECT_EQ(p.diagnostics()[0].to_string(),
-            "c.inp:1: Boundary constraints: 'free' is not one of 'clamped', 'pinned'");
+            "c.inp:1: Boundary constraints: not one of 'clamped', 'pinned' (got 'free')");
 }
 
 TEST(InputParser, StudyParameterMustNameNumericIdentifier) {
@@ -194,7 +196,7 @@ TEST(InputParser, StudyParameterMustNameNumericIdentifier) {
   EXPECT_EQ(p.text("Iteration parameter"), "Lambda");
   ASSERT_EQ(p.diagnostics().size(), 2u);
   EXPECT_EQ(p.diagnostics()[0].message,
-            "'Nonlinear' is not a numeric identifier of the parameter definitions");
+            "not a numeric identifier of the parameter definitions (got 'Nonlinear')");
 }
 
 TEST(InputParser, IndexedIdentifiers) {
@@ -293,7 +295,7 @@ TEST(InputParser, OverrideUsesSameGrammar) {
 TEST(InputParser, OverrideErrorsAreHard) {
   ParameterSet p;
   EXPECT_EQ(error_of([&] { p.apply_override("Lambda = abc"); }),
-            "--set: Lambda: 'abc' is not a real number");
+            "--set: Lambda: not a real number (got 'abc')");
   EXPECT_EQ(error_of([&] { p.apply_override("Mach nummber = 2"); }),
             "--set: Mach nummber: unknown identifier, did you mean 'Mach number'?");
   EXPECT_EQ(error_of([&] { p.apply_override("Frobnicate = 2"); }),
@@ -341,7 +343,7 @@ TEST(InputParser, EntriesAndReport) {
   EXPECT_NE(r.find("not given, default used (" + std::to_string(scalars - 1) + "):"),
             std::string::npos)
       << r;
-  EXPECT_NE(r.find("rejected (1):\n    case.inp:2: Number of modes: 'twelve' is not an integer; "
+  EXPECT_NE(r.find("rejected (1):\n    case.inp:2: Number of modes: not an integer (got 'twelve'); "
                    "using 12 (default)"),
             std::string::npos)
       << r;

@@ -31,9 +31,10 @@ void Log::close_file() {
 
 void Log::write(Level level, const std::string& msg) {
   // One-line "tool: what: why" for errors (samtools style), "tool: warning: ..." for warnings.
-  const char* tag = level == Level::Warning ? "warning: " : "";
-  // Errors always reach stderr; informational lines only when the shell log is on.
-  if (stderr_ || level == Level::Error) std::cerr << tool_ << ": " << tag << msg << "\n";
+  const char* tag = level == Level::Warning || level == Level::Alert ? "warning: " : "";
+  // Errors and alerts always reach stderr; other lines only when the shell log is on.
+  if (stderr_ || level == Level::Error || level == Level::Alert)
+    std::cerr << tool_ << ": " << tag << msg << "\n";
   if (file_.is_open()) file_ << tag << msg << "\n";
 }
 

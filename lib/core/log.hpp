@@ -8,7 +8,9 @@ namespace taifun {
 
 class Log {
  public:
-  enum class Level { Info, Warning, Error };
+  // Alert: a warning that reaches stderr even with -q / Output to shell = .false. (input
+  // values ignored under --lenient, identifier typos): what changes the answer is never muted.
+  enum class Level { Info, Warning, Error, Alert };
   Log() = default;
   Log(std::string tool, bool to_stderr) : tool_(std::move(tool)), stderr_(to_stderr) {}
   void set_stderr(bool on) { stderr_ = on; }
@@ -19,6 +21,7 @@ class Log {
   void info(const std::string& msg) { write(Level::Info, msg); }
   void warning(const std::string& msg) { write(Level::Warning, msg); }
   void error(const std::string& msg) { write(Level::Error, msg); }
+  void alert(const std::string& msg) { write(Level::Alert, msg); }
   // Multi-line block (e.g. the parameter report) written as is.
   void block(const std::string& text);
   void write(Level level, const std::string& msg);

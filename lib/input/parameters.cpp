@@ -38,11 +38,14 @@ std::string quoted(std::string_view s) {
   return out;
 }
 
+// " (got 'text')" for a rule.
+std::string got(std::string_view text) { return " (got " + echo(text) + ")"; }
+
 // Removes one pair of matching quotes. False (with error) for an unterminated quote.
 bool unquote(std::string_view text, std::string& out, std::string& error) {
   if (!text.empty() && (text.front() == '\'' || text.front() == '"')) {
     if (text.size() < 2 || text.back() != text.front()) {
-      error = quoted(text) + " has an unterminated quote";
+      error = "unterminated quote" + got(text);
       return false;
     }
     out = std::string(text.substr(1, text.size() - 2));
@@ -102,10 +105,36 @@ Entry default_entry(const ParameterSpec& spec, int index) {
 
 }  // namespace
 
+std::string echo(std::string_view text) {
+  std::size_t n = text.size();
+  bool cut = false;
+  if (n > kEchoLimit) {
+    n = kEchoLimit;
+    // Do not split a UTF-8 sequence: back up over continuation bytes.
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+    cut = true;
+  }
+  std::string out = "'";
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    out.push_back(c < 0x20 || c == 0x7F ? '?' : static_cast<char>(c));
+  }
+  return out + (cut ? "...'" : "'");
+}
+
+std::string Diagnostic::located() const {
+  std::string out;
+  if (!file.empty()) out += file + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
+  if (!identifier.empty()) out += identifier + ": ";
+  out += message;
+  return out;
+}
+
 std::string Diagnostic::to_string() const {
   std::string out;
   if (!file.empty()) out += file + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
   if (level == Level::Warning) out += "warning: ";
+  if (level == Level::Note) out += "note: ";
   if (!identifier.empty()) out += identifier + ": ";
   out += message;
   return out;
@@ -155,7 +184,7 @@ bool parse_value(const ParameterSpec& spec, std::string_view text_in, Value& val
     case ValueType::Real: {
       double d = 0;
       if (!parse_real(text, d)) {
-        error = quoted(text) + " is not a real number";
+        error = "not a real number" + got(text);
         return false;
       }
       value = d;
@@ -164,7 +193,7 @@ bool parse_value(const ParameterSpec& spec, std::string_view text_in, Value& val
     case ValueType::Int: {
       int i = 0;
       if (!parse_int(text, i)) {
-        error = quoted(text) + " is not an integer";
+        error = "not an integer" + got(text);
         return false;
       }
       value = i;
@@ -180,7 +209,7 @@ bool parse_value(const ParameterSpec& spec, std::string_view text_in, Value& val
         value = false;
         return true;
       }
-      error = quoted(text) + " is not a boolean (.true./.false., true/false, T/F)";
+      error = "not a boolean (.true./.false., true/false, T/F)" + got(text);
       return false;
     }
     case ValueType::String: {
@@ -199,10 +228,11 @@ bool parse_value(const ParameterSpec& spec, std::string_view text_in, Value& val
           return true;
         }
       }
-      error = quoted(s) + " is not one of ";
+      error = "not one of ";
       for (std::size_t i = 0; i < spec.choices.size(); ++i) {
         error += (i ? ", " : "") + quoted(spec.choices[i]);
       }
+      error += got(s);
       return false;
     }
     case ValueType::Identifier: {
@@ -210,7 +240,7 @@ bool parse_value(const ParameterSpec& spec, std::string_view text_in, Value& val
       if (!unquote(text, s, error)) return false;
       const Lookup l = find_identifier(s);
       if (l.spec == nullptr || l.spec->indexed || !is_study_parameter(*l.spec)) {
-        error = quoted(s) + " is not a numeric identifier of the parameter definitions";
+        error = "not a numeric identifier of the parameter definitions" + got(s);
         return false;
       }
       value = l.spec->identifier;
@@ -237,18 +267,59 @@ Entry& ParameterSet::slot(const ParameterSpec& spec, int index) {
   return entries_.back();
 }
 
+// The end of a known (non-indexed) identifier at the start of `text` (blanks before it
+// skipped, runs of blanks matching one blank, any case), or npos. Linear in the identifier.
+std::size_t match_identifier_prefix(std::string_view text, const std::string& key) {
+  std::size_t i = 0;
+  while (i < text.size() && is_blank(text[i])) ++i;
+  for (std::size_t k = 0; k < key.size(); ++k) {
+    if (key[k] == ' ') {
+      if (i >= text.size() || !is_blank(text[i])) return std::string_view::npos;
+      while (i < text.size() && is_blank(text[i])) ++i;
+      continue;
+    }
+    if (i >= text.size() ||
+        std::tolower(static_cast<unsigned char>(text[i])) != static_cast<unsigned char>(key[k]))
+      return std::string_view::npos;
+    ++i;
+  }
+  return i;
+}
+
 void ParameterSet::accept_line(std::string_view line, const std::string& file, int line_no,
                                bool strict) {
-  auto fail = [&](const std::string& identifier, const std::string& message, Level level) {
+  auto fail = [&](const std::string& identifier, const std::string& message, Level level,
+                  Kind kind) {
     if (strict)
       throw Error(ErrorKind::Input, "--set",
                   identifier.empty() ? message : identifier + ": " + message);
-    diagnostics_.push_back({level, file, line_no, identifier, message});
+    Diagnostic d{level, file, line_no, identifier, message};
+    d.kind = kind;
+    diagnostics_.push_back(std::move(d));
   };
   const auto not_assignment = [&] {
     if (strict) {
       throw Error(ErrorKind::Input, "--set",
-                  quoted(trim(line)) + " is not of the form 'Identifier = value'");
+                  echo(trim(line)) + " is not of the form 'Identifier = value'");
+    }
+    // "Mach number 1.5": a known identifier followed by a value of its type, but no '=' or
+    // ':' -- almost certainly meant as an assignment, yet the format makes it free text.
+    for (const auto& spec : registry()) {
+      if (spec.indexed) continue;
+      const std::size_t end = match_identifier_prefix(line, spec.key);
+      if (end == std::string_view::npos || end >= line.size() || !is_blank(line[end])) continue;
+      const std::string_view rest = trim(line.substr(end));
+      Value v;
+      std::string error;
+      const bool quoted_text = !rest.empty() && (rest.front() == '\'' || rest.front() == '"');
+      if (rest.empty() || ((spec.type == ValueType::String) && !quoted_text) ||
+          !parse_value(spec, rest, v, error))
+        continue;
+      fail(spec.identifier,
+           "no '=' or ':' after the identifier: the line is free text and the value " + echo(rest) +
+               " is not used",
+           Level::Warning, Kind::NoSeparator);
+      return;
     }
   };
 
@@ -268,32 +339,45 @@ void ParameterSet::accept_line(std::string_view line, const std::string& file, i
         std::isalpha(static_cast<unsigned char>(line[start])) && !value_text.empty();
     if (!looks_like_assignment && !strict) return;
     const Suggestion s = nearest_identifier(key);
+    // The typed identifier is quoted only when it is close to a known one (capped): other
+    // lines are free text and may be anything.
+    const std::string typed = key.size() > kEchoLimit ? echo(key) : key;
     if (s.spec != nullptr) {
       const std::string name = s.spec->identifier;
-      fail(key, "unknown identifier, did you mean " + quoted(name) + "?", Level::Warning);
+      fail(typed, "unknown identifier, did you mean " + quoted(name) + "?", Level::Warning,
+           Kind::UnknownIdentifier);
     } else if (strict) {
-      fail(key, "unknown identifier", Level::Error);
+      fail(typed, "unknown identifier", Level::Error, Kind::UnknownIdentifier);
     }
     return;
   }
+  ++recognised_;
   const ParameterSpec& spec = *lookup.spec;
   if (lookup.bad_index) {
-    fail(key, "the index of " + quoted(spec.identifier) + " must be an integer >= 1", Level::Error);
+    fail(key.size() > kEchoLimit ? echo(key) : key,
+         "the index of " + quoted(spec.identifier) + " must be an integer >= 1", Level::Error,
+         Kind::Value);
     return;
   }
   const std::string identifier =
       spec.indexed ? indexed_identifier(spec, lookup.index) : spec.identifier;
   if (value_text.empty()) {
-    fail(identifier, "missing value", Level::Error);
+    fail(identifier, "missing value", Level::Error, Kind::Value);
     return;
   }
   Value value;
   std::string error;
   if (!parse_value(spec, value_text, value, error)) {
-    fail(identifier, error, Level::Error);
+    fail(identifier, error, Level::Error, Kind::Value);
     return;
   }
   Entry& e = slot(spec, lookup.index);
+  if (!strict && e.source == Source::File && e.line > 0) {
+    fail(identifier,
+         fmt::format("given again (first on line {}); the value of line {} is used", e.line,
+                     line_no),
+         Level::Note, Kind::Duplicate);
+  }
   e.value = std::move(value);
   e.raw = std::string(value_text);
   e.source = strict ? Source::Override : Source::File;

@@ -5,8 +5,12 @@
 //   - "Identifier = value" or "Identifier : value" at the start of a line (leading blanks
 //     allowed); every other line is free text;
 //   - identifiers match case-insensitively, runs of blanks count as one blank;
-//   - the last valid occurrence wins; an invalid value is reported and ignored;
+//   - the last valid occurrence wins (a note names both lines); an invalid value is recorded
+//     as an error diagnostic (the tools stop on it unless --lenient, input/load_case.hpp);
 //   - a missing identifier takes its default.
+// Diagnostics quote at most kEchoLimit characters of what was read, and only the value of a
+// known identifier or a typed identifier close to a known one: reading a file that is not an
+// input file (a binary, /etc/shadow) never echoes its lines.
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -18,7 +22,22 @@
 
 namespace taifun::input {
 
-enum class Level { Warning, Error };
+enum class Level { Warning, Error, Note };
+
+// What a diagnostic is about; load_case decides per kind what stops a run (--lenient, --strict).
+enum class Kind {
+  Value,              // the value of a known identifier is invalid (Level::Error)
+  UnknownIdentifier,  // an assignment to an unknown identifier close to a known one (Warning)
+  NoSeparator,        // a known identifier and a value without '=' or ':' (Warning)
+  Duplicate,          // an identifier given again; the later line wins (Note)
+  Other               // anything else (case-building warnings)
+};
+
+// Longest text of the file quoted in a diagnostic; longer text is cut and ends in "...".
+inline constexpr std::size_t kEchoLimit = 40;
+// 'text' quoted for a diagnostic: at most kEchoLimit bytes (cut at a UTF-8 boundary, then
+// "..."), control and non-UTF-8-lead bytes shown as '?'.
+std::string echo(std::string_view text);
 
 struct Diagnostic {
   Level level = Level::Error;
@@ -29,6 +48,9 @@ struct Diagnostic {
   // "case.inp:42: Number of modes: 'twelve' is not an integer" (errors) and
   // "case.inp:7: warning: Mach nummber: unknown identifier, did you mean 'Mach number'?"
   std::string to_string() const;
+  // As to_string without the level: "case.inp:7: Mach nummber: unknown identifier, ...".
+  std::string located() const;
+  Kind kind = Kind::Other;
 };
 
 enum class Source { Default, File, Override, Study };
@@ -91,6 +113,9 @@ class ParameterSet {
   const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
   bool has_errors() const;
   const std::string& file() const { return file_; }
+  // Lines of the file that assign a known identifier (valid or not): 0 for a file that is not a
+  // TAIFUN input file (empty, binary, UTF-16, CR-only line ends).
+  int recognised_lines() const { return recognised_; }
 
   // The log text: values found, set on the command line or by a study, defaulted, rejected,
   // and the warnings.
@@ -104,10 +129,11 @@ class ParameterSet {
   std::unordered_map<std::string, std::size_t> by_key_;  // normalised identifier -> entry
   std::vector<Diagnostic> diagnostics_;
   std::string file_;
+  int recognised_ = 0;
 };
 
-// Converts value text to a value of a spec's type. Returns the error rule ("'x' is not an
-// integer") in `error` and false when invalid. Exposed for tests and tools.
+// Converts value text to a value of a spec's type. Returns the error rule ("not an integer
+// (got 'x')") in `error` and false when invalid. Exposed for tests and tools.
 bool parse_value(const ParameterSpec& spec, std::string_view text, Value& value,
                  std::string& error);
 

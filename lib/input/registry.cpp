@@ -454,12 +454,15 @@ Suggestion nearest_identifier(std::string_view text) {
   Suggestion best;
   std::size_t best_d = static_cast<std::size_t>(-1);
   for (const auto& s : registry()) {
-    std::size_t d;
-    if (s.indexed) {
-      d = edit_distance(has_index ? base : norm, s.key);
-    } else {
-      d = edit_distance(norm, s.key);
-    }
+    const std::string& typed = s.indexed && has_index ? base : norm;
+    // The length difference bounds the distance from below: a text too long (or short) to be
+    // within this identifier's limit is skipped without the quadratic edit distance, so one
+    // 10 MB line costs a length comparison per identifier.
+    const std::size_t own_limit = std::max<std::size_t>(2, s.key.size() / 4);
+    const std::size_t diff =
+        typed.size() > s.key.size() ? typed.size() - s.key.size() : s.key.size() - typed.size();
+    if (diff > own_limit) continue;
+    const std::size_t d = edit_distance(typed, s.key);
     if (d < best_d) {
       best_d = d;
       best.spec = &s;
