@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "input/parameters.hpp"
 
 namespace taifun::trajectory {
 
@@ -32,9 +33,25 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
       if (!(ls >> tok) || (x = std::strtod(tok.c_str(), &end), *end != '\0') || !std::isfinite(x))
         throw Error(
             ErrorKind::Input, fmt::format("{}:{}", file, no),
-            fmt::format("expected {}, got '{}' (1st line of data = {})",
+            fmt::format("expected {} (got {}) (1st line of data = {})",
                         columns == 3 ? "three numbers tau, M, lambda" : "four numbers t, M, rho, p",
-                        line, first_data_line));
+                        input::echo(line), first_data_line));
+    }
+    // A column more than the table has is not ignored: a table written for another kind
+    // (t, M, rho, p read as tau, M, lambda) would run on the wrong numbers.
+    std::string extra;
+    if (ls >> extra) {
+      int n = columns + 1;
+      while (ls >> extra) ++n;
+      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
+                  columns == 3
+                      ? fmt::format("{} columns; a trajectory row has 3 (tau, M, lambda, or t, M, "
+                                    "p with Trajectory units = 'dimensional'), 4 (t, M, rho, p) "
+                                    "only with Trajectory pressure = 'atmosphere'",
+                                    n)
+                      : fmt::format("{} columns; a row with Trajectory pressure = 'atmosphere' "
+                                    "has 4 (t, M, rho, p)",
+                                    n));
     }
     if (!t.tau.empty() && !(v[0] > t.tau.back()))
       throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),

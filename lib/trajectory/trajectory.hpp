@@ -39,10 +39,10 @@ struct Scaling {
 void apply(Trajectory& t, const Scaling& s);
 
 // Parses the table: lines before `first_data_line` (1-based) are header and comment lines;
-// from there on every non-blank line holds tau, M and lambda (blank or tab separated; more
-// columns are ignored). A malformed line, tau not strictly increasing or fewer than two rows
-// is an Error(Input) naming file and line.
-// `columns` = 4: rows t, M, rho, p (dimensional, with the density of the altitude).
+// from there on every non-blank line holds tau, M and lambda (blank or tab separated; a row
+// with more columns is an error). A malformed line, tau not strictly increasing or fewer than two
+// rows is an Error(Input) naming file and line. `columns` = 4: rows t, M, rho, p (dimensional, with
+// the density of the altitude).
 Trajectory parse(std::string_view text, const std::string& file, int first_data_line,
                  int columns = 3);
 Trajectory read(const std::string& path, int first_data_line, int columns = 3);
