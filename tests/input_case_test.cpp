@@ -200,7 +200,8 @@ TEST(InputCase, TrajectoryRules) {
 TEST(InputCase, SurfaceRules) {
   EXPECT_EQ(violation("No. of elements in x = 0\n"), "No. of elements in x: must be >= 1 (got 0)");
   EXPECT_EQ(violation("No. of elements in y = 0\n"), "No. of elements in y: must be >= 1 (got 0)");
-  EXPECT_EQ(violation("No. of plot periods = -1\n"), "No. of plot periods: must be >= 0 (got -1)");
+  EXPECT_EQ(violation("No. of plot periods = -1\n"),
+            "No. of plot periods: must be >= 0 and <= 10000 (got -1)");
   EXPECT_EQ(violation("Plot surface solution = T\nStart surface plot(1) = 2\n"
                       "End surface plot(1) = 1\n"),
             "End surface plot(1): must be >= Start surface plot(1) (2) (got 1)");

@@ -382,7 +382,7 @@ Case build_case(const ParameterSet& p) {
   const int periods = p.integer("No. of plot periods");
   at_least("No. of elements in x", sf.elements_x, 1);
   at_least("No. of elements in y", sf.elements_y, 1);
-  at_least("No. of plot periods", periods, 0);
+  between("No. of plot periods", periods, 0, kMaxPlotPeriods);
   for (int k = 1; k <= periods; ++k) {
     const std::string start_id = fmt::format("Start surface plot({})", k);
     const std::string end_id = fmt::format("End surface plot({})", k);
@@ -402,6 +402,16 @@ Case build_case(const ParameterSet& p) {
   return c;
 }
 
+std::string value_location(const ParameterSet& p, std::string_view identifier,
+                           const std::string& file) {
+  const Entry* entry = p.find(identifier);
+  if (entry && entry->source == Source::File && entry->line > 0)
+    return fmt::format("{}:{}", entry->file, entry->line);
+  if (entry && entry->source == Source::Override) return "--set";
+  if (entry && entry->source == Source::Default) return file + " (default value)";
+  return file;
+}
+
 Case build_case_located(const ParameterSet& p, const std::string& file) {
   try {
     return build_case(p);
@@ -409,14 +419,8 @@ Case build_case_located(const ParameterSet& p, const std::string& file) {
     if (e.kind() != ErrorKind::Input) throw;
     const std::string what = e.what();
     const auto colon = what.find(": ");
-    const Entry* entry = colon == std::string::npos ? nullptr : p.find(what.substr(0, colon));
-    std::string where = file;
-    if (entry && entry->source == Source::File && entry->line > 0)
-      where = fmt::format("{}:{}", entry->file, entry->line);
-    else if (entry && entry->source == Source::Override)
-      where = "--set";
-    else if (entry && entry->source == Source::Default)
-      where = file + " (default value)";
+    const std::string where =
+        colon == std::string::npos ? file : value_location(p, what.substr(0, colon), file);
     throw Error(ErrorKind::Input, where, what);
   }
 }

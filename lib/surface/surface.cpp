@@ -9,6 +9,8 @@
 
 #include "core/error.hpp"
 #include "input/case.hpp"
+#include "input/load_case.hpp"
+#include "io/history_reader.hpp"
 
 namespace taifun::surface {
 
@@ -237,24 +239,18 @@ SurfaceSpec spec_from_history(const io::File& h) {
     s.mode_n.push_back(static_cast<int>(v));
 
   if (h.exists("input")) {
-    const io::Group in = h.open_group("input");
-    auto num = [&](const std::string& id, double def) {
-      return in.has_attr(id) ? in.double_attr(id) : def;
-    };
-    auto integer = [&](const std::string& id, int def) {
-      return in.has_attr(id) ? static_cast<int>(in.int_attr(id)) : def;
-    };
-    s.nx = integer("No. of elements in x", s.nx);
-    s.ny = integer("No. of elements in y", s.ny);
-    s.scale = num("Scaling", s.scale);
-    s.every = integer("Surface plot period", s.every);
-    s.start_tau = num("Start surface solution", s.start_tau);
-    const int periods = integer("No. of plot periods", 1);
-    for (int k = 1; k <= periods; ++k)
-      s.windows.push_back({num(fmt::format("Start surface plot({})", k), 0.0),
-                           num(fmt::format("End surface plot({})", k), 0.0)});
-    if (in.has_attr("Write tecplot header"))
-      s.tecplot_header = in.string_attr("Write tecplot header") == ".true.";
+    // The stored parameters rebuilt into the case as taifun-run validated it (the one input
+    // path, input/load_case.hpp): the same defaults and rules as the run that wrote the file.
+    const input::Case c =
+        input::build_stored_case(io::read_parameters(h.open_group("input")), file + ":/input");
+    const SurfaceSpec fc = spec_from_case(c);
+    s.nx = fc.nx;
+    s.ny = fc.ny;
+    s.scale = fc.scale;
+    s.every = fc.every;
+    s.start_tau = fc.start_tau;
+    s.windows = fc.windows;
+    s.tecplot_header = fc.tecplot_header;
   } else {
     s.windows.push_back({0.0, 0.0});
   }

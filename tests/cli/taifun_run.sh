@@ -47,11 +47,12 @@ expect_rc "M = 1 with potential flow" 1 $?
 expect_rc "zero modes" 1 $?
 expect_grep "zero modes names the identifier" "Number of modes" err.txt
 
-# A wrong-type value in the file is reported with its line and ignored; a typo is warned.
+# With --lenient (the legacy rule) a wrong-type value in the file is reported with its line and
+# ignored; a typo is warned. (Without --lenient it is an error: tests/cli/input_errors.sh.)
 { cat "$EX"; echo "Number of modes = twelve"; echo "Mach nummber = 2"; } > typo.inp
-"$RUN" typo.inp --set "Aerodynamic model = 'piston'" -o typo.h5 2>err.txt
-expect_rc "wrong-type value is not fatal" 0 $?
-expect_grep "wrong type reported with line" "typo.inp:[0-9]+: Number of modes: 'twelve' is not an integer" err.txt
+"$RUN" typo.inp --lenient --set "Aerodynamic model = 'piston'" -o typo.h5 2>err.txt
+expect_rc "wrong-type value is not fatal with --lenient" 0 $?
+expect_grep "wrong type reported with line" "typo.inp:[0-9]+: Number of modes: not an integer \(got 'twelve'\)" err.txt
 expect_grep "typo warned with suggestion" "Mach nummber.*did you mean 'Mach number'" err.txt
 h5check "wrong-type value ignored" typo.h5 "f['q'].shape[1] == 12"
 

@@ -19,9 +19,11 @@
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
+#include "input/load_case.hpp"
 #include "input/parameters.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
@@ -32,14 +34,6 @@ namespace {
 
 using taifun::Error;
 using taifun::ErrorKind;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, path, "cannot read the input file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // "case.inp:12: Mach number", "case.inp (default value): Mach number" for an identifier.
 std::string located(const taifun::input::ParameterSet& p, const std::string& file,
@@ -129,6 +123,7 @@ int main(int argc, char** argv) {
   std::optional<int> steps, min_points, max_points, threads;
   std::optional<double> ppr;
   bool use_cache = false, print_key = false, quiet = false, version = false;
+  taifun::input::LoadOptions load;
   app.add_option("case", case_file,
                  "input file (thesis appendix D format): Mach number, Aspect ratio, Number of "
                  "modes, Spanwise modes, Boundary constraints, Delta s / Number of time steps "
@@ -152,7 +147,12 @@ int main(int argc, char** argv) {
                "(${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/taifun})");
   app.add_option("--cache-dir", cache_dir, "cache directory (implies --cache)");
   app.add_flag("--print-key", print_key, "print the cache key of the table on stdout");
-  app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  app.add_flag("-q,--quiet", quiet,
+               "no log on stderr (errors and warnings about ignored input are still shown)");
+  app.add_flag("--lenient", load.lenient,
+               "input file, legacy rule: a value that does not parse is warned about and ignored");
+  app.add_flag("--strict", load.strict,
+               "input file: identifier typos and 'Identifier value' lines without '=' are errors");
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "At least one of -o, --cache, --print-key. Without an input file --mach, --modes and "
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-admittance");
   }
   if (version) {
     std::cout << "taifun-admittance " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
@@ -186,11 +186,10 @@ int main(int argc, char** argv) {
     p_ds.assign(0.01, "--ds");
 
     if (!case_file.empty()) {
-      const std::string raw = read_text(case_file);
-      const taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
-      for (const auto& d : params.diagnostics()) log.warning(d.to_string());
-      const taifun::input::Case c = taifun::input::build_case_located(params, case_file);
-      for (const auto& d : c.diagnostics) log.warning(d.to_string());
+      const taifun::input::LoadedCase loaded = taifun::input::load_case(case_file, load, log);
+      taifun::input::report_input(loaded, load, log, false);
+      const taifun::input::ParameterSet& params = loaded.parameters;
+      const taifun::input::Case& c = loaded.c;
       auto at = [&](const char* id) { return located(params, case_file, id); };
       p_mach.assign(c.mach, at("Mach number"));
       p_aspect.assign(c.aspect_ratio, at("Aspect ratio"));
@@ -261,11 +260,10 @@ int main(int argc, char** argv) {
               "{} steps of ds = {} reach s = {:.6g}, short of s_max = M/(M-1) = {:.6g} (the memory "
               "would be truncated; 0 = up to s_max)",
               p_steps.value, p_ds.value, p_steps.value * p_ds.value, smax));
-    const double rows =
-        p_steps.value > 0 ? p_steps.value : std::ceil(smax / p_ds.value * (1.0 - 1e-14));
-    check(rows <= 2e7, p_ds.where,
-          fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit 2e7)", p_ds.value,
-                      rows, smax));
+    const double rows = taifun::aero::admittance_rows(p_mach.value, p_ds.value, p_steps.value);
+    check(rows <= taifun::aero::kMaxAdmittanceRows, p_ds.where,
+          fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit {:g})", p_ds.value,
+                      rows, smax, taifun::aero::kMaxAdmittanceRows));
 
     taifun::aero::AccuracyOptions acc;
     if (min_points) acc.min_points = *min_points;

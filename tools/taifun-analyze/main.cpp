@@ -7,9 +7,11 @@
 #include <optional>
 
 #include "analysis/analysis.hpp"
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
+#include "input/load_case.hpp"
 #include "integrate/case_run.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history_reader.hpp"
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-analyze");
   }
   if (version) {
     std::cout << "taifun-analyze " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
@@ -62,7 +64,8 @@ int main(int argc, char** argv) {
       taifun::io::File f = taifun::io::open_input(input);
       h = taifun::io::read_history(f);
     }
-    const taifun::input::Case c = taifun::input::build_case(h.parameters);
+    const taifun::input::Case c = taifun::input::build_stored_case(
+        h.parameters, (input == "-" ? "<stdin>" : input) + ":/input");
     const double outlier = o.outlier_fraction;
     o = taifun::integrate::analysis_options(c);
     o.outlier_fraction = outlier;

@@ -11,9 +11,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
+#include "input/load_case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/simulation.hpp"
 #include "io/output.hpp"
@@ -25,7 +27,8 @@ int main(int argc, char** argv) {
       "taifun-boundary: linear flutter boundary lambda_crit(M) of a case (eigenvalues for "
       "piston theory, the p-method with the exact kernels for potential flow)"};
   std::string input, output = "-";
-  std::vector<std::string> sets;
+  taifun::input::LoadOptions load;
+  std::vector<std::string>& sets = load.sets;
   std::vector<double> machs;
   double from = 0, to = 0;
   int points = 0;
@@ -43,7 +46,12 @@ int main(int argc, char** argv) {
   app.add_option("--lambda-limit", bo.lambda_limit, "give up above this lambda");
   app.add_option("-o,--output", output,
                  "CSV file (mach,lambda_crit,frequency,root_failures), '-' for stdout");
-  app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  app.add_flag("-q,--quiet", quiet,
+               "no log on stderr (errors and warnings about ignored input are still shown)");
+  app.add_flag("--lenient", load.lenient,
+               "legacy rule: a value that does not parse is warned about and ignored");
+  app.add_flag("--strict", load.strict,
+               "identifier typos and 'Identifier value' lines without '=' are errors");
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "
@@ -51,7 +59,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-boundary");
   }
   if (version) {
     std::cout << "taifun-boundary " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
@@ -59,9 +67,9 @@ int main(int argc, char** argv) {
   }
   taifun::Log log("taifun-boundary", !quiet);
   try {
-    taifun::input::ParameterSet p = taifun::input::ParameterSet::parse_file(input);
-    for (const std::string& s : sets) p.apply_override(s);
-    const taifun::input::Case c = taifun::input::build_case_located(p, input);
+    const taifun::input::LoadedCase loaded = taifun::input::load_case(input, load, log);
+    taifun::input::report_input(loaded, load, log, false);
+    const taifun::input::Case& c = loaded.c;
     const int n = points > 0 ? points : 21;
     if (along) {
       if (!c.trajectory.enabled)

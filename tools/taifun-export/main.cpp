@@ -4,6 +4,7 @@
 #include <iostream>
 #include <optional>
 
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "surface/text_export.hpp"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-export");
   }
   if (version) {
     std::cout << "taifun-export " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";

@@ -9,9 +9,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
+#include "input/load_case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/case_run.hpp"
 #include "io/admittance_file.hpp"
@@ -20,14 +22,6 @@
 #include "taifun/version.hpp"
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw taifun::Error(taifun::ErrorKind::Io, path, "cannot read the input file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Output options that have no effect in the combination asked for.
 void note_studies(const taifun::input::Case& c, taifun::Log& log) {
@@ -46,7 +40,8 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
   CLI::App app{"taifun-run: nonlinear panel flutter of one case (thesis input format, appendix D)"};
   std::string case_file, output;
-  std::vector<std::string> sets;
+  taifun::input::LoadOptions load;
+  std::vector<std::string>& sets = load.sets;
   taifun::study::DriverOptions dopt;
   taifun::integrate::CaseRunOptions& opt = dopt.run;
   bool quiet = false, version = false, json = false;
@@ -71,7 +66,27 @@ int main(int argc, char** argv) {
                "print a one-object JSON summary on stdout (critical value, analysis)");
   app.add_option("--threads", dopt.threads, "parallel runs of a study (default: all cores)")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("-q,--quiet", quiet, "no log on stderr (overrides Output to shell)");
+  app.add_flag("-q,--quiet", quiet,
+               "no log on stderr (overrides Output to shell); errors and warnings about ignored "
+               "input are still shown");
+  app.add_flag("--lenient", load.lenient,
+               "legacy rule: a value that does not parse is warned about and ignored (its "
+               "default is used) instead of an error");
+  app.add_flag("--strict", load.strict,
+               "identifier typos and 'Identifier value' lines without '=' are errors");
+  taifun::input::ResourceLimits& lim = load.limits;
+  app.add_option("--max-steps", lim.max_steps, "refuse a run of more time steps (default 1e9)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-output-bytes", lim.max_output_bytes,
+                 "refuse a case that would write more (history, surface, kept study runs; "
+                 "default 16 GiB = 17179869184)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-memory", lim.max_memory_bytes,
+                 "refuse a run that needs more memory, in bytes (default 4 GiB = 4294967296)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-runs", lim.max_runs,
+                 "refuse a parameter iteration of more runs (default 1000)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "Studies: with 'Iteration status' or 'Automatic adjustment' the output (-o) is the study "
@@ -81,7 +96,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-run");
   }
   if (version) {
     std::cout << "taifun-run " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
@@ -94,10 +109,12 @@ int main(int argc, char** argv) {
 
   taifun::Log log("taifun-run", !quiet);
   try {
-    const std::string raw = read_text(case_file);
-    taifun::input::ParameterSet params = taifun::input::ParameterSet::parse(raw, case_file);
-    for (const std::string& s : sets) params.apply_override(s);
-    const taifun::input::Case c = taifun::input::build_case_located(params, case_file);
+    load.check_resources = true;
+    load.output_every = opt.output_every;
+    const taifun::input::LoadedCase loaded = taifun::input::load_case(case_file, load, log);
+    const std::string& raw = loaded.raw;
+    const taifun::input::ParameterSet& params = loaded.parameters;
+    const taifun::input::Case& c = loaded.c;
     log.set_stderr(!quiet && c.output_to_shell);
     opt.output = output;
     if (c.output_to_file && output != "-") {
@@ -107,8 +124,7 @@ int main(int argc, char** argv) {
       if (!lp.parent_path().empty()) std::filesystem::create_directories(lp.parent_path());
       log.open_file(lp.replace_extension(".log").string());
     }
-    log.block(params.report());
-    for (const auto& d : c.diagnostics) log.warning(d.to_string());
+    taifun::input::report_input(loaded, load, log);
     note_studies(c, log);
     opt.argc = argc;
     opt.argv = argv;

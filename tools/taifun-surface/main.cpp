@@ -8,6 +8,7 @@
 #include <iostream>
 #include <optional>
 
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-surface");
   }
   if (version) {
     std::cout << "taifun-surface " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";

@@ -39,6 +39,11 @@ double admittance_memory_length(double mach) {
   return mach / (mach - 1.0);
 }
 
+double admittance_rows(double mach, double ds, int nsteps) {
+  if (nsteps > 0) return nsteps;
+  return std::ceil(admittance_memory_length(mach) / ds * (1.0 - 1e-14));
+}
+
 void validate(const AdmittanceSpec& sp) {
   const double smax = admittance_memory_length(sp.mach);
   if (!(sp.aspect_ratio >= 0.0) || !std::isfinite(sp.aspect_ratio))

@@ -84,6 +84,12 @@ struct AdmittanceTable {
 // M/(M-1); throws Error(Input) for M <= 1.
 double admittance_memory_length(double mach);
 
+// Rows of the table of a spec before it is computed: nsteps when given, else ceil(s_max/ds).
+// The one size estimate of a table: taifun-admittance and the run's resource check
+// (input/resources.hpp) refuse a table above kMaxAdmittanceRows before any work.
+double admittance_rows(double mach, double ds, int nsteps);
+inline constexpr double kMaxAdmittanceRows = 2e7;
+
 // Validates the spec (M > 1, r >= 0, r == 0 => ny == 1, nx, ny >= 1, ds > 0, nsteps rule).
 void validate(const AdmittanceSpec& spec);
 

@@ -1,0 +1,127 @@
+#include "input/load_case.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "core/error.hpp"
+
+namespace taifun::input {
+
+namespace {
+
+// The severity of a parse diagnostic under the policy: Error stops the load.
+Level policy_level(const Diagnostic& d, const LoadOptions& o) {
+  switch (d.kind) {
+    case Kind::Value:
+      return o.lenient ? Level::Warning : Level::Error;
+    case Kind::UnknownIdentifier:
+    case Kind::NoSeparator:
+      return o.strict ? Level::Error : Level::Warning;
+    case Kind::Duplicate:
+      return Level::Note;
+    case Kind::Other:
+      break;
+  }
+  return d.level;
+}
+
+// "... ; ignored (--lenient), using 1.35 (default)" for a value rejected under --lenient.
+std::string ignored_value(const ParameterSet& p, const Diagnostic& d) {
+  std::string out = d.located() + "; ignored (--lenient)";
+  if (const Entry* e = p.find(d.identifier))
+    out += fmt::format(", using {} ({})", e->value_text(),
+                       e->source == Source::File ? fmt::format("line {}", e->line)
+                                                 : std::string(to_string(e->source)));
+  return out;
+}
+
+}  // namespace
+
+std::string read_input_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorKind::Io, path, "is a directory, not an input file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorKind::Io, path, "cannot open the input file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw Error(ErrorKind::Io, path, "cannot read the input file");
+  return buf.str();
+}
+
+LoadedCase load_case(const std::string& path, const LoadOptions& options, Log& log) {
+  return load_case_text(read_input_file(path), path, options, log);
+}
+
+LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOptions& o,
+                          Log& log) {
+  // Lines ending in CR alone (classic Mac OS) make the whole file one line: said as such when
+  // the file read with CR as line end has assignments (else it is no input file at all).
+  if (raw.find('\n') == std::string::npos && raw.find('\r') != std::string::npos) {
+    std::string lines = raw;
+    for (char& ch : lines)
+      if (ch == '\r') ch = '\n';
+    if (ParameterSet::parse(lines, file).recognised_lines() > 1)
+      throw Error(ErrorKind::Input, file,
+                  "the lines end in CR only (classic Mac OS line ends); convert them to LF");
+  }
+  LoadedCase out;
+  out.file = file;
+  out.raw = std::move(raw);
+  out.parameters = ParameterSet::parse(out.raw, file);
+  ParameterSet& p = out.parameters;
+
+  std::vector<Diagnostic> errors;
+  for (const Diagnostic& d : p.diagnostics()) {
+    if (policy_level(d, o) != Level::Error) continue;
+    Diagnostic e = d;
+    e.level = Level::Error;
+    errors.push_back(e);
+  }
+  if (p.recognised_lines() == 0) {
+    for (const Diagnostic& d : p.diagnostics())
+      if (d.kind == Kind::UnknownIdentifier || d.kind == Kind::NoSeparator) log.alert(d.located());
+    throw Error(ErrorKind::Input, file,
+                "no TAIFUN identifiers found (no line 'Identifier = value' with an identifier "
+                "of docs/input.md; is this an input file?)");
+  }
+  if (!errors.empty()) {
+    // Warnings that are not errors still matter for the user fixing the file.
+    for (const Diagnostic& d : p.diagnostics())
+      if (policy_level(d, o) == Level::Warning) log.alert(d.located());
+    for (std::size_t i = 0; i + 1 < errors.size(); ++i) log.error(errors[i].located());
+    throw Error(ErrorKind::Input, "", errors.back().located());
+  }
+  for (const std::string& s : o.sets) p.apply_override(s);
+  out.c = build_case_located(p, file);
+  if (o.check_resources) check_resources(p, out.c, o.limits, file, o.output_every);
+  return out;
+}
+
+void report_input(const LoadedCase& loaded, const LoadOptions& o, Log& log, bool with_report) {
+  const ParameterSet& p = loaded.parameters;
+  if (with_report) log.block(p.report());
+  for (const Diagnostic& d : p.diagnostics()) {
+    switch (policy_level(d, o)) {
+      case Level::Warning:
+        log.alert(d.kind == Kind::Value ? ignored_value(p, d) : d.located());
+        break;
+      case Level::Note:
+        log.info("note: " + d.located());
+        break;
+      case Level::Error:  // load_case stopped on these
+        break;
+    }
+  }
+  for (const Diagnostic& d : loaded.c.diagnostics) log.warning(d.located());
+}
+
+Case build_stored_case(const ParameterSet& parameters, const std::string& where) {
+  return build_case_located(parameters, where);
+}
+
+}  // namespace taifun::input

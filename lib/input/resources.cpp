@@ -1,0 +1,218 @@
+#include "input/resources.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "aero/potential/admittance.hpp"
+#include "core/error.hpp"
+
+namespace taifun::input {
+
+namespace {
+
+constexpr double kDouble = 8.0;  // bytes per stored value
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "more than 1e308";
+  return fmt::format("{:.6g}", v);
+}
+
+// Runs of a parameter iteration, counted without listing them (the study lists at most
+// 100000; an increment of 1e-300 would ask for 1e302).
+double iteration_runs(double start, const IterationOptions& it) {
+  if (!it.enabled) return 1;
+  if (it.multiply) {
+    if (!(start > 0 && it.limit > 0 && it.increment > 0 && it.increment != 1)) return 1;
+    const double n = std::log(it.limit / start) / std::log(it.increment);
+    return n >= -1e-9 ? std::floor(n + 1e-9) + 1 : 0;
+  }
+  if (it.increment == 0) return 1;
+  const double n = (it.limit - start) / it.increment;
+  return n >= -1e-9 ? std::floor(n + 1e-9) + 1 : 0;
+}
+
+// Frames of the surface grid: every `period`-th step in the windows (clipped to the run).
+double surface_frames(const Case& c, double steps) {
+  const SurfaceOptions& s = c.surface;
+  const double period = std::max(1, s.period);
+  const double t0 = std::max(0.0, s.start_tau);
+  double span = 0, windows = 1;
+  if (s.windows.empty()) {
+    span = std::max(0.0, c.max_tau - t0);
+  } else {
+    windows = static_cast<double>(s.windows.size());
+    for (const SurfaceWindow& w : s.windows)
+      span += std::max(0.0, std::min(w.end, c.max_tau) - std::max(w.start, t0));
+  }
+  const double frames = span / c.dtau / period + windows;
+  return std::min(frames, steps / period + 1);
+}
+
+struct Located {
+  const ParameterSet& p;
+  const std::string& file;
+  [[noreturn]] void fail(std::string_view identifier, const std::string& rule) const {
+    throw Error(ErrorKind::Input, value_location(p, identifier, file),
+                std::string(identifier) + ": " + rule);
+  }
+};
+
+void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int output_every,
+               const std::string& study) {
+  const ResourceEstimate e = estimate_resources(c, output_every);
+  if (!(e.steps <= lim.max_steps))
+    at.fail("Max tau", fmt::format("{} / Delta tau {} = {} time steps{} (limit {}, --max-steps)",
+                                   c.max_tau, c.dtau, num(e.steps), study, num(lim.max_steps)));
+  const double n = static_cast<double>(c.total_modes());
+  const double P = c.plot_points;
+  if (e.table_rows > aero::kMaxAdmittanceRows)
+    at.fail(c.admittance.set_ds ? "Delta s" : "Delta tau",
+            fmt::format("the admittance table needs {} steps of ds up to s_max = M/(M-1) (limit "
+                        "{:g}, as taifun-admittance){}",
+                        num(e.table_rows), aero::kMaxAdmittanceRows, study));
+  if (!(e.memory_bytes <= lim.max_memory_bytes)) {
+    const double shapes = P * n * kDouble * 3;
+    const double tensor = c.nonlinear ? n * n * n * (n + 1) / 2 * kDouble : 0;
+    const std::string what =
+        fmt::format("a run needs about {} of memory{} (limit {}, --max-memory)",
+                    format_bytes(e.memory_bytes), study, format_bytes(lim.max_memory_bytes));
+    if (e.memory_states > 0 && shapes < e.memory_bytes / 2 && tensor < e.memory_bytes / 2)
+      at.fail("Delta tau",
+              fmt::format("{} memory states s_max/ds (ds = Delta tau sqrt(Lambda / Density ratio) "
+                          "= {} sqrt({} / {}) = {:.3g}) and a table of {} rows: {}",
+                          num(e.memory_states), c.dtau, c.lambda, c.mu,
+                          c.dtau * std::sqrt(c.lambda / c.mu), num(e.table_rows), what));
+    if (tensor >= shapes)
+      at.fail("Number of modes",
+              fmt::format("{} modes: the membrane tensor alone has {} values: {}", n,
+                          num(tensor / kDouble), what));
+    at.fail("Plot points", fmt::format("{} plot points x {} modes: {}", c.plot_points, n, what));
+  }
+  if (!(e.output_bytes <= lim.max_output_bytes)) {
+    const std::string what =
+        fmt::format("about {} of output{} (limit {}, --max-output-bytes)",
+                    format_bytes(e.output_bytes), study, format_bytes(lim.max_output_bytes));
+    if (e.surface_bytes > e.history_bytes)
+      at.fail("Plot surface solution",
+              fmt::format("{} x {} grid points in {} frames: {}", c.surface.elements_x,
+                          c.surface.elements_y,
+                          num(e.surface_bytes /
+                              (c.surface.elements_x * c.surface.elements_y * kDouble + kDouble)),
+                          what));
+    if (2 * P > 2 * n + 1)
+      at.fail("Plot points", fmt::format("{} plot points in each of {} stored steps: {}",
+                                         c.plot_points, num(e.steps / output_every + 1), what));
+    at.fail("Max tau", fmt::format("{} stored steps of {} modes: {}",
+                                   num(e.steps / output_every + 1), n, what));
+  }
+}
+
+}  // namespace
+
+ResourceEstimate estimate_resources(const Case& c, int output_every) {
+  ResourceEstimate e;
+  const double n = static_cast<double>(c.total_modes());
+  const double P = c.plot_points;
+  e.steps = c.max_tau / c.dtau;
+  const double every = std::max(1, output_every);
+  const double rows = std::floor(e.steps / every) + 2;
+  const double row_bytes = kDouble * (1 + 2 * n + 2 * P + (c.plot_modal_participation ? n : 0) +
+                                      (c.trajectory.enabled ? 3 : 0));
+  e.history_bytes = c.plot_solution ? rows * row_bytes : 0;
+  if (c.plot_surface)
+    e.surface_bytes =
+        surface_frames(c, e.steps) *
+        (static_cast<double>(c.surface.elements_x) * c.surface.elements_y * kDouble + kDouble);
+
+  // Plate: mass, stiffness and damping matrices, eigen-decomposition work; the cubic membrane
+  // tensor (N^2 rows x N(N+1)/2 pairs); the plot-point shapes and their two work vectors.
+  e.memory_bytes = 8 * n * n * kDouble + P * n * kDouble + 3 * P * kDouble;
+  if (c.nonlinear) e.memory_bytes += n * n * n * (n + 1) / 2 * kDouble;
+  if (c.aero == AeroModelKind::Potential && c.mach > 1 && c.lambda > 0 && c.mu > 0 &&
+      !c.trajectory.enabled) {
+    const double ds_run = c.dtau * std::sqrt(c.lambda / c.mu);
+    const double ds_table = c.admittance.set_ds ? c.admittance.ds : ds_run;
+    e.table_rows =
+        aero::admittance_rows(c.mach, ds_table, c.admittance.set_nsteps ? c.admittance.nsteps : 0);
+    e.memory_states = aero::admittance_memory_length(c.mach) / ds_run;
+    // Table H, I (n x n per row); the convolution weights (n x 2n per state); the ring buffer
+    // of past states, written twice (2 x 2n per state).
+    e.memory_bytes +=
+        (e.table_rows + 1) * 2 * n * n * kDouble + e.memory_states * (2 * n * n + 4 * n) * kDouble;
+  }
+  e.output_bytes = e.history_bytes + e.surface_bytes;
+  return e;
+}
+
+void check_resources(const ParameterSet& p, const Case& c, const ResourceLimits& lim,
+                     const std::string& file, int output_every) {
+  const Located at{p, file};
+  if (c.iteration.enabled) {
+    const double start = p.get(c.iteration.parameter).number();
+    const double runs = iteration_runs(start, c.iteration);
+    if (!(runs <= lim.max_runs))
+      at.fail("Iteration increment",
+              fmt::format("the iteration of {} from {} by {} to {} has {} runs (limit {}, "
+                          "--max-runs)",
+                          c.iteration.parameter, start, c.iteration.increment, c.iteration.limit,
+                          num(runs), num(lim.max_runs)));
+  }
+  // A study: each run at both ends of the parameter range (the cost is monotonic in every
+  // study parameter that changes it: Lambda, Density ratio, Mach number, Delta tau, ...).
+  std::string parameter;
+  std::vector<double> ends;
+  double runs = 1;
+  if (c.iteration.enabled) {
+    parameter = c.iteration.parameter;
+    const double start = p.get(parameter).number();
+    runs = iteration_runs(start, c.iteration);
+    ends = {start, c.iteration.limit};
+  } else if (c.adjustment.enabled && c.analysis.enabled) {
+    parameter = c.adjustment.parameter;
+    runs = c.adjustment.max_steps;
+    ends = {c.adjustment.lower, c.adjustment.upper};
+  }
+  if (parameter.empty()) {
+    check_one(at, c, lim, output_every, "");
+    return;
+  }
+  const bool kept = c.adjustment.keep_interim;  // Keep interim solutions: a history per run
+  for (double v : ends) {
+    ParameterSet q = p;
+    Case cv;
+    try {
+      q.set_number(parameter, v);
+      cv = build_case(q);
+    } catch (const Error&) {
+      continue;  // the study reports its own invalid values
+    }
+    cv.plot_solution = kept;  // as the study runs it (study::evaluate)
+    cv.plot_surface = cv.plot_surface && kept;
+    const std::string study = fmt::format(" (a run at {} = {})", parameter, v);
+    check_one(at, cv, lim, output_every, study);
+    const ResourceEstimate est = estimate_resources(cv, output_every);
+    if (!(est.output_bytes * runs <= lim.max_output_bytes))
+      at.fail(
+          "Keep interim solutions",
+          fmt::format("{} runs of the study keep about {} each{}, {} in all (limit {}, "
+                      "--max-output-bytes)",
+                      num(runs), format_bytes(est.output_bytes), study,
+                      format_bytes(est.output_bytes * runs), format_bytes(lim.max_output_bytes)));
+  }
+}
+
+std::string format_bytes(double b) {
+  if (!std::isfinite(b)) return "more than 1e308 B";
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int u = 0;
+  while (b >= 1024 && u < 6) {
+    b /= 1024;
+    ++u;
+  }
+  if (u == 6 && b >= 1024) return fmt::format("{:.3g} EiB", b);
+  return u == 0 ? fmt::format("{:.0f} B", b) : fmt::format("{:.3g} {}", b, units[u]);
+}
+
+}  // namespace taifun::input
