@@ -294,7 +294,7 @@ TEST(CliError, ParseErrorsAreOneLineNamingTheOption) {
   };
   const std::string huge = message({"x.inp", "--divergence-bound", "-1"});
   EXPECT_EQ(huge.rfind("--divergence-bound: ", 0), 0u) << huge;
-  EXPECT_LT(huge.size(), 120u) << huge;
+  EXPECT_EQ(huge, "--divergence-bound: not a number from 0 to 1.79769e+308 (got '-1')");
   const std::string conv = message({"x.inp", "--divergence-bound", "abc"});
   EXPECT_EQ(conv.rfind("--divergence-bound: ", 0), 0u) << conv;
   EXPECT_TRUE(contains(conv, "abc")) << conv;

@@ -72,6 +72,24 @@ inline std::string cli_message(const CLI::ParseError& e) {
   } else if (m.size() > 12 && m.compare(m.size() - 12, 12, " is required") == 0) {
     m = m.substr(0, m.size() - 12) + ": required (see --help)";
   }
+  // "--x: Value V not in range A to B" (CLI::Range, PositiveNumber, NonNegativeNumber).
+  const std::size_t value = m.find(": Value "), range = m.find(" not in range ");
+  const std::size_t to = range == std::string::npos ? range : m.find(" to ", range);
+  if (value != std::string::npos && range != std::string::npos && to != std::string::npos &&
+      value < range) {
+    const auto number = [](const std::string& t) {
+      try {
+        return fmt::format("{:g}", std::stod(t));
+      } catch (const std::exception&) {
+        return t;
+      }
+    };
+    const std::string got = m.substr(value + 8, range - value - 8);
+    const std::string lo = number(m.substr(range + 14, to - range - 14));
+    const std::string hi = number(m.substr(to + 4));
+    // PositiveNumber's minimum is DBL_MIN, printed by CLI11 as 0.000000: "0" here.
+    m = fmt::format("{}: not a number from {} to {} (got '{}')", m.substr(0, value), lo, hi, got);
+  }
   m = detail::shorten_numbers(m);
   if (m.size() > 300) m = m.substr(0, 300) + "...";
   return m;
