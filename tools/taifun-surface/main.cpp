@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 
+#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "io/hdf5.hpp"
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : taifun::kExitInput;
+    return taifun::cli_exit(app, e, "taifun-surface");
   }
   if (version) {
     std::cout << "taifun-surface " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
