@@ -1,13 +1,22 @@
 #!/usr/bin/env bash
 # Installs what TAIFUN needs (Debian packages, as root) and builds it (Release, -O3).
 # Usage: scripts/bootstrap.sh [build-dir]      (default: build)
+#        scripts/bootstrap.sh --no-build        (packages only; the caller configures and builds)
+#        scripts/bootstrap.sh --fuzz            (scripts/fuzz.sh: also clang and libFuzzer; no build)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+fuzz=0 build_it=1
+case "${1:-}" in
+  --fuzz) fuzz=1 build_it=0 && shift ;;
+  --no-build) build_it=0 && shift ;;
+esac
 build="${1:-$here/build}"
 
 packages=(build-essential cmake pkg-config git libeigen3-dev libhdf5-dev libcli11-dev libfmt-dev
           libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py
           python3-matplotlib python3-xarray python3-netcdf4 python3-h5netcdf python3-vtk9 netcdf-bin)
+# libFuzzer is in Debian's compiler-rt package of clang 14; only the fuzz build needs it.
+((fuzz)) && packages+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -23,5 +32,6 @@ if ((${#missing[@]})); then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+((build_it)) || exit 0
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j"$(nproc)"

@@ -1,7 +1,37 @@
 #!/usr/bin/env bash
 # Builds TAIFUN and runs every test (GoogleTest suite and whole-tool tests) with CTest.
+# Labels: unit (fast library tests and the fuzz regression replays), validation (the slow
+# physics validations), cli (whole-tool tests); e.g. `ctest --test-dir build -L unit`.
+# With CI=true in the environment warnings are errors (-DTAIFUN_WERROR=ON).
+#   scripts/test.sh              Release build in build/, all tests
+#   scripts/test.sh --sanitize   ASan + UBSan build in build-asan/ (-O1), the unit tests
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$here/scripts/bootstrap.sh" "$here/build"
-cd "$here/build"
-ctest --output-on-failure -j"$(nproc)"
+werror=OFF
+[[ ${CI:-} == true ]] && werror=ON
+jobs="$(nproc)"
+
+if [[ ${1:-} == --sanitize ]]; then
+  "$here/scripts/bootstrap.sh" --no-build
+  build="$here/build-asan"
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DTAIFUN_SANITIZE=ON -DTAIFUN_BUILD_BENCH=OFF -DTAIFUN_WERROR="$werror" >/dev/null
+  cmake --build "$build" -j"$jobs" --target taifun_tests fuzz_input_replay \
+    fuzz_trajectory_replay fuzz_hdf5_replay
+  # Leaks are errors except the one inside HDF5 (tests/lsan.supp); UBSan stops at the first
+  # finding (-fno-sanitize-recover=undefined); ASan aborts so that the test fails.
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+  export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+  cd "$build"
+  ctest --output-on-failure -j"$jobs" -L unit
+  exit
+fi
+
+"$here/scripts/bootstrap.sh" --no-build
+build="$here/build"
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTAIFUN_WERROR="$werror" >/dev/null
+cmake --build "$build" -j"$jobs"
+cd "$build"
+ctest --output-on-failure -j"$jobs"

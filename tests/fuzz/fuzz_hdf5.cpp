@@ -1,0 +1,67 @@
+// libFuzzer harness: the bytes as an HDF5 file image (as open_input does for a pipe on stdin),
+// through every reader of the library, whatever the file's kind: history (read_history, the
+// case in /input, the oscillation analysis of taifun-analyze, the surface settings of
+// taifun-surface), admittance (read_admittance), history and surface (file_kind, the text
+// export of taifun-export). Analysis and study files have no reader in the library (they are
+// read by h5py and xarray); their seeds exercise the refusal of the wrong kind by every reader.
+#include <cstddef>
+#include <cstdint>
+#include <ostream>
+#include <streambuf>
+#include <vector>
+
+#include "analysis/analysis.hpp"
+#include "fuzz_util.hpp"
+#include "input/case.hpp"
+#include "integrate/case_run.hpp"
+#include "io/admittance_file.hpp"
+#include "io/hdf5.hpp"
+#include "io/history_reader.hpp"
+#include "surface/surface.hpp"
+#include "surface/text_export.hpp"
+
+namespace {
+
+// Discards the export's text, counting nothing: the export's reading is what is fuzzed.
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c == traits_type::eof() ? 0 : c; }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+// Histories longer than this are not analysed (the analysis is linear in the length; the
+// readers are what is fuzzed).
+constexpr std::size_t kMaxAnalysedSteps = 100000;
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace io = taifun::io;
+  using taifun::fuzz::expect_clean;
+  expect_clean([&] {
+    const io::File f = io::File::open_image(io::Bytes(data, data + size), "fuzz.h5");
+    expect_clean([&] { (void)taifun::surface::file_kind(f); });
+    expect_clean([&] {
+      const io::HistoryData h = io::read_history(f);
+      const taifun::input::Case c = taifun::input::build_case(h.parameters);
+      if (h.x.empty() || h.time.size() > kMaxAnalysedSteps) return;
+      std::vector<double> w(h.time.size());
+      for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), 0);
+      (void)taifun::analysis::analyze(h.time, w, taifun::integrate::analysis_options(c));
+    });
+    expect_clean([&] {
+      io::AdmittanceFileInfo info;
+      (void)io::read_admittance(f, &info);
+    });
+    expect_clean([&] {
+      const taifun::surface::SurfaceSpec spec = taifun::surface::spec_from_history(f);
+      spec.validate();
+    });
+    expect_clean([&] {
+      NullBuffer buffer;
+      std::ostream out(&buffer);
+      (void)taifun::surface::export_text(f, out, {});
+    });
+  });
+  return 0;
+}

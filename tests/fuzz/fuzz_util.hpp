@@ -1,0 +1,29 @@
+#pragma once
+// Shared by the fuzz harnesses: what counts as a finding. A taifun::Error of kind Usage, Input,
+// Io or Numeric is the tools' normal answer to bad input (exit 1/2/3); an Error(Internal), any
+// other exception or a signal is a bug (the tools would exit 4 "internal error" or crash), so
+// it aborts and libFuzzer (or the replay test) reports it.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include "core/error.hpp"
+
+namespace taifun::fuzz {
+
+template <class Fn>
+void expect_clean(Fn&& fn) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::Internal) {
+      std::fprintf(stderr, "fuzz: internal error: %s\n", e.what());
+      std::abort();
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fuzz: unexpected exception: %s\n", e.what());
+    std::abort();
+  }
+}
+
+}  // namespace taifun::fuzz
