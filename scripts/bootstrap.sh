@@ -17,9 +17,12 @@ packages=(build-essential cmake pkg-config git libeigen3-dev libhdf5-dev libcli1
           python3-matplotlib python3-xarray python3-netcdf4 python3-h5netcdf python3-vtk9 netcdf-bin)
 # libFuzzer is in Debian's compiler-rt package of clang 14; only the fuzz build needs it.
 ((fuzz)) && packages+=(clang libclang-rt-14-dev)
+# One dpkg-query for all packages (one per package takes minutes on a loaded machine).
+installed=" $(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null |
+  awk '/install ok installed$/ {printf "%s ", $1}') "
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [[ $installed == *" $p "* ]] || missing+=("$p")
 done
 if ((${#missing[@]})); then
   if [[ $(id -u) -ne 0 ]]; then

@@ -20,8 +20,8 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILE
 cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 
 # Longest input per harness: input files are a few KB of text, trajectories less, the HDF5
-# seeds are below 64 KB (larger files only slow the mutations down).
-declare -A max_len=([input]=16384 [trajectory]=4096 [hdf5]=65536)
+# seeds (whole histories as taifun-run writes them) are below 256 KB.
+declare -A max_len=([input]=16384 [trajectory]=4096 [hdf5]=262144)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
 export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
