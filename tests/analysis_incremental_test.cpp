@@ -142,7 +142,7 @@ TEST(AnalysisIncremental, NoVerdictBeforeStartAnalyseAtTau) {
   Options o;
   Analyzer an(o);
   const double dt = 0.002;
-  for (std::size_t i = 0; i * dt < 14.9; ++i) {
+  for (std::size_t i = 0; static_cast<double>(i) * dt < 14.9; ++i) {
     const double t = static_cast<double>(i) * dt;
     an.push(t, std::exp(0.1 * t) * std::sin(kOmega * t));
   }
@@ -168,7 +168,7 @@ TEST(AnalysisIncremental, VerdictIsFinalAfterStopAnalysisAt) {
   Analyzer an(o);
   const double dt = 0.002;
   Result at_stop;
-  for (std::size_t i = 0; i * dt <= 40.0; ++i) {
+  for (std::size_t i = 0; static_cast<double>(i) * dt <= 40.0; ++i) {
     const double t = static_cast<double>(i) * dt;
     an.push(t, f(t));
     if (!at_stop.final) at_stop = an.check();

@@ -75,7 +75,7 @@ class BothMethods : public ::testing::TestWithParam<bool> {
   }
 };
 INSTANTIATE_TEST_SUITE_P(Analysis, BothMethods, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "slopes" : "direct"; });
+                         [](const auto& p) { return p.param ? "slopes" : "direct"; });
 
 TEST_P(BothMethods, DampedSineGivesItsLogDecrement) {
   const double zeta = 0.01;

@@ -140,7 +140,7 @@ class PotentialTrajectory final : public AeroModel {
     f.noalias() += Cs_ * qdot;
     if (J_ < 0) return;
     const double s = recent_.back().s + (tau - recent_.back().tau) * r_;
-    const double theta = snap((s - J_ * h_) / h_);
+    const double theta = snap((s - static_cast<double>(J_) * h_) / h_);
     // Grid part: P_l combined with the cubic weights in s at theta, eq. (4.3).
     const int l0 = std::clamp(static_cast<int>(std::floor(theta)) - 1, kLmin, kLmax - 3);
     const std::array<double, 4> w = lagrange4(theta, l0);
@@ -155,7 +155,7 @@ class PotentialTrajectory final : public AeroModel {
     add_kernel(a_J, prev_m, prev_x, -0.5 * h_, tmp_);
     for (std::size_t k = 0; k < recent_.size(); ++k) {
       const State& st = recent_[k];
-      if (st.s <= J_ * h_ * (1 + kGridTol) + kGridTol * h_) continue;
+      if (st.s <= static_cast<double>(J_) * h_ * (1 + kGridTol) + kGridTol * h_) continue;
       const double age = s - st.s;
       const double len = prev_age - age;
       add_kernel(prev_age, prev_m, prev_x, 0.5 * len, tmp_);
@@ -189,7 +189,7 @@ class PotentialTrajectory final : public AeroModel {
     st.s = pv.s + (tau - pv.tau) * pv.r;
     // Grid points in (s_prev, s]: cubic Hermite in tau from (q, qdot) at both ends.
     for (;;) {
-      const double sig = (J_ + 1) * h_;
+      const double sig = static_cast<double>(J_ + 1) * h_;
       if (sig > st.s + kGridTol * h_) break;
       const double t = std::clamp((sig - pv.s) / (st.s - pv.s), 0.0, 1.0);
       if (t > 1 - kGridTol) {
@@ -212,7 +212,8 @@ class PotentialTrajectory final : public AeroModel {
     }
     recent_.push_back(std::move(st));
     // Keep the marched states after the newest grid point, and the last one before it.
-    while (recent_.size() > 1 && recent_[1].s <= J_ * h_ * (1 + kGridTol) + kGridTol * h_)
+    while (recent_.size() > 1 &&
+           recent_[1].s <= static_cast<double>(J_) * h_ * (1 + kGridTol) + kGridTol * h_)
       recent_.pop_front();
   }
 

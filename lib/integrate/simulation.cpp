@@ -220,8 +220,8 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
     const auto kind = sim.trajectory_interpolation;
     const double mu = c.mu;
     sim.schedule = [traj, kind, mu](double tau) {
-      const trajectory::Point p = trajectory::at(*traj, tau, kind);
-      return aero::FlowState{p.mach, p.lambda, traj->mu.empty() ? mu : p.mu};
+      const trajectory::Point pt = trajectory::at(*traj, tau, kind);
+      return aero::FlowState{pt.mach, pt.lambda, traj->mu.empty() ? mu : pt.mu};
     };
     sim.flow = sim.schedule(0.0);
   }

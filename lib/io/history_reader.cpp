@@ -26,7 +26,8 @@ input::ParameterSet read_parameters(const Group& g) {
         value = a.read_string();
         break;
       default:
-        value = "'" + a.read_string() + "'";
+        value = fmt::format(
+            "'{}'", a.read_string());  // not "'" + s + "'": GCC 12 -Wrestrict false positive
     }
     p.apply_override(name + " = " + value);
   }
