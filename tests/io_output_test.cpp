@@ -37,7 +37,7 @@ std::string error_of(F&& f, ErrorKind kind = ErrorKind::Io) {
   return "";
 }
 
-Bytes read_bytes(const std::string& path) {
+[[maybe_unused]] Bytes read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
