@@ -22,8 +22,9 @@ cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 # Longest input per harness: input files are a few KB of text, trajectories less, the HDF5
 # seeds (whole histories as taifun-run writes them) are below 256 KB.
 declare -A max_len=([input]=16384 [trajectory]=4096 [hdf5]=262144)
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1"
-export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
+# Full stacks at malloc: HDF5 is built without frame pointers, and the suppressions name its frames.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:fast_unwind_on_malloc=0"
+export LSAN_OPTIONS="suppressions=$here/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 status=0
 for h in "${harnesses[@]}"; do

@@ -21,7 +21,8 @@ if [[ ${1:-} == --sanitize ]]; then
     fuzz_trajectory_replay fuzz_hdf5_replay
   # Leaks are errors except the one inside HDF5 (tests/lsan.supp); UBSan stops at the first
   # finding (-fno-sanitize-recover=undefined); ASan aborts so that the test fails.
-  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+  # Full stacks at malloc: HDF5 has no frame pointers, and the suppression names its frame.
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:fast_unwind_on_malloc=0"
   export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   cd "$build"
