@@ -41,12 +41,13 @@ for h in "${harnesses[@]}"; do
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
-  crashes=$(find "$artifacts" -type f | wc -l)
+  # slow-unit-* files are kept for a look but are no findings; crash/leak/timeout/oom are.
+  crashes=$(find "$artifacts" -type f ! -name "slow-unit-*" | wc -l)
   echo "fuzz $h: ${seconds}s, ${execs:-?} executions, cov ${cov:-?}, ft ${ft:-?}," \
     "corpus $(find "$corpus" -type f | wc -l), crashes $crashes (exit $rc; log $log)"
   if ((rc != 0 || crashes > 0)); then
     status=1
-    find "$artifacts" -type f -printf '  %p\n'
+    find "$artifacts" -type f ! -name "slow-unit-*" -printf '  %p\n'
   fi
 done
 exit "$status"
