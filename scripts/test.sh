@@ -14,9 +14,11 @@ jobs="$(nproc)"
 if [[ ${1:-} == --sanitize ]]; then
   "$here/scripts/bootstrap.sh" --no-build
   build="$here/build-asan"
+  # No -Werror here: GCC 12 gives false -Wmaybe-uninitialized in libstdc++ (std::regex) under
+  # -fsanitize=address; the warnings are checked by the normal build.
   cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DTAIFUN_SANITIZE=ON -DTAIFUN_BUILD_BENCH=OFF -DTAIFUN_WERROR="$werror" >/dev/null
+    -DTAIFUN_SANITIZE=ON -DTAIFUN_BUILD_BENCH=OFF -DTAIFUN_WERROR=OFF >/dev/null
   cmake --build "$build" -j"$jobs" --target taifun_tests fuzz_input_replay \
     fuzz_trajectory_replay fuzz_hdf5_replay
   # Leaks are errors except the one inside HDF5 (tests/lsan.supp); UBSan stops at the first

@@ -89,7 +89,7 @@ TEST(FrameSelector, PeriodStartAndWindows) {
   const double dt = 0.05;
   std::vector<std::uint64_t> got;
   for (std::uint64_t n = 0; n <= 20; ++n)
-    if (sel(n, n * dt)) got.push_back(n);
+    if (sel(n, static_cast<double>(n) * dt)) got.push_back(n);
   // even samples, tau >= 0.1, tau in [0, 0.3] or [0.7, 0.8] (bounds inclusive)
   EXPECT_EQ(got, (std::vector<std::uint64_t>{2, 4, 6, 14, 16}));
   EXPECT_FALSE(sel.finished(0.8));
@@ -280,7 +280,7 @@ TEST(SurfaceRecorder, FedByTheIntegratorLikeTaifunRun) {
   ASSERT_EQ(states.size(), 13u);
   const auto x = surface::grid(9), y = surface::grid(5);
   for (std::size_t r = 0; r < t.size(); ++r) {
-    EXPECT_NEAR(t[r], 0.02 + 0.005 * r, 1e-12);
+    EXPECT_NEAR(t[r], 0.02 + 0.005 * static_cast<double>(r), 1e-12);
     for (int j = 0; j < 5; ++j)
       for (int i = 0; i < 9; ++i)
         EXPECT_NEAR(w[(r * 5 + j) * 9 + i], 3 * sim.plate->deflection(states[r].second, x[i], y[j]),
