@@ -38,7 +38,7 @@ void march(benchmark::State& state, double r, int nx, int ny) {
     benchmark::DoNotOptimize(s.tau_end);
   }
   state.counters["steps/s"] =
-      benchmark::Counter(static_cast<double>(integrate::step_count(o)) * state.iterations(),
+      benchmark::Counter(static_cast<double>(integrate::step_count(o)) * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate);
 }
 }  // namespace
@@ -73,7 +73,7 @@ static void potential(benchmark::State& state, double mach, double lambda) {
     benchmark::DoNotOptimize(s.tau_end);
   }
   state.counters["steps/s"] =
-      benchmark::Counter(static_cast<double>(integrate::step_count(o)) * state.iterations(),
+      benchmark::Counter(static_cast<double>(integrate::step_count(o)) * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate);
   state.counters["memory_states"] = std::ceil(table->s_max / as.ds);
 }

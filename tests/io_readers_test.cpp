@@ -117,8 +117,9 @@ TEST(Readers, EveryDimensionOfEveryDatasetIsChecked) {
         // A non-coordinate variable of the wrong shape is named itself; a coordinate of the
         // wrong length shows up at the first variable using it.
         const bool coordinate = v.dims.size() == 1 && v.name == std::string(v.dims[0]);
-        if (!coordinate || dim < 0)
+        if (!coordinate || dim < 0) {
           EXPECT_NE(msg.find(p + ":/" + v.name + ": shape"), std::string::npos) << msg;
+        }
       }
   EXPECT_GT(cases, 60);
 }

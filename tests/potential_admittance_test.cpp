@@ -179,7 +179,7 @@ TEST(PotentialAdmittance, TableLayoutAndAutomaticSteps) {
     EXPECT_LT((t.spec.nsteps - 1) * t.spec.ds, smax) << "more steps than needed";
     ASSERT_EQ(t.s.size(), std::size_t(t.spec.nsteps + 1));
     ASSERT_EQ(t.H.size(), t.s.size() * 4);
-    for (std::size_t i = 0; i < t.s.size(); ++i) EXPECT_DOUBLE_EQ(t.s[i], i * 0.013);
+    for (std::size_t i = 0; i < t.s.size(); ++i) EXPECT_DOUBLE_EQ(t.s[i], static_cast<double>(i) * 0.013);
     // layout [i][j][k]: compare with the pointwise evaluator
     const AdmittanceKernels K(t.spec);
     Eigen::MatrixXd H, I;

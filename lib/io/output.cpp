@@ -181,7 +181,8 @@ bool is_special_target(const std::string& path) {
 
 std::string temp_prefix(const std::string& target) {
   const fs::path p(target);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp.")).string();
+  // fmt::format, not "." + string: GCC 12 gives a false -Wrestrict on operator+(const char*, string&&).
+  return (p.parent_path() / fmt::format(".{}.tmp.", p.filename().string())).string();
 }
 
 std::size_t remove_stale_temporaries(const std::string& target) {
