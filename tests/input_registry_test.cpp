@@ -15,8 +15,8 @@ namespace {
 using namespace taifun::input;
 
 TEST(InputRegistry, SizeAndUniqueKeys) {
-  // 86 scalar identifiers of appendix D, 4 indexed ones, 5 TAIFUN extensions.
-  EXPECT_EQ(registry().size(), 95u);
+  // 86 scalar identifiers of appendix D, 4 indexed ones, 6 TAIFUN extensions.
+  EXPECT_EQ(registry().size(), 96u);
   std::set<std::string> keys;
   for (const auto& s : registry()) {
     EXPECT_TRUE(keys.insert(s.key + (s.indexed ? "(k)" : "")).second) << s.identifier;

@@ -116,6 +116,9 @@ Case build_case(const ParameterSet& p) {
   c.dtau = p.real("Delta tau");
   c.max_tau = p.real("Max tau");
   c.integration_order = p.integer("Integration order");
+  c.integration_method = p.text("Integration method") == "exponential"
+                             ? IntegrationMethod::Exponential
+                             : IntegrationMethod::AdamsBashforth;
   c.bc =
       p.text("Boundary constraints") == "pinned" ? EdgeCondition::Pinned : EdgeCondition::Clamped;
   c.nonlinear = p.flag("Nonlinear");

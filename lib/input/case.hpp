@@ -13,6 +13,7 @@ namespace taifun::input {
 enum class EdgeCondition { Pinned, Clamped };
 enum class AeroModelKind { None, Piston, Potential };
 enum class Interpolation { Linear, Polynomic };
+enum class IntegrationMethod { AdamsBashforth, Exponential };  // Integration method
 
 struct AdmittanceOptions {
   bool set_ds = false;       // Set delta s
@@ -138,6 +139,7 @@ struct Case {
   double dtau = 0;
   double max_tau = 0;
   int integration_order = 4;
+  IntegrationMethod integration_method = IntegrationMethod::AdamsBashforth;
   EdgeCondition bc = EdgeCondition::Clamped;
   bool nonlinear = true;
   bool zero_edge_displacement = false;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "integrate/exponential.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::integrate {
@@ -30,6 +31,36 @@ std::string to_string(Status s) {
   return "?";
 }
 
+std::string to_string(Method m) {
+  return m == Method::Exponential ? "exponential" : "adams-bashforth";
+}
+
+namespace detail {
+bool accept_state(const structure::PlateModel& plate, const IntegratorOptions& o, std::size_t n,
+                  double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                  const StepObserver& observer, RunSummary& summary) {
+  summary.steps = n;
+  summary.tau_end = tau;
+  const double bound = plate.deflection_bound(q);
+  if (!q.allFinite() || !v.allFinite() || bound > o.divergence_bound) {
+    summary.status = Status::Diverged;
+    summary.message = !q.allFinite() || !v.allFinite()
+                          ? "non-finite state at tau = " + std::to_string(tau)
+                          : "|w/h| bound " + std::to_string(bound) + " exceeds " +
+                                std::to_string(o.divergence_bound) +
+                                " at tau = " + std::to_string(tau);
+    if (observer) observer(n, tau, q, v);
+    return false;
+  }
+  if (observer && !observer(n, tau, q, v)) {
+    summary.status = Status::Stopped;
+    summary.message = "stopped by observer at tau = " + std::to_string(tau);
+    return false;
+  }
+  return true;
+}
+}  // namespace detail
+
 std::size_t step_count(const IntegratorOptions& o) {
   return static_cast<std::size_t>(std::llround((o.max_tau - o.tau0) / o.dtau));
 }
@@ -50,6 +81,8 @@ RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
                      const aero::FlowState& flow, const IntegratorOptions& o,
                      const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
                      const StepObserver& observer, const FlowSchedule& schedule) {
+  if (o.method == Method::Exponential)
+    return integrate_exponential(plate, aero, flow, o, q0, qdot0, observer, schedule);
   const int N = plate.size();
   if (o.order < 1 || o.order > 4)
     throw Error(ErrorKind::Input, "Integration order", "must be 1..4");
@@ -125,24 +158,7 @@ RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
       }
     }
     tau = o.tau0 + static_cast<double>(n + 1) * o.dtau;
-    summary.steps = n + 1;
-    summary.tau_end = tau;
-    const double bound = plate.deflection_bound(q);
-    if (!q.allFinite() || !v.allFinite() || bound > o.divergence_bound) {
-      summary.status = Status::Diverged;
-      summary.message = !q.allFinite() || !v.allFinite()
-                            ? "non-finite state at tau = " + std::to_string(tau)
-                            : "|w/h| bound " + std::to_string(bound) + " exceeds " +
-                                  std::to_string(o.divergence_bound) +
-                                  " at tau = " + std::to_string(tau);
-      if (observer) observer(n + 1, tau, q, v);
-      return summary;
-    }
-    if (observer && !observer(n + 1, tau, q, v)) {
-      summary.status = Status::Stopped;
-      summary.message = "stopped by observer at tau = " + std::to_string(tau);
-      return summary;
-    }
+    if (!detail::accept_state(plate, o, n + 1, tau, q, v, observer, summary)) return summary;
   }
   summary.message = "reached Max tau = " + std::to_string(tau);
   return summary;

@@ -6,6 +6,8 @@
 // needs without lowering its global order (tested: observed order k on free vibration).
 // Linear stability: AB3 and AB4 are stable on the imaginary axis for |omega dtau| below
 // about 0.72 and 0.43; `stability_limit` reports the bound so a tool can warn before a run.
+// Method::Exponential (integrate/exponential.hpp) integrates the linear part exactly instead
+// and has no such bound.
 #include <Eigen/Dense>
 #include <cstddef>
 #include <functional>
@@ -19,11 +21,22 @@ class PlateModel;
 
 namespace taifun::integrate {
 
+enum class Method {
+  AdamsBashforth,  // explicit AB-k on the whole right-hand side (thesis 4.1)
+  Exponential,     // ETD-AB-k: linear part exact, the rest explicit (docs/integration.md)
+};
+std::string to_string(Method m);  // "adams-bashforth", "exponential"
+
 struct IntegratorOptions {
-  double dtau = 1e-3;              // Delta tau [-]
-  double max_tau = 1.0;            // end of the run [-]
-  double tau0 = 0.0;               // start time [-]
-  int order = 4;                   // Adams–Bashforth order 1..4
+  double dtau = 1e-3;    // Delta tau [-]
+  double max_tau = 1.0;  // end of the run [-]
+  double tau0 = 0.0;     // start time [-]
+  int order = 4;         // Adams–Bashforth order 1..4
+  Method method = Method::AdamsBashforth;
+  // Exponential along a trajectory: the linear part is rebuilt when the instantaneous
+  // aerodynamic operators moved by more than this (relative, Frobenius norm) from the ones it
+  // was built with; in between the difference is explicit (part of N).
+  double flow_tolerance = 1e-2;
   double divergence_bound = 100.;  // |w/h| bound (upper estimate sum |q_k| max|psi_k|)
 };
 
@@ -32,9 +45,10 @@ std::string to_string(Status s);
 
 struct RunSummary {
   Status status = Status::Completed;
-  std::size_t steps = 0;  // steps taken
-  double tau_end = 0.0;   // time of the last accepted state
-  std::string message;    // why it ended
+  std::size_t steps = 0;           // steps taken
+  double tau_end = 0.0;            // time of the last accepted state
+  std::string message;             // why it ended
+  std::size_t linear_updates = 0;  // Exponential: builds of exp(hA) and the phi-functions
 };
 
 // Receives every accepted state (step 0 is the initial state). Returning false stops the run
@@ -51,6 +65,15 @@ std::size_t step_count(const IntegratorOptions& o);
 // (0 for orders 1 and 2, whose regions do not contain the imaginary axis).
 double stability_limit(int order);
 
+namespace detail {
+// End of a step: divergence check (status Diverged), then the observer (status Stopped).
+// Returns false when the run ends here; fills `summary`.
+bool accept_state(const structure::PlateModel& plate, const IntegratorOptions& o, std::size_t n,
+                  double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                  const StepObserver& observer, RunSummary& summary);
+}  // namespace detail
+
+// Marches with options.method.
 RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
                      const aero::FlowState& flow, const IntegratorOptions& options,
                      const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,

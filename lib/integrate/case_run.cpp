@@ -32,6 +32,7 @@ void write_model(const io::Group& root, const Simulation& sim) {
   g.set_string_attr("edges", std::string(input::to_string(sim.config.bc)));
   g.set_string_attr("aerodynamic_model", sim.aero->name());
   g.set_int_attr("adams_bashforth_order", sim.options.order);
+  g.set_string_attr("integration_method", to_string(sim.options.method));
   g.set_double_attr("divergence_bound", sim.options.divergence_bound);
   if (!sim.mach_nodes.empty()) {
     g.set_doubles_attr("trajectory_mach_nodes", sim.mach_nodes);
@@ -188,9 +189,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   if (options.verbose)
     log.info(fmt::format(
         "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({} steps, "
-        "Adams-Bashforth order {})",
+        "{} order {})",
         sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
-        c.dtau, c.max_tau, step_count(sim.options), sim.options.order));
+        c.dtau, c.max_tau, step_count(sim.options),
+        sim.options.method == Method::Exponential ? "exponential Adams-Bashforth"
+                                                  : "Adams-Bashforth",
+        sim.options.order));
 
   CaseRunResult result;
   std::optional<io::AtomicOutput> out;

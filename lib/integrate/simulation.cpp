@@ -229,6 +229,9 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
   sim.options.dtau = c.dtau;
   sim.options.max_tau = c.max_tau;
   sim.options.order = c.integration_order;
+  sim.options.method = c.integration_method == input::IntegrationMethod::Exponential
+                           ? Method::Exponential
+                           : Method::AdamsBashforth;
 
   const int N = p.size();
   sim.q0 = Eigen::VectorXd::Zero(N);
@@ -253,7 +256,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
         "Initial conditions: all initial displacements and velocities are zero and there is "
         "no pressure load, so the panel stays at rest; set e.g. 'Initial velocity (1) = 0.01'");
   const StepCheck sc = check_time_step(sim);
-  if (sc.omega_dtau > sc.limit)
+  if (sc.applies && sc.omega_dtau > sc.limit)
     sim.warnings.push_back(fmt::format(
         "Delta tau: {} gives |s| dtau = {:.3g} above the stability bound {:.3g} of "
         "Adams-Bashforth order {}; expect spurious growth (try Delta tau <= {:.3g})",
@@ -269,6 +272,8 @@ StepCheck check_time_step(const Simulation& sim) {
   StepCheck sc;
   sc.omega_dtau = ev.cwiseAbs().maxCoeff() * sim.options.dtau;
   sc.limit = stability_limit(sim.options.order);
+  // The exponential scheme integrates exactly this linear part: no bound from it.
+  sc.applies = sim.options.method == Method::AdamsBashforth;
   return sc;
 }
 

@@ -85,9 +85,11 @@ Simulation assemble(const input::Case& c, const AeroResources& resources = {});
 
 // Largest |s| dtau over the eigenvalues s of the linearized system (structure plus the
 // instantaneous aerodynamic operators) and the Adams–Bashforth bound it must stay below.
+// The bound does not apply to Method::Exponential, which integrates that system exactly.
 struct StepCheck {
   double omega_dtau = 0;  // max |s| * dtau
   double limit = 0;       // stability_limit(order)
+  bool applies = true;    // false for Method::Exponential
 };
 StepCheck check_time_step(const Simulation& sim);
 

@@ -1,0 +1,343 @@
+// Exponential Adams–Bashforth (ETD-AB, lib/integrate/exponential.*): the linear part exact,
+// observed orders 1..4 with membrane forces, stability independent of the stiffest mode, the
+// limit cycle and the potential-flow growth rate at steps the explicit scheme cannot take.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "aero/aero_model.hpp"
+#include "aero/potential/admittance.hpp"
+#include "aero/potential_flow.hpp"
+#include "input/case.hpp"
+#include "integrate/adams_bashforth.hpp"
+#include "integrate/exponential.hpp"
+#include "integrate/simulation.hpp"
+#include "stability/linear.hpp"
+#include "stability/potential.hpp"
+#include "structure/plate.hpp"
+#include "test_util.hpp"
+
+using namespace taifun;
+using taifun::test::near_rel;
+
+namespace {
+
+structure::PlateSpec panel(modes::Family f, double r, int nx, bool nonlinear) {
+  structure::PlateSpec s;
+  s.edges = f;
+  s.aspect_ratio = r;
+  s.modes_x = nx;
+  s.modes_y = 1;
+  s.nonlinear = nonlinear;
+  return s;
+}
+
+integrate::IntegratorOptions options(integrate::Method m, int order, double dtau, double T) {
+  integrate::IntegratorOptions o;
+  o.method = m;
+  o.order = order;
+  o.dtau = dtau;
+  o.max_tau = T;
+  return o;
+}
+
+constexpr auto kExp = integrate::Method::Exponential;
+constexpr auto kAB = integrate::Method::AdamsBashforth;
+
+struct Marched {
+  integrate::RunSummary summary;
+  double growth = 0;     // least-squares slope of ln(energy)/2 over the second half
+  double amplitude = 0;  // max |w/h| at xi = 0.75 over the last quarter
+  Eigen::VectorXd q;     // last state
+};
+
+Marched march(const structure::PlateModel& p, aero::AeroModel& aero, const aero::FlowState& flow,
+              const integrate::IntegratorOptions& o, const Eigen::VectorXd& q0,
+              const Eigen::VectorXd& v0) {
+  const double T = o.max_tau;
+  const Eigen::RowVectorXd row = p.shape_row(0.75, 0.5);
+  Marched m;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  m.summary = integrate::integrate(
+      p, aero, flow, o, q0, v0,
+      [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+        if (t > 0.75 * T) m.amplitude = std::max(m.amplitude, std::abs(row.dot(q)));
+        if (t > 0.5 * T) {
+          const double e = std::log(q.dot(p.bending_stiffness() * q) + v.dot(p.mass() * v));
+          n += 1, sx += t, sy += e, sxx += t * t, sxy += t * e;
+        }
+        m.q = q;
+        return true;
+      });
+  m.growth = 0.5 * (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return m;
+}
+
+// Piston theory at M = 2, lambda = 2 lm, mu = 2 mom, q(0) = 1e-4 in mode 1.
+Marched march_piston(const structure::PlateModel& p, double lm, double mom,
+                     const integrate::IntegratorOptions& o) {
+  auto aero = aero::make_piston(p);
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  q0(0) = 1e-4;
+  return march(p, *aero, {2.0, 2.0 * lm, 2.0 * mom}, o, q0, v0);
+}
+
+}  // namespace
+
+TEST(IntegrateExponential, PhiFunctionsAtSmallAndLargeArguments) {
+  // Scalar z: phi_1 = (e^z - 1)/z etc. in closed form for |z| large enough to be accurate,
+  // Taylor series 1/j! + z/(j+1)! for tiny z, where the closed forms cancel.
+  for (double z : {-30.0, -1.0, 0.5, 3.0}) {
+    const auto ph = integrate::phi_functions(Eigen::MatrixXd::Constant(1, 1, z),
+                                             Eigen::MatrixXd::Ones(1, 1), 3);
+    const double e = std::exp(z);
+    EXPECT_TRUE(near_rel(ph[0](0, 0), e, 1e-13)) << z;
+    EXPECT_TRUE(near_rel(ph[1](0, 0), (e - 1) / z, 1e-13)) << z;
+    EXPECT_TRUE(near_rel(ph[2](0, 0), (e - 1 - z) / (z * z), 1e-12)) << z;
+    EXPECT_TRUE(near_rel(ph[3](0, 0), (e - 1 - z - z * z / 2) / (z * z * z), 1e-11)) << z;
+  }
+  const double z = 1e-9;
+  const auto ph =
+      integrate::phi_functions(Eigen::MatrixXd::Constant(1, 1, z), Eigen::MatrixXd::Ones(1, 1), 4);
+  EXPECT_TRUE(near_rel(ph[1](0, 0), 1 + z / 2, 1e-15));
+  EXPECT_TRUE(near_rel(ph[2](0, 0), 0.5 + z / 6, 1e-15));
+  EXPECT_TRUE(near_rel(ph[3](0, 0), 1.0 / 6 + z / 24, 1e-15));
+  EXPECT_TRUE(near_rel(ph[4](0, 0), 1.0 / 24 + z / 120, 1e-15));
+}
+
+TEST(IntegrateExponential, FreeModeKeepsItsAmplitudeOver1000Periods) {
+  // One undamped pinned mode, q = cos(pi^2 tau), ten steps per period: the linear part is
+  // integrated exactly, so only round-off remains (AB4 at this step diverges at once).
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 1, false));
+  auto none = aero::make_no_aero(p);
+  const double w = std::numbers::pi * std::numbers::pi, period = 2 * std::numbers::pi / w;
+  for (int order = 1; order <= 4; ++order) {
+    Eigen::VectorXd q0(1), v0(1);
+    q0 << 1.0;
+    v0 << 0.0;
+    double worst = 0, phase = 0;
+    const auto s = integrate::integrate(
+        p, *none, {}, options(kExp, order, 0.1 * period, 1000 * period), q0, v0,
+        [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+          worst = std::max(worst, std::abs(std::hypot(q(0), v(0) / w) - 1.0));
+          phase = std::max(phase, std::abs(q(0) - std::cos(w * t)));
+          return true;
+        });
+    EXPECT_EQ(s.status, integrate::Status::Completed);
+    EXPECT_EQ(s.steps, 10000u);
+    EXPECT_LT(worst, 1e-10) << "order " << order;
+    EXPECT_LT(phase, 1e-9) << "order " << order;
+  }
+  Eigen::VectorXd q0 = Eigen::VectorXd::Ones(1), v0 = Eigen::VectorXd::Zero(1);
+  const auto ab =
+      integrate::integrate(p, *none, {}, options(kAB, 4, 0.1 * period, 1000 * period), q0, v0, {});
+  EXPECT_EQ(ab.status, integrate::Status::Diverged);
+}
+
+TEST(IntegrateExponential, ObservedOrderWithMembraneForces) {
+  // 2-D pinned panel, 4 modes, immovable edges, piston theory below flutter, large amplitude
+  // (membrane forces of the order of the bending forces): the error at tau = 1 against a
+  // fine-step solution falls like dtau^k.
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 4, true));
+  auto aero = aero::make_piston(p);
+  const aero::FlowState flow{2.0, 400.0, 0.02};
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(4), v0 = q0;
+  q0(0) = 1.0;
+  q0(1) = 0.3;
+  auto end_state = [&](int order, double dtau) {
+    Eigen::VectorXd last;
+    integrate::integrate(
+        p, *aero, flow, options(kExp, order, dtau, 1.0), q0, v0,
+        [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+          last = q;
+          return true;
+        });
+    return last;
+  };
+  const Eigen::VectorXd ref = end_state(4, 1.0 / 25600);
+  for (int order = 1; order <= 4; ++order) {
+    const double h = order == 1 ? 1.0 / 12800 : order == 4 ? 1.0 / 800 : 1.0 / 1600;
+    const double e1 = (end_state(order, h) - ref).norm();
+    const double e2 = (end_state(order, h / 2) - ref).norm();
+    const double observed = std::log2(e1 / e2);
+    std::printf("[ ETD-AB   ] order %d: errors %.3e %.3e, observed order %.2f\n", order, e1, e2,
+                observed);
+    EXPECT_GT(observed, order - 0.3) << "order " << order;
+    EXPECT_LT(observed, order + 0.5) << "order " << order;
+  }
+}
+
+TEST(IntegrateExponential, StabilityDoesNotDependOnTheStiffestMode) {
+  // 24 clamped modes (omega_max dtau ~ 12 at dtau = 2e-3, far outside every AB region):
+  // below the piston flutter boundary the run stays bounded and decays at the eigenvalue rate,
+  // above it grows at the eigenvalue rate. AB4 at the same step diverges.
+  const structure::PlateModel p(panel(modes::Family::Clamped, 0.0, 24, false));
+  const auto onset = stability::piston_flutter_onset(p, 0.01);
+  ASSERT_TRUE(onset.found);
+  const double dtau = 2e-3;
+  EXPECT_GT(stability::natural_frequencies(p).maxCoeff() * dtau, 10.0);
+  for (double factor : {0.9, 1.05}) {
+    const double lm = factor * onset.value;
+    const double ge = stability::growth_rate(p, lm * p.slope(), std::sqrt(lm * 0.01) * p.mass());
+    // Long enough for the least-damped (flutter) mode to dominate, short enough not to overflow.
+    const Marched m = march_piston(p, lm, 0.01, options(kExp, 4, dtau, ge < 0 ? 10.0 : 8.0 / ge));
+    ASSERT_EQ(m.summary.status, integrate::Status::Completed) << m.summary.message;
+    if (factor < 1) {
+      EXPECT_LT(m.growth, 0.0);
+      EXPECT_LT(m.q.norm(), 1e-4) << "bounded and decaying";
+    } else {
+      EXPECT_GT(m.growth, 0.0);
+    }
+    EXPECT_TRUE(near_rel(m.growth, ge, 0.05)) << "lambda/M = " << lm;
+  }
+  const Marched ab = march_piston(p, 0.9 * onset.value, 0.01, options(kAB, 4, dtau, 10.0));
+  EXPECT_EQ(ab.summary.status, integrate::Status::Diverged);
+}
+
+TEST(IntegrateExponential, LimitCycleAtCoarseStep) {
+  // The LCO of IntegrateMarching.LimitCycleConvergesInModesAndTimeStep (2-D pinned, piston,
+  // lambda/M = 500, mu/M = 0.01, 8 modes, converged 0.7565) at dtau = 1e-3, where AB4 is
+  // unstable (omega_8 dtau = 0.63 > 0.43).
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 8, true));
+  const Marched m = march_piston(p, 500.0, 0.01, options(kExp, 4, 1e-3, 20.0));
+  ASSERT_EQ(m.summary.status, integrate::Status::Completed);
+  EXPECT_NEAR(m.growth, 0.0, 1e-3) << "not a limit cycle";
+  std::printf("[ ETD-AB   ] LCO amplitude at dtau = 1e-3: %.6f\n", m.amplitude);
+  EXPECT_TRUE(near_rel(m.amplitude, 0.7565, 5e-3));
+  const Marched ab = march_piston(p, 500.0, 0.01, options(kAB, 4, 1e-3, 20.0));
+  EXPECT_NE(ab.summary.status, integrate::Status::Completed);
+}
+
+namespace {
+
+// Growth rate of a linear potential-flow run (M, 2-D pinned, 4 modes, mu = 0.1) from the energy
+// averaged over one period P = pi/omega of its oscillation, in two windows a whole number of
+// periods apart: exact for a single growing mode (a least-squares slope of ln E carries a bias
+// from the oscillation of E at 2 omega).
+double potential_growth(const structure::PlateModel& p, double mach, double lambda, double mu,
+                        double omega, integrate::Method method, double dtau, double T) {
+  aero::AdmittanceSpec ks;
+  ks.mach = mach;
+  ks.aspect_ratio = p.spec().aspect_ratio;
+  ks.nx = p.size();
+  const aero::FlowState f{mach, lambda, mu};
+  ks.ds = aero::aerodynamic_step(dtau, f);
+  auto table = std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(ks));
+  aero::PotentialFlowOptions po;
+  po.dtau = dtau;
+  auto a = aero::make_potential(table, po);
+  integrate::IntegratorOptions o = options(method, 4, dtau, T);
+  o.divergence_bound = 1e6;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  v0(0) = 1e-4;
+  std::vector<double> energy;
+  const auto s = integrate::integrate(
+      p, *a, f, o, q0, v0,
+      [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+        energy.push_back(q.dot(p.stiffness() * q) + v.dot(p.mass() * v));
+        return true;
+      });
+  EXPECT_EQ(s.status, integrate::Status::Completed) << s.message;
+  if (s.status != integrate::Status::Completed) return 0;
+  const double P = std::numbers::pi / omega;
+  const double t1 = 0.4 * T, t2 = t1 + std::floor((0.95 * T - P - t1) / P) * P;
+  auto window = [&](double t) {  // mean of E over [t, t + P], trapezoid, linear at the ends
+    auto at = [&](double x) {
+      const double u = x / dtau;
+      const std::size_t i = static_cast<std::size_t>(u);
+      return energy[i] + (u - static_cast<double>(i)) * (energy[i + 1] - energy[i]);
+    };
+    const std::size_t i0 = static_cast<std::size_t>(std::ceil(t / dtau)),
+                      i1 = static_cast<std::size_t>(std::floor((t + P) / dtau));
+    double sum = 0.5 * (at(t) + energy[i0]) * (static_cast<double>(i0) * dtau - t) +
+                 0.5 * (energy[i1] + at(t + P)) * (t + P - static_cast<double>(i1) * dtau);
+    for (std::size_t i = i0; i < i1; ++i) sum += 0.5 * dtau * (energy[i] + energy[i + 1]);
+    return sum / P;
+  };
+  return 0.5 * std::log(window(t2) / window(t1)) / (t2 - t1);
+}
+
+}  // namespace
+
+TEST(IntegrateExponential, PotentialFlowGrowthRateMatchesPMethod) {
+  // Table 5.4 case M = 1.6, 2-D pinned, 4 modes, mu = 0.1: growth rate at 1.05 lambda_crit
+  // from time marching against the Laplace-domain roots (p-method). What remains at
+  // dtau = 1e-3 (0.9 %) is the trapezoid rule of the memory convolution on its s-grid
+  // ds = dtau sqrt(lambda/mu) = 0.067, not the time integration: ETD-AB4 and AB4 agree to 1e-4
+  // there, and the difference to the p-method falls like ds^2 (within 0.5 % at dtau = 5e-4).
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 4, false));
+  const double mach = 1.6, mu = 0.1;
+  aero::AdmittanceSpec ks;
+  ks.mach = mach;
+  ks.aspect_ratio = 0.0;
+  ks.nx = 4;
+  ks.ds = 0.01;
+  const aero::AdmittanceKernels kernels(ks);
+  stability::OnsetOptions oo;
+  oo.start = 360.0;
+  oo.step = 16.0;
+  oo.limit = 1e4;
+  oo.rel_tolerance = 1e-6;
+  const auto crit = stability::potential_flutter_onset(p, kernels, mu, oo);
+  ASSERT_TRUE(crit.found);
+  const double lambda = 1.05 * crit.value;
+  double expected = -1e300, omega = 0;
+  for (const auto& r : stability::potential_roots(p, kernels, lambda, mu))
+    if (r.real() > expected) expected = r.real(), omega = std::abs(r.imag());
+  const double e1 = potential_growth(p, mach, lambda, mu, omega, kExp, 1e-3, 6.0);
+  const double a1 = potential_growth(p, mach, lambda, mu, omega, kAB, 1e-3, 6.0);
+  const double e2 = potential_growth(p, mach, lambda, mu, omega, kExp, 5e-4, 6.0);
+  std::printf(
+      "[ ETD-AB   ] M=1.6 lambda=%.2f (1.05 lambda_crit): p-method %.5f, ETD-AB4 %.5f (dtau "
+      "1e-3), AB4 %.5f (1e-3), ETD-AB4 %.5f (5e-4)\n",
+      lambda, expected, e1, a1, e2);
+  EXPECT_TRUE(near_rel(e1, a1, 1e-4)) << "the integrator is not what limits the accuracy";
+  EXPECT_TRUE(near_rel(e1, expected, 1e-2));
+  EXPECT_TRUE(near_rel(e2, expected, 5e-3));
+  const double ratio = (expected - e1) / (expected - e2);
+  EXPECT_GT(ratio, 3.5) << "second order in ds";
+  EXPECT_LT(ratio, 4.5) << "second order in ds";
+}
+
+TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {
+  // 'Integration method' reaches the integrator; the AB step-size warning (12 clamped modes,
+  // Delta tau = 1e-3: |s| dtau ~ 1.6 > 0.43) is given for 'adams-bashforth' only.
+  const std::string base =
+      "Aerodynamic model = 'piston'\nInitial velocity (1) = 0.01\nDelta tau = 0.001\n";
+  auto assembled = [&](const std::string& extra) {
+    return integrate::assemble(
+        input::build_case(input::ParameterSet::parse(base + extra, "case.inp")));
+  };
+  auto step_warning = [](const integrate::Simulation& sim) {
+    return std::any_of(sim.warnings.begin(), sim.warnings.end(),
+                       [](const std::string& w) { return w.rfind("Delta tau:", 0) == 0; });
+  };
+  const integrate::Simulation ab = assembled("");
+  EXPECT_EQ(ab.options.method, integrate::Method::AdamsBashforth);
+  EXPECT_TRUE(step_warning(ab));
+  const integrate::Simulation ex = assembled("Integration method = 'exponential'\n");
+  EXPECT_EQ(ex.options.method, integrate::Method::Exponential);
+  EXPECT_FALSE(step_warning(ex));
+  EXPECT_FALSE(integrate::check_time_step(ex).applies);
+  EXPECT_GT(integrate::check_time_step(ex).omega_dtau, 1.0);
+  const auto bad = input::ParameterSet::parse("Integration method = 'rk4'\n", "c.inp");
+  ASSERT_EQ(bad.diagnostics().size(), 1u);
+  EXPECT_EQ(bad.diagnostics()[0].to_string(),
+            "c.inp:1: Integration method: 'rk4' is not one of 'adams-bashforth', 'exponential'");
+  // The run itself: bounded, where AB4 diverges.
+  auto run = [](integrate::Simulation& sim) {
+    sim.options.max_tau = 1.0;
+    return integrate::integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
+                                {});
+  };
+  integrate::Simulation ab_run = assembled(""),
+                        ex_run = assembled("Integration method = 'exponential'\n");
+  EXPECT_EQ(run(ab_run).status, integrate::Status::Diverged);
+  EXPECT_EQ(run(ex_run).status, integrate::Status::Completed);
+}
