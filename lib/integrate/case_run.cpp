@@ -337,6 +337,9 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
                     result.analysis.attempt, result.analysis.log_decrement,
                     result.analysis.amplitude, result.analysis.frequency, result.analysis.reason));
   if (options.verbose && !sim.aero->summary().empty()) log.info(sim.aero->summary());
+  if (options.verbose && sim.options.method == Method::Exponential)
+    log.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
+                         result.summary.linear_updates));
   log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
                        result.summary.steps, result.summary.tau_end, result.wall_seconds,
                        result.output_path.empty() ? "" : ", history: " + result.output_path));
