@@ -341,3 +341,48 @@ TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {
   EXPECT_EQ(run(ab_run).status, integrate::Status::Diverged);
   EXPECT_EQ(run(ex_run).status, integrate::Status::Completed);
 }
+
+TEST(IntegrateExponential, TrajectoryFlowChangingEveryStep) {
+  // Piston theory with M(tau), lambda(tau) changing every step through the flutter onset
+  // (lambda/M 200 -> 600) into the limit cycle: ETD-AB4 at dtau = 1e-3, its linear part kept at
+  // a reference flow and rebuilt when the aerodynamic operators moved by 1 %, against AB4 at
+  // dtau = 1e-4 (converged), and against rebuilding at every step (measured: 0.984169 both, AB4
+  // 0.984226).
+  const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 4, true));
+  auto aero = aero::make_piston(p);
+  const integrate::FlowSchedule schedule = [](double t) {
+    const double mach = 2.0 + 0.25 * t;
+    return aero::FlowState{mach, mach * (200.0 + 40.0 * t), 0.01 * mach};
+  };
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(4), v0 = q0;
+  q0(0) = 1e-3;
+  auto run = [&](integrate::Method m, double dtau, double tolerance, integrate::RunSummary* out) {
+    integrate::IntegratorOptions o = options(m, 4, dtau, 10.0);
+    o.flow_tolerance = tolerance;
+    double peak = 0;
+    const Eigen::RowVectorXd row = p.shape_row(0.75, 0.5);
+    *out = integrate::integrate(
+        p, *aero, schedule(0.0), o, q0, v0,
+        [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+          peak = std::max(peak, std::abs(row.dot(q)));
+          return true;
+        },
+        schedule);
+    return peak;
+  };
+  integrate::RunSummary ref_s, ex_s, every_s;
+  const double ref = run(kAB, 1e-4, 0.0, &ref_s);
+  const double ex = run(kExp, 1e-3, 1e-2, &ex_s);
+  const double every = run(kExp, 1e-3, 0.0, &every_s);
+  std::printf(
+      "[ ETD-AB   ] trajectory peak |w/h|: AB4 1e-4 %.6f, ETD-AB4 1e-3 %.6f (%zu builds), "
+      "rebuilt every step %.6f (%zu builds)\n",
+      ref, ex, ex_s.linear_updates, every, every_s.linear_updates);
+  ASSERT_EQ(ex_s.status, integrate::Status::Completed);
+  EXPECT_GT(ref, 0.1) << "the run must reach the limit cycle";
+  EXPECT_TRUE(near_rel(ex, ref, 2e-4));
+  EXPECT_TRUE(near_rel(every, ref, 2e-4));
+  EXPECT_EQ(every_s.linear_updates, 10000u);  // the initial build, one per later step
+  EXPECT_GT(ex_s.linear_updates, 10u);
+  EXPECT_LT(ex_s.linear_updates, 500u);
+}
