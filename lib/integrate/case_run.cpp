@@ -33,6 +33,7 @@ void write_model(const io::Group& root, const Simulation& sim) {
   g.set_string_attr("edges", std::string(input::to_string(sim.config.bc)));
   g.set_string_attr("aerodynamic_model", sim.aero->name());
   g.set_int_attr("adams_bashforth_order", sim.options.order);
+  g.set_string_attr("integration_method", to_string(sim.options.method));
   g.set_double_attr("divergence_bound", sim.options.divergence_bound);
   if (!sim.mach_nodes.empty()) {
     g.set_doubles_attr("trajectory_mach_nodes", sim.mach_nodes);
@@ -189,9 +190,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   if (options.verbose)
     log.info(fmt::format(
         "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({} steps, "
-        "Adams-Bashforth order {})",
+        "{} order {})",
         sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
-        c.dtau, c.max_tau, step_count(sim.options), sim.options.order));
+        c.dtau, c.max_tau, step_count(sim.options),
+        sim.options.method == Method::Exponential ? "exponential Adams-Bashforth"
+                                                  : "Adams-Bashforth",
+        sim.options.order));
 
   CaseRunResult result;
   std::optional<io::AtomicOutput> out;
@@ -355,6 +359,9 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
                     result.analysis.attempt, result.analysis.log_decrement,
                     result.analysis.amplitude, result.analysis.frequency, result.analysis.reason));
   if (options.verbose && !sim.aero->summary().empty()) log.info(sim.aero->summary());
+  if (options.verbose && sim.options.method == Method::Exponential)
+    log.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
+                         result.summary.linear_updates));
   log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
                        result.summary.steps, result.summary.tau_end, result.wall_seconds,
                        result.output_path.empty() ? "" : ", history: " + result.output_path));
