@@ -329,7 +329,7 @@ TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {
   const auto bad = input::ParameterSet::parse("Integration method = 'rk4'\n", "c.inp");
   ASSERT_EQ(bad.diagnostics().size(), 1u);
   EXPECT_EQ(bad.diagnostics()[0].to_string(),
-            "c.inp:1: Integration method: 'rk4' is not one of 'adams-bashforth', 'exponential'");
+            "c.inp:1: Integration method: not one of 'adams-bashforth', 'exponential' (got 'rk4')");
   // The run itself: bounded, where AB4 diverges.
   auto run = [](integrate::Simulation& sim) {
     sim.options.max_tau = 1.0;
