@@ -908,6 +908,26 @@ void Dataset::write_raw(std::int64_t mem_type, const void* data) const {
     fail("cannot write dataset");
 }
 
+namespace {
+// HDF5 1.10 trusts the size that a compact or contiguous dataset's layout message records: a
+// damaged file that stores fewer bytes than its dataspace needs makes H5Dread copy past the end
+// of HDF5's own buffer (heap-buffer-overflow found by tests/fuzz/fuzz_hdf5). Numeric reads check
+// it first. Empty when the storage is large enough (or chunked, or not yet allocated).
+std::string storage_shortfall(hid_t dset, hid_t file_type, std::uint64_t elements) {
+  const hid_t dcpl = H5Dget_create_plist(dset);
+  if (dcpl < 0) return "cannot get the dataset's creation properties";
+  const H5D_layout_t layout = H5Pget_layout(dcpl);
+  H5Pclose(dcpl);
+  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return {};
+  const std::uint64_t need = elements * H5Tget_size(file_type);
+  const std::uint64_t have = H5Dget_storage_size(dset);
+  // An unallocated contiguous dataset reads as fill values; compact data is always stored.
+  if (have >= need || (layout == H5D_CONTIGUOUS && have == 0)) return {};
+  return fmt::format("damaged dataset: {} bytes stored for {} elements of {} bytes", have, elements,
+                     H5Tget_size(file_type));
+}
+}  // namespace
+
 std::vector<double> Dataset::read_doubles() const {
   hid_t t = H5Dget_type(id());
   if (t < 0) fail("cannot get type");
@@ -916,6 +936,8 @@ std::vector<double> Dataset::read_doubles() const {
   if (c != H5T_FLOAT && c != H5T_INTEGER)
     throw_plain(ErrorKind::Io, file_name(), path_, "dataset is not numeric");
   std::vector<double> v(num_elements());
+  if (const std::string why = storage_shortfall(id(), t, v.size()); !why.empty())
+    throw_plain(ErrorKind::Io, file_name(), path_, why);
   if (!v.empty() && H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail("cannot read dataset");
   return v;
@@ -928,6 +950,8 @@ std::vector<std::int64_t> Dataset::read_ints() const {
   if (H5Tget_class(t) != H5T_INTEGER)
     throw_plain(ErrorKind::Io, file_name(), path_, "dataset is not of integer type");
   std::vector<std::int64_t> v(num_elements());
+  if (const std::string why = storage_shortfall(id(), t, v.size()); !why.empty())
+    throw_plain(ErrorKind::Io, file_name(), path_, why);
   if (!v.empty() && H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail("cannot read dataset");
   return v;
@@ -962,6 +986,8 @@ std::vector<double> Dataset::read_rows(std::uint64_t first, std::uint64_t count)
   cnt[0] = count;
   std::vector<double> v(product(cnt));
   if (v.empty()) return v;
+  if (const std::string why = storage_shortfall(id(), t, product(d)); !why.empty())
+    throw_plain(ErrorKind::Io, file_name(), path_, why);
   std::vector<hsize_t> start(d.size(), 0), hc(cnt.begin(), cnt.end());
   start[0] = first;
   if (H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, start.data(), nullptr, hc.data(), nullptr) < 0)
