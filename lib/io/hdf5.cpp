@@ -909,20 +909,22 @@ void Dataset::write_raw(std::int64_t mem_type, const void* data) const {
 }
 
 namespace {
-// HDF5 1.10 trusts the size that a compact or contiguous dataset's layout message records: a
-// damaged file that stores fewer bytes than its dataspace needs makes H5Dread copy past the end
-// of HDF5's own buffer (heap-buffer-overflow found by tests/fuzz/fuzz_hdf5). Numeric reads check
-// it first. Empty when the storage is large enough (or chunked, or not yet allocated).
+// HDF5 1.10 trusts a damaged file's layout and fill-value messages: a dataset whose data were
+// never stored (read through the fill-value path) or whose compact/contiguous storage is smaller
+// than its dataspace makes H5Dread copy past the end of HDF5's own buffer (heap-buffer-overflow
+// found by tests/fuzz/fuzz_hdf5). Every TAIFUN writer stores the data of every dataset it
+// creates, so numeric reads refuse both first. Empty when the storage is plausible.
 std::string storage_shortfall(hid_t dset, hid_t file_type, std::uint64_t elements) {
+  if (elements == 0) return {};
+  const std::uint64_t have = H5Dget_storage_size(dset);
+  if (have == 0) return "damaged dataset: no data stored";
   const hid_t dcpl = H5Dget_create_plist(dset);
   if (dcpl < 0) return "cannot get the dataset's creation properties";
   const H5D_layout_t layout = H5Pget_layout(dcpl);
   H5Pclose(dcpl);
-  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return {};
+  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return {};  // chunks: filtered sizes
   const std::uint64_t need = elements * H5Tget_size(file_type);
-  const std::uint64_t have = H5Dget_storage_size(dset);
-  // An unallocated contiguous dataset reads as fill values; compact data is always stored.
-  if (have >= need || (layout == H5D_CONTIGUOUS && have == 0)) return {};
+  if (have >= need) return {};
   return fmt::format("damaged dataset: {} bytes stored for {} elements of {} bytes", have, elements,
                      H5Tget_size(file_type));
 }
