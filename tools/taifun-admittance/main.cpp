@@ -25,6 +25,7 @@
 #include "core/log.hpp"
 #include "core/signals.hpp"
 #include "input/case.hpp"
+#include "input/cli_options.hpp"
 #include "input/load_case.hpp"
 #include "input/parameters.hpp"
 #include "io/admittance_cache.hpp"
@@ -151,10 +152,7 @@ int main(int argc, char** argv) {
   app.add_flag("--print-key", print_key, "print the cache key of the table on stdout");
   app.add_flag("-q,--quiet", quiet,
                "no log on stderr (errors and warnings about ignored input are still shown)");
-  app.add_flag("--lenient", load.lenient,
-               "input file, legacy rule: a value that does not parse is warned about and ignored");
-  app.add_flag("--strict", load.strict,
-               "input file: identifier typos and 'Identifier value' lines without '=' are errors");
+  taifun::input::add_input_policy_flags(app, load);
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "At least one of -o, --cache, --print-key. Without an input file --mach, --modes and "

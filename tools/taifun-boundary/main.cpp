@@ -15,6 +15,7 @@
 #include "core/log.hpp"
 #include "core/signals.hpp"
 #include "input/case.hpp"
+#include "input/cli_options.hpp"
 #include "input/load_case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/simulation.hpp"
@@ -48,10 +49,7 @@ int main(int argc, char** argv) {
                  "CSV file (mach,lambda_crit,frequency,root_failures), '-' for stdout");
   app.add_flag("-q,--quiet", quiet,
                "no log on stderr (errors and warnings about ignored input are still shown)");
-  app.add_flag("--lenient", load.lenient,
-               "legacy rule: a value that does not parse is warned about and ignored");
-  app.add_flag("--strict", load.strict,
-               "identifier typos and 'Identifier value' lines without '=' are errors");
+  taifun::input::add_input_policy_flags(app, load);
   app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "

@@ -14,6 +14,7 @@
 #include "core/log.hpp"
 #include "core/signals.hpp"
 #include "input/case.hpp"
+#include "input/cli_options.hpp"
 #include "input/load_case.hpp"
 #include "input/parameters.hpp"
 #include "integrate/case_run.hpp"
@@ -70,11 +71,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet,
                "no log on stderr (overrides Output to shell); errors and warnings about ignored "
                "input are still shown");
-  app.add_flag("--lenient", load.lenient,
-               "legacy rule: a value that does not parse is warned about and ignored (its "
-               "default is used) instead of an error");
-  app.add_flag("--strict", load.strict,
-               "identifier typos and 'Identifier value' lines without '=' are errors");
+  taifun::input::add_input_policy_flags(app, load);
   taifun::input::ResourceLimits& lim = load.limits;
   app.add_option("--max-steps", lim.max_steps, "refuse a run of more time steps (default 1e9)")
       ->check(CLI::PositiveNumber);
