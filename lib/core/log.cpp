@@ -1,9 +1,13 @@
 #include "core/log.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 namespace taifun {
@@ -16,31 +20,73 @@ double now_seconds() {
 }  // namespace
 
 void Log::open_file(const std::string& path) {
-  file_.open(path, std::ios::out | std::ios::trunc);
+  close_file();
+  std::lock_guard<std::mutex> lock(mutex_);
+  path_.clear();
+  // O_NOFOLLOW: a symlink is refused (ELOOP); O_NONBLOCK: opening a FIFO without a reader
+  // does not hang (it is refused below); truncation only after fstat said "regular file".
+  const int fd =
+      ::open(path.c_str(), O_WRONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0666);
+  const int e = errno;
+  struct stat st {};
+  const char* why = nullptr;
+  std::string reason;
+  if (fd < 0) {
+    reason = e == ELOOP ? "it is a symbolic link" : std::strerror(e);
+    why = reason.c_str();
+  } else if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    why = "not a regular file";
+  } else if (::ftruncate(fd, 0) != 0) {
+    reason = std::strerror(errno);
+    why = reason.c_str();
+  } else {
+    // Back to blocking writes for the log itself.
+    const int flags = ::fcntl(fd, F_GETFL);
+    if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    file_ = ::fdopen(fd, "w");
+    if (!file_) {
+      reason = std::strerror(errno);
+      why = reason.c_str();
+    }
+  }
   if (!file_) {
-    path_.clear();
-    if (stderr_) std::cerr << tool_ << ": warning: cannot open log file " << path << "\n";
+    if (fd >= 0) ::close(fd);
+    // A log that cannot be written never stops the run; say so even with -q (the user asked
+    // for the file).
+    std::cerr << tool_ << ": warning: cannot open log file " << path << ": " << why << "\n";
     return;
   }
   path_ = path;
 }
 
 void Log::close_file() {
-  if (file_.is_open()) file_.close();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
 }
 
 void Log::write(Level level, const std::string& msg) {
   // One-line "tool: what: why" for errors (samtools style), "tool: warning: ..." for warnings.
   const char* tag = level == Level::Warning || level == Level::Alert ? "warning: " : "";
+  std::lock_guard<std::mutex> lock(mutex_);
   // Errors and alerts always reach stderr; other lines only when the shell log is on.
   if (stderr_ || level == Level::Error || level == Level::Alert)
     std::cerr << tool_ << ": " << tag << msg << "\n";
-  if (file_.is_open()) file_ << tag << msg << "\n";
+  if (file_) {
+    std::fputs(tag, file_);
+    std::fputs(msg.c_str(), file_);
+    std::fputc('\n', file_);
+    std::fflush(file_);  // the log is read while the run goes on (tail -f)
+  }
 }
 
 void Log::block(const std::string& text) {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (stderr_) std::cerr << text;
-  if (file_.is_open()) file_ << text;
+  if (file_) {
+    std::fputs(text.c_str(), file_);
+    std::fflush(file_);
+  }
 }
 
 Progress::Progress(std::string label, double total, bool enabled)

@@ -121,6 +121,15 @@ expect_rc "taifun-boundary beside planted symlinks" 0 $?
 if [[ "$(cat victim)" == "precious" ]]; then pass "the symlinks' target is untouched"; else fail "victim overwritten"; fi
 h5check "the history itself is complete" shared/out.h5 "f['q'].shape[0] == 8001"
 if [[ $(find shared -type l | wc -l) == 5 ]]; then pass "planted links are left alone"; else fail "planted links removed"; fi
+# The run log beside the output (<output>.log, written in place) never follows a planted link.
+mkdir logdir
+echo "precious log target" >logvictim
+ln -s ../logvictim logdir/out.log
+"$RUN" "$EX" "${PIST[@]}" --set "Output to file = .true." -q -o logdir/out.h5 2>logerr.txt
+expect_rc "taifun-run with a symlink at its log file's name" 0 $?
+expect_grep "the refused log file is named, even with -q" "cannot open log file logdir/out.log: it is a symbolic link" logerr.txt
+if [[ "$(cat logvictim)" == "precious log target" ]]; then pass "the log link's target is untouched"; else fail "log link followed: target overwritten"; fi
+h5check "the run behind a refused log is complete" logdir/out.h5 "f['q'].shape[0] == 8001"
 # Temporaries are private names: never the old pid-only name.
 bash -c 'exec "$@"' _ "$RUN" "$EX" "${PIST[@]}" -q -o plain.h5
 expect_rc "plain run" 0 $?
