@@ -267,10 +267,10 @@ double potential_growth(const structure::PlateModel& p, double mach, double lamb
 
 TEST(IntegrateExponential, PotentialFlowGrowthRateMatchesPMethod) {
   // Table 5.4 case M = 1.6, 2-D pinned, 4 modes, mu = 0.1: growth rate at 1.05 lambda_crit
-  // from time marching against the Laplace-domain roots (p-method). What remains at
-  // dtau = 1e-3 (0.9 %) is the trapezoid rule of the memory convolution on its s-grid
-  // ds = dtau sqrt(lambda/mu) = 0.067, not the time integration: ETD-AB4 and AB4 agree to 1e-4
-  // there, and the difference to the p-method falls like ds^2 (within 0.5 % at dtau = 5e-4).
+  // from time marching against the Laplace-domain roots (p-method). The memory convolution is
+  // the trapezoid rule on its s-grid ds = dtau sqrt(lambda/mu) = 0.067 with the Euler-Maclaurin
+  // end correction (without it: -0.91 % at dtau = 1e-3, -0.22 % at 5e-4, ratio 4.2 on halving;
+  // with it -0.05 % and -0.005 %); ETD-AB4 and AB4 agree to 1e-4 there.
   const structure::PlateModel p(panel(modes::Family::Pinned, 0.0, 4, false));
   const double mach = 1.6, mu = 0.1;
   aero::AdmittanceSpec ks;
@@ -298,11 +298,10 @@ TEST(IntegrateExponential, PotentialFlowGrowthRateMatchesPMethod) {
       "1e-3), AB4 %.5f (1e-3), ETD-AB4 %.5f (5e-4)\n",
       lambda, expected, e1, a1, e2);
   EXPECT_TRUE(near_rel(e1, a1, 1e-4)) << "the integrator is not what limits the accuracy";
-  EXPECT_TRUE(near_rel(e1, expected, 1e-2));
-  EXPECT_TRUE(near_rel(e2, expected, 5e-3));
+  EXPECT_TRUE(near_rel(e1, expected, 1e-3));
+  EXPECT_TRUE(near_rel(e2, expected, 2e-4));
   const double ratio = (expected - e1) / (expected - e2);
-  EXPECT_GT(ratio, 3.5) << "second order in ds";
-  EXPECT_LT(ratio, 4.5) << "second order in ds";
+  EXPECT_GT(ratio, 5.0) << "better than second order in ds (the ds^2 term is corrected)";
 }
 
 TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "aero/convolution.hpp"
 #include "core/error.hpp"
 
 namespace taifun::aero {
@@ -49,14 +50,35 @@ void table_kernels(const AdmittanceTable& t, double s, KernelInterpolation kind,
   }
 }
 
-namespace {
+void kernel_slopes_at_zero(const AdmittanceSpec& spec, Eigen::MatrixXd& dH, Eigen::MatrixXd& dI) {
+  const AdmittanceKernels k(spec);
+  double first = k.s_max();
+  for (double b : k.breakpoints())
+    if (b > 0) first = std::min(first, b);
+  // The step resolves the first breakpoint and the highest mode's wavelength (the kernels vary
+  // on 1/(m pi)): truncation (e (nx + r ny) pi)^5 ~ 1e-14, rounding ~1e-10 relative.
+  const double e = 2e-3 * std::min(first, 1.0 / (spec.nx + spec.aspect_ratio * spec.ny));
+  // f'(0) = (-137 f0 + 300 f1 - 300 f2 + 200 f3 - 75 f4 + 12 f5) / (60 e) + O(e^5), f0 = 0.
+  static constexpr double c[6] = {-137, 300, -300, 200, -75, 12};
+  const int n = k.n_modes();
+  dH.setZero(n, n);
+  dI.setZero(n, n);
+  Eigen::MatrixXd H, I;
+  for (int j = 1; j <= 5; ++j) {
+    k.evaluate(j * e, H, I);
+    dH += (c[j] / (60 * e)) * H;
+    dI += (c[j] / (60 * e)) * I;
+  }
+}
 
-using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+namespace {
 
 class PotentialFlow final : public AeroModel {
  public:
   PotentialFlow(std::shared_ptr<const AdmittanceTable> t, const PotentialFlowOptions& o)
-      : table_(std::move(t)), opt_(o), n_(table_->n_modes()) {}
+      : table_(std::move(t)), opt_(o), n_(table_->n_modes()) {
+    if (opt_.end_correction) kernel_slopes_at_zero(table_->spec, dH0_, dI0_);
+  }
 
   std::string name() const override { return "potential"; }
 
@@ -71,8 +93,7 @@ class PotentialFlow final : public AeroModel {
     // Past states k = 1..K with s_k = k ds < s_max carry memory (H(0) = I(0) = 0).
     K_ = std::max(0, static_cast<int>(std::ceil(table_->s_max / ds_ - 1e-12)) - 1);
     const int blk = 2 * n_;
-    L_ = static_cast<std::size_t>(K_) * blk;
-    G_.setZero(n_, static_cast<Eigen::Index>(L_));
+    MemoryConvolution::RowMat G(n_, static_cast<Eigen::Index>(K_) * blk);
     std::vector<double> H(n_ * n_), I(n_ * n_);
     const KernelInterpolation kind = opt_.interpolation;
     for (int k = 1; k <= K_; ++k) {
@@ -80,15 +101,25 @@ class PotentialFlow final : public AeroModel {
       // Trapezoid in sigma: the end points carry zero kernel values, so every weight is ds.
       for (int j = 0; j < n_; ++j)
         for (int i = 0; i < n_; ++i) {
-          G_(j, static_cast<Eigen::Index>(k - 1) * blk + i) = ds_ * H[j * n_ + i];
-          G_(j, static_cast<Eigen::Index>(k - 1) * blk + n_ + i) = ds_ * I[j * n_ + i];
+          G(j, static_cast<Eigen::Index>(k - 1) * blk + i) = ds_ * H[j * n_ + i];
+          G(j, static_cast<Eigen::Index>(k - 1) * blk + n_ + i) = ds_ * I[j * n_ + i];
         }
     }
-    // Ring buffer, written twice so that the newest-first window is always contiguous.
-    buf_.assign(2 * L_ + blk, 0.0);
-    head_ = 0;
+    const int block = opt_.convolution_block >= 0 ? opt_.convolution_block
+                                                  : MemoryConvolution::preferred_block(n_, blk, K_);
+    conv_ = std::make_unique<MemoryConvolution>(std::move(G), blk, block);
+    x_.setZero(blk);
     Ks_ = flow.lambda * table_->S;
     Cs_ = std::sqrt(flow.lambda * flow.mu) * table_->D;
+    if (opt_.end_correction) {
+      // Euler-Maclaurin: int_0^S f = T - (ds^2/12) (f'(S) - f'(0)) + O(ds^4) for the sum T over
+      // sigma = k ds of f(sigma) = H(sigma) q(s - sigma) + I(sigma) q_s(s - sigma); f'(S) = 0
+      // (zero slope at s_max), f'(0) = H'(0) q + I'(0) q_s (H(0) = I(0) = 0): the missing
+      // (ds^2/12) f'(0) acts on the current state, with q_s = cs_ q_tau.
+      const double c = flow.lambda * ds_ * ds_ / 12.0;
+      Ks_ += c * dH0_;
+      Cs_ += (c * cs_) * dI0_;
+    }
     mem_.setZero(n_);
   }
 
@@ -103,22 +134,17 @@ class PotentialFlow final : public AeroModel {
              Eigen::VectorXd& f) override {
     f.noalias() = Ks_ * q;
     f.noalias() += Cs_ * qdot;
-    if (L_ > 0) {
-      const Eigen::Map<const Eigen::VectorXd> window(buf_.data() + head_,
-                                                     static_cast<Eigen::Index>(L_));
-      mem_.noalias() = G_ * window;
+    if (K_ > 0) {
+      conv_->evaluate(mem_.data());
       f.noalias() += flow_.lambda * mem_;
     }
   }
 
   void commit(double, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) override {
-    if (L_ == 0) return;
-    const std::size_t blk = 2 * static_cast<std::size_t>(n_);
-    head_ = (head_ + L_ - blk) % L_;  // newest state goes in front of the window
-    for (int i = 0; i < n_; ++i) {
-      buf_[head_ + i] = buf_[head_ + L_ + i] = q(i);
-      buf_[head_ + n_ + i] = buf_[head_ + L_ + n_ + i] = cs_ * qdot(i);
-    }
+    if (K_ == 0) return;
+    x_.head(n_) = q;
+    x_.tail(n_) = cs_ * qdot;
+    conv_->push(x_.data());
   }
 
   void linearization(Eigen::MatrixXd& Ks, Eigen::MatrixXd& Cs) const override {
@@ -133,11 +159,9 @@ class PotentialFlow final : public AeroModel {
   FlowState flow_;
   double ds_ = 0, cs_ = 0;
   int K_ = 0;
-  std::size_t L_ = 0, head_ = 0;
-  RowMat G_;
-  std::vector<double> buf_;
-  Eigen::MatrixXd Ks_, Cs_;
-  Eigen::VectorXd mem_;
+  std::unique_ptr<MemoryConvolution> conv_;
+  Eigen::MatrixXd Ks_, Cs_, dH0_, dI0_;
+  Eigen::VectorXd mem_, x_;
 };
 
 }  // namespace
