@@ -149,6 +149,9 @@ namespace {
 // past state's own Mach number.
 struct MemoryCheck {
   double rel_error = 0, magnitude = 0;
+  // With the current state passed to force(): the memory is f/lambda - S(M) q - D(M) q_s, so
+  // it includes the Euler-Maclaurin end correction (which acts on the current state).
+  double rel_error_current = 0;
 };
 MemoryCheck memory_against_exact(double m0, double dmdtau, int moment_order) {
   const int n = 3;
@@ -183,6 +186,12 @@ MemoryCheck memory_against_exact(double m0, double dmdtau, int moment_order) {
   model->set_flow({mach(tend), lambda, mu});
   model->force(tend, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), f);
   const Eigen::VectorXd memory = f / lambda;
+  // The same with the current state: the instantaneous piston part S(M) q + D(M) q_s removed.
+  state(tend);
+  model->force(tend, qv, vv, f);
+  Eigen::MatrixXd S, D;
+  aero::piston_matrices(spec(mach(tend), n, 0.01), S, D);
+  const Eigen::VectorXd memory_current = f / lambda - S * qv - D * (vv / r);
 
   // Reference: int H(s_end - s(tau); M(tau)) q(tau) + I(...) q_s(tau) ds, Gauss-Legendre
   // (4 points) on every step interval, exact kernels at each point's own Mach number.
@@ -208,6 +217,7 @@ MemoryCheck memory_against_exact(double m0, double dmdtau, int moment_order) {
   MemoryCheck c;
   c.magnitude = ref.cwiseAbs().maxCoeff();
   c.rel_error = (memory - ref).cwiseAbs().maxCoeff() / c.magnitude;
+  c.rel_error_current = (memory_current - ref).cwiseAbs().maxCoeff() / c.magnitude;
   return c;
 }
 
@@ -227,6 +237,10 @@ TEST(PotentialTrajectory, MemoryMatchesExactKernelsOfEachPastMach) {
       "<=2 %.2e, <=3 %.2e, adaptive %.2e (|memory| %.3g)\n",
       flat.rel_error, fast1.rel_error, fast2.rel_error, fast3.rel_error, adaptive.rel_error,
       fast2.magnitude);
+  std::printf(
+      "[ memory   ] with the current state (end correction): constant M %.2e, M(tau) exact "
+      "cubic %.2e\n",
+      flat.rel_error_current, fast3.rel_error_current);
   // The quadrature error of the constant-M case sets the scale; the exact cubic in M
   // (moment order 3) and the adaptive order (the default) must stay within a few times it.
   const double tolerance = 2e-3;
@@ -234,6 +248,9 @@ TEST(PotentialTrajectory, MemoryMatchesExactKernelsOfEachPastMach) {
   EXPECT_LT(fast3.rel_error, tolerance);
   EXPECT_LT(fast3.rel_error, fast2.rel_error);  // the cubic term matters at this rate
   EXPECT_LT(adaptive.rel_error, tolerance);     // and the adaptive order sees that
+  // The end correction (h^2/12) K'(0; M) x(s) removes the O(h^2) part of the quadrature error.
+  EXPECT_LT(flat.rel_error_current, 0.2 * flat.rel_error);
+  EXPECT_LT(fast3.rel_error_current, tolerance);
 }
 
 namespace {

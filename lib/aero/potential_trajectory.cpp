@@ -106,6 +106,15 @@ class PotentialTrajectory final : public AeroModel {
       buf_[p].assign(2 * cap_ * static_cast<std::size_t>(W_) + W_, 0.0);
       ep_[p].setZero(W_);
     }
+    // H'(0), I'(0) at every node for the end correction of the memory trapezoid.
+    for (const auto& t : nodes_.tables) {
+      Eigen::MatrixXd dH, dI;
+      kernel_slopes_at_zero(t->spec, dH, dI);
+      RowMat sl(n_, 2 * n_);
+      sl << dH, dI;
+      slope_.push_back(std::move(sl));
+    }
+    for (int p = 0; p <= Pmax_; ++p) bslope_[p].setZero(n_, 2 * n_);
     raw_.assign(cap_ * 2 * static_cast<std::size_t>(n_), 0.0);
     smach_.assign(cap_, 0.0);
     erow_.assign(cap_, 0);
@@ -260,9 +269,21 @@ class PotentialTrajectory final : public AeroModel {
     r_ = std::sqrt(flow.lambda / flow.mu);
     if (!(r_ > 0))
       throw Error(ErrorKind::Input, "Lambda", "potential flow needs lambda > 0 and mu > 0");
+    maybe_refresh(flow.mach);
     Ks_ = (flow.lambda / flow.mach) * S1_;
     Cs_ = (std::sqrt(flow.lambda * flow.mu) / flow.mach) * D1_;
-    maybe_refresh(flow.mach);
+    // Euler-Maclaurin end correction (as for constant flow, potential_flow.hpp): the grid
+    // trapezoid (spacing h) misses (h^2/12) f'(a_J) at the newest sample's age a_J, the local
+    // trapezoid over the marched states in [0, a_J] (total length < h) adds only O(h^3), so
+    // int = sum + (h^2/12) (H'(0; M) q + I'(0; M) q_s) + O(h^3) with the current state and Mach
+    // number; q_s = qdot / r. The slopes across the Mach nodes by the same cubic as the kernels.
+    const double d = flow.mach - mref_;
+    double pw = 1;
+    slope_now_.setZero(n_, 2 * n_);
+    for (int p = 0; p <= Pmax_; ++p, pw *= d) slope_now_ += pw * bslope_[p];
+    const double c = flow.lambda * h_ * h_ / 12.0;
+    Ks_ += c * slope_now_.leftCols(n_);
+    Cs_ += (c / r_) * slope_now_.rightCols(n_);
   }
 
   // The 4 consecutive nodes around M (fewer when there are fewer nodes).
@@ -309,7 +330,7 @@ class PotentialTrajectory final : public AeroModel {
   // B_p block(row) at row -1..rows_max-1; B_p = sum_j a_jp T_j with
   // c_j(M) = sum_p a_jp (M - M_ref)^p the Lagrange basis over the node set (eq. 4.3).
   void build_blended(int set, int cnt) {
-    for (int p = 0; p <= Pmax_; ++p) B_[p].setZero();
+    for (int p = 0; p <= Pmax_; ++p) B_[p].setZero(), bslope_[p].setZero();
     const int nn = n_ * n_;
     for (int j = 0; j < cnt; ++j) {
       // Coefficients of c_j(M_ref + d) in powers of d: product of (d - (m_b - M_ref))/(m_j - m_b).
@@ -331,6 +352,7 @@ class PotentialTrajectory final : public AeroModel {
       for (int p = 0; p <= Pmax_; ++p) {
         const double a = poly[p] / denom;
         if (a == 0) continue;
+        bslope_[p] += a * slope_[static_cast<std::size_t>(set + j)];
         RowMat& B = B_[p];
         for (int m = 0; m < rows; ++m) {
           const double* H = T.H.data() + static_cast<std::size_t>(m) * nn;
@@ -470,6 +492,9 @@ class PotentialTrajectory final : public AeroModel {
   int set_ref_ = -1;
   double mref_ = 0;
   std::array<RowMat, 4> B_;                 // blended moment tables B_p, p <= Pmax_
+  std::vector<RowMat> slope_;               // [H'(0) | I'(0)] at each Mach node
+  std::array<RowMat, 4> bslope_;            // blended like B_p
+  RowMat slope_now_;                        // at the current Mach number
   std::array<std::vector<double>, 4> buf_;  // moment rings d^p u, newest first, doubled
   std::array<Eigen::VectorXd, 4> ep_;       // scratch moments of one state
   std::array<double, 4> bmax_{};            // max |B_p|
