@@ -14,19 +14,24 @@ namespace taifun::aero {
 // c-p only, all complete when output block c starts: with X_b the spectrum (size 2B) of the
 // window [block b-1, block b] and Gp that of the zero-padded partition, the last B samples of
 // IFFT(sum_p Gp X_{c-p}) are the partitions' contributions to the B outputs of block c.
-// Spectra are stored as split real/imaginary arrays so that the multiply-accumulate over the
-// bins vectorizes.
+// Per frequency bin b the sum over partitions is one real matrix-vector product pair:
+//   Re Y_b = C_b u_b,  Im Y_b = C_b v_b,  C_b = [Re G_1b | Im G_1b | .. | Re G_Pb | Im G_Pb],
+//   u_b = [Re X_{c-1,b}; -Im X_{c-1,b}; ..],  v_b = [Im X_{c-1,b}; Re X_{c-1,b}; ..]
+// (n x 2PW, newest block first), with u_b, v_b in doubled rings so that the window is always
+// contiguous: the vectorized GEMV of Eigen, about twice as fast as a loop over split complex
+// arrays (measured).
 struct MemoryConvolution::Fft {
   int B = 0, F = 0, nb = 0, P = 0;  // block, FFT size 2B, bins B+1, partitions 1..P
+  std::size_t Lr = 0, head = 0;     // ring length per bin (P slots of 2W), newest slot
   Eigen::FFT<double> fft;
-  std::vector<double> gr, gi;              // [p-1][j][i][bin], scaled by 1/F
-  std::vector<double> xr, xi;              // delay line [slot][i][bin], slot of X_{c-1} = newest
+  std::vector<RowMat> C;                   // [bin]: n x 2PW, scaled by 1/F
+  std::vector<double> uv;                  // [bin][u ring (2 Lr) | v ring (2 Lr)]
   std::vector<double> window;              // [i][2B]: the last two input blocks, time order
-  std::vector<double> yr, yi;              // [j][bin] accumulator
+  std::vector<double> yr, yi;              // [bin][j]
   std::vector<std::complex<double>> cbuf;  // one spectrum (nb)
   std::vector<double> tbuf;                // one time signal (F)
   std::vector<double> out;                 // [r][j]: FFT part of the current output block
-  int newest = 0, r = 0;
+  int r = 0;
 };
 
 MemoryConvolution::MemoryConvolution(RowMat weights, int width, int block)
@@ -56,10 +61,9 @@ MemoryConvolution::MemoryConvolution(RowMat weights, int width, int block)
   f.fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
   f.fft.SetFlag(Eigen::FFT<double>::Unscaled);
   const std::size_t nb = static_cast<std::size_t>(f.nb), n = n_, w = W_;
-  f.gr.assign(static_cast<std::size_t>(f.P) * n * w * nb, 0.0);
-  f.gi.assign(f.gr.size(), 0.0);
-  f.xr.assign(static_cast<std::size_t>(f.P) * w * nb, 0.0);
-  f.xi.assign(f.xr.size(), 0.0);
+  f.Lr = static_cast<std::size_t>(f.P) * 2 * w;
+  f.C.assign(nb, RowMat::Zero(n_, static_cast<Eigen::Index>(f.Lr)));
+  f.uv.assign(nb * 4 * f.Lr, 0.0);
   f.window.assign(w * f.F, 0.0);
   f.yr.assign(n * nb, 0.0);
   f.yi.assign(n * nb, 0.0);
@@ -78,10 +82,10 @@ MemoryConvolution::MemoryConvolution(RowMat weights, int width, int block)
               scale * weights(j, static_cast<Eigen::Index>(k - 1) * W_ + i);
         }
         f.fft.fwd(f.cbuf.data(), f.tbuf.data(), f.F);
-        const std::size_t o = ((static_cast<std::size_t>(p - 1) * n + j) * w + i) * nb;
+        const Eigen::Index c = static_cast<Eigen::Index>(p - 1) * 2 * W_ + i;
         for (std::size_t b = 0; b < nb; ++b) {
-          f.gr[o + b] = f.cbuf[b].real();
-          f.gi[o + b] = f.cbuf[b].imag();
+          f.C[b](j, c) = f.cbuf[b].real();
+          f.C[b](j, c + W_) = f.cbuf[b].imag();
         }
       }
   f.fft.inv(f.tbuf.data(), f.cbuf.data(), f.F);  // the inverse plan and buffers exist now
@@ -95,11 +99,10 @@ void MemoryConvolution::reset() {
   head_ = 0;
   if (fft_) {
     Fft& f = *fft_;
-    std::fill(f.xr.begin(), f.xr.end(), 0.0);
-    std::fill(f.xi.begin(), f.xi.end(), 0.0);
+    std::fill(f.uv.begin(), f.uv.end(), 0.0);
     std::fill(f.window.begin(), f.window.end(), 0.0);
     std::fill(f.out.begin(), f.out.end(), 0.0);
-    f.newest = 0;
+    f.head = 0;
     f.r = 0;
   }
 }
@@ -118,44 +121,35 @@ void MemoryConvolution::push(const double* x) {
 
 void MemoryConvolution::block_complete() {
   Fft& f = *fft_;
-  const std::size_t nb = static_cast<std::size_t>(f.nb), w = W_;
-  // Spectrum of the window [previous block, completed block] into the delay line.
-  f.newest = (f.newest + 1) % f.P;
+  const std::size_t nb = static_cast<std::size_t>(f.nb), w = W_, Lr = f.Lr;
+  // Spectrum of the window [previous block, completed block] into the newest slot of every
+  // bin's rings (both copies).
+  f.head = (f.head + Lr - 2 * w) % Lr;
   for (std::size_t i = 0; i < w; ++i) {
     double* win = f.window.data() + i * f.F;
     f.fft.fwd(f.cbuf.data(), win, f.F);
-    double* xr = f.xr.data() + (static_cast<std::size_t>(f.newest) * w + i) * nb;
-    double* xi = f.xi.data() + (static_cast<std::size_t>(f.newest) * w + i) * nb;
     for (std::size_t b = 0; b < nb; ++b) {
-      xr[b] = f.cbuf[b].real();
-      xi[b] = f.cbuf[b].imag();
+      const double re = f.cbuf[b].real(), im = f.cbuf[b].imag();
+      double* u = f.uv.data() + b * 4 * Lr + f.head;
+      double* v = u + 2 * Lr;
+      u[i] = u[i + Lr] = re;
+      u[w + i] = u[w + i + Lr] = -im;
+      v[i] = v[i + Lr] = im;
+      v[w + i] = v[w + i + Lr] = re;
     }
     std::copy_n(win + f.B, f.B, win);  // the completed block becomes the previous one
   }
-  // Y = sum_p Gp X_{c-p}, partition p with the delay-line entry p - 1 behind the newest.
-  std::fill(f.yr.begin(), f.yr.end(), 0.0);
-  std::fill(f.yi.begin(), f.yi.end(), 0.0);
-  for (int p = 1; p <= f.P; ++p) {
-    const std::size_t slot = static_cast<std::size_t>((f.newest - (p - 1) + f.P) % f.P);
-    for (int j = 0; j < n_; ++j) {
-      double* __restrict yr = f.yr.data() + static_cast<std::size_t>(j) * nb;
-      double* __restrict yi = f.yi.data() + static_cast<std::size_t>(j) * nb;
-      for (std::size_t i = 0; i < w; ++i) {
-        const std::size_t o = ((static_cast<std::size_t>(p - 1) * n_ + j) * w + i) * nb;
-        const double* __restrict gr = f.gr.data() + o;
-        const double* __restrict gi = f.gi.data() + o;
-        const double* __restrict xr = f.xr.data() + (slot * w + i) * nb;
-        const double* __restrict xi = f.xi.data() + (slot * w + i) * nb;
-        for (std::size_t b = 0; b < nb; ++b) {
-          yr[b] += gr[b] * xr[b] - gi[b] * xi[b];
-          yi[b] += gr[b] * xi[b] + gi[b] * xr[b];
-        }
-      }
-    }
+  // Y_b = sum_p G_pb X_{c-p,b}: partition p meets the slot p - 1 behind the newest.
+  const Eigen::Index len = static_cast<Eigen::Index>(Lr);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const double* u = f.uv.data() + b * 4 * Lr + f.head;
+    Eigen::Map<Eigen::VectorXd>(f.yr.data() + b * n_, n_).noalias() =
+        f.C[b] * Eigen::Map<const Eigen::VectorXd>(u, len);
+    Eigen::Map<Eigen::VectorXd>(f.yi.data() + b * n_, n_).noalias() =
+        f.C[b] * Eigen::Map<const Eigen::VectorXd>(u + 2 * Lr, len);
   }
   for (int j = 0; j < n_; ++j) {
-    const std::size_t o = static_cast<std::size_t>(j) * nb;
-    for (std::size_t b = 0; b < nb; ++b) f.cbuf[b] = {f.yr[o + b], f.yi[o + b]};
+    for (std::size_t b = 0; b < nb; ++b) f.cbuf[b] = {f.yr[b * n_ + j], f.yi[b * n_ + j]};
     f.fft.inv(f.tbuf.data(), f.cbuf.data(), f.F);
     for (int r = 0; r < f.B; ++r)
       f.out[static_cast<std::size_t>(r) * n_ + j] = f.tbuf[static_cast<std::size_t>(f.B + r)];
@@ -178,15 +172,15 @@ void MemoryConvolution::evaluate(double* out) const {
 }
 
 int MemoryConvolution::preferred_block(int n_out, int width, int K) {
-  // Cost per step in units of one direct multiply-add (0.135 ns on the 2-core test machine),
-  // fitted to BM_Convolution of bench/marching_bench.cpp (n = 4, 12; K = 16 .. 3000;
-  // B = 8 .. 128; the choice agrees with the measured fastest within ~15 %):
+  // Cost per step in units of one direct multiply-add (0.11-0.13 ns on the shared 2-core
+  // machine), fitted to BM_Convolution of bench/marching_bench.cpp (n = 4, 12; K = 16 .. 3000;
+  // B = 8 .. 128; the choice is the measured fastest or within ~15 % of it):
   //   direct  n W K
   //   FFT     n W (B - 1)                          taps 1..B-1 summed directly
-  //         + c_mac n W (K/B) (B + 1) / B          delay line (bandwidth-bound, split complex)
+  //         + c_mac n W (K/B) (B + 1) / B          the per-bin products (complex, 2 GEMVs)
   //         + c_fft (W + n) F log2 F / B           transforms of the window and the outputs
   //         + c_0                                  per-step overhead of the block machinery
-  constexpr double c_mac = 11.0, c_fft = 2.0, c_0 = 3000.0;
+  constexpr double c_mac = 7.0, c_fft = 2.0, c_0 = 1000.0;
   const double nw = static_cast<double>(n_out) * width;
   double best = nw * K;
   int choice = 0;
