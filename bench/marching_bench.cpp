@@ -2,12 +2,15 @@
 // lambda = 30, mu = 0.1, tau = 10, membrane forces on (the nonlinear runs a user makes; the
 // linear panel with --benchmark_filter=Linear).
 //  (a) BM_OldScheme: Adams-Bashforth 4 with the direct convolution at its largest stable step;
-//  (b) BM_NewScheme: ETD-AB4 with the fast convolution at the largest step that meets the
-//      accuracy goal (growth rate within 0.5 % of the p-method, docs/integration.md);
-//  (c) BM_Piston: piston theory, ETD-AB4, at the step of (b) (the cost ratio (b)/(c)).
+//  (b) BM_NewScheme/40: ETD-AB4 with the fast convolution at the largest step that meets the
+//      accuracy goal for this case (growth rate within 0.5 % of the p-method,
+//      docs/integration.md), and at 2e-3, 1e-3 (argument: step in 1e-4);
+//  (c) BM_Piston: piston theory, ETD-AB4, at the same steps (the cost ratio (b)/(c)).
 // BM_Convolution(n, K, B): one push + evaluate of the memory sum alone (B = 0 direct), the
 // measurements behind MemoryConvolution::preferred_block.
 // Run: build/marching_bench --benchmark_repetitions=5 (tables are built outside the timing).
+// Measured (CPU time, median of 5, shared 2-core machine; docs/integration.md): (a) 1486 ms,
+// (b) 14.4 ms at 4e-3 (103x), 52.5 ms at 1e-3 (28x); potential/piston 2.25 at 4e-3, 2.24 at 1e-3.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -30,9 +33,10 @@ constexpr int kModes = 12;
 // AB4 needs |s| dtau < 0.43 for the largest eigenvalue s ~ (12 pi)^2 = 1421 (2-D pinned):
 // 3.0e-4 is the largest stable step (3.1e-4 diverges, measured).
 constexpr double kOldStep = 3.0e-4;
-// ETD-AB4 with the corrected memory quadrature: growth rate within 0.5 % of the p-method up
-// to this step for this case (docs/integration.md).
-constexpr double kNewStep = 2.0e-3;
+// ETD-AB4 with the corrected memory quadrature: the growth rate of this case (linear panel,
+// p-method 0.456151) is +0.009 % off at 4e-3 and +3.2 % at 8e-3 (docs/integration.md): 4e-3
+// is the largest step measured that meets 0.5 %.
+constexpr double kNewStep = 4.0e-3;
 
 structure::PlateModel panel(bool nonlinear) {
   structure::PlateSpec s;
@@ -78,45 +82,45 @@ void potential(benchmark::State& state, bool nonlinear, integrate::Method method
   run(state, *model, p, method, dtau);
 }
 
+// Steps in units of 1e-4 (benchmark arguments are integers).
+double arg_step(const benchmark::State& state) {
+  return 1e-4 * static_cast<double>(state.range(0));
+}
+
 void BM_OldScheme(benchmark::State& state) {
   potential(state, true, integrate::Method::AdamsBashforth, kOldStep, 0);
 }
 void BM_NewScheme(benchmark::State& state) {
-  potential(state, true, integrate::Method::Exponential, kNewStep, -1);
+  potential(state, true, integrate::Method::Exponential, arg_step(state), -1);
 }
 void BM_NewSchemeDirect(benchmark::State& state) {
-  potential(state, true, integrate::Method::Exponential, kNewStep, 0);
-}
-void BM_NewSchemeAt1e3(benchmark::State& state) {
-  potential(state, true, integrate::Method::Exponential, 1e-3, -1);
+  potential(state, true, integrate::Method::Exponential, arg_step(state), 0);
 }
 void BM_Piston(benchmark::State& state) {
   const structure::PlateModel p = panel(true);
   auto model = aero::make_piston(p);
-  run(state, *model, p, integrate::Method::Exponential, kNewStep);
-}
-void BM_PistonAt1e3(benchmark::State& state) {
-  const structure::PlateModel p = panel(true);
-  auto model = aero::make_piston(p);
-  run(state, *model, p, integrate::Method::Exponential, 1e-3);
+  run(state, *model, p, integrate::Method::Exponential, arg_step(state));
 }
 void BM_LinearNewScheme(benchmark::State& state) {
-  potential(state, false, integrate::Method::Exponential, kNewStep, -1);
+  potential(state, false, integrate::Method::Exponential, arg_step(state), -1);
 }
 void BM_LinearPiston(benchmark::State& state) {
   const structure::PlateModel p = panel(false);
   auto model = aero::make_piston(p);
-  run(state, *model, p, integrate::Method::Exponential, kNewStep);
+  run(state, *model, p, integrate::Method::Exponential, arg_step(state));
+}
+
+// kNewStep, and 1e-3 (the step where the table 5.4 cases meet 0.5 %) and 2e-3.
+void new_steps(benchmark::internal::Benchmark* b) {
+  for (int a : {static_cast<int>(kNewStep * 1e4 + 0.5), 20, 10}) b->Arg(a);
 }
 
 BENCHMARK(BM_OldScheme)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NewScheme)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NewSchemeDirect)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Piston)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NewSchemeAt1e3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PistonAt1e3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_LinearNewScheme)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_LinearPiston)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NewScheme)->Apply(new_steps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Piston)->Apply(new_steps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NewSchemeDirect)->Apply(new_steps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LinearNewScheme)->Apply(new_steps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LinearPiston)->Apply(new_steps)->Unit(benchmark::kMillisecond);
 
 // One step of the memory sum: push a state, evaluate.
 void BM_Convolution(benchmark::State& state) {
