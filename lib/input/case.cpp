@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -73,6 +74,24 @@ std::string_view to_string(AeroModelKind aero) {
 std::string_view to_string(Interpolation kind) {
   return kind == Interpolation::Linear ? "linear" : "polynomic";
 }
+
+bool Case::analysis_extends_run() const {
+  return analysis.enabled && analysis.continue_past_max_tau && !trajectory.enabled;
+}
+
+double Case::analysis_tau_cap() const {
+  // Stop analysis at counts amplitudes, one per cycle, after Skip until tau and the skipped
+  // amplitudes. The lowest pinned bending frequency pi^2 (1 + r^2) bounds every panel's lowest
+  // frequency from below (clamped edges and tension raise it), so the cap leaves room for the
+  // Stop analysis at cycles; only a motion that does not oscillate (or a compressed panel)
+  // reaches it.
+  constexpr double kPi = 3.14159265358979323846;
+  const double period = 2.0 / (kPi * (1.0 + aspect_ratio * aspect_ratio));
+  const double cycles = static_cast<double>(analysis.skipped_amplitudes) + analysis.stop_at;
+  return std::max({max_tau, analysis.start_tau, analysis.skip_until_tau + cycles * period});
+}
+
+double Case::run_end_tau() const { return analysis_extends_run() ? analysis_tau_cap() : max_tau; }
 
 std::vector<NamedValue> Case::derived_values() const {
   if (!derived.available) return {};

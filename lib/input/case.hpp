@@ -81,6 +81,9 @@ struct AnalysisOptions {
   int start_attempt[3] = {5, 10, 15};        // Start 1st/2nd/3rd attempt at
   int stop_at = 500;                         // Stop analysis at
   int increment = 500;                       // Analysis increment
+  // With the analysis on, Max tau does not end an unidentified run (run_end_tau). A study
+  // that classifies runs the user did not ask to analyse clears this: they end at Max tau.
+  bool continue_past_max_tau = true;
 };
 
 struct AdjustmentOptions {
@@ -139,7 +142,7 @@ struct Case {
   double dtau = 0;
   double max_tau = 0;
   int integration_order = 4;
-  IntegrationMethod integration_method = IntegrationMethod::AdamsBashforth;
+  IntegrationMethod integration_method = IntegrationMethod::Exponential;
   EdgeCondition bc = EdgeCondition::Clamped;
   bool nonlinear = true;
   bool zero_edge_displacement = false;
@@ -172,6 +175,16 @@ struct Case {
   std::vector<Diagnostic> diagnostics;
 
   int total_modes() const { return modes_x * modes_y; }
+  // The latest tau a run of this case can reach (docs/analysis.md, "When an analysed run
+  // ends"): Max tau; with Analyse solution (constant flow) the run goes on past Max tau until
+  // the analysis identifies the motion or gives up, at most to analysis_tau_cap().
+  double run_end_tau() const;
+  // max(Max tau, Start analyse at tau, Skip until tau + (Nr. of skipped amp. + Stop analysis
+  // at) T_ref), T_ref = 2 pi / (pi^2 (1 + r^2)) the period of the lowest pinned bending mode
+  // (a lower bound of every panel's lowest natural frequency without pre-stress).
+  double analysis_tau_cap() const;
+  // The extension applies: Analyse solution on, constant flow, continue_past_max_tau.
+  bool analysis_extends_run() const;
   // The derived values as name/value/unit triples for the log and the output file; empty
   // unless dimensioned.
   std::vector<NamedValue> derived_values() const;

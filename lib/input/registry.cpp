@@ -69,7 +69,7 @@ std::vector<ParameterSpec> build_registry() {
             "integration_order (lib/integrate)"},
            {"Integration method",
             VT::Choice,
-            "'adams-bashforth'",
+            "'exponential'",
             "-",
             "Time marching: 'exponential' (linear part exact, no step-size bound from the "
             "stiffest mode) or 'adams-bashforth' (TAIFUN extension, not in appendix D)",

@@ -40,11 +40,11 @@ double surface_frames(const Case& c, double steps) {
   const double t0 = std::max(0.0, s.start_tau);
   double span = 0, windows = 1;
   if (s.windows.empty()) {
-    span = std::max(0.0, c.max_tau - t0);
+    span = std::max(0.0, c.run_end_tau() - t0);
   } else {
     windows = static_cast<double>(s.windows.size());
     for (const SurfaceWindow& w : s.windows)
-      span += std::max(0.0, std::min(w.end, c.max_tau) - std::max(w.start, t0));
+      span += std::max(0.0, std::min(w.end, c.run_end_tau()) - std::max(w.start, t0));
   }
   const double frames = span / c.dtau / period + windows;
   return std::min(frames, steps / period + 1);
@@ -62,9 +62,14 @@ struct Located {
 void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int output_every,
                const std::string& study) {
   const ResourceEstimate e = estimate_resources(c, output_every);
+  // With the analysis on the run may go on past Max tau up to its cap: the cap is estimated.
+  const std::string end =
+      c.run_end_tau() > c.max_tau
+          ? fmt::format("{} (the analysed run's cap; Max tau = {})", c.run_end_tau(), c.max_tau)
+          : fmt::format("{}", c.max_tau);
   if (!(e.steps <= lim.max_steps))
     at.fail("Max tau", fmt::format("{} / Delta tau {} = {} time steps{} (limit {}, --max-steps)",
-                                   c.max_tau, c.dtau, num(e.steps), study, num(lim.max_steps)));
+                                   end, c.dtau, num(e.steps), study, num(lim.max_steps)));
   const double n = static_cast<double>(c.total_modes());
   const double P = c.plot_points;
   if (e.table_rows > aero::kMaxAdmittanceRows)
@@ -115,7 +120,7 @@ ResourceEstimate estimate_resources(const Case& c, int output_every) {
   ResourceEstimate e;
   const double n = static_cast<double>(c.total_modes());
   const double P = c.plot_points;
-  e.steps = c.max_tau / c.dtau;
+  e.steps = c.run_end_tau() / c.dtau;  // with the analysis on, the run's hard cap
   const double every = std::max(1, output_every);
   const double rows = std::floor(e.steps / every) + 2;
   const double row_bytes = kDouble * (1 + 2 * n + 2 * P + (c.plot_modal_participation ? n : 0) +

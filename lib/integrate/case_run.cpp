@@ -126,6 +126,14 @@ aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::T
   return nodes;
 }
 
+std::string analysed_end_rule(const input::Case& c) {
+  if (!c.analysis_extends_run()) return fmt::format("the run ends at Max tau = {}", c.max_tau);
+  return fmt::format(
+      "the analysed run goes on past Max tau until the analysis identifies the motion or gives "
+      "up (Stop analysis at = {} amplitudes), at most to tau = {:.6g}",
+      c.analysis.stop_at, c.analysis_tau_cap());
+}
+
 analysis::Options analysis_options(const input::Case& c) {
   const input::AnalysisOptions& a = c.analysis;
   analysis::Options o;
@@ -178,6 +186,19 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   }
   Simulation sim = assemble(c, res);
   sim.options.divergence_bound = options.divergence_bound;
+  // With the analysis on, the run ends when the analysis has identified the motion (or gave
+  // up after Stop analysis at amplitudes), not at Max tau: Max tau is extended to the cap
+  // (docs/analysis.md, "When an analysed run ends"). Said once in the log, recorded in the file.
+  const std::string end_rule = analysed_end_rule(c);
+  if (c.analysis_extends_run()) {
+    sim.options.max_tau = c.run_end_tau();
+    // A study says it once for all its runs (study::announce_end_rule).
+    if (options.verbose && c.max_tau < c.analysis.start_tau)
+      log.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c.max_tau,
+                            c.analysis.start_tau, end_rule));
+    else if (options.verbose)
+      log.info(fmt::format("analysis: {}", end_rule));
+  }
   for (const input::NamedValue& v : c.derived_values())
     log.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
   for (const std::string& w : sim.warnings) log.warning(w);
@@ -189,15 +210,22 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
                     sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
   if (options.verbose)
     log.info(fmt::format(
-        "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({} steps, "
+        "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({}{} steps, "
         "{} order {})",
         sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
-        c.dtau, c.max_tau, step_count(sim.options),
+        c.dtau, c.max_tau, sim.options.max_tau > c.max_tau ? "at most " : "",
+        step_count(sim.options),
         sim.options.method == Method::Exponential ? "exponential Adams-Bashforth"
                                                   : "Adams-Bashforth",
         sim.options.order));
 
   CaseRunResult result;
+  result.warnings = sim.warnings;
+  {
+    const Eigen::VectorXd omega = stability::natural_frequencies(*sim.plate);
+    const double w1 = omega.size() > 0 ? omega.minCoeff() : 0.0;
+    result.lowest_period = w1 > 0 && std::isfinite(w1) ? 2.0 * 3.14159265358979323846 / w1 : 0.0;
+  }
   std::optional<io::AtomicOutput> out;
   std::optional<io::HistoryWriter> writer;
   if (c.plot_solution) {
@@ -329,9 +357,14 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     result.rows = writer->rows();
     writer->close();
     writer.reset();
-    if (analyzer)
-      io::write_analysis(out->file().require_group("analysis"), result.analysis, c.analysis.point,
-                         sim.xi[apoint], c.plot_amplitudes);
+    if (analyzer) {
+      const io::Group g = out->file().require_group("analysis");
+      io::write_analysis(g, result.analysis, c.analysis.point, sim.xi[apoint], c.plot_amplitudes);
+      // The end rule applied and its numbers (the actual end is the root's tau_end).
+      g.set_double_attr("max_tau", c.max_tau);
+      g.set_double_attr("tau_limit", sim.options.max_tau);
+      g.set_string_attr("end_rule", c.analysis_extends_run() ? end_rule : "Max tau");
+    }
     io::write_run_status(out->file(),
                          stopped_by_signal ? "interrupted" : to_string(result.summary.status),
                          result.summary.message, result.summary.steps, result.summary.tau_end);
@@ -362,6 +395,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   if (options.verbose && sim.options.method == Method::Exponential)
     log.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
                          result.summary.linear_updates));
+  if (analyzer && c.analysis_extends_run() && result.summary.status == Status::Completed &&
+      result.summary.tau_end > c.max_tau)
+    log.warning(
+        fmt::format("analysis: the run reached its cap tau = {:.6g} (Max tau = {}) without "
+                    "the analysis identifying the motion",
+                    result.summary.tau_end, c.max_tau));
   log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
                        result.summary.steps, result.summary.tau_end, result.wall_seconds,
                        result.output_path.empty() ? "" : ", history: " + result.output_path));

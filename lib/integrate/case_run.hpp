@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_trajectory.hpp"
@@ -40,12 +41,17 @@ struct CaseRunResult {
   std::string surface_path;  // surface grid file (Plot surface solution)
   std::uint64_t rows = 0;    // time samples written
   double wall_seconds = 0;
+  std::vector<std::string> warnings;  // the physics warnings of the run (also in the log)
+  double lowest_period = 0;   // 2 pi / the lowest natural frequency of the panel (0: none > 0)
   bool analysed = false;      // Analyse solution was on
   analysis::Result analysis;  // its result (the run stops once the motion is identified)
 };
 
 // The analysis options of a case (Solution analysis section).
 analysis::Options analysis_options(const input::Case& c);
+
+// One sentence on when a run of the case ends (Max tau, or the analysed run's rule and cap).
+std::string analysed_end_rule(const input::Case& c);
 
 // The admittance table of a potential-flow case: `given` when it matches the case (else
 // Error(Input) naming the difference), otherwise from the cache or computed.

@@ -86,11 +86,18 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
           fmt::format("critical value: {} = {:.8g} (bracket [{:.8g}, {:.8g}], {} runs), study "
                       "file {}",
                       r.parameter, r.critical, r.lower, r.upper, r.runs.size(), path));
+    else if (r.status == SearchStatus::Unstable)
+      log.error(fmt::format("critical-value search stopped ({}): {}; study file {}",
+                            to_string(r.status), r.message, path));
     else
       log.warning(fmt::format("critical-value search ended without convergence ({}): {}",
                               to_string(r.status), r.message));
     outcome.json = io::adjustment_json(r);
-    outcome.exit_code = r.status == SearchStatus::Converged ? kExitOk : kExitNotConverged;
+    // Unstable: the step of the input cannot run this case (all runs diverged at once):
+    // an input problem, exit 1, with the study file of those runs kept.
+    outcome.exit_code = r.status == SearchStatus::Converged  ? kExitOk
+                        : r.status == SearchStatus::Unstable ? kExitInput
+                                                             : kExitNotConverged;
     return outcome;
   }
   const integrate::CaseRunResult r = integrate::run_case(parameters, c, raw_input, log, o.run);

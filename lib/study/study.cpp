@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "core/error.hpp"
@@ -22,6 +24,10 @@ bool Evaluation::stable() const {
   return classification == analysis::Classification::Damped;
 }
 
+bool Evaluation::diverged_early() const {
+  return status == integrate::Status::Diverged && lowest_period > 0 && tau_end < lowest_period;
+}
+
 std::string to_string(SearchStatus s) {
   switch (s) {
     case SearchStatus::Converged:
@@ -32,6 +38,10 @@ std::string to_string(SearchStatus s) {
       return "no_change";
     case SearchStatus::Undetermined:
       return "undetermined";
+    case SearchStatus::LowerLimit:
+      return "lower_limit";
+    case SearchStatus::Unstable:
+      return "unstable";
   }
   return "?";
 }
@@ -48,6 +58,22 @@ std::string value_tag(double v) {
 int thread_count(const StudyOptions& o, std::size_t jobs) {
   int n = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, std::min<int>(n, static_cast<int>(jobs)));
+}
+
+// The end rule of the study's runs, once for the study (the runs log to a quiet log).
+void announce_end_rule(input::Case c, Log& log) {
+  c.analysis.continue_past_max_tau = c.analysis.continue_past_max_tau && c.analysis.enabled;
+  c.analysis.enabled = true;  // as evaluate() runs it
+  if (!c.analysis_extends_run()) return;
+  if (c.max_tau < c.analysis.start_tau)
+    log.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: in this study {}",
+                          c.max_tau, c.analysis.start_tau, integrate::analysed_end_rule(c)));
+  else
+    log.info(fmt::format("analysis: in this study {}", integrate::analysed_end_rule(c)));
+}
+
+bool cannot_be_negative(const std::string& identifier) {
+  return identifier == "Lambda" || identifier == "Density ratio" || identifier == "Aspect ratio";
 }
 
 }  // namespace
@@ -67,8 +93,10 @@ integrate::CaseRunOptions study_run_options(const StudyOptions& o, std::size_t i
 
 std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::string& raw_input,
                                  const std::string& identifier, const std::vector<double>& values,
-                                 Log& log, const StudyOptions& o) {
+                                 Log& log, const StudyOptions& o, StudyWarnings* warnings) {
   std::vector<Evaluation> out(values.size());
+  StudyWarnings own;
+  StudyWarnings& warned = warnings ? *warnings : own;
   // Build (and so validate) every case up front: an invalid value stops the study before any
   // run starts.
   std::vector<input::ParameterSet> sets(values.size(), base);
@@ -76,7 +104,10 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
   for (std::size_t i = 0; i < values.size(); ++i) {
     sets[i].set_number(identifier, values[i]);
     input::Case c = input::build_case(sets[i]);
-    c.analysis.enabled = true;  // a study classifies every run
+    // A study classifies every run; a run the user did not ask to analyse still ends at Max
+    // tau (only an analysed run goes on until the motion is identified).
+    c.analysis.continue_past_max_tau = c.analysis.continue_past_max_tau && c.analysis.enabled;
+    c.analysis.enabled = true;
     c.iteration.enabled = false;
     c.adjustment.enabled = false;
     c.plot_solution = !o.interim_folder.empty();
@@ -113,7 +144,17 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
         e.history = r.output_path;
         e.reason =
             r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
+        e.lowest_period = r.lowest_period;
         std::lock_guard<std::mutex> lk(hdf5);
+        for (const std::string& w : r.warnings) {
+          const std::string kind = w.substr(0, w.find(':'));
+          if (std::find(warned.kinds.begin(), warned.kinds.end(), kind) != warned.kinds.end())
+            continue;
+          warned.kinds.push_back(kind);
+          warned.texts.push_back(w);
+          log.warning(
+              fmt::format("{} = {:.8g}: {} (said once for the study)", identifier, values[i], w));
+        }
         log.info(fmt::format(
             "  {} = {:.8g}: {}{} (log decrement {:.4g}, amplitude {:.4g}, tau {:.4g}, {:.1f} s)",
             identifier, values[i], analysis::to_string(e.classification),
@@ -161,6 +202,7 @@ IterationResult run_iteration(const input::ParameterSet& base, const input::Case
                             c.iteration.increment, c.iteration.limit));
   log.info(fmt::format("parameter iteration: {} from {} to {} ({} runs)", res.parameter,
                        values.front(), values.back(), values.size()));
+  announce_end_rule(c, log);
   res.runs = evaluate(base, raw_input, res.parameter, values, log, o);
   return res;
 }
@@ -174,10 +216,12 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
   int budget = a.max_steps;
   log.info(fmt::format("critical-value search: {} in [{}, {}] to {} (at most {} runs)", a.parameter,
                        lo, hi, a.precision, a.max_steps));
+  announce_end_rule(c, log);
+  StudyWarnings warned;  // each kind of warning once for the whole search
   auto eval = [&](std::vector<double> vals) {
     if (static_cast<int>(vals.size()) > budget) vals.resize(std::max(0, budget));
     budget -= static_cast<int>(vals.size());
-    std::vector<Evaluation> ev = evaluate(base, raw_input, a.parameter, vals, log, o);
+    std::vector<Evaluation> ev = evaluate(base, raw_input, a.parameter, vals, log, o, &warned);
     res.runs.insert(res.runs.end(), ev.begin(), ev.end());
     return ev;
   };
@@ -194,17 +238,57 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
     res.message = std::move(msg);
     return res;
   };
+  // Every run so far diverged before one period of the lowest mode: expanding further only
+  // repeats the numerical instability (it walked down to Lambda < 0 in 50 runs before).
+  auto unstable = [&]() -> std::optional<AdjustmentResult> {
+    if (res.runs.empty()) return std::nullopt;
+    double tau_max = 0;
+    std::string where;
+    for (const Evaluation& e : res.runs) {
+      if (!e.diverged_early()) return std::nullopt;
+      tau_max = std::max(tau_max, e.tau_end);
+      where += fmt::format("{}{:.8g}", where.empty() ? "" : ", ", e.value);
+    }
+    const bool ab =
+        std::find(warned.kinds.begin(), warned.kinds.end(), "Delta tau") != warned.kinds.end();
+    return finish(SearchStatus::Unstable,
+                  fmt::format("Delta tau: every run so far ({} = {}) diverged by tau = {:.4g}, "
+                              "before one period of the lowest natural mode (2 pi/omega_1 = "
+                              "{:.4g}); a flutter motion grows over many cycles, so this is "
+                              "numerical instability of the time integration, not flutter: try a "
+                              "smaller Delta tau{}",
+                              a.parameter, where, tau_max, res.runs.front().lowest_period,
+                              ab ? " (see the Adams-Bashforth step-size warning above) or "
+                                   "Integration method = 'exponential'"
+                                 : ""));
+  };
+  // Whether the case is valid at `v` (a clipped end may not be: Density ratio = 0 with
+  // potential flow).
+  auto invalid_at = [&](double v) -> std::string {
+    try {
+      input::ParameterSet q = base;
+      q.set_number(a.parameter, v);
+      (void)input::build_case(q);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const bool nonnegative = cannot_be_negative(a.parameter);
   // Both ends, expanding until the range contains the change.
   std::vector<Evaluation> ends = eval({lo, hi});
   while (true) {
+    if (auto u = unstable()) return *u;
     if (ends.size() < 2)
       return finish(SearchStatus::MaxSteps, "run budget used up while bracketing");
     for (const Evaluation& e : ends)
       if (undetermined(e))
         return finish(SearchStatus::Undetermined,
-                      fmt::format("the run at {} = {} could not be classified ({}); lengthen Max "
-                                  "tau or relax the analysis tolerances",
-                                  a.parameter, e.value, e.reason));
+                      fmt::format("the run at {} = {} could not be classified ({}); {}",
+                                  a.parameter, e.value, e.reason,
+                                  c.analysis_extends_run()
+                                      ? "raise Stop analysis at or relax the analysis tolerances"
+                                      : "lengthen Max tau or relax the analysis tolerances"));
     const bool lo_stable = ends[0].stable(), hi_stable = ends[1].stable();
     if (lo_stable && !hi_stable) break;
     if (a.expand_upper_by <= 0)
@@ -220,9 +304,28 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
       if (e.empty()) return finish(SearchStatus::MaxSteps, "run budget used up while expanding");
       ends = {ends[1], e[0]};
     } else if (!lo_stable) {  // boundary below (lower end not damped): move down
+      if (nonnegative && lo <= 0)
+        return finish(SearchStatus::LowerLimit,
+                      fmt::format("{}: the lower end {} = 0 is not damped and {} cannot be "
+                                  "negative: the search does not expand below 0 (no change from "
+                                  "damped to excited in [0, {}])",
+                                  a.parameter, a.parameter, a.parameter, hi));
+      double next = lo - a.expand_upper_by;
+      const bool clipped = nonnegative && next < 0;
+      if (clipped) next = 0;
+      if (clipped) {
+        const std::string why = invalid_at(next);
+        if (!why.empty())
+          return finish(SearchStatus::LowerLimit,
+                        fmt::format("{}: the lower end {} = {} is not damped and the range cannot "
+                                    "be expanded to 0 ({})",
+                                    a.parameter, a.parameter, lo, why));
+      }
       hi = lo;
-      lo -= a.expand_upper_by;
-      log.info(fmt::format("  lower end not damped: range expanded to [{}, {}]", lo, hi));
+      lo = next;
+      log.info(fmt::format(
+          "  lower end not damped: range expanded to [{}, {}]{}", lo, hi,
+          clipped ? fmt::format(" (clipped at 0: {} cannot be negative)", a.parameter) : ""));
       std::vector<Evaluation> e = eval({lo});
       if (e.empty()) return finish(SearchStatus::MaxSteps, "run budget used up while expanding");
       ends = {e[0], ends[0]};

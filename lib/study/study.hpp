@@ -28,6 +28,10 @@ struct Evaluation {
   double wall_seconds = 0;
   std::string history;  // interim history file ("" when not kept)
   std::string reason;
+  double lowest_period = 0;  // 2 pi / lowest natural frequency of the panel (0: unknown)
+  // Diverged before one period of the lowest natural mode: no flutter motion grows that fast
+  // from a small excitation (it needs cycles), so this is the time integration's instability.
+  bool diverged_early() const;
   // Damped: below the boundary. Excited, sustained and diverged: at or above it. An
   // undetermined run with a measured global decrement counts by the sign of the decrement.
   bool stable() const;
@@ -48,11 +52,21 @@ struct StudyOptions {
 // history in o.interim_folder, or none), verbosity and progress changed for a study run.
 integrate::CaseRunOptions study_run_options(const StudyOptions& o, std::size_t index, double value);
 
-// Runs the case with `identifier` set to each value (in parallel), analysis forced on.
-// Results come back in the order of `values`.
+// The physics warnings of a study's runs (the step-size bound of Adams-Bashforth, a panel at
+// rest, ...): each kind (the identifier it names) is logged once per study, with the value of
+// the first run that raised it, not once per run.
+struct StudyWarnings {
+  std::vector<std::string> kinds;  // identifiers already warned about
+  std::vector<std::string> texts;  // the warnings logged, in order
+};
+
+// Runs the case with `identifier` set to each value (in parallel), analysis forced on (runs
+// the user did not ask to analyse still end at Max tau). Results come back in the order of
+// `values`. `warnings`: the study's record of warnings given (nullptr: this call's own).
 std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::string& raw_input,
                                  const std::string& identifier, const std::vector<double>& values,
-                                 Log& log, const StudyOptions& options);
+                                 Log& log, const StudyOptions& options,
+                                 StudyWarnings* warnings = nullptr);
 
 // Values of the parameter iteration: from the input value to `Iteration limit` by adding or
 // multiplying `Iteration increment` (the limit included when hit to round-off).
@@ -65,7 +79,10 @@ struct IterationResult {
 IterationResult run_iteration(const input::ParameterSet& base, const input::Case& c,
                               const std::string& raw_input, Log& log, const StudyOptions& o);
 
-enum class SearchStatus { Converged, MaxSteps, NoChange, Undetermined };
+// LowerLimit: the range reached 0 of a parameter that cannot be negative (Lambda, Density
+// ratio, Aspect ratio) with the lower end still not damped. Unstable: every run so far
+// diverged before one period of the lowest mode (numerical instability; taifun-run exit 1).
+enum class SearchStatus { Converged, MaxSteps, NoChange, Undetermined, LowerLimit, Unstable };
 std::string to_string(SearchStatus s);
 
 struct AdjustmentResult {
@@ -81,6 +98,8 @@ struct AdjustmentResult {
 // (`Expand upper range by`; the lower end moves down by the same step when it is not
 // damped), then bisects (with two or more threads: splits into threads+1 parts per round)
 // until upper - lower <= `Range precision` or `Max. adjustment steps` runs were made.
+// Never below 0 for Lambda, Density ratio and Aspect ratio (clipped to 0, then LowerLimit);
+// stops (Unstable) when every run so far diverged early (Evaluation::diverged_early).
 AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Case& c,
                                 const std::string& raw_input, Log& log, const StudyOptions& o);
 
