@@ -14,6 +14,8 @@ fail() { failures=$((failures + 1)); echo "FAIL: $1" >&2; }
 expect_rc() { if [[ "$3" == "$2" ]]; then pass "$1 (exit $3)"; else fail "$1: exit $3, expected $2"; fi; }
 # expect_grep NAME PATTERN FILE
 expect_grep() { if grep -qE -- "$2" "$3"; then pass "$1"; else fail "$1: /$2/ not in $3:"; sed 's/^/    /' "$3" >&2; fi; }
+# expect_no_grep NAME PATTERN FILE
+expect_no_grep() { if ! grep -qE -- "$2" "$3"; then pass "$1"; else fail "$1: /$2/ in $3:"; grep -E -- "$2" "$3" | sed 's/^/    /' >&2; fi; }
 expect_no_file() { if [[ ! -e "$2" ]]; then pass "$1"; else fail "$1: $2 exists"; fi; }
 # h5check NAME PYTHON-EXPR-ON-f  (skipped without h5py)
 h5check() {

@@ -11,9 +11,21 @@ expect_rc "appendix D example with piston theory, as given" 0 $?
 schema_check "history matches schemas/history.json" rest.h5
 h5check "history has 201 samples and 12 modes" rest.h5 "f['q'].shape == (201, 12) and f['w'].shape == (201, 3)"
 expect_grep "a panel at rest is pointed out" "panel stays at rest" rest.log
-expect_grep "an unstable time step is pointed out" "Delta tau: 0.001 .* above the stability bound" rest.log
-# With an initial excitation the example needs the stable step the warning suggests.
-"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Delta tau = 0.00025" -o out.h5 2>run.log
+h5check "the default integrator is the exponential one" rest.h5 "f['model'].attrs['integration_method'] == b'exponential'"
+expect_no_grep "the default integrator has no step-size bound to warn about" "stability bound" rest.log
+# The old scheme, selected explicitly, is unstable at the file's step and says so.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Integration method = 'adams-bashforth'" -o restab.h5 2>restab.log
+expect_rc "appendix D example, Adams-Bashforth" 0 $?
+expect_grep "an unstable Adams-Bashforth time step is pointed out" "Delta tau: 0.001 .* above the stability bound" restab.log
+# Excited, at the file's Delta tau = 0.001: the default scheme stays bounded (AB4 diverges).
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Max tau = 2" -o exc.h5 2>exc.log
+expect_rc "appendix D example, excited, Delta tau = 0.001, default integrator" 0 $?
+expect_no_grep "no step-size warning for the excited default run" "stability bound" exc.log
+h5check "excited default run is bounded" exc.h5 "f.attrs['status'] == b'completed' and f['time'][-1] > 1.99 and __import__('numpy').isfinite(f['w'][:]).all() and 1e-4 < abs(f['w'][:]).max() < 1"
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Max tau = 2" --set "Integration method = 'adams-bashforth'" -o excab.h5 2>excab.log
+expect_rc "the same with Adams-Bashforth diverges" 3 $?
+# With an initial excitation the AB example needs the stable step the warning suggests.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Delta tau = 0.00025" --set "Integration method = 'adams-bashforth'" -o out.h5 2>run.log
 expect_rc "appendix D example, excited, stable time step" 0 $?
 schema_check "excited history matches schemas/history.json" out.h5
 h5check "excited history has 801 samples" out.h5 "f['q'].shape == (801, 12)"

@@ -76,6 +76,27 @@ h5check "search bracket recorded" search.h5 "f.attrs['critical_upper'] - f.attrs
 "$RUN" p2d.inp --set "Automatic adjustment = .true." --set "Lower range value = 600" --set "Upper range value = 650" --set "Expand upper range by = 0" -o nochange.h5 2>err.txt
 expect_rc "search without the change in range" 5 $?
 expect_grep "no-change reported" "does not contain the change" err.txt
+# Search stops (issue 10, item 2). The thesis example with the old scheme at its Delta tau:
+# every run diverges at once; the search stops after the two ends (exit 1) saying why, instead
+# of expanding down to Lambda < 0, and the step-size warning is given once for the study.
+EX="$SRC/examples/appendix-d.inp"
+"$RUN" "$EX" --set "Analyse solution = .true." --set "Initial velocity (1) = 0.01" --set "Integration method = 'adams-bashforth'" --set "Keep interim solutions = .false." -o unstable.h5 2>err.txt
+expect_rc "search whose runs all diverge at once" 1 $?
+expect_grep "says why: numerical instability, smaller Delta tau" "stopped \(unstable\): Delta tau: every run so far \(Lambda = 485, 500\) diverged .*numerical instability.*try a smaller Delta tau" err.txt
+if [[ $(grep -c "stability bound .*said once for the study" err.txt) -eq 1 ]]; then pass "step-size warning once for the search"; else fail "step-size warning count: $(grep -c 'stability bound' err.txt)"; fi
+h5check "study file kept with the two runs, status unstable" unstable.h5 "f.attrs['search_status'] == b'unstable' and f['parameter_value'].shape == (2,)"
+schema_check "unstable search study file matches the schema" unstable.h5
+# A sweep warns once too.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Integration method = 'adams-bashforth'" --set "Automatic adjustment = .false." --set "Iteration status = .true." --set "Iteration increment = 50" --set "Lambda = 100" --set "Iteration limit = 200" --set "Max tau = 0.05" --set "Keep interim solutions = .false." -o sweepab.h5 2>err.txt
+expect_rc "sweep with an unstable Adams-Bashforth step" 0 $?
+if [[ $(grep -c "stability bound .*said once for the study" err.txt) -eq 1 ]]; then pass "step-size warning once for the sweep"; else fail "sweep step-size warning count: $(grep -c 'stability bound' err.txt)"; fi
+# Density ratio is never expanded below 0: clipped to 0, then the search stops naming it.
+"$RUN" p2d.inp --set "Lambda = 800" --set "Nonlinear = .false." --set "Range precision = 0.0001" --set "Automatic adjustment = .true." --set "Adjustment parameter = Density ratio" --set "Lower range value = 0.005" --set "Upper range value = 0.01" --set "Expand upper range by = 0.05" --set "Keep interim solutions = .false." -o lowlim.h5 2>err.txt
+expect_rc "search reaching Density ratio = 0" 5 $?
+expect_grep "clipped at 0" "range expanded to \[0, 0.005\] \(clipped at 0: Density ratio cannot be negative\)" err.txt
+expect_grep "stop names the parameter" "lower_limit\): Density ratio: the lower end Density ratio = 0 is not damped" err.txt
+h5check "no run below 0" lowlim.h5 "f.attrs['search_status'] == b'lower_limit' and min(f['parameter_value'][:]) == 0.0 and f['parameter_value'].shape == (3,)"
+
 # Time resolution index (eq. 5.1) over halved time steps: critical value and LCO amplitude.
 sed 's/^Keep interim solutions = .true./Keep interim solutions = .false./' p2d.inp > tri.inp
 $PY "$SRC/scripts/tri.py" tri.inp --dtau 0.0004 --levels 3 --set "Lower range value = 600" --set "Upper range value = 700" --set "Range precision = 0.5" --taifun-run "$RUN" --json > tri.json 2>err.txt
