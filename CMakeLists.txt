@@ -88,7 +88,8 @@ if(TAIFUN_BUILD_TESTS)
   file(GLOB TAIFUN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
   set(TAIFUN_VALIDATION_TEST_SOURCES
     ${CMAKE_SOURCE_DIR}/tests/potential_marching_test.cpp
-    ${CMAKE_SOURCE_DIR}/tests/potential_trajectory_test.cpp)
+    ${CMAKE_SOURCE_DIR}/tests/potential_trajectory_test.cpp
+    ${CMAKE_SOURCE_DIR}/tests/study_examples_test.cpp)
   list(REMOVE_ITEM TAIFUN_TEST_SOURCES ${TAIFUN_VALIDATION_TEST_SOURCES})
   include(GoogleTest)
   foreach(suite unit validation)

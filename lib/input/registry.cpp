@@ -62,7 +62,9 @@ std::vector<ParameterSpec> build_registry() {
             "structural_damping"},
            {"Delta tau", VT::Real, "0.001", "-", "Non-dimensional time step of the integration",
             "dtau (lib/integrate)"},
-           {"Max tau", VT::Real, "0.2", "-", "Non-dimensional time at which the run stops",
+           {"Max tau", VT::Real, "0.2", "-",
+            "Non-dimensional time at which the run stops (with Analyse solution: when the "
+            "motion is identified, see docs/analysis.md)",
             "max_tau (lib/integrate)"},
            {"Integration order", VT::Int, "4", "-",
             "Adams-Bashforth order 1..4 (TAIFUN extension, not in appendix D)",
