@@ -318,7 +318,9 @@ TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {
     return std::any_of(sim.warnings.begin(), sim.warnings.end(),
                        [](const std::string& w) { return w.rfind("Delta tau:", 0) == 0; });
   };
-  const integrate::Simulation ab = assembled("");
+  EXPECT_EQ(assembled("").options.method, integrate::Method::Exponential);  // the default
+  const std::string ab_text = "Integration method = 'adams-bashforth'\n";
+  const integrate::Simulation ab = assembled(ab_text);
   EXPECT_EQ(ab.options.method, integrate::Method::AdamsBashforth);
   EXPECT_TRUE(step_warning(ab));
   const integrate::Simulation ex = assembled("Integration method = 'exponential'\n");
@@ -336,7 +338,7 @@ TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {
     return integrate::integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
                                 {});
   };
-  integrate::Simulation ab_run = assembled(""),
+  integrate::Simulation ab_run = assembled(ab_text),
                         ex_run = assembled("Integration method = 'exponential'\n");
   EXPECT_EQ(run(ab_run).status, integrate::Status::Diverged);
   EXPECT_EQ(run(ex_run).status, integrate::Status::Completed);

@@ -121,7 +121,10 @@ TEST(StudyOptions, DivergenceBound) {
   ro.progress = false;
   const Histories def = run_both(kPiston, ro, dir, "default");
   expect_same_history(def);
-  ASSERT_EQ(def.single.summary.status, integrate::Status::Completed) << def.single.summary.message;
+  // Not diverged: it ran past Max tau = 6 until the analysis identified the motion (an analysed
+  // run ends then, docs/analysis.md).
+  ASSERT_EQ(def.single.summary.status, integrate::Status::Stopped) << def.single.summary.message;
+  ASSERT_GE(def.single.summary.tau_end, 6.0);
   // A bound below the motion reached: the single run diverges, so must the study run.
   double wmax = 0;
   for (double v : dataset(def.single_file, "w")) wmax = std::max(wmax, std::abs(v));
