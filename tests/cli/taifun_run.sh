@@ -24,6 +24,16 @@ expect_no_grep "no step-size warning for the excited default run" "stability bou
 h5check "excited default run is bounded" exc.h5 "f.attrs['status'] == b'completed' and f['time'][-1] > 1.99 and __import__('numpy').isfinite(f['w'][:]).all() and 1e-4 < abs(f['w'][:]).max() < 1"
 "$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Max tau = 2" --set "Integration method = 'adams-bashforth'" -o excab.h5 2>excab.log
 expect_rc "the same with Adams-Bashforth diverges" 3 $?
+# The example with the analysis on: Max tau = 0.2 is before Start analyse at tau = 15, so the
+# run goes on until the analysis has identified the motion; said in one alert line (even
+# with -q), recorded in the file.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Analyse solution = .true." --set "Automatic adjustment = .false." -q -o an.h5 2>an.err
+expect_rc "appendix D example analysed" 0 $?
+if [[ $(grep -c "Max tau: 0.2 is before Start analyse at tau = 15: the analysed run goes on past Max tau until the analysis identifies the motion or gives up (Stop analysis at = 500 amplitudes), at most to tau = 164.155" an.err) -eq 1 ]]; then pass "one alert line on the end rule"; else fail "end rule alert: $(cat an.err)"; fi
+expect_grep "the log file records the rule and the actual end" "Max tau: 0.2 is before Start analyse at tau = 15" an.log
+expect_grep "the log file records the actual end" "stopped: [0-9]+ steps, tau = 1[5-9]" an.log
+h5check "analysed run went past Max tau and records the rule" an.h5 "f['time'][-1] >= 15 and f.attrs['tau_end'] >= 15 and f['analysis'].attrs['max_tau'] == 0.2 and abs(f['analysis'].attrs['tau_limit'] - 164.155) < 1e-3 and f['analysis'].attrs['classification'] == b'damped' and f.attrs['status'] == b'stopped'"
+schema_check "analysed history matches the schema" an.h5
 # With an initial excitation the AB example needs the stable step the warning suggests.
 "$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Delta tau = 0.00025" --set "Integration method = 'adams-bashforth'" -o out.h5 2>run.log
 expect_rc "appendix D example, excited, stable time step" 0 $?

@@ -31,6 +31,11 @@ INP
 "$RUN" p2d.inp -o damped.h5 2>err.txt
 expect_rc "damped run" 0 $?
 h5check "damped run classified and stopped early" damped.h5 "f['analysis'].attrs['classification'] == b'damped' and f.attrs['status'] == b'stopped' and f['time'][-1] < 50"
+h5check "the end rule is recorded (Max tau not extended: identified before it)" damped.h5 "f['analysis'].attrs['max_tau'] == 100 and f['analysis'].attrs['tau_limit'] > 100 and b'until the analysis identifies' in f['analysis'].attrs['end_rule']"
+# The resource check bounds the analysed run by its cap, not by Max tau.
+"$RUN" p2d.inp --set "Stop analysis at = 2000000000" -o huge.h5 2>err.txt
+expect_rc "an analysed run whose cap is beyond --max-steps" 1 $?
+expect_grep "refused naming the cap" "Max tau: [0-9.e+]+ \(the analysed run's cap; Max tau = 100\) / Delta tau 0.0002 = .* time steps \(limit 1e\+09, --max-steps\)" err.txt
 h5check "extrema table written (Plot amplitudes)" damped.h5 "f['analysis/extremum_tau'].shape[0] > 5"
 schema_check "history with analysis matches the schema" damped.h5
 "$RUN" p2d.inp --set "Lambda = 760" --json -o excited.h5 > run.json 2>err.txt
