@@ -52,7 +52,7 @@ PY
 # 3. The last run of the search (the last bisection, next to the boundary) as a PNG.
 last=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["evaluations"][-1]["history"])' "$out/study.json")
 if /usr/bin/python3 -c "import matplotlib, h5py" 2>/dev/null; then
-  /usr/bin/python3 "$here/scripts/taifun_plot.py" history "$last" -o "$out/last-history.png"
+  /usr/bin/python3 "$here/scripts/taifun_plot.py" history --log "$last" -o "$out/last-history.png"
   echo "  history of the last run: $out/last-history.png ($(basename "$last"))"
 else
   echo "  no PNG: /usr/bin/python3 has no matplotlib or h5py (apt-get install python3-matplotlib python3-h5py); history: $last"

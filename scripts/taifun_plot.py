@@ -121,6 +121,14 @@ def cmd_history(a):
             raise PlotError(f"--point {p}: the file has plot points 1..{len(x)}")
         wp = w[:, p - 1]
         title = text(f.attrs.get("title", "TAIFUN history"))
+        # The run's lambda and the analysis verdict, when the file has them.
+        notes = []
+        if "derived" in f and "lambda" in f["derived"].attrs:
+            notes.append(f"lambda = {float(f['derived'].attrs['lambda']):.6g}")
+        if "analysis" in f and "classification" in f["analysis"].attrs:
+            notes.append(text(f["analysis"].attrs["classification"]))
+        if notes:
+            title += " (" + ", ".join(notes) + ")"
         found = analysis_extrema(f) if not a.analysis else None
     if a.analysis:
         with open_h5(a.analysis) as af:
@@ -128,6 +136,15 @@ def cmd_history(a):
         if found is None:
             raise PlotError(f"{a.analysis}:/analysis/extremum_tau: missing (no extrema stored)")
     fig, ax = plt.subplots(figsize=(8, 4.5))
+    if a.log:  # |w/h| on a log axis: growth and decay are straight lines
+        ax.semilogy(t, abs(wp), lw=0.6, color="0.2", label=f"|w/h| at xi = {x[p - 1]:.3g}")
+        ax.set_xlabel("tau")
+        ax.set_ylabel("|w/h|")
+        ax.set_title(f"{title}: {os.path.basename(a.file)}", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8, loc="best")
+        save(fig, a.output or "history.png")
+        return
     ax.plot(t, wp, lw=0.8, color="0.2", label=f"w/h at xi = {x[p - 1]:.3g}")
     if found is not None:
         tmax, vmax, tmin, vmin = found
@@ -346,6 +363,7 @@ def main(argv):
     h = sub.add_parser("history", help="w/h over tau with extrema and envelope")
     h.add_argument("file")
     h.add_argument("--point", type=int)
+    h.add_argument("--log", action="store_true", help="|w/h| on a logarithmic axis")
     h.add_argument("--analysis", help="file with /analysis/extremum_tau, extremum_value "
                    "(default: the history's own /analysis group when present)")
     s = sub.add_parser("surface", help="snapshots of the surface deflection")

@@ -56,6 +56,9 @@ expect_rc "surface for the plots" 0 $?
 $PY "$PLOT" history hist.h5 --point 3 -o history.png 2>plot.err
 expect_rc "plot history" 0 $?
 png_ok "history.png is a real plot" history.png
+$PY "$PLOT" history hist.h5 --log -o history-log.png 2>plot.err
+expect_rc "plot history, logarithmic |w/h|" 0 $?
+png_ok "history-log.png is a real plot" history-log.png
 $PY "$PLOT" surface surf.h5 --times 0.5,1,2,3 -o surface.png 2>plot.err
 expect_rc "plot surface" 0 $?
 png_ok "surface.png is a real plot" surface.png
