@@ -15,6 +15,7 @@
 #include "input/resources.hpp"
 #include "integrate/case_run.hpp"
 #include "study/study.hpp"
+#include "test_util.hpp"
 
 using namespace taifun;
 
@@ -106,7 +107,7 @@ TEST(StudyStops, EveryRunDivergingAtOnceStopsTheSearch) {
   EXPECT_NEAR(ok.critical / 2, 343.3, 0.03 * 343.3);
 }
 
-// A divergence after some cycles (physical growth) is not "early".
+// A divergence after some cycles, or as fast as the linearized physics grows, is not "early".
 TEST(StudyStops, DivergenceAfterCyclesIsNotEarly) {
   study::Evaluation e;
   e.status = integrate::Status::Diverged;
@@ -114,6 +115,10 @@ TEST(StudyStops, DivergenceAfterCyclesIsNotEarly) {
   e.tau_end = 5;
   EXPECT_FALSE(e.diverged_early());
   e.tau_end = 0.1;
+  EXPECT_TRUE(e.diverged_early());
+  e.linear_growth = 20;  // far above the boundary: the physics can grow that fast
+  EXPECT_FALSE(e.diverged_early());
+  e.linear_growth = 5;  // a factor e^0.5 in tau = 0.1: not from 0.01 to the bound
   EXPECT_TRUE(e.diverged_early());
   e.status = integrate::Status::Completed;
   EXPECT_FALSE(e.diverged_early());
@@ -168,4 +173,32 @@ TEST(StudyStops, AnalysedRunEndsWhenTheMotionIsIdentified) {
   plain.max_tau = 1000;  // Max tau beyond the cap: Max tau
   plain.analysis.continue_past_max_tau = true;
   EXPECT_DOUBLE_EQ(plain.run_end_tau(), 1000);
+}
+
+// Potential flow needs Density ratio > 0: the clipped end 0 is not run; the search stops at
+// the last valid lower end, naming the parameter and the rule.
+TEST(StudyStops, ClippedEndThatIsInvalidIsNotRun) {
+  const std::string text =
+      "Aerodynamic model = 'potential'\nBoundary constraints = 'pinned'\nAspect ratio = 0\n"
+      "Mach number = 2\nLambda = 3000\nNumber of modes = 2\nNonlinear = .false.\n"
+      "Delta tau = 0.002\nMax tau = 20\nInitial velocity (1) = 0.01\nOutput to file = .false.\n"
+      "Analyse solution = .true.\nAnalyse sol. at point = 3\nAutomatic adjustment = .true.\n"
+      "Adjustment parameter = Density ratio\nLower range value = 0.02\n"
+      "Upper range value = 0.04\nExpand upper range by = 0.05\nRange precision = 0.0001\n"
+      "Keep interim solutions = .false.\n";
+  test::TempDir dir;
+  const input::ParameterSet p = input::ParameterSet::parse(text, "search.inp");
+  const input::Case c = input::build_case(p);
+  Log log("test", false);
+  study::StudyOptions so;
+  so.run.progress = false;
+  so.run.cache.dir = dir / "cache";
+  const study::AdjustmentResult r = study::run_adjustment(p, c, text, log, so);
+  EXPECT_EQ(r.status, study::SearchStatus::LowerLimit) << r.message;
+  EXPECT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(lowest_value(r), 0.02);
+  EXPECT_NE(r.message.find("Density ratio: the lower end Density ratio = 0.02 is not damped and "
+                           "the range cannot be expanded to 0 (Density ratio: must be > 0"),
+            std::string::npos)
+      << r.message;
 }

@@ -221,6 +221,7 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
 
   CaseRunResult result;
   result.warnings = sim.warnings;
+  result.linear_growth = sim.linear_growth;
   {
     const Eigen::VectorXd omega = stability::natural_frequencies(*sim.plate);
     const double w1 = omega.size() > 0 ? omega.minCoeff() : 0.0;

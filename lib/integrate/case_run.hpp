@@ -43,6 +43,7 @@ struct CaseRunResult {
   double wall_seconds = 0;
   std::vector<std::string> warnings;  // the physics warnings of the run (also in the log)
   double lowest_period = 0;   // 2 pi / the lowest natural frequency of the panel (0: none > 0)
+  double linear_growth = 0;   // Simulation::linear_growth (max Re s, linearized)
   bool analysed = false;      // Analyse solution was on
   analysis::Result analysis;  // its result (the run stops once the motion is identified)
 };

@@ -256,6 +256,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
         "Initial conditions: all initial displacements and velocities are zero and there is "
         "no pressure load, so the panel stays at rest; set e.g. 'Initial velocity (1) = 0.01'");
   const StepCheck sc = check_time_step(sim);
+  sim.linear_growth = sc.max_growth;
   if (sc.applies && sc.omega_dtau > sc.limit)
     sim.warnings.push_back(fmt::format(
         "Delta tau: {} gives |s| dtau = {:.3g} above the stability bound {:.3g} of "
@@ -271,6 +272,7 @@ StepCheck check_time_step(const Simulation& sim) {
   const Eigen::VectorXcd ev = stability::eigenvalues(*sim.plate, Ks, Cs);
   StepCheck sc;
   sc.omega_dtau = ev.cwiseAbs().maxCoeff() * sim.options.dtau;
+  sc.max_growth = ev.real().maxCoeff();
   sc.limit = stability_limit(sim.options.order);
   // The exponential scheme integrates exactly this linear part: no bound from it.
   sc.applies = sim.options.method == Method::AdamsBashforth;

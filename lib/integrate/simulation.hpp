@@ -27,6 +27,9 @@ struct Simulation {
   std::vector<double> xi;             // plot points xi_i = i/(P+1), eta = 1/2
   Eigen::MatrixXd shapes;             // P x N: w/h at the plot points = shapes * q
   std::vector<std::string> warnings;  // physics warnings found while assembling
+  // max Re s of the linearized system at the initial flow (check_time_step): a run that
+  // diverges much faster than this is numerically unstable (study::Evaluation::diverged_early).
+  double linear_growth = 0;
   // Time-variable flow (Compute trajectory): M(tau), lambda(tau) from the table; mu constant.
   std::shared_ptr<const trajectory::Trajectory> trajectory;
   trajectory::Interpolation trajectory_interpolation = trajectory::Interpolation::Lagrange;
@@ -88,6 +91,7 @@ Simulation assemble(const input::Case& c, const AeroResources& resources = {});
 // The bound does not apply to Method::Exponential, which integrates that system exactly.
 struct StepCheck {
   double omega_dtau = 0;  // max |s| * dtau
+  double max_growth = 0;  // max Re s: the fastest growth the linearized physics allows
   double limit = 0;       // stability_limit(order)
   bool applies = true;    // false for Method::Exponential
 };

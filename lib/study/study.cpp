@@ -25,7 +25,8 @@ bool Evaluation::stable() const {
 }
 
 bool Evaluation::diverged_early() const {
-  return status == integrate::Status::Diverged && lowest_period > 0 && tau_end < lowest_period;
+  return status == integrate::Status::Diverged && lowest_period > 0 && tau_end < lowest_period &&
+         !(linear_growth * tau_end >= 1.0);
 }
 
 std::string to_string(SearchStatus s) {
@@ -145,6 +146,7 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
         e.reason =
             r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
         e.lowest_period = r.lowest_period;
+        e.linear_growth = r.linear_growth;
         std::lock_guard<std::mutex> lk(hdf5);
         for (const std::string& w : r.warnings) {
           const std::string kind = w.substr(0, w.find(':'));

@@ -29,8 +29,12 @@ struct Evaluation {
   std::string history;  // interim history file ("" when not kept)
   std::string reason;
   double lowest_period = 0;  // 2 pi / lowest natural frequency of the panel (0: unknown)
-  // Diverged before one period of the lowest natural mode: no flutter motion grows that fast
-  // from a small excitation (it needs cycles), so this is the time integration's instability.
+  double linear_growth = 0;  // max Re s of the linearized system (structure + instantaneous aero)
+  // Diverged before one period of the lowest natural mode, and faster than the linearized
+  // physics allows (max Re s * tau_end < 1: the physics grew by less than a factor e where the
+  // run grew from its excitation to the divergence bound): the time integration's instability,
+  // not flutter. Far above the boundary a physical flutter can diverge within one period; the
+  // second condition keeps that from counting as early.
   bool diverged_early() const;
   // Damped: below the boundary. Excited, sustained and diverged: at or above it. An
   // undetermined run with a measured global decrement counts by the sign of the decrement.
