@@ -89,7 +89,8 @@ if(TAIFUN_BUILD_TESTS)
   set(TAIFUN_VALIDATION_TEST_SOURCES
     ${CMAKE_SOURCE_DIR}/tests/potential_marching_test.cpp
     ${CMAKE_SOURCE_DIR}/tests/potential_trajectory_test.cpp
-    ${CMAKE_SOURCE_DIR}/tests/potential_convolution_validation_test.cpp)
+    ${CMAKE_SOURCE_DIR}/tests/potential_convolution_validation_test.cpp
+    ${CMAKE_SOURCE_DIR}/tests/study_examples_test.cpp)
   list(REMOVE_ITEM TAIFUN_TEST_SOURCES ${TAIFUN_VALIDATION_TEST_SOURCES})
   include(GoogleTest)
   foreach(suite unit validation)

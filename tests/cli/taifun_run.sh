@@ -11,9 +11,31 @@ expect_rc "appendix D example with piston theory, as given" 0 $?
 schema_check "history matches schemas/history.json" rest.h5
 h5check "history has 201 samples and 12 modes" rest.h5 "f['q'].shape == (201, 12) and f['w'].shape == (201, 3)"
 expect_grep "a panel at rest is pointed out" "panel stays at rest" rest.log
-expect_grep "an unstable time step is pointed out" "Delta tau: 0.001 .* above the stability bound" rest.log
-# With an initial excitation the example needs the stable step the warning suggests.
-"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Delta tau = 0.00025" -o out.h5 2>run.log
+h5check "the default integrator is the exponential one" rest.h5 "f['model'].attrs['integration_method'] == b'exponential'"
+expect_no_grep "the default integrator has no step-size bound to warn about" "stability bound" rest.log
+# The old scheme, selected explicitly, is unstable at the file's step and says so.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Integration method = 'adams-bashforth'" -o restab.h5 2>restab.log
+expect_rc "appendix D example, Adams-Bashforth" 0 $?
+expect_grep "an unstable Adams-Bashforth time step is pointed out" "Delta tau: 0.001 .* above the stability bound" restab.log
+# Excited, at the file's Delta tau = 0.001: the default scheme stays bounded (AB4 diverges).
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Max tau = 2" -o exc.h5 2>exc.log
+expect_rc "appendix D example, excited, Delta tau = 0.001, default integrator" 0 $?
+expect_no_grep "no step-size warning for the excited default run" "stability bound" exc.log
+h5check "excited default run is bounded" exc.h5 "f.attrs['status'] == b'completed' and f['time'][-1] > 1.99 and __import__('numpy').isfinite(f['w'][:]).all() and 1e-4 < abs(f['w'][:]).max() < 1"
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Max tau = 2" --set "Integration method = 'adams-bashforth'" -o excab.h5 2>excab.log
+expect_rc "the same with Adams-Bashforth diverges" 3 $?
+# The example with the analysis on: Max tau = 0.2 is before Start analyse at tau = 15, so the
+# run goes on until the analysis has identified the motion; said in one alert line (even
+# with -q), recorded in the file.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Analyse solution = .true." --set "Automatic adjustment = .false." -q -o an.h5 2>an.err
+expect_rc "appendix D example analysed" 0 $?
+if [[ $(grep -c "Max tau: 0.2 is before Start analyse at tau = 15: the analysed run goes on past Max tau until the analysis identifies the motion or gives up (Stop analysis at = 500 amplitudes), at most to tau = 164.155" an.err) -eq 1 ]]; then pass "one alert line on the end rule"; else fail "end rule alert: $(cat an.err)"; fi
+expect_grep "the log file records the rule and the actual end" "Max tau: 0.2 is before Start analyse at tau = 15" an.log
+expect_grep "the log file records the actual end" "stopped: [0-9]+ steps, tau = 1[5-9]" an.log
+h5check "analysed run went past Max tau and records the rule" an.h5 "f['time'][-1] >= 15 and f.attrs['tau_end'] >= 15 and f['analysis'].attrs['max_tau'] == 0.2 and abs(f['analysis'].attrs['tau_limit'] - 164.155) < 1e-3 and f['analysis'].attrs['classification'] == b'damped' and f.attrs['status'] == b'stopped'"
+schema_check "analysed history matches the schema" an.h5
+# With an initial excitation the AB example needs the stable step the warning suggests.
+"$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Delta tau = 0.00025" --set "Integration method = 'adams-bashforth'" -o out.h5 2>run.log
 expect_rc "appendix D example, excited, stable time step" 0 $?
 schema_check "excited history matches schemas/history.json" out.h5
 h5check "excited history has 801 samples" out.h5 "f['q'].shape == (801, 12)"
