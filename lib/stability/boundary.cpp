@@ -4,9 +4,7 @@
 
 #include <cmath>
 #include <functional>
-#include <memory>
 
-#include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "integrate/simulation.hpp"
@@ -18,35 +16,42 @@ namespace taifun::stability {
 
 namespace {
 
-// Smallest lambda with growth(lambda) > 0 above a stable start: a geometric scan up from
-// `start` (down first while `start` itself is unstable), then the bisection of find_onset
-// inside the last bracket.
-BoundaryPoint scan(const std::function<double(double, double*)>& growth, double mach, double start,
-                   const BoundaryOptions& o) {
+// The first onset above a stable start: all branches tracked from `start` (going down by
+// growth_factor while a root already grows there; below 1e-6 x lambda_start the panel is
+// unstable without flow: lambda_crit = 0).
+BoundaryPoint track(const std::function<FlutterResult(const TrackOptions&)>& run, double mach,
+                    const BoundaryOptions& o) {
   BoundaryPoint b;
   b.mach = mach;
-  double f = 0, lo = start;
-  while (growth(lo, &f) > 0) {
-    lo /= o.growth_factor;
-    if (lo < 1e-6 * o.lambda_start) {  // unstable without flow: report 0
-      b.found = true;
-      return b;
+  TrackOptions t;
+  t.lambda_start = o.lambda_start;
+  t.lambda_limit = o.lambda_limit;
+  t.rel_tolerance = o.rel_tolerance;
+  t.max_factor = o.max_factor;
+  t.locus = o.locus;
+  for (;;) {
+    t.onset_from = t.lambda_start;
+    const FlutterResult r = run(t);
+    if (r.unstable_at_start) {
+      t.lambda_start /= o.growth_factor;  // unstable at the start: go down
+      if (t.lambda_start < 1e-6 * o.lambda_start) {
+        b.found = true;
+        return b;
+      }
+      continue;
     }
-  }
-  for (double hi = lo * o.growth_factor; hi <= o.lambda_limit; lo = hi, hi *= o.growth_factor) {
-    if (growth(hi, &f) <= 0) continue;
-    OnsetOptions oo;
-    oo.start = lo;
-    oo.step = hi - lo;
-    oo.limit = hi * (1 + 1e-12);
-    oo.rel_tolerance = o.rel_tolerance;
-    const OnsetResult r = find_onset(growth, oo);
     b.found = r.found;
-    b.lambda_crit = r.value;
+    b.lambda_crit = r.lambda_crit;
     b.frequency = r.frequency;
+    b.branch = r.branch;
+    b.root = r.p;
+    b.mode = r.mode;
+    b.roots = r.roots;
+    b.locus = r.locus;
+    b.root_failures = r.failures;
+    b.steps = r.steps;
     return b;
   }
-  return b;
 }
 
 }  // namespace
@@ -61,29 +66,14 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vec
   ps.pressure = 0;  // the static load does not enter the linear stability of the flat panel
   const structure::PlateModel plate(ps);
   std::vector<BoundaryPoint> out;
-  // Continuation: the next Mach number starts its scan below the last boundary.
-  double start = options.lambda_start;
   for (double m : machs) {
-    if (!out.empty() && out.back().found && out.back().lambda_crit > 0)
-      start = std::max(options.lambda_start, out.back().lambda_crit / 1.3);
     if (c.aero == input::AeroModelKind::Piston) {
       if (!(m >= 1.0))
         throw Error(ErrorKind::Input, "Mach number",
                     fmt::format("piston theory needs M >= 1 (got {})", m));
-      // Piston theory: the eigenvalues of the linear model with the run's own operators.
-      const std::unique_ptr<aero::AeroModel> piston = aero::make_piston(plate);
-      Eigen::VectorXd z = Eigen::VectorXd::Zero(plate.size());
-      Eigen::MatrixXd Ks, Cs;
-      auto growth = [&](double lambda, double* freq) {
-        piston->init({m, lambda, c.mu}, 0.0, z, z);
-        piston->linearization(Ks, Cs);
-        const Eigen::VectorXcd ev = eigenvalues(plate, Ks, Cs);
-        double g = -1e300;
-        for (Eigen::Index i = 0; i < ev.size(); ++i)
-          if (ev(i).real() > g) g = ev(i).real(), *freq = std::abs(ev(i).imag());
-        return g;
-      };
-      out.push_back(scan(growth, m, start, options));
+      // Piston theory: the run's own linearized operators, through the same tracker.
+      out.push_back(track([&](const TrackOptions& t) { return piston_flutter(plate, m, c.mu, t); },
+                          m, options));
     } else {
       if (!(m > 1.0))
         throw Error(ErrorKind::Input, "Mach number",
@@ -94,21 +84,9 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vec
       s.ds = 0.01;  // the p-method uses the exact kernels; ds only sets the breakpoints' table
       s.nsteps = 0;
       const aero::AdmittanceKernels k(s);
-      const double wmax = natural_frequencies(plate).maxCoeff();
-      int failures = 0;
-      auto growth = [&](double lambda, double* freq) {
-        double g = -1e300;
-        for (const auto& p : potential_roots(plate, k, lambda, c.mu)) {
-          if (!std::isfinite(std::abs(p)) || std::abs(p) > 10 * wmax) {
-            ++failures;
-            continue;
-          }
-          if (p.real() > g) g = p.real(), *freq = std::abs(p.imag());
-        }
-        return g;
-      };
-      out.push_back(scan(growth, m, start, options));
-      out.back().root_failures = failures;
+      const aero::KernelTransform Q(k);  // the kernels evaluated once per Mach number
+      out.push_back(track(
+          [&](const TrackOptions& t) { return potential_flutter(plate, Q, c.mu, t); }, m, options));
     }
   }
   return out;

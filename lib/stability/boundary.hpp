@@ -5,9 +5,12 @@
 // eigenvalues for piston theory (stability/linear.hpp), the p-method with the exact kernels
 // for potential flow (stability/potential.hpp). Structural damping, pre-stress and aspect
 // ratio are the case's; mu is the case's (or `mu` per point).
+#include <Eigen/Dense>
+#include <complex>
 #include <vector>
 
 #include "input/case.hpp"
+#include "stability/tracking.hpp"
 
 namespace taifun::stability {
 
@@ -16,19 +19,32 @@ struct BoundaryPoint {
   double lambda_crit = 0;  // 0 when not found below the limit
   double frequency = 0;    // |Im p| of the critical root (rad per unit tau)
   bool found = false;
-  // p-method root iterations that ran away (|p| > 10 x the highest natural frequency, or not
-  // finite) during the scan; such roots are left out of the growth rate, so a point with
-  // failures is a lower confidence result (the tool warns).
+  // Continuation steps that were accepted at the smallest step without passing the
+  // branch-safety checks (stability/tracking.hpp): a point with failures is a lower
+  // confidence result (the tool warns).
   int root_failures = 0;
+  // The flutter point in full: the branch that goes unstable (0-based: the natural mode,
+  // ascending frequency, it started from; -1 when not found or unstable at lambda 0), its
+  // complex root and mode (modal amplitudes, largest component 1), every branch's root there.
+  int branch = -1;
+  std::complex<double> root;
+  Eigen::VectorXcd mode;
+  std::vector<std::complex<double>> roots;
+  // Root locus: every branch at BoundaryOptions::locus (or, without it, at the continuation
+  // points up to the onset). growth = Re p, frequency = Im p (per unit tau).
+  RootLocus locus;
+  int steps = 0;  // accepted continuation steps
 };
 
 struct BoundaryOptions {
-  double lambda_start = 1.0;    // first lambda of the scan (must be stable)
-  double growth_factor = 1.15;  // geometric scan: lambda x this until a root grows
+  double lambda_start = 1.0;    // first lambda of the tracking (going down by growth_factor
+  double growth_factor = 1.15;  // while a root grows there; unstable below 1e-6 x it: 0)
   double lambda_limit = 1e5;    // give up above
-  double rel_tolerance = 1e-4;  // bisection tolerance on lambda (relative)
-  // Mach numbers after the first start their scan at 1/1.3 of the previous boundary (going
-  // down while that is unstable): the smallest boundary above that start is found.
+  double rel_tolerance = 1e-9;  // onset refinement on the crossing branch (relative lambda)
+  double max_factor = 1.5;      // largest continuation step lambda_next / lambda
+  std::vector<double> locus;    // lambdas of the root locus (ascending; empty: none asked)
+  // Every Mach number is tracked from lambda_start: the onset is the first crossing of any
+  // branch above it.
 };
 
 // Error(Input) for aerodynamic model 'none' or M <= 1 with potential flow (naming the value).

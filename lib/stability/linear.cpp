@@ -2,7 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <memory>
 
+#include "aero/aero_model.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::stability {
@@ -10,6 +12,13 @@ namespace taifun::stability {
 Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate) {
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(plate.stiffness(), plate.mass());
   return es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+}
+
+void natural_modes(const structure::PlateModel& plate, Eigen::VectorXd& omega,
+                   Eigen::MatrixXd& phi) {
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(plate.stiffness(), plate.mass());
+  omega = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  phi = es.eigenvectors();
 }
 
 Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
@@ -79,6 +88,43 @@ OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_o
     return g - floor;
   };
   return find_onset(growth, options);
+}
+
+}  // namespace taifun::stability
+
+namespace taifun::stability {
+
+FlutterResult piston_flutter(const structure::PlateModel& plate, double mach, double mu,
+                             const TrackOptions& options) {
+  using cd = std::complex<double>;
+  // The operators depend on lambda only: computed once per lambda (the tracker asks for
+  // T at many p of the same lambda in a row).
+  struct State {
+    std::unique_ptr<aero::AeroModel> piston;
+    double lambda = -1;
+    Eigen::MatrixXcd K, C;
+  };
+  auto st = std::make_shared<State>();
+  st->piston = aero::make_piston(plate);
+  const Eigen::MatrixXcd M = plate.mass().cast<cd>(), K = plate.stiffness().cast<cd>(),
+                         C = plate.damping().cast<cd>();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(plate.size());
+  Characteristic T = [=](double lambda, cd p, Eigen::MatrixXcd& A, Eigen::MatrixXcd& dA) {
+    if (lambda != st->lambda) {
+      Eigen::MatrixXd Ks, Cs;
+      st->piston->init({mach, lambda, mu}, 0.0, z, z);
+      st->piston->linearization(Ks, Cs);
+      st->K = K + Ks.cast<cd>();
+      st->C = C + Cs.cast<cd>();
+      st->lambda = lambda;
+    }
+    A = p * p * M + p * st->C + st->K;
+    dA = 2.0 * p * M + st->C;
+  };
+  Eigen::VectorXd w;
+  Eigen::MatrixXd phi;
+  natural_modes(plate, w, phi);
+  return track_roots(T, w, phi, options);
 }
 
 }  // namespace taifun::stability

@@ -5,6 +5,8 @@
 #include <complex>
 #include <functional>
 
+#include "stability/tracking.hpp"
+
 namespace taifun::structure {
 class PlateModel;
 }
@@ -13,6 +15,10 @@ namespace taifun::stability {
 
 // Natural circular frequencies omega_k (per unit tau), ascending: K phi = omega^2 M phi.
 Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate);
+
+// The same with the modes: K phi_k = omega_k^2 M phi_k, phi M-orthonormal, columns ascending.
+void natural_modes(const structure::PlateModel& plate, Eigen::VectorXd& omega,
+                   Eigen::MatrixXd& phi);
 
 // Eigenvalues s of the first-order system for given aerodynamic operators Ka, Ca.
 Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
@@ -47,5 +53,12 @@ OnsetResult find_onset(const std::function<double(double p, double* freq)>& grow
 // With mu = 0 the onset is the coalescence of two frequencies.
 OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_over_mach,
                                  const OnsetOptions& options = {});
+
+// Piston theory through the root tracker (the interface of the p-method, stability/
+// potential.hpp): T(p; lambda) = p^2 M + p (C + Ca) + K + Ka with the run's own linearized
+// piston operators Ka, Ca at (mach, lambda, mu); all branches tracked from
+// options.lambda_start, the first onset above options.onset_from.
+FlutterResult piston_flutter(const structure::PlateModel& plate, double mach, double mu,
+                             const TrackOptions& options);
 
 }  // namespace taifun::stability

@@ -3,11 +3,16 @@
 // p-method): roots p of det(p^2 M + p C + K + lambda Q^(p sqrt(mu/lambda))) = 0, with
 // Q^ the generalized aerodynamic force of docs/potential-flow.md for q(s) = e^{ps}. This is
 // independent of the time-domain convolution and is used to cross-check it.
+//
+// Q^ comes from aero::KernelTransform (the kernels evaluated once at the Gauss nodes), the
+// roots from stability/tracking.hpp: each branch followed from i omega_k along lambda by a
+// predictor-corrector continuation with Newton's method (docs/boundary.md).
 #include <complex>
 #include <vector>
 
 #include "aero/potential/admittance.hpp"
 #include "stability/linear.hpp"
+#include "stability/tracking.hpp"
 
 namespace taifun::structure {
 class PlateModel;
@@ -15,13 +20,23 @@ class PlateModel;
 
 namespace taifun::stability {
 
-// One root per structural mode, followed from p = i omega_k by fixed-point iteration on the
-// aerodynamic matrix; ordered like the natural frequencies.
+// T(p; lambda) = p^2 M + p C + K + lambda Q^(p c), c = sqrt(mu/lambda), and dT/dp. The
+// plate and the transform must outlive the returned function.
+Characteristic potential_characteristic(const structure::PlateModel& plate,
+                                        const aero::KernelTransform& Q, double mu);
+
+// All branches tracked from options.lambda_start; the first onset above options.onset_from.
+FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
+                                double mu, const TrackOptions& options);
+
+// One root per structural mode at lambda, ordered like the natural frequencies (branch k
+// started from i omega_k, tracked from lambda = min(1, lambda/2) up to lambda).
 std::vector<std::complex<double>> potential_roots(const structure::PlateModel& plate,
                                                   const aero::AdmittanceKernels& kernels,
                                                   double lambda, double mu);
 
-// Smallest lambda >= options.start where the largest real part of the roots turns positive.
+// Smallest lambda >= options.start where the largest real part of the roots turns positive
+// (options.start itself when it is unstable there).
 OnsetResult potential_flutter_onset(const structure::PlateModel& plate,
                                     const aero::AdmittanceKernels& kernels, double mu,
                                     const OnsetOptions& options);

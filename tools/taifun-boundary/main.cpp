@@ -98,21 +98,18 @@ int main(int argc, char** argv) {
     csv << "mach,lambda_crit,frequency,root_failures\n";
     taifun::Progress progress("taifun-boundary", static_cast<double>(machs.size()), !quiet);
     std::vector<taifun::stability::BoundaryPoint> curve;
-    for (double m : machs) {  // one at a time: progress, and continuation from the last point
+    for (double m : machs) {  // one at a time: progress
       taifun::throw_if_interrupted();
-      taifun::stability::BoundaryOptions o = bo;
-      if (!curve.empty() && curve.back().found && curve.back().lambda_crit > 0)
-        o.lambda_start = std::max(bo.lambda_start, curve.back().lambda_crit / 1.3);
-      const auto b = taifun::stability::flutter_boundary(c, {m}, o).front();
+      const auto b = taifun::stability::flutter_boundary(c, {m}, bo).front();
       curve.push_back(b);
       csv << fmt::format("{:.10g},{},{},{}\n", m,
                          b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
                          b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures);
       if (b.root_failures > 0)
-        log.warning(fmt::format(
-            "M = {:.6g}: {} p-method root iterations ran away during the scan and were left "
-            "out; treat lambda_crit there with care",
-            m, b.root_failures));
+        log.warning(
+            fmt::format("M = {:.6g}: {} continuation steps were accepted without passing the "
+                        "branch-safety checks; treat lambda_crit there with care",
+                        m, b.root_failures));
       log.info(fmt::format("M = {:.6g}: lambda_crit = {}", m,
                            b.found ? fmt::format("{:.6g}", b.lambda_crit)
                                    : fmt::format("none below {}", bo.lambda_limit)));

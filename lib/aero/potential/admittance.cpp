@@ -1,8 +1,10 @@
 #include "aero/potential/admittance.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <string>
 #include <thread>
@@ -286,6 +288,137 @@ Eigen::MatrixXcd AdmittanceKernels::laplace(std::complex<double> p, int npp) con
         for (int c = 0; c < n; ++c) Q(a, c) += e * (h[a * n + c] + p * ii[a * n + c]);
     }
   }
+  return Q;
+}
+
+// One Gauss rule over the pieces with the kernel values at its nodes.
+struct KernelTransform::Rule {
+  double w = 0;           // resolved |Im p|
+  Eigen::VectorXd s, wt;  // nodes and weights
+  Eigen::MatrixXd HI;     // column q: H(s_q) row-major (n*n rows); then the I columns
+};
+
+struct KernelTransform::Cache {
+  std::mutex m;
+  std::vector<std::unique_ptr<Rule>> rules;  // ascending w; never removed (stable references)
+  std::atomic<long> unresolved{0};
+};
+
+namespace {
+constexpr int kMaxPointsPerPiece = 4096;
+}
+
+KernelTransform::KernelTransform(const AdmittanceKernels& k, int npp)
+    : n_(k.n_modes()),
+      npp_(npp),
+      S_(k.S_),
+      D_(k.D_),
+      kernels_(std::make_shared<const AdmittanceKernels>(k)),
+      cache_(new Cache) {
+  if (npp < 2) throw Error(ErrorKind::Input, "KernelTransform", "points_per_piece must be >= 2");
+  pieces_.push_back(0.0);
+  for (double x : k.breakpoints()) pieces_.push_back(x);
+  pieces_.push_back(k.s_max_);
+  const int ky = k.r_ > 0.0 ? k.cy_.kmax : 0;
+  kernel_rate_ = kPi * (k.cx_.kmax * (1.0 + 1.0 / k.mach_) + ky * k.r_ / k.mach_);
+  rule_for(0.0);  // the base rule now: its cost belongs to the construction
+}
+
+KernelTransform::~KernelTransform() = default;
+
+long KernelTransform::unresolved() const { return cache_->unresolved.load(); }
+
+const KernelTransform::Rule& KernelTransform::rule_for(double w) const {
+  std::lock_guard<std::mutex> lock(cache_->m);
+  auto& rules = cache_->rules;
+  for (const auto& r : rules)
+    if (r->w >= w) return *r;
+  auto points = [&](double W, std::size_t b) {
+    const double L = pieces_[b + 1] - pieces_[b];
+    const double n = std::ceil(0.35 * (W + kernel_rate_) * L + 20.0);
+    return static_cast<int>(std::clamp<double>(n, npp_, kMaxPointsPerPiece));
+  };
+  // The base rule resolves W0: the largest |Im p| that keeps every piece at npp (at least 8).
+  double W = 1e300;
+  for (std::size_t b = 0; b + 1 < pieces_.size(); ++b) {
+    const double L = pieces_[b + 1] - pieces_[b];
+    if (L > 0) W = std::min(W, (npp_ - 20.0) / (0.35 * L) - kernel_rate_);
+  }
+  W = std::max(W, 8.0);
+  if (!rules.empty()) W = 2.0 * rules.back()->w;
+  while (W < w) W *= 2.0;
+  bool capped = false;
+  for (std::size_t b = 0; b + 1 < pieces_.size(); ++b)
+    if (points(W, b) >= kMaxPointsPerPiece) capped = true;
+  if (capped && !rules.empty() && rules.back()->w >= 1e300) return *rules.back();
+  const AdmittanceKernels& k = *kernels_;
+  auto rule = std::make_unique<Rule>();
+  rule->w = capped ? 1e300 : W;
+  int nq = 0;
+  for (std::size_t b = 0; b + 1 < pieces_.size(); ++b) nq += points(W, b);
+  const int nn = n_ * n_;
+  rule->s.resize(nq);
+  rule->wt.resize(nq);
+  rule->HI.setZero(nn, 2 * nq);
+  Workspace ws;
+  const EvalCtx ctx{k.mach_, k.r_, k.nx_, k.ny_, k.s_max_, &k.acc_, &k.cx_, &k.cy_};
+  int q = 0;
+  for (std::size_t b = 0; b + 1 < pieces_.size(); ++b) {
+    const int np = points(W, b);
+    const GaussRule& g = ws.rule(np);
+    const double half = 0.5 * (pieces_[b + 1] - pieces_[b]);
+    const double mid = 0.5 * (pieces_[b + 1] + pieces_[b]);
+    for (int i = 0; i < np; ++i, ++q) {
+      rule->s(q) = mid + half * g.x[i];
+      rule->wt(q) = half * g.w[i];
+      eval_kernels(ctx, rule->s(q), rule->HI.col(q).data(), rule->HI.col(nq + q).data(), ws);
+    }
+  }
+  rules.push_back(std::move(rule));
+  return *rules.back();
+}
+
+int KernelTransform::nodes_at(std::complex<double> p) const {
+  return static_cast<int>(rule_for(std::abs(p.imag())).s.size());
+}
+
+void KernelTransform::evaluate(std::complex<double> p, Eigen::MatrixXcd& Q,
+                               Eigen::MatrixXcd* dQ) const {
+  using cd = std::complex<double>;
+  const Rule& R = rule_for(std::abs(p.imag()));
+  if (R.w < std::abs(p.imag())) ++cache_->unresolved;
+  const Eigen::Index nq = R.s.size();
+  // E = [Re e, Im e, Re(s e), Im(s e)] per node, e_q = w_q exp(-p s_q); one real product
+  // HI * E gives L[H], L[I] and, for the derivative, the s-weighted sums.
+  const int cols = dQ ? 4 : 2;
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(2 * nq, 2 * cols);
+  for (Eigen::Index q = 0; q < nq; ++q) {
+    const cd e = R.wt(q) * std::exp(-p * R.s(q));
+    for (Eigen::Index half = 0; half < 2; ++half) {  // H block rows, then I block rows
+      const Eigen::Index r = half * nq + q, c0 = half * cols;
+      E(r, c0) = e.real();
+      E(r, c0 + 1) = e.imag();
+      if (dQ) {
+        E(r, c0 + 2) = R.s(q) * e.real();
+        E(r, c0 + 3) = R.s(q) * e.imag();
+      }
+    }
+  }
+  const Eigen::MatrixXd P = R.HI * E;  // nn x 2*cols: [H-sums | I-sums]
+  auto col = [&](int c) {              // the complex column (Re, Im) c of P, as n x n row-major
+    Eigen::MatrixXcd m(n_, n_);
+    for (int a = 0; a < n_; ++a)
+      for (int b = 0; b < n_; ++b) m(a, b) = cd(P(a * n_ + b, c), P(a * n_ + b, c + 1));
+    return m;
+  };
+  const Eigen::MatrixXcd LH = col(0), LI = col(cols);
+  Q = S_.cast<cd>() + p * D_.cast<cd>() + LH + p * LI;
+  if (dQ) *dQ = D_.cast<cd>() + LI - col(2) - p * col(cols + 2);
+}
+
+Eigen::MatrixXcd KernelTransform::operator()(std::complex<double> p) const {
+  Eigen::MatrixXcd Q;
+  evaluate(p, Q, nullptr);
   return Q;
 }
 

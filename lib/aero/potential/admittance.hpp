@@ -16,6 +16,7 @@
 // angle th of closed-form mode cross-correlations (lib/aero/potential/correlation.hpp).
 #include <Eigen/Dense>
 #include <complex>
+#include <memory>
 #include <vector>
 
 #include "aero/potential/correlation.hpp"
@@ -113,12 +114,54 @@ class AdmittanceKernels {
   Eigen::MatrixXcd laplace(std::complex<double> p, int points_per_piece = 96) const;
 
  private:
+  friend class KernelTransform;
   double mach_, r_;
   int nx_, ny_;
   double s_max_;
   AccuracyOptions acc_;
   potential_detail::FamilyCorrelation cx_, cy_;
   Eigen::MatrixXd S_, D_;
+};
+
+// The exact-kernel Laplace transform of AdmittanceKernels::laplace with the kernels evaluated
+// ONCE, at the Gauss nodes s_q: every Q^(p) is then a sum of stored values weighted by
+// w_q exp(-p s_q), with no kernel evaluation per p (the p-method needs Q^ at thousands of p).
+// dQ^/dp, for Newton's method on the roots, is the same sum with s_q-weighted terms:
+//   dQ^/dp = D + sum_q w_q e^{-p s_q} (I_q - s_q (H_q + p I_q)).
+// Error control: the rule must resolve the oscillation of the integrand over each piece of
+// length L, the kernels' own (harmonics up to K = pi (kx (1 + 1/M) + ky r/M) per unit s)
+// plus e^{-i Im(p) s}; piece b gets n_b = max(points_per_piece, 0.35 (W + K) L_b + 20) nodes
+// for |Im p| <= W (Gauss-Legendre with n nodes is exact to degree 2n-1). The rules are built
+// for W = W0, 2 W0, 4 W0, ... on first need (kernel values kept), so a small |Im p| costs
+// the base rule only: for every p that the base rule resolves the values are exactly those
+// of laplace(p, points_per_piece) (tests/stability_pmethod_test.cpp). Above the largest rule
+// (4096 nodes per piece) the largest is used and counted in unresolved().
+class KernelTransform {
+ public:
+  explicit KernelTransform(const AdmittanceKernels& kernels, int points_per_piece = 96);
+  ~KernelTransform();
+  KernelTransform(const KernelTransform&) = delete;
+  KernelTransform& operator=(const KernelTransform&) = delete;
+  int n_modes() const { return n_; }
+  Eigen::MatrixXcd operator()(std::complex<double> p) const;
+  // Q^(p), and dQ^/dp when dQ is not null. Thread-safe.
+  void evaluate(std::complex<double> p, Eigen::MatrixXcd& Q, Eigen::MatrixXcd* dQ) const;
+  // Evaluations with |Im p| beyond the largest rule (a lower-accuracy result).
+  long unresolved() const;
+  // Nodes of the rule used at p (for tests and the documentation of the cost).
+  int nodes_at(std::complex<double> p) const;
+
+ private:
+  struct Rule;
+  const Rule& rule_for(double w) const;
+  int n_ = 0;
+  int npp_ = 96;
+  double kernel_rate_ = 0;  // K above
+  Eigen::MatrixXd S_, D_;
+  std::vector<double> pieces_;                        // 0, breakpoints, s_max
+  std::shared_ptr<const AdmittanceKernels> kernels_;  // a copy: for the rules built later
+  struct Cache;
+  std::unique_ptr<Cache> cache_;
 };
 
 AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOptions& acc = {});

@@ -1,0 +1,312 @@
+#include "stability/tracking.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace taifun::stability {
+
+using cd = std::complex<double>;
+
+namespace {
+
+struct Root {
+  cd p;
+  Eigen::VectorXcd x;
+};
+
+struct Point {
+  double lambda = 0;
+  std::vector<Root> r;
+};
+
+// Newton's method on [T(p) x; v^H x - 1] = 0 from r (v = the starting vector, scaled so that
+// v^H x0 = 1). Returns the iterations used, or -1 when it did not converge in max_it.
+int newton(const Characteristic& T, double lambda, Root& r, int max_it) {
+  const Eigen::Index n = r.x.size();
+  const Eigen::VectorXcd v = r.x / r.x.squaredNorm();
+  Eigen::MatrixXcd A, dA, J(n + 1, n + 1);
+  Eigen::VectorXcd rhs(n + 1);
+  for (int it = 1; it <= max_it; ++it) {
+    T(lambda, r.p, A, dA);
+    J.topLeftCorner(n, n) = A;
+    J.topRightCorner(n, 1) = dA * r.x;
+    J.bottomLeftCorner(1, n) = v.adjoint();
+    J(n, n) = 0.0;
+    rhs.head(n) = -A * r.x;
+    rhs(n) = 1.0 - v.dot(r.x);
+    const Eigen::VectorXcd d = J.partialPivLu().solve(rhs);
+    r.x += d.head(n);
+    r.p += d(n);
+    if (!std::isfinite(std::abs(r.p)) || !r.x.allFinite()) return -1;
+    // The update just applied converges quadratically: its size bounds the error before it,
+    // so the remaining error is of the order of its square.
+    if (std::abs(d(n)) <= 1e-10 * std::max(1.0, std::abs(r.p)) &&
+        d.head(n).norm() <= 1e-8 * r.x.norm())
+      return it;
+  }
+  return -1;
+}
+
+Root lerp(const Root& a, const Root& b, double t) {
+  return Root{a.p + t * (b.p - a.p), a.x + t * (b.x - a.x)};
+}
+
+}  // namespace
+
+double mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  const double na = a.squaredNorm(), nb = b.squaredNorm();
+  if (!(na > 0) || !(nb > 0)) return 0.0;
+  return std::norm(a.dot(b)) / (na * nb);
+}
+
+Eigen::VectorXcd normalize_mode(const Eigen::VectorXcd& x) {
+  Eigen::Index k = 0;
+  x.cwiseAbs().maxCoeff(&k);
+  if (x(k) == cd(0)) return x;
+  return x / x(k);
+}
+
+FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
+                          const Eigen::MatrixXd& phi, const TrackOptions& o) {
+  const int n = static_cast<int>(omega.size());
+  FlutterResult res;
+  if (!(o.lambda_start > 0) || !(o.lambda_limit > o.lambda_start) || !(o.max_factor > 1))
+    throw Error(ErrorKind::Input, "root tracking",
+                fmt::format("need 0 < lambda_start < lambda_limit and max_factor > 1 (got {}, "
+                            "{}, {})",
+                            o.lambda_start, o.lambda_limit, o.max_factor));
+  // "Growing" beyond a relative noise floor: an undamped system has Re p = 0 to round-off.
+  const double floor = 1e-9 * std::max(1.0, omega.maxCoeff());
+  const double from = std::max(o.onset_from, o.lambda_start);
+
+  // The start: each branch from (i omega_k, phi_k).
+  Point cur;
+  cur.lambda = o.lambda_start;
+  for (int k = 0; k < n; ++k) {
+    Root r{cd(0.0, omega(k)), phi.col(k).cast<cd>()};
+    int it = newton(T, cur.lambda, r, 50);
+    if (it < 0)
+      throw Error(ErrorKind::Numeric, "p-method",
+                  fmt::format("the root of mode {} did not converge at lambda = {} (start "
+                              "lower: --lambda-start)",
+                              k + 1, cur.lambda));
+    res.newton_iterations += it;
+    cur.r.push_back(r);
+  }
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < k; ++j)
+      if (std::abs(cur.r[k].p - cur.r[j].p) <= 1e-6 * std::abs(cur.r[k].p))
+        throw Error(ErrorKind::Numeric, "p-method",
+                    fmt::format("modes {} and {} converged to the same root at lambda = {} "
+                                "(start lower: --lambda-start)",
+                                j + 1, k + 1, cur.lambda));
+
+  auto record = [&](const Point& pt) {
+    res.locus.lambda.push_back(pt.lambda);
+    std::vector<cd> ps;
+    for (const Root& r : pt.r) ps.push_back(r.p);
+    res.locus.p.push_back(ps);
+  };
+  std::vector<double> grid = o.locus;
+  std::sort(grid.begin(), grid.end());
+  std::size_t next_grid = 0;
+  while (next_grid < grid.size() && grid[next_grid] < cur.lambda * (1 - 1e-12)) ++next_grid;
+  if (next_grid < grid.size() && std::abs(grid[next_grid] - cur.lambda) <= 1e-12 * cur.lambda) {
+    record(cur);
+    ++next_grid;
+  }
+  if (grid.empty()) record(cur);
+
+  auto growing = [&](const Point& pt, int* which) {
+    double g = -1e300;
+    for (int k = 0; k < n; ++k)
+      if (pt.r[k].p.real() - floor > g) g = pt.r[k].p.real() - floor, *which = k;
+    return g > 0;
+  };
+  auto set_onset = [&](double lambda, int b, const Root& r, std::vector<Root> all) {
+    res.found = true;
+    res.lambda_crit = lambda;
+    res.branch = b;
+    res.p = r.p;
+    res.frequency = std::abs(r.p.imag());
+    res.mode = normalize_mode(r.x);
+    res.roots.clear();
+    for (const Root& a : all) res.roots.push_back(a.p);
+  };
+  if (cur.lambda >= from * (1 - 1e-12)) {
+    int b = -1;
+    if (growing(cur, &b)) {
+      set_onset(cur.lambda, b, cur.r[b], cur.r);
+      res.unstable_at_start = true;
+      if (o.stop_at_onset && next_grid >= grid.size()) return res;
+    }
+  }
+
+  Point prev;
+  bool have_prev = false;
+  const double hmax = std::log(o.max_factor), hmin = 1e-10;
+  double h = 0.25 * hmax;  // step in log lambda
+  const double end_lambda =
+      (o.stop_at_onset || grid.empty()) ? o.lambda_limit : std::min(o.lambda_limit, grid.back());
+  while (cur.lambda < end_lambda * (1 - 1e-12)) {
+    // Next lambda: the step, cut at the forced points (onset_from, the locus, the limit).
+    double target = cur.lambda * std::exp(h);
+    bool forced = false;
+    auto cut = [&](double x) {
+      if (x > cur.lambda * (1 + 1e-12) && x <= target) target = x, forced = true;
+    };
+    cut(end_lambda);
+    if (from > cur.lambda) cut(from);
+    if (next_grid < grid.size()) cut(grid[next_grid]);
+    const double step = std::log(target / cur.lambda);
+    // Predictor: secant through the last two accepted points (in log lambda).
+    std::vector<Root> pred = cur.r;
+    if (have_prev) {
+      const double t = step / std::log(cur.lambda / prev.lambda);
+      for (int k = 0; k < n; ++k) pred[k] = lerp(cur.r[k], prev.r[k], -t);
+    }
+    // Corrector and the branch-safety checks.
+    Point nxt;
+    nxt.lambda = target;
+    bool ok = true;
+    int worst = 0, its = 0;
+    for (int k = 0; k < n && ok; ++k) {
+      Root r = pred[k];
+      const int it = newton(T, target, r, 8);
+      if (it < 0) {
+        ok = false;
+        break;
+      }
+      its += it;
+      worst = std::max(worst, it);
+      double dmin = 1e300;
+      for (int j = 0; j < n; ++j)
+        if (j != k) dmin = std::min(dmin, std::abs(pred[k].p - pred[j].p));
+      const double corr = std::abs(r.p - pred[k].p);
+      if (!(corr <= 0.25 * dmin || corr <= 1e-7 * std::abs(pred[k].p))) ok = false;
+      if (mac(r.x, pred[k].x) < 0.9) ok = false;
+      for (int j = 0; j < k && ok; ++j)
+        if (std::abs(r.p - nxt.r[j].p) <= 1e-6 * std::abs(r.p) && mac(r.x, nxt.r[j].x) > 0.99)
+          ok = false;
+      nxt.r.push_back(r);
+    }
+    res.newton_iterations += its;
+    if (!ok && step > hmin) {
+      ++res.rejected;
+      h = 0.5 * step;
+      continue;
+    }
+    if (!ok) {
+      // At the smallest step: accept what converged, count the failure; a branch whose
+      // Newton iteration did not converge even there cannot be followed.
+      if (static_cast<int>(nxt.r.size()) < n) {
+        nxt.r.resize(n);
+        for (int k = 0; k < n; ++k) {
+          Root r = pred[k];
+          if (newton(T, target, r, 50) < 0)
+            throw Error(ErrorKind::Numeric, "p-method",
+                        fmt::format("branch {} lost at lambda = {}", k + 1, target));
+          nxt.r[k] = r;
+        }
+      }
+      ++res.failures;
+    }
+    ++res.steps;
+    // Onset: the first sign change of a branch's growth rate inside this step.
+    const bool searching = !res.found && cur.lambda >= from * (1 - 1e-12);
+    if (searching) {
+      double best = 1e300;
+      int bb = -1;
+      Root br;
+      for (int k = 0; k < n; ++k) {
+        const double ga = cur.r[k].p.real() - floor, gb = nxt.r[k].p.real() - floor;
+        if (!(ga <= 0 && gb > 0)) continue;
+        // Illinois (bracketed secant) in u = log lambda on this branch alone.
+        double ua = std::log(cur.lambda), ub = std::log(nxt.lambda), fa = ga, fb = gb;
+        Root ra = cur.r[k], rb = nxt.r[k], rm = rb;
+        double um = ub;
+        int side = 0;
+        for (int it = 0; it < 60 && ub - ua > o.rel_tolerance; ++it) {
+          um = ub - fb * (ub - ua) / (fb - fa);
+          if (!(um > ua && um < ub)) um = 0.5 * (ua + ub);
+          const double t = (um - std::log(cur.lambda)) / (std::log(nxt.lambda / cur.lambda));
+          rm = lerp(cur.r[k], nxt.r[k], t);
+          if (newton(T, std::exp(um), rm, 30) < 0) {  // keep the bracket: bisect instead
+            um = 0.5 * (ua + ub);
+            rm = lerp(cur.r[k], nxt.r[k],
+                      (um - std::log(cur.lambda)) / std::log(nxt.lambda / cur.lambda));
+            newton(T, std::exp(um), rm, 50);
+          }
+          const double fm = rm.p.real() - floor;
+          if (fm > 0) {
+            ub = um, fb = fm, rb = rm;
+            if (side == 1) fa *= 0.5;
+            side = 1;
+          } else {
+            ua = um, fa = fm, ra = rm;
+            if (side == -1) fb *= 0.5;
+            side = -1;
+          }
+          if (std::abs(fm) <= 1e-14 * std::abs(rm.p)) break;
+        }
+        const double lc = std::exp(um);
+        if (lc < best) best = lc, bb = k, br = rm;
+      }
+      if (bb >= 0) {
+        std::vector<Root> all(n);
+        const double t = std::log(best / cur.lambda) / std::log(nxt.lambda / cur.lambda);
+        for (int k = 0; k < n; ++k) {
+          if (k == bb) {
+            all[k] = br;
+            continue;
+          }
+          all[k] = lerp(cur.r[k], nxt.r[k], t);
+          if (newton(T, best, all[k], 30) < 0) all[k] = lerp(cur.r[k], nxt.r[k], t);
+        }
+        set_onset(best, bb, br, all);
+        if (grid.empty()) {
+          Point at;
+          at.lambda = best;
+          at.r = all;
+          record(at);
+        }
+      } else if (nxt.lambda >= from * (1 - 1e-12) && cur.lambda < from * (1 - 1e-12)) {
+        int b = -1;
+        if (growing(nxt, &b)) set_onset(nxt.lambda, b, nxt.r[b], nxt.r);
+      }
+    } else if (!res.found && nxt.lambda >= from * (1 - 1e-12)) {
+      int b = -1;
+      if (growing(nxt, &b)) set_onset(nxt.lambda, b, nxt.r[b], nxt.r);
+    }
+    if (grid.empty() && !res.found) record(nxt);
+    if (next_grid < grid.size() && std::abs(grid[next_grid] - nxt.lambda) <= 1e-12 * nxt.lambda) {
+      record(nxt);
+      ++next_grid;
+    }
+    prev = cur;
+    cur = nxt;
+    have_prev = true;
+    if (res.found && o.stop_at_onset && next_grid >= grid.size()) break;
+    // Step control: easy steps grow, hard ones shrink; a step cut at a forced point keeps h.
+    if (!forced || step >= h) {
+      // From a secant prediction Newton needs about 3-4 iterations to 1e-10 (quadratic).
+      if (worst <= 4)
+        h = std::min(hmax, 2.0 * step);
+      else if (worst >= 7)
+        h = 0.7 * step;
+      else
+        h = step;
+    }
+  }
+  if (!res.found) {
+    res.roots.clear();
+    for (const Root& r : cur.r) res.roots.push_back(r.p);
+  }
+  return res;
+}
+
+}  // namespace taifun::stability
