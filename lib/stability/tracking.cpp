@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -148,7 +149,9 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
 
   Point prev;
   bool have_prev = false;
-  const double hmax = std::log(o.max_factor), hmin = 1e-10;
+  // hmin: at an exceptional point (exact coalescence, mu = 0) two branches meet and no step
+  // separates them; below hmin the step is accepted as it is and counted as a failure.
+  const double hmax = std::log(o.max_factor), hmin = 1e-7;
   double h = 0.25 * hmax;  // step in log lambda
   const double end_lambda =
       (o.stop_at_onset || grid.empty()) ? o.lambda_limit : std::min(o.lambda_limit, grid.back());
@@ -174,6 +177,12 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
     nxt.lambda = target;
     bool ok = true;
     int worst = 0, its = 0;
+    auto taken = [&](const Root& r, int k) {
+      for (int j = 0; j < k; ++j)
+        if (std::abs(r.p - nxt.r[j].p) <= 1e-6 * std::abs(r.p) && mac(r.x, nxt.r[j].x) > 0.99)
+          return true;
+      return false;
+    };
     for (int k = 0; k < n && ok; ++k) {
       Root r = pred[k];
       const int it = newton(T, target, r, 8);
@@ -186,12 +195,33 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
       double dmin = 1e300;
       for (int j = 0; j < n; ++j)
         if (j != k) dmin = std::min(dmin, std::abs(pred[k].p - pred[j].p));
+      // Two branches about to meet (an exceptional point: exact coalescence): their identity
+      // is ambiguous by nature, the continuity checks cannot hold, distinctness must.
+      const bool meeting = dmin <= 1e-3 * std::abs(pred[k].p);
+      if (meeting && taken(r, k)) {
+        // Newton went to the root an earlier branch holds: the other root nearby is an
+        // eigenvalue of the local pencil T(p0) + mu T'(p0).
+        Eigen::MatrixXcd A, dA;
+        T(target, pred[k].p, A, dA);
+        Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(-dA.partialPivLu().solve(A));
+        std::vector<int> order(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) order[i] = i;
+        std::sort(order.begin(), order.end(), [&](int a, int b) {
+          return std::abs(es.eigenvalues()(a)) < std::abs(es.eigenvalues()(b));
+        });
+        for (int c = 0; c < std::min(n, 4); ++c) {
+          Root alt{pred[k].p + es.eigenvalues()(order[c]), es.eigenvectors().col(order[c])};
+          if (newton(T, target, alt, 20) >= 0 && !taken(alt, k) &&
+              std::abs(alt.p - pred[k].p) <= 0.1 * std::abs(pred[k].p)) {
+            r = alt;
+            break;
+          }
+        }
+      }
       const double corr = std::abs(r.p - pred[k].p);
-      if (!(corr <= 0.25 * dmin || corr <= 1e-7 * std::abs(pred[k].p))) ok = false;
-      if (mac(r.x, pred[k].x) < 0.9) ok = false;
-      for (int j = 0; j < k && ok; ++j)
-        if (std::abs(r.p - nxt.r[j].p) <= 1e-6 * std::abs(r.p) && mac(r.x, nxt.r[j].x) > 0.99)
-          ok = false;
+      if (!meeting && !(corr <= 0.25 * dmin || corr <= 1e-7 * std::abs(pred[k].p))) ok = false;
+      if (!meeting && mac(r.x, pred[k].x) < 0.9) ok = false;
+      if (taken(r, k)) ok = false;
       nxt.r.push_back(r);
     }
     res.newton_iterations += its;
@@ -215,6 +245,7 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
       }
       ++res.failures;
     }
+    const bool failed_step = !ok;
     ++res.steps;
     // Onset: the first sign change of a branch's growth rate inside this step.
     const bool searching = !res.found && cur.lambda >= from * (1 - 1e-12);
@@ -292,7 +323,9 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
     have_prev = true;
     if (res.found && o.stop_at_onset && next_grid >= grid.size()) break;
     // Step control: easy steps grow, hard ones shrink; a step cut at a forced point keeps h.
-    if (!forced || step >= h) {
+    if (failed_step) {
+      h = std::max(h, 1e-3);  // past the meeting point: leave it with a normal step
+    } else if (!forced || step >= h) {
       // From a secant prediction Newton needs about 3-4 iterations to 1e-10 (quadratic).
       if (worst <= 4)
         h = std::min(hmax, 2.0 * step);
