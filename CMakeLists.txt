@@ -148,6 +148,8 @@ if(TAIFUN_BUILD_BENCH)
       add_executable(${name} ${src})
       target_link_libraries(${name} PRIVATE taifun benchmark::benchmark)
       target_compile_options(${name} PRIVATE ${TAIFUN_WARNINGS})
+      # Benchmarks of shipped example cases (stability_bench) find them here.
+      target_compile_definitions(${name} PRIVATE TAIFUN_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     endforeach()
   endif()
 endif()

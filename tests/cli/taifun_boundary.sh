@@ -41,6 +41,24 @@ done
 expect_grep "3% below lambda_crit decays" '"classification": "damped"' m0.97.json
 expect_grep "3% above lambda_crit grows" '"classification": "excited"' m1.03.json
 
+# Single-mode flutter of mode 5 (2-D pinned, 6 modes, mu = 0.1, M = 1.6): the first crossing
+# is on branch 5 near lambda 194, long before the coupled flutter of modes 1 and 2 (~425);
+# the tool names the branch and, with --mode, gives the flutter mode (largest component 1).
+cat > p6.inp <<'INP'
+Aerodynamic model = 'potential'
+Boundary constraints = 'pinned'
+Aspect ratio = 0
+Density ratio = 0.1
+Number of modes = 6
+Nonlinear = .false.
+Output to file = .false.
+INP
+"$BND" p6.inp --mach 1.6 --mode -q -o p6.csv
+expect_rc "single-mode flutter of mode 5" 0 $?
+expect_grep "onset 194.3 on branch 5" "^1.6,194\.3[0-9]*,245\.[0-9]*,0,5," p6.csv
+expect_grep "mode columns" "branch,mode_real_1,mode_imag_1,.*mode_imag_6$" p6.csv
+expect_grep "mode 5 is the largest component" "^1.6,[^,]*,[^,]*,0,5,([^,]*,){8}1,0," p6.csv
+
 # Along the trajectory (Mach range up to Max tau), for the --critical curve of the plot.
 "$BND" appendix-c-dip.inp --along-trajectory --points 3 --set "Max tau = 14" -q -o along.csv
 expect_rc "boundary along the trajectory" 0 $?

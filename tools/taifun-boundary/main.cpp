@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   std::vector<double> machs;
   double from = 0, to = 0;
   int points = 0;
-  bool along = false, quiet = false, version = false;
+  bool along = false, quiet = false, version = false, with_mode = false;
   taifun::stability::BoundaryOptions bo;
   app.add_option("case", input, "input file (thesis appendix D format)")->required();
   app.add_option("--set", sets, "override an input line, e.g. --set 'Density ratio = 0.1'");
@@ -46,7 +46,10 @@ int main(int argc, char** argv) {
   app.add_option("--lambda-start", bo.lambda_start, "first lambda of the scan (stable)");
   app.add_option("--lambda-limit", bo.lambda_limit, "give up above this lambda");
   app.add_option("-o,--output", output,
-                 "CSV file (mach,lambda_crit,frequency,root_failures), '-' for stdout");
+                 "CSV file (mach,lambda_crit,frequency,root_failures,branch), '-' for stdout");
+  app.add_flag("--mode", with_mode,
+               "also the complex flutter mode: columns mode_real_k, mode_imag_k (modal "
+               "amplitudes, largest component 1)");
   app.add_flag("-q,--quiet", quiet,
                "no log on stderr (errors and warnings about ignored input are still shown)");
   taifun::input::add_input_policy_flags(app, load);
@@ -95,16 +98,29 @@ int main(int argc, char** argv) {
     csv << fmt::format("\n# {} aerodynamics, {} edges, aspect ratio {}, {} modes, mu = {}\n",
                        taifun::input::to_string(c.aero), taifun::input::to_string(c.bc),
                        c.aspect_ratio, c.modes_x * c.modes_y, c.mu);
-    csv << "mach,lambda_crit,frequency,root_failures\n";
+    // branch: the natural mode (1 = lowest frequency) whose root crosses into instability.
+    csv << "mach,lambda_crit,frequency,root_failures,branch";
+    const int nmodes = c.modes_x * c.modes_y;
+    if (with_mode)
+      for (int k = 1; k <= nmodes; ++k) csv << ",mode_real_" << k << ",mode_imag_" << k;
+    csv << "\n";
     taifun::Progress progress("taifun-boundary", static_cast<double>(machs.size()), !quiet);
     std::vector<taifun::stability::BoundaryPoint> curve;
     for (double m : machs) {  // one at a time: progress
       taifun::throw_if_interrupted();
       const auto b = taifun::stability::flutter_boundary(c, {m}, bo).front();
       curve.push_back(b);
-      csv << fmt::format("{:.10g},{},{},{}\n", m,
+      csv << fmt::format("{:.10g},{},{},{},{}", m,
                          b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
-                         b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures);
+                         b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures,
+                         b.branch >= 0 ? std::to_string(b.branch + 1) : "nan");
+      if (with_mode)
+        for (int k = 0; k < nmodes; ++k) {
+          const bool has = k < b.mode.size();
+          csv << ',' << (has ? fmt::format("{:.8g}", b.mode(k).real()) : "nan") << ','
+              << (has ? fmt::format("{:.8g}", b.mode(k).imag()) : "nan");
+        }
+      csv << '\n';
       if (b.root_failures > 0)
         log.warning(
             fmt::format("M = {:.6g}: {} continuation steps were accepted without passing the "
