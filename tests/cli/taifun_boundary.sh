@@ -59,6 +59,19 @@ expect_grep "onset 194.3 on branch 5" "^1.6,194\.3[0-9]*,245\.[0-9]*,0,5," p6.cs
 expect_grep "mode columns" "branch,mode_real_1,mode_imag_1,.*mode_imag_6$" p6.csv
 expect_grep "mode 5 is the largest component" "^1.6,[^,]*,[^,]*,0,5,([^,]*,){8}1,0," p6.csv
 
+# Root locus: every branch on the lambda grid; branch 5 damped at 150, growing at 200.
+"$BND" p6.inp --mach 1.6 --locus 50:450:9 --locus-output locus.csv -q -o p6b.csv
+expect_rc "root locus" 0 $?
+rows=$(grep -c '^1\.6,' locus.csv)
+if [[ "$rows" == 54 ]]; then pass "9 lambdas x 6 branches"; else fail "locus rows: $rows"; fi
+g150=$(awk -F, '$2 == 150 && $3 == 5 {print ($4 < 0) ? "damped" : "growing"}' locus.csv)
+g200=$(awk -F, '$2 == 200 && $3 == 5 {print ($4 > 0) ? "growing" : "damped"}' locus.csv)
+if [[ "$g150 $g200" == "damped growing" ]]; then pass "branch 5 crosses between 150 and 200"
+else fail "branch 5 at 150/200: $g150 $g200"; fi
+"$BND" p6.inp --mach 1.6 --locus 50:450 --locus-output x.csv -q -o x2.csv 2>err.txt
+expect_rc "bad --locus" 1 $?
+expect_grep "says the form" "--locus: need FROM:TO:N" err.txt
+
 # Along the trajectory (Mach range up to Max tau), for the --critical curve of the plot.
 "$BND" appendix-c-dip.inp --along-trajectory --points 3 --set "Max tau = 14" -q -o along.csv
 expect_rc "boundary along the trajectory" 0 $?

@@ -50,6 +50,13 @@ int main(int argc, char** argv) {
   app.add_flag("--mode", with_mode,
                "also the complex flutter mode: columns mode_real_k, mode_imag_k (modal "
                "amplitudes, largest component 1)");
+  std::string locus_range, locus_output;
+  app.add_option("--locus", locus_range,
+                 "root locus on the lambda grid FROM:TO:N (every branch's growth Re p and "
+                 "frequency Im p; needs --locus-output)");
+  app.add_option("--locus-output", locus_output,
+                 "CSV file of the root locus (mach,lambda,branch,growth,frequency), '-' for "
+                 "stdout");
   app.add_flag("-q,--quiet", quiet,
                "no log on stderr (errors and warnings about ignored input are still shown)");
   taifun::input::add_input_policy_flags(app, load);
@@ -92,6 +99,24 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) machs.push_back(from + (to - from) * i / (n - 1));
     }
     if (machs.empty()) machs.push_back(c.mach);
+    if (locus_range.empty() != locus_output.empty())
+      throw taifun::Error(taifun::ErrorKind::Usage, "--locus",
+                          "--locus and --locus-output go together");
+    if (!locus_range.empty()) {
+      double a = 0, b = 0;
+      int nl = 0;
+      char c1 = 0, c2 = 0;
+      std::istringstream ls(locus_range);
+      if (!(ls >> a >> c1 >> b >> c2 >> nl) || c1 != ':' || c2 != ':' || !ls.eof() || !(a > 0) ||
+          !(b > a) || nl < 2)
+        throw taifun::Error(
+            taifun::ErrorKind::Usage, "--locus",
+            fmt::format("need FROM:TO:N with 0 < FROM < TO and N >= 2 (got '{}')", locus_range));
+      for (int i = 0; i < nl; ++i) bo.locus.push_back(a + (b - a) * i / (nl - 1));
+      taifun::io::refuse_output_overwriting_input(locus_output, {input});
+    }
+    std::ostringstream loc;
+    loc << "mach,lambda,branch,growth,frequency\n";
     std::ostringstream csv;
     csv << "# taifun-boundary " << taifun::kVersion << " (" << taifun::kGitCommit << "):";
     for (int i = 0; i < argc; ++i) csv << ' ' << argv[i];
@@ -110,6 +135,10 @@ int main(int argc, char** argv) {
       taifun::throw_if_interrupted();
       const auto b = taifun::stability::flutter_boundary(c, {m}, bo).front();
       curve.push_back(b);
+      for (std::size_t i = 0; !bo.locus.empty() && i < b.locus.lambda.size(); ++i)
+        for (std::size_t k = 0; k < b.locus.p[i].size(); ++k)
+          loc << fmt::format("{:.10g},{:.10g},{},{:.8g},{:.8g}\n", m, b.locus.lambda[i], k + 1,
+                             b.locus.p[i][k].real(), b.locus.p[i][k].imag());
       csv << fmt::format("{:.10g},{},{},{},{}", m,
                          b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
                          b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures,
@@ -134,6 +163,7 @@ int main(int argc, char** argv) {
     progress.finish();
     // Atomic and checked: a full disk or a closed pipe is exit 2, never a silent loss.
     taifun::io::write_text_output(output, csv.str());
+    if (!locus_output.empty()) taifun::io::write_text_output(locus_output, loc.str());
     return 0;
   } catch (const taifun::Interrupted& e) {
     log.error(e.what());
