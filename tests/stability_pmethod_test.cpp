@@ -153,16 +153,19 @@ TEST(StabilityPmethod, AppendixDUnchanged) {
   EXPECT_TRUE(near_rel(b.lambda_crit, 339.96, kUnchangedRelTol));
 }
 
-// Before: 18.81 at M = 1.1 (mode 7), an artefact of the 96-point rule aliasing at |Im p c|
-// ~ 35 over s_max = 11; with the resolved transform every branch stays damped there and the
-// onset is the coupled flutter of modes 1 and 2 (converged: a 300-point base rule gives the
-// same to 1e-9).
+// Before: 18.81 at M = 1.1 (mode 7, frequency 483), an artefact of the 96-point rule aliasing
+// at |Im p c| ~ 35 over s_max = 11. With the resolved transform the high modes stay damped;
+// the onset is the transonic dip's single-mode flutter at 20.77 (frequency 6.94), on a root
+// of the aerodynamic memory that no structural branch holds: found by the scouts (branch
+// index >= 8), as the 4-mode case finds it (PotentialMarching.TransonicDip: below 40).
 TEST(StabilityPmethod, LowSupersonicHighModesAreNotAliased) {
   const auto b = boundary(potential_2d("pinned", 8), 1.1);
   ASSERT_TRUE(b.found);
-  EXPECT_GT(b.lambda_crit, 300.0);
-  EXPECT_TRUE(near_rel(b.lambda_crit, 324.5658, 1e-5));
-  EXPECT_LE(b.branch, 1);
+  EXPECT_TRUE(near_rel(b.lambda_crit, 20.774, 1e-4));
+  EXPECT_TRUE(near_rel(b.frequency, 6.9386, 1e-3));
+  EXPECT_GE(b.branch, 8);
+  const auto b4 = boundary(potential_2d("pinned", 4), 1.1);
+  EXPECT_TRUE(near_rel(b4.lambda_crit, 20.774, 1e-4));
 }
 
 // Coalescence flutter, piston theory (2-D pinned, 6 modes, M = 2, mu = 0.01): the onset of

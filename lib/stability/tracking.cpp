@@ -73,7 +73,8 @@ Eigen::VectorXcd normalize_mode(const Eigen::VectorXcd& x) {
 
 FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
                           const Eigen::MatrixXd& phi, const TrackOptions& o) {
-  const int n = static_cast<int>(omega.size());
+  const int nstruct = static_cast<int>(omega.size());
+  int n = nstruct;  // grows when a scout finds a root no branch holds
   FlutterResult res;
   if (!(o.lambda_start > 0) || !(o.lambda_limit > o.lambda_start) || !(o.max_factor > 1))
     throw Error(ErrorKind::Input, "root tracking",
@@ -87,7 +88,7 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
   // The start: each branch from (i omega_k, phi_k).
   Point cur;
   cur.lambda = o.lambda_start;
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < nstruct; ++k) {
     Root r{cd(0.0, omega(k)), phi.col(k).cast<cd>()};
     int it = newton(T, cur.lambda, r, 50);
     if (it < 0)
@@ -247,6 +248,35 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
     }
     const bool failed_step = !ok;
     ++res.steps;
+    // Scouts: the characteristic equation of potential flow is transcendental and has roots
+    // that are no structural branch (they come from the aerodynamic memory; the transonic
+    // dip's single-mode flutter is one). At every step Newton's method is started from each
+    // (i omega_k, phi_k) at the new lambda; a root that no branch holds becomes a new branch,
+    // continued back to the previous lambda so that its growth rate is known on the step.
+    for (int k = 0; k < nstruct; ++k) {
+      for (double f : {1.0, 0.7}) {
+        Root sc{cd(0.0, f * omega(k)), phi.col(k).cast<cd>()};
+        if (newton(T, nxt.lambda, sc, 30) < 0 || !(sc.p.imag() > 0)) continue;
+        bool held = false;
+        for (const Root& r : nxt.r)
+          if (std::abs(sc.p - r.p) <= 1e-6 * std::abs(sc.p)) held = true;
+        if (held) continue;
+        // Back along the step in 8 parts; where that fails, the root is taken as found at
+        // nxt only (its growth then counts from nxt on).
+        Root back = sc;
+        bool ok_back = true;
+        for (int i = 1; i <= 8 && ok_back; ++i) {
+          const double l = nxt.lambda * std::pow(cur.lambda / nxt.lambda, i / 8.0);
+          ok_back = newton(T, l, back, 30) >= 0;
+        }
+        ++n;
+        nxt.r.push_back(sc);
+        cur.r.push_back(ok_back ? back : sc);
+        prev.r.push_back(ok_back ? back : sc);
+        if (!ok_back) ++res.failures;
+        res.found_by_scout.push_back(k);
+      }
+    }
     // Onset: the first sign change of a branch's growth rate inside this step.
     const bool searching = !res.found && cur.lambda >= from * (1 - 1e-12);
     if (searching) {

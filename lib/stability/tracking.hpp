@@ -54,6 +54,10 @@ struct FlutterResult {
   Eigen::VectorXcd mode;           // flutter mode, modal amplitudes: max |x_k| = 1, real
   std::vector<std::complex<double>> roots;  // every branch at lambda_crit (or the last lambda)
   RootLocus locus;
+  // Branches beyond the n structural ones: roots found by the scouts (no structural branch
+  // holds them: roots of the aerodynamic memory), in the order found; the entry is the mode
+  // whose start (i omega_k, phi_k) led Newton's method to it. Branch index n + j.
+  std::vector<int> found_by_scout;
   int failures = 0;  // steps accepted at the smallest step without passing the checks
   int steps = 0, rejected = 0, newton_iterations = 0;
 };
