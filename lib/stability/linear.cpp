@@ -124,7 +124,9 @@ FlutterResult piston_flutter(const structure::PlateModel& plate, double mach, do
   Eigen::VectorXd w;
   Eigen::MatrixXd phi;
   natural_modes(plate, w, phi);
-  return track_roots(T, w, phi, options);
+  TrackOptions o = options;
+  o.scouts = false;  // a quadratic eigenproblem: the n structural branches are all its roots
+  return track_roots(T, w, phi, o);
 }
 
 }  // namespace taifun::stability

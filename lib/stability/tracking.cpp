@@ -253,7 +253,7 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
     // dip's single-mode flutter is one). At every step Newton's method is started from each
     // (i omega_k, phi_k) at the new lambda; a root that no branch holds becomes a new branch,
     // continued back to the previous lambda so that its growth rate is known on the step.
-    for (int k = 0; k < nstruct; ++k) {
+    for (int k = 0; k < nstruct && o.scouts; ++k) {
       for (double f : {1.0, 0.7}) {
         Root sc{cd(0.0, f * omega(k)), phi.col(k).cast<cd>()};
         if (newton(T, nxt.lambda, sc, 30) < 0 || !(sc.p.imag() > 0)) continue;

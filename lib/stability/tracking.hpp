@@ -37,6 +37,9 @@ struct TrackOptions {
   // onset are recorded instead.
   std::vector<double> locus;
   bool stop_at_onset = true;  // false: track to lambda_limit / the last locus point anyway
+  // Scouts for roots no structural branch holds (the aerodynamic memory's, tracking.cpp);
+  // off for piston theory, whose quadratic eigenproblem has exactly the n structural ones.
+  bool scouts = true;
 };
 
 struct RootLocus {
