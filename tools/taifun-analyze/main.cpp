@@ -1,12 +1,16 @@
 // taifun-analyze: oscillation analysis of a time history (thesis 4.4): extrema, amplitudes,
-// logarithmic decrements, classification damped | sustained | excited | undetermined.
+// logarithmic decrements, classification damped | sustained | excited | undetermined; and the
+// motion after the transient: flat | buckled | lco | quasi-periodic | chaotic | diverged |
+// undetermined (analysis/motion.hpp).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
 #include "analysis/analysis.hpp"
+#include "analysis/motion.hpp"
 #include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -14,9 +18,44 @@
 #include "input/load_case.hpp"
 #include "integrate/case_run.hpp"
 #include "io/analysis_file.hpp"
+#include "io/history.hpp"
 #include "io/history_reader.hpp"
 #include "io/output.hpp"
 #include "taifun/version.hpp"
+
+namespace {
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+
+// The motion fields appended to the --json object (null where they do not apply).
+std::string motion_json(const taifun::analysis::MotionResult& m) {
+  return fmt::format(
+      ", \"motion\": {}, \"static_deflection\": {}, \"lco_amplitude\": {}, "
+      "\"lco_max_deflection\": {}, \"lco_frequency\": {}, \"peaks_per_period\": {}, "
+      "\"chaos_k\": {}, \"motion_from_tau\": {}, \"motion_reason\": {}}}",
+      taifun::io::json_quote(taifun::analysis::to_string(m.motion)), num(m.static_deflection),
+      num(m.amplitude), num(m.max_deflection), num(m.frequency),
+      m.peaks_per_period > 0 ? std::to_string(m.peaks_per_period) : "null", num(m.k01),
+      num(m.from_tau), taifun::io::json_quote(m.reason));
+}
+
+// The same as attributes of the analysis file (schemas/analysis.json), only those that apply.
+void write_motion(const taifun::io::Group& g, const taifun::analysis::MotionResult& m) {
+  g.set_string_attr("motion", taifun::analysis::to_string(m.motion));
+  g.set_string_attr("motion_reason", m.reason);
+  auto put = [&](const char* name, double v) {
+    if (std::isfinite(v)) g.set_double_attr(name, v);
+  };
+  put("motion_from_tau", m.from_tau);
+  put("static_deflection", m.static_deflection);
+  put("lco_amplitude", m.amplitude);
+  put("lco_max_deflection", m.max_deflection);
+  put("lco_frequency", m.frequency);
+  if (m.peaks_per_period > 0) g.set_int_attr("peaks_per_period", m.peaks_per_period);
+  put("chaos_k", m.k01);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"taifun-analyze: classify the motion of a TAIFUN time history (thesis 4.4)"};
@@ -92,12 +131,23 @@ int main(int argc, char** argv) {
       r.diverged = true;
       r.reason += "; the run diverged (status of the history)";
     }
+    // The motion after the transient (the same skip time), from the whole record.
+    taifun::analysis::MotionOptions mo;
+    mo.skip_until_tau = o.skip_until_tau;
+    mo.damping = o;
+    taifun::analysis::MotionResult m = taifun::analysis::classify_motion(h.time, w, mo);
+    if (h.status == "diverged" && m.motion != taifun::analysis::Motion::Diverged) {
+      m.motion = taifun::analysis::Motion::Diverged;
+      m.reason = "the run diverged (status of the history); " + m.reason;
+    }
     const double xi = h.x[static_cast<std::size_t>(p - 1)];
     log.info(fmt::format(
         "{} at xi = {}: {}{} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
         "frequency {:.4g}; {}",
         input, xi, taifun::analysis::to_string(r.classification), r.diverged ? ", diverged" : "",
         r.attempt, r.log_decrement, r.amplitude, r.frequency, r.reason));
+    log.info(fmt::format("motion from tau = {:g}: {}; {}", mo.skip_until_tau,
+                         taifun::analysis::to_string(m.motion), m.reason));
     if (!output.empty()) {
       taifun::io::AtomicOutput out(output);
       taifun::io::write_provenance(out.file(), "taifun-analyze", argc, argv,
@@ -106,9 +156,14 @@ int main(int argc, char** argv) {
       out.file().set_int_attr("taifun_schema_version", taifun::io::kAnalysisSchemaVersion);
       out.file().set_string_attr("analysed_history", input);
       taifun::io::write_analysis(out.file(), r, p, xi, true);
+      write_motion(out.file(), m);
       out.commit();
     }
-    if (json) std::cout << taifun::io::analysis_json(r, p, xi) << std::endl;
+    if (json) {
+      std::string j = taifun::io::analysis_json(r, p, xi);
+      j.pop_back();  // the closing brace: the motion fields follow
+      std::cout << j << motion_json(m) << std::endl;
+    }
     return taifun::kExitOk;
   } catch (const taifun::Error& e) {
     log.error(e.what());
