@@ -92,6 +92,30 @@ TEST(AnalysisMotion, PureSineIsALimitCycleWithOnePeak) {
   EXPECT_TRUE(std::isnan(r.static_deflection));
 }
 
+TEST(AnalysisMotion, CoarselySampledSineIsUndeterminedNotAFalsePeriod) {
+  // 10 samples per period, not commensurate with the period: the refined peaks repeat with
+  // the sampling phase (once "periodic after 8 maxima"); 12 and more are enough.
+  const double f = 1.3;
+  auto sine = [f](double t) { return 0.7 * std::sin(2 * kPi * f * t + 0.1); };
+  const auto r10 = classify(sample(60, 1.0123 / (10 * f), sine));
+  EXPECT_EQ(r10.motion, Motion::Undetermined) << r10.reason;
+  const auto r12 = classify(sample(60, 0.9877 / (12 * f), sine));
+  ASSERT_EQ(r12.motion, Motion::Lco) << r12.reason;
+  EXPECT_EQ(r12.peaks_per_period, 1);
+  EXPECT_TRUE(near_rel(r12.amplitude, 0.7, 1e-4));  // the refined peaks, not the samples
+}
+
+TEST(AnalysisMotion, WeakSecondToneIsQuasiPeriodicNotAPeriodOfFive) {
+  // sin t + 0.003 sin(sqrt2 t): after 5 maxima the phase of the second tone has moved by only
+  // 2 pi x 0.071 (sqrt2 ~ 7/5), so successive periods of 5 maxima agree within the tolerance;
+  // over the record the drift covers the full modulation, which the returns are compared
+  // against.
+  const auto r = classify(sample(4000, 0.02, [](double t) {
+    return std::sin(t) + 0.003 * std::sin(std::numbers::sqrt2 * t);
+  }));
+  EXPECT_EQ(r.motion, Motion::QuasiPeriodic) << r.reason;
+}
+
 TEST(AnalysisMotion, PeriodDoubledSignalHasTwoPeaksPerPeriod) {
   // sin t + 0.3 sin(t/2): maxima near t = pi/2 + 2 pi k alternate between two heights; the
   // period is 4 pi.
@@ -312,4 +336,16 @@ TEST(AnalysisMotionPanel, BuckledPlateFlutterAtFourEulerLoadsIsChaotic) {
   const auto rb = classify(b, 50.0);
   EXPECT_EQ(rb.motion, Motion::Buckled) << rb.reason;
   EXPECT_NEAR(std::abs(rb.static_deflection), 0.8217, 1e-3) << rb.reason;
+}
+
+TEST(AnalysisMotionPanel, BuckledPlateFlutterWithThreePeaksPerPeriod) {
+  // Rx = -4 pi^2, lambda/M = 175: a period-3 limit cycle about the buckled state, reached only
+  // slowly (periodic in tau 150..250, not yet in 50..150). 6 modes at dtau 2e-4 and 8 modes at
+  // 1e-4 agree: amplitude 1.191, frequency 1.8146 / 1.8145, 3 maxima per period.
+  const Series s = panel_run(6, 175.0, -4 * kPi * kPi, 2e-4, 250.0, 5, 1e-2);
+  const auto r = classify(s, 50.0);
+  ASSERT_EQ(r.motion, Motion::Lco) << r.reason;
+  EXPECT_EQ(r.peaks_per_period, 3) << r.reason;
+  EXPECT_TRUE(near_rel(r.amplitude, 1.191, 1e-3));
+  EXPECT_TRUE(near_rel(r.frequency, 1.8146, 1e-3));
 }

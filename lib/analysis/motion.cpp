@@ -42,16 +42,19 @@ std::vector<Peak> peaks(std::span<const double> tau, std::span<const double> w, 
   return out;
 }
 
-// True when the returns repeat after P of them: values within tol_v, times between returns
-// i and i + P within tol_t times their mean.
+// True when the returns repeat after P of them: every value within tol_v of the value of the
+// same phase in the last P returns (not only of the previous period: a quasi-periodic drift
+// then accumulates over the record instead of hiding below the tolerance from one period to
+// the next), and the times between returns i and i + P within tol_t times their mean.
 bool repeats(const std::vector<Peak>& p, std::size_t P, double tol_v, double tol_t) {
   const std::size_t m = p.size() - P;
   double mean_T = 0.0;
   for (std::size_t i = 0; i < m; ++i) mean_T += p[i + P].tau - p[i].tau;
   mean_T /= static_cast<double>(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    if (std::abs(p[i + P].value - p[i].value) > tol_v) return false;
-    if (std::abs(p[i + P].tau - p[i].tau - mean_T) > tol_t * mean_T) return false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t ref = m + (i + P - m % P) % P;  // same phase, last period
+    if (std::abs(p[i].value - p[ref].value) > tol_v) return false;
+    if (i < m && std::abs(p[i + P].tau - p[i].tau - mean_T) > tol_t * mean_T) return false;
   }
   return true;
 }
@@ -101,6 +104,8 @@ void MotionOptions::validate() const {
   if (max_peaks_per_period < 1)
     bad("max_peaks_per_period", fmt::format("must be >= 1 (got {})", max_peaks_per_period));
   if (min_periods < 2) bad("min_periods", fmt::format("must be >= 2 (got {})", min_periods));
+  if (!(min_samples_per_peak >= 3.0))
+    bad("min_samples_per_peak", fmt::format("must be >= 3 (got {})", min_samples_per_peak));
   if (min_returns < 20) bad("min_returns", fmt::format("must be >= 20 (got {})", min_returns));
   if (n_c < 1) bad("n_c", fmt::format("must be >= 1 (got {})", n_c));
   if (!(regular_k >= 0.0 && regular_k <= chaotic_k && chaotic_k <= 1.0))
@@ -259,24 +264,60 @@ MotionResult classify_motion(std::span<const double> tau, std::span<const double
     r.reason = fmt::format("{} maxima in the window, at least {} needed", mx.size(), P_min + 1);
     return r;
   }
-  for (std::size_t P = 1; P <= static_cast<std::size_t>(opt.max_peaks_per_period); ++P) {
-    if (mx.size() < P_min * P + 1 || mn.size() < P_min * P + 1) break;
-    if (!repeats(mx, P, opt.periodic_tolerance * R, opt.periodic_tolerance) ||
-        !repeats(mn, P, opt.periodic_tolerance * R, opt.periodic_tolerance))
-      continue;
-    const std::size_t k = (mx.size() - 1) / P;  // whole periods between maxima
-    r.motion = Motion::Lco;
-    r.peaks_per_period = static_cast<int>(P);
-    r.frequency = static_cast<double>(k) / (mx[k * P].tau - mx[0].tau);
-    r.amplitude = 0.5 * R;
-    const auto [lo, hi] = std::minmax_element(ww.begin(), ww.end());
-    r.mean = 0.5 * (*lo + *hi);
-    r.max_deflection = maxabs;
-    r.reason = fmt::format(
-        "periodic: maxima and minima repeat after {} maxima ({} periods) within {:g} of the "
-        "range and of the period",
-        P, k, opt.periodic_tolerance);
-    return r;
+  // Coarse sampling: the parabola through three samples misses a peak by about h^4 / 40 of the
+  // amplitude (h = 2 pi / samples per period, docs/analysis.md), 1e-3 at 10 samples; with fewer
+  // the returns scatter with the sampling phase or repeat with it (a sine at 10 samples per
+  // period was found "periodic" after 8 maxima).
+  {
+    const double per_peak = (mx.back().tau - mx.front().tau) / static_cast<double>(mx.size() - 1) /
+                            ((r.to_tau - r.from_tau) / static_cast<double>(n - 1));
+    if (per_peak < opt.min_samples_per_peak) {
+      r.reason = fmt::format(
+          "{:.1f} samples between maxima on average, at least {:g} needed (write every step or "
+          "a finer output)",
+          per_peak, opt.min_samples_per_peak);
+      return r;
+    }
+  }
+  // The whole window first; then its second half, since a slow approach to a periodic orbit
+  // (observed: a period-3 orbit of the buckled plate still converging 100 tau after the
+  // start) is not periodic over the whole window but is in its later part.
+  for (const bool half : {false, true}) {
+    const double t_half = 0.5 * (r.from_tau + r.to_tau);
+    std::vector<Peak> hx, hn;
+    for (const Peak& e : mx)
+      if (!half || e.tau >= t_half) hx.push_back(e);
+    for (const Peak& e : mn)
+      if (!half || e.tau >= t_half) hn.push_back(e);
+    for (std::size_t P = 1; P <= static_cast<std::size_t>(opt.max_peaks_per_period); ++P) {
+      if (hx.size() < P_min * P + 1 || hn.size() < P_min * P + 1) break;
+      if (!repeats(hx, P, opt.periodic_tolerance * R, opt.periodic_tolerance) ||
+          !repeats(hn, P, opt.periodic_tolerance * R, opt.periodic_tolerance))
+        continue;
+      const std::size_t k = (hx.size() - 1) / P;  // whole periods between maxima
+      r.motion = Motion::Lco;
+      r.peaks_per_period = static_cast<int>(P);
+      r.frequency = static_cast<double>(k) / (hx[k * P].tau - hx[0].tau);
+      // Extremes of the refined peaks (between the samples), or of the samples if larger.
+      const auto part = half ? ww.subspan(static_cast<std::size_t>(
+                                   std::lower_bound(tw.begin(), tw.end(), t_half) - tw.begin()))
+                             : ww;
+      const auto [lo_s, hi_s] = std::minmax_element(part.begin(), part.end());
+      double lo = *lo_s, hi = *hi_s;
+      for (const Peak& e : hx) hi = std::max(hi, e.value);
+      for (const Peak& e : hn) lo = std::min(lo, e.value);
+      r.amplitude = 0.5 * (hi - lo);
+      r.mean = 0.5 * (lo + hi);
+      r.max_deflection = std::max(std::abs(lo), std::abs(hi));
+      r.reason = fmt::format(
+          "periodic{}: maxima and minima repeat after {} maxima ({} periods) within {:g} of the "
+          "range and of the period",
+          half ? fmt::format(" from tau = {:g} (the first half of the window still converging)",
+                             t_half)
+               : "",
+          P, k, opt.periodic_tolerance);
+      return r;
+    }
   }
   // 6. Not periodic: the 0-1 test on the sequence of maxima.
   if (mx.size() < static_cast<std::size_t>(opt.min_returns)) {

@@ -44,6 +44,7 @@ struct MotionOptions {
                                         // halves of the window still called stationary
   double periodic_tolerance = 1e-3;     // Poincare returns equal to this x range of w (values)
                                         // and x the period (return times)
+  double min_samples_per_peak = 12;     // fewer samples between maxima: undetermined
   int max_peaks_per_period = 8;         // longest period tested, in maxima
   int min_periods = 3;                  // a period must repeat at least this often
   int min_returns = 300;                // maxima needed for the 0-1 test
