@@ -1,12 +1,16 @@
 // build_case: typed case, validation before any work, dimensional conversion (eq. 5.2, 5.3).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <string>
 
 #include "core/error.hpp"
 #include "input/case.hpp"
+#include "integrate/simulation.hpp"
+#include "structure/plate.hpp"
 
 namespace {
 
@@ -316,3 +320,65 @@ TEST(InputCase, AppendixDExampleBuilds) {
 }
 
 }  // namespace
+
+namespace {
+
+// Lowest eigenvalue of K q = omega^2 M q of the linear plate the case builds (pre-stress and
+// thermal load included): negative = statically unstable (buckled).
+double lowest_stiffness_eigenvalue(const Case& c) {
+  const taifun::structure::PlateModel p(taifun::integrate::plate_spec(c));
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(p.stiffness(), p.mass());
+  return es.eigenvalues().minCoeff();
+}
+
+}  // namespace
+
+TEST(InputCase, ThermalLoadBucklesThe2DPinnedPanelAtPiSquared) {
+  // 2-D pinned panel: the first mode's stiffness pi^4 - R_T pi^2 crosses zero at the Euler load
+  // R_T = pi^2 (static divergence of the linear plate).
+  const double pi2 = std::numbers::pi * std::numbers::pi;
+  const std::string panel =
+      "Boundary constraints = 'pinned'\nAspect ratio = 0\nAerodynamic model = 'piston'\n"
+      "Number of modes = 6\nNonlinear = .false.\n";
+  for (const double f : {0.5, 0.999, 1.001, 2.0}) {
+    const Case c = build(panel + "Thermal load = " + std::to_string(f * pi2) + "\n");
+    EXPECT_NEAR(c.thermal_load, f * pi2, 1e-5);
+    EXPECT_NEAR(c.prestress_x, -f * pi2, 1e-5);
+    const double lowest = lowest_stiffness_eigenvalue(c);
+    EXPECT_NEAR(lowest, pi2 * pi2 - c.thermal_load * pi2, 1e-8 * pi2 * pi2) << f;
+    EXPECT_EQ(lowest<0, f> 1) << "R_T = " << f << " pi^2";
+  }
+  // Added to the given pre-stress (tension positive): Rx = 3 - R_T, Ry = -1 - R_T.
+  const Case both = build(panel + "Thermal load = 5\nPre-stress Rx = 3\nPre-stress Ry = -1\n");
+  EXPECT_DOUBLE_EQ(both.prestress_x, -2.0);
+  EXPECT_DOUBLE_EQ(both.prestress_y, -6.0);
+  EXPECT_DOUBLE_EQ(build(panel).thermal_load, 0.0);
+}
+
+TEST(InputCase, ThermalLoadFromTemperatureDifference) {
+  // a/h = 250, nu = 0.3: R_T = 12 x 1.3 x alpha x Delta T x 62500 = 975000 alpha Delta T.
+  const std::string si = kDimensioned + "Pressure = 28700\nThermal expansion = 2.3e-5\n";
+  const Case c = build(si + "Temperature difference = 10\nPre-stress Rx = 1\n");
+  EXPECT_NEAR(c.thermal_load, 224.25, 1e-9);
+  EXPECT_NEAR(c.prestress_x, 1.0 - 224.25, 1e-9);
+  EXPECT_NEAR(c.prestress_y, -224.25, 1e-9);
+  // The buckling temperature of this thin panel: R_T = pi^2 at Delta T = 0.4401 K.
+  const double dT = std::numbers::pi * std::numbers::pi / (975000.0 * 2.3e-5);
+  EXPECT_NEAR(build(si + "Temperature difference = " + std::to_string(dT) + "\n").thermal_load,
+              std::numbers::pi * std::numbers::pi, 1e-5);
+  // Cooling is a tension.
+  EXPECT_NEAR(build(si + "Temperature difference = -10\n").prestress_x, 224.25, 1e-9);
+  // A Delta T is never dropped.
+  EXPECT_EQ(violation("Temperature difference = 10\nThermal expansion = 2.3e-5\n"),
+            "Temperature difference: needs Dimensioned values = .true. (otherwise give the "
+            "non-dimensional Thermal load) (got 10)");
+  EXPECT_EQ(violation(kDimensioned + "Pressure = 28700\nTemperature difference = 10\n"),
+            "Thermal expansion: must be > 0 with a Temperature difference (got 0)");
+  EXPECT_EQ(violation(si + "Temperature difference = 10\nThermal load = 3\n"),
+            "Thermal load: give either Thermal load or Temperature difference with Thermal "
+            "expansion, not both (got 3 and 10 K)");
+  EXPECT_EQ(violation("Thermal expansion = -1e-5\n"),
+            "Thermal expansion: must be >= 0 (got -1e-05)");
+  // Thermal load alone works in SI mode too.
+  EXPECT_DOUBLE_EQ(build(si + "Thermal load = 3\n").thermal_load, 3.0);
+}

@@ -174,6 +174,8 @@ Case build_case(const ParameterSet& p) {
   d.isentropic_exponent = p.real("Isentropic exponent");
   d.gas_constant = p.real("Gas constant");
   d.fluid_temperature = p.real("Fluid temperature");
+  d.delta_t = p.real("Temperature difference");
+  d.alpha = p.real("Thermal expansion");
   if (c.dimensioned) {
     const std::pair<const char*, double> inputs[] = {
         {"Edge a", d.edge_a},
@@ -218,6 +220,39 @@ Case build_case(const ParameterSet& p) {
                        x.lambda_check, x.lambda,
                        100.0 * std::abs(x.lambda_check - x.lambda) / std::abs(x.lambda))});
     }
+  }
+
+  // ---- Thermal load (docs/input.md, "Thermal loads"): a uniform temperature rise of a panel
+  // whose edges are restrained in-plane is the biaxial compression N = -E h alpha Delta T /
+  // (1 - nu), i.e. N a^2/D = -R_T, added to the given pre-stress. A Delta T that would have no
+  // effect, or two thermal inputs, are errors: a given value is never dropped. (By value, not by
+  // source: a stored case read back from a history has every identifier set.)
+  {
+    c.thermal_load = p.real("Thermal load");
+    const double dT = d.delta_t, alpha = d.alpha;
+    if (dT != 0.0) {
+      if (!c.dimensioned) {
+        violate("Temperature difference",
+                fmt::format("needs Dimensioned values = .true. (otherwise give the "
+                            "non-dimensional Thermal load) (got {})",
+                            num(dT)));
+      } else if (c.thermal_load != 0.0) {
+        violate("Thermal load",
+                fmt::format("give either Thermal load or Temperature difference with Thermal "
+                            "expansion, not both (got {} and {} K)",
+                            num(c.thermal_load), num(dT)));
+      } else if (!(alpha > 0.0)) {
+        violate("Thermal expansion",
+                fmt::format("must be > 0 with a Temperature difference (got {})", num(alpha)));
+      } else {
+        const double aoh = d.edge_a / d.thickness;
+        c.thermal_load = 12.0 * (1.0 + c.poisson) * alpha * dT * aoh * aoh;
+      }
+    } else if (alpha < 0.0) {
+      violate("Thermal expansion", fmt::format("must be >= 0 (got {})", num(alpha)));
+    }
+    c.prestress_x -= c.thermal_load;
+    c.prestress_y -= c.thermal_load;
   }
 
   at_least("Aspect ratio", c.aspect_ratio, 0);

@@ -37,6 +37,8 @@ struct DimensionalInput {          // SI units, used only when Case::dimensioned
   double isentropic_exponent = 0;  // Isentropic exponent [-]
   double gas_constant = 0;         // Gas constant [J/(kg K)]
   double fluid_temperature = 0;    // Fluid temperature [K]
+  double delta_t = 0;              // Temperature difference Delta T [K]
+  double alpha = 0;                // Thermal expansion alpha [1/K]
 };
 
 struct DerivedValues {  // filled only when Case::dimensioned
@@ -133,8 +135,12 @@ struct Case {
   int modes_y = 1;  // Spanwise modes
   double static_pressure = 0;
   double cavity_pressure = 0;
+  // In-plane pre-stress N a^2/D actually applied: `Pre-stress Rx/Ry` minus thermal_load.
   double prestress_x = 0;
   double prestress_y = 0;
+  // R_T = 12 (1 + nu) alpha Delta T (a/h)^2 (`Thermal load`, or from `Temperature difference`
+  // and `Thermal expansion` when dimensioned), already included in prestress_x/y.
+  double thermal_load = 0;
   double structural_damping = 0;
   double dtau = 0;
   double max_tau = 0;

@@ -58,6 +58,10 @@ std::vector<ParameterSpec> build_registry() {
             "prestress_x"},
            {"Pre-stress Ry", VT::Real, "0", "-", "Non-dimensional in-plane pre-stress in y",
             "prestress_y"},
+           {"Thermal load", VT::Real, "0", "-",
+            "Non-dimensional thermal load R_T = 12 (1 + nu) alpha Delta T (a/h)^2 of a panel "
+            "restrained in-plane, added as -R_T to Pre-stress Rx and Ry (TAIFUN extension)",
+            "thermal_load (prestress_x, prestress_y)"},
            {"Structural Damping", VT::Real, "0", "-", "Structural damping coefficient",
             "structural_damping"},
            {"Delta tau", VT::Real, "0.001", "-", "Non-dimensional time step of the integration",
@@ -145,6 +149,13 @@ std::vector<ParameterSpec> build_registry() {
             "dimensional.gas_constant"},
            {"Fluid temperature", VT::Real, "233.75714885495", "K", "Static temperature T",
             "dimensional.fluid_temperature"},
+           {"Temperature difference", VT::Real, "0", "K",
+            "Uniform temperature rise Delta T of the panel over its stress-free state, with "
+            "Thermal expansion: the thermal load R_T (TAIFUN extension)",
+            "thermal_load (dimensional.delta_t)"},
+           {"Thermal expansion", VT::Real, "0", "1/K",
+            "Coefficient of thermal expansion alpha of the material (TAIFUN extension)",
+            "dimensional.alpha"},
        }},
       {kSectionInitial,
        {

@@ -2,8 +2,8 @@
 # Whole-tool test of the motion classification of taifun-analyze (issue 12, lib/analysis/
 # motion.hpp): `--json` gives "motion" (and its numbers) and the analysis file its attributes,
 # on the 2-D pinned panel (piston theory, mu/M = 0.01, nu = 0.3, immovable edges): the
-# validated limit cycle at lambda/M = 500, a flat case below the boundary, a buckled one and
-# a diverged linear run.
+# validated limit cycle at lambda/M = 500, a flat case below the boundary, a buckled one (by
+# pre-stress and by the equal thermal load) and a diverged linear run.
 source "$(dirname "$0")/lib.sh"
 RUN="$BUILD/taifun-run"
 AN="$BUILD/taifun-analyze"
@@ -56,6 +56,16 @@ expect_grep "lambda/M = 250 is flat" '"motion": "flat"' flat.json
 expect_rc "taifun-analyze buckled" 0 $?
 expect_grep "compressed panel is buckled" '"motion": "buckled"' buckled.json
 expect_grep "static deflection reported" '"static_deflection": -?0\.5[0-9]+' buckled.json
+
+# The same compression as a thermal load R_T = 2.5 pi^2 (Thermal load, docs/input.md): the
+# same buckle, to the digits printed.
+"$RUN" lco.inp -q --set "Lambda = 50" --set "Thermal load = 24.674011" --set "Max tau = 60" \
+  --set "Skip until tau = 20" --set "Number of modes = 6" --set "Delta tau = 0.0002" -o thermal.h5
+"$AN" thermal.h5 --json -q > thermal.json
+expect_rc "taifun-analyze thermal" 0 $?
+d_pre=$(grep -o '"static_deflection": [^,]*' buckled.json)
+d_th=$(grep -o '"static_deflection": [^,]*' thermal.json)
+if [[ -n "$d_pre" && "$d_pre" == "$d_th" ]]; then pass "thermal load buckles as the pre-stress ($d_th)"; else fail "thermal '$d_th' vs pre-stress '$d_pre'"; fi
 
 # A linear run above the boundary diverges (exit 3, history kept): motion diverged.
 "$RUN" lco.inp -q --set "Nonlinear = .false." --set "Max tau = 60" --set "Number of modes = 6" \
