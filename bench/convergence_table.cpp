@@ -159,6 +159,12 @@ int main(int argc, char** argv) {
         double g1 = growth(p, c.mach, l1, dominant_omega(p, kernels, l1), method, dt);
         for (int it = 0; it < 4 && std::isfinite(g0) && std::isfinite(g1) && g1 != g0; ++it) {
           const double l2 = l1 - g1 * (l1 - l0) / (g1 - g0);
+          // A coarse step can make the growth rate so inaccurate that the secant leaves the
+          // neighbourhood of the boundary (even below 0): no time-domain onset there.
+          if (!(l2 > 0.5 * pm.lambda_crit && l2 < 2.0 * pm.lambda_crit)) {
+            g1 = std::nan("");
+            break;
+          }
           if (std::abs(l2 - l1) < 1e-5 * l1) {
             l1 = l2;
             break;

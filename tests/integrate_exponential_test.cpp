@@ -21,6 +21,7 @@
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
+#include "potential_growth.hpp"
 #include "test_util.hpp"
 
 using namespace taifun;
@@ -214,56 +215,7 @@ TEST(IntegrateExponential, LimitCycleAtCoarseStep) {
   EXPECT_NE(ab.summary.status, integrate::Status::Completed);
 }
 
-namespace {
-
-// Growth rate of a linear potential-flow run (M, 2-D pinned, 4 modes, mu = 0.1) from the energy
-// averaged over one period P = pi/omega of its oscillation, in two windows a whole number of
-// periods apart: exact for a single growing mode (a least-squares slope of ln E carries a bias
-// from the oscillation of E at 2 omega).
-double potential_growth(const structure::PlateModel& p, double mach, double lambda, double mu,
-                        double omega, integrate::Method method, double dtau, double T) {
-  aero::AdmittanceSpec ks;
-  ks.mach = mach;
-  ks.aspect_ratio = p.spec().aspect_ratio;
-  ks.nx = p.size();
-  const aero::FlowState f{mach, lambda, mu};
-  ks.ds = aero::aerodynamic_step(dtau, f);
-  auto table = std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(ks));
-  aero::PotentialFlowOptions po;
-  po.dtau = dtau;
-  auto a = aero::make_potential(table, po);
-  integrate::IntegratorOptions o = options(method, 4, dtau, T);
-  o.divergence_bound = 1e6;
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
-  v0(0) = 1e-4;
-  std::vector<double> energy;
-  const auto s = integrate::integrate(
-      p, *a, f, o, q0, v0,
-      [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-        energy.push_back(q.dot(p.stiffness() * q) + v.dot(p.mass() * v));
-        return true;
-      });
-  EXPECT_EQ(s.status, integrate::Status::Completed) << s.message;
-  if (s.status != integrate::Status::Completed) return 0;
-  const double P = std::numbers::pi / omega;
-  const double t1 = 0.4 * T, t2 = t1 + std::floor((0.95 * T - P - t1) / P) * P;
-  auto window = [&](double t) {  // mean of E over [t, t + P], trapezoid, linear at the ends
-    auto at = [&](double x) {
-      const double u = x / dtau;
-      const std::size_t i = static_cast<std::size_t>(u);
-      return energy[i] + (u - static_cast<double>(i)) * (energy[i + 1] - energy[i]);
-    };
-    const std::size_t i0 = static_cast<std::size_t>(std::ceil(t / dtau)),
-                      i1 = static_cast<std::size_t>(std::floor((t + P) / dtau));
-    double sum = 0.5 * (at(t) + energy[i0]) * (static_cast<double>(i0) * dtau - t) +
-                 0.5 * (energy[i1] + at(t + P)) * (t + P - static_cast<double>(i1) * dtau);
-    for (std::size_t i = i0; i < i1; ++i) sum += 0.5 * dtau * (energy[i] + energy[i + 1]);
-    return sum / P;
-  };
-  return 0.5 * std::log(window(t2) / window(t1)) / (t2 - t1);
-}
-
-}  // namespace
+// The growth rate of a linear potential-flow run: tests/potential_growth.hpp (marched_growth).
 
 TEST(IntegrateExponential, PotentialFlowGrowthRateMatchesPMethod) {
   // Table 5.4 case M = 1.6, 2-D pinned, 4 modes, mu = 0.1: growth rate at 1.05 lambda_crit
@@ -290,9 +242,9 @@ TEST(IntegrateExponential, PotentialFlowGrowthRateMatchesPMethod) {
   double expected = -1e300, omega = 0;
   for (const auto& r : stability::potential_roots(p, kernels, lambda, mu))
     if (r.real() > expected) expected = r.real(), omega = std::abs(r.imag());
-  const double e1 = potential_growth(p, mach, lambda, mu, omega, kExp, 1e-3, 6.0);
-  const double a1 = potential_growth(p, mach, lambda, mu, omega, kAB, 1e-3, 6.0);
-  const double e2 = potential_growth(p, mach, lambda, mu, omega, kExp, 5e-4, 6.0);
+  const double e1 = test::marched_growth(p, mach, lambda, mu, omega, 1e-3, 6.0, {}, kExp);
+  const double a1 = test::marched_growth(p, mach, lambda, mu, omega, 1e-3, 6.0, {}, kAB);
+  const double e2 = test::marched_growth(p, mach, lambda, mu, omega, 5e-4, 6.0, {}, kExp);
   std::printf(
       "[ ETD-AB   ] M=1.6 lambda=%.2f (1.05 lambda_crit): p-method %.5f, ETD-AB4 %.5f (dtau "
       "1e-3), AB4 %.5f (1e-3), ETD-AB4 %.5f (5e-4)\n",
