@@ -18,10 +18,10 @@
 #include "integrate/adams_bashforth.hpp"
 #include "integrate/exponential.hpp"
 #include "integrate/simulation.hpp"
+#include "potential_growth.hpp"
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
-#include "potential_growth.hpp"
 #include "test_util.hpp"
 
 using namespace taifun;

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aero/potential/admittance.hpp"
 #include "core/log.hpp"
@@ -19,6 +20,7 @@
 #include "input/parameters.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "integrate/simulation.hpp"
+#include "stability/boundary.hpp"
 #include "study/study.hpp"
 #include "test_util.hpp"
 #include "trajectory/trajectory.hpp"
@@ -27,11 +29,13 @@ using namespace taifun;
 
 namespace {
 
-// lambda_crit of examples/appendix-d.inp (12 clamped modes, a/b = 1, M = 1.35, mu = 0.1) by
-// the p-method with the exact kernels: `taifun-boundary examples/appendix-d.inp --lambda-start
-// 300 --lambda-limit 420` (8.3 min wall on the shared machine, docs/integration.md "The thesis
-// example"). A measured reference, not computed here: the p-method on this case takes minutes.
-constexpr double kAppendixDPMethodLambda = 339.96;
+// lambda_crit of the same case by the p-method with the exact kernels (lib/stability, what
+// taifun-boundary computes; about a second): the frequency-domain reference, computed here.
+double pmethod_lambda(const input::Case& c) {
+  const std::vector<stability::BoundaryPoint> b = stability::flutter_boundary(c, {c.mach});
+  EXPECT_TRUE(!b.empty() && b.front().found);
+  return b.empty() ? 0.0 : b.front().lambda_crit;
+}
 
 }  // namespace
 
@@ -49,17 +53,17 @@ TEST(StudyExamples, AppendixDSearchConvergesToThePMethodBoundary) {
   study::StudyOptions so;
   so.run.progress = false;
   so.run.cache.dir = dir / "cache";
+  const double pmethod = pmethod_lambda(c);
   const auto t0 = std::chrono::steady_clock::now();
   const study::AdjustmentResult r = study::run_adjustment(p, c, "", log, so);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "[ appendix ] D: lambda_crit %.4f in [%.4f, %.4f], %zu runs, %.1f s; p-method %.2f "
       "(%+.2f %%)\n",
-      r.critical, r.lower, r.upper, r.runs.size(), wall, kAppendixDPMethodLambda,
-      100 * (r.critical / kAppendixDPMethodLambda - 1));
+      r.critical, r.lower, r.upper, r.runs.size(), wall, pmethod, 100 * (r.critical / pmethod - 1));
   ASSERT_EQ(r.status, study::SearchStatus::Converged) << r.message;
   for (const study::Evaluation& e : r.runs) EXPECT_NE(e.status, integrate::Status::Diverged);
-  EXPECT_NEAR(r.critical, kAppendixDPMethodLambda, 0.01 * kAppendixDPMethodLambda);
+  EXPECT_NEAR(r.critical, pmethod, 0.01 * pmethod);
 }
 
 namespace {
