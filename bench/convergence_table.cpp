@@ -8,6 +8,8 @@
 //
 //   build/convergence_table [DTAU,DTAU,...] [CASES]   e.g. build/convergence_table 2e-3,1e-3 2
 //
+// CASES: N = the first N cases, or a list of 1-based case numbers with a comma ("5,6", "5,").
+//
 // The growth rate is measured as in tests/integrate_exponential_test.cpp: the energy averaged
 // over one half-period pi/omega in two windows a whole number of half-periods apart (exact for
 // one growing mode).
@@ -117,7 +119,15 @@ int main(int argc, char** argv) {
     double r, mach;
   };
   std::vector<Case> cases = {{0, 1.6}, {0, 1.8}, {1, 1.6}, {1, 1.8}, {0, 1.2}, {1, 1.2}};
-  if (argc > 2) cases.resize(std::min<std::size_t>(cases.size(), std::atoi(argv[2])));
+  if (argc > 2 && std::string(argv[2]).find(',') != std::string::npos) {
+    std::vector<Case> chosen;
+    for (double k : parse_list(argv[2]))
+      if (k >= 1 && k <= static_cast<double>(cases.size()))
+        chosen.push_back(cases[static_cast<std::size_t>(k) - 1]);
+    cases = chosen;
+  } else if (argc > 2) {
+    cases.resize(std::min<std::size_t>(cases.size(), std::atoi(argv[2])));
+  }
   std::printf(
       "| a/b | M | method | dtau | lambda_crit | vs p-method | TRI lambda %% | growth at 1.05 "
       "lambda_crit | vs p-method | TRI growth %% |\n|---|---|---|---|---|---|---|---|---|---|\n");
@@ -134,7 +144,9 @@ int main(int argc, char** argv) {
     ks.ds = 0.01;
     const aero::AdmittanceKernels kernels(ks);
     stability::OnsetOptions oo;
-    oo.start = 100.0;
+    // Below every boundary of these cases (2-D, M = 1.2: lambda_crit = 18.05): the onset is the
+    // first crossing above the start, so a start above it would report the start itself.
+    oo.start = 1.0;
     oo.step = 16.0;
     oo.limit = 1e4;
     oo.rel_tolerance = 1e-6;
