@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "../tests/potential_growth.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
 #include "integrate/adams_bashforth.hpp"
@@ -39,50 +40,10 @@ namespace {
 constexpr double kMu = 0.1;
 constexpr double kT = 6.0;  // marched time of one growth-rate run
 
+// The growth rate of a linear run: tests/potential_growth.hpp (the tests' own measurement).
 double growth(const structure::PlateModel& p, double mach, double lambda, double omega,
               integrate::Method method, double dtau) {
-  aero::AdmittanceSpec ks;
-  ks.mach = mach;
-  ks.aspect_ratio = p.spec().aspect_ratio;
-  ks.nx = p.size();
-  const aero::FlowState f{mach, lambda, kMu};
-  ks.ds = aero::aerodynamic_step(dtau, f);
-  auto table = std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(ks));
-  aero::PotentialFlowOptions po;
-  po.dtau = dtau;
-  auto a = aero::make_potential(table, po);
-  integrate::IntegratorOptions o;
-  o.method = method;
-  o.order = 4;
-  o.dtau = dtau;
-  o.max_tau = kT;
-  o.divergence_bound = 1e6;
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
-  v0(0) = 1e-4;
-  std::vector<double> energy;
-  const auto s = integrate::integrate(
-      p, *a, f, o, q0, v0,
-      [&](std::size_t, double, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-        energy.push_back(q.dot(p.stiffness() * q) + v.dot(p.mass() * v));
-        return true;
-      });
-  if (s.status != integrate::Status::Completed) return std::nan("");
-  const double P = std::numbers::pi / omega;
-  const double t1 = 0.4 * kT, t2 = t1 + std::floor((0.95 * kT - P - t1) / P) * P;
-  auto at = [&](double x) {
-    const double u = x / dtau;
-    const std::size_t i = static_cast<std::size_t>(u);
-    return energy[i] + (u - static_cast<double>(i)) * (energy[i + 1] - energy[i]);
-  };
-  auto window = [&](double t) {
-    const std::size_t i0 = static_cast<std::size_t>(std::ceil(t / dtau)),
-                      i1 = static_cast<std::size_t>(std::floor((t + P) / dtau));
-    double sum = 0.5 * (at(t) + energy[i0]) * (static_cast<double>(i0) * dtau - t) +
-                 0.5 * (energy[i1] + at(t + P)) * (t + P - static_cast<double>(i1) * dtau);
-    for (std::size_t i = i0; i < i1; ++i) sum += 0.5 * dtau * (energy[i] + energy[i + 1]);
-    return sum / P;
-  };
-  return 0.5 * std::log(window(t2) / window(t1)) / (t2 - t1);
+  return test::marched_growth(p, mach, lambda, kMu, omega, dtau, kT, {}, method);
 }
 
 struct PMethod {

@@ -1,10 +1,12 @@
 #pragma once
 // Growth rates of linear potential-flow runs against the p-method (Laplace-domain roots with the
-// exact kernels), shared by tests/potential_convolution_test.cpp (unit) and
-// tests/potential_convolution_validation_test.cpp (validation).
-#include <gtest/gtest.h>
-
+// exact kernels), shared by tests/potential_convolution_test.cpp (unit),
+// tests/potential_convolution_validation_test.cpp (validation),
+// tests/integrate_exponential_test.cpp and bench/convergence_table.cpp. Without GoogleTest (the
+// bench does not link it): a failure is NaN, with the reason on stderr, which every caller's
+// comparison then reports.
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -52,8 +54,12 @@ inline PMethod pmethod(const structure::PlateModel& p, double mach, double mu, d
   oo.limit = 1e4;
   oo.rel_tolerance = 1e-6;
   const auto crit = stability::potential_flutter_onset(p, k, mu, oo);
-  EXPECT_TRUE(crit.found);
   PMethod r;
+  if (!crit.found) {
+    std::fprintf(stderr, "pmethod: no onset found above %g\n", start);
+    r.lambda_crit = r.lambda = r.growth = r.omega = std::nan("");
+    return r;
+  }
   r.lambda_crit = crit.value;
   r.lambda = 1.05 * crit.value;
   r.growth = -1e300;
@@ -90,8 +96,11 @@ inline double marched_growth(const structure::PlateModel& p, double mach, double
         energy.push_back(q.dot(p.stiffness() * q) + v.dot(p.mass() * v));
         return true;
       });
-  EXPECT_EQ(s.status, integrate::Status::Completed) << s.message;
-  if (s.status != integrate::Status::Completed) return 0;
+  if (s.status != integrate::Status::Completed) {
+    std::fprintf(stderr, "marched_growth: M = %g, lambda = %g, dtau = %g: %s\n", mach, lambda, dtau,
+                 s.message.c_str());
+    return std::nan("");
+  }
   const double P = std::numbers::pi / omega;
   const double t1 = 0.4 * T, t2 = t1 + std::floor((0.95 * T - P - t1) / P) * P;
   auto window = [&](double t) {  // mean of E over [t, t + P], trapezoid, linear at the ends
