@@ -14,19 +14,14 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
 #include "integrate/adams_bashforth.hpp"
+#include "panel_util.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::test {
 
 inline structure::PlateModel pinned_panel(double r, int n) {
-  structure::PlateSpec s;
-  s.edges = modes::Family::Pinned;
-  s.aspect_ratio = r;
-  s.modes_x = n;
-  s.modes_y = 1;
-  s.nonlinear = false;
-  return structure::PlateModel(s);
+  return structure::PlateModel(panel_spec(modes::Family::Pinned, r, n, false));
 }
 
 inline aero::AdmittanceSpec kernel_spec(double mach, double r, int n, double ds) {

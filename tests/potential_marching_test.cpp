@@ -10,6 +10,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
 #include "integrate/adams_bashforth.hpp"
+#include "potential_growth.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
 #include "test_util.hpp"
@@ -18,30 +19,12 @@ using namespace taifun;
 
 namespace {
 
-structure::PlateModel linear_panel(double r, int n) {
-  structure::PlateSpec s;
-  s.edges = modes::Family::Pinned;
-  s.aspect_ratio = r;
-  s.modes_x = n;
-  s.nonlinear = false;
-  return structure::PlateModel(s);
-}
-
-aero::AdmittanceSpec kernel_spec(double mach, double r, int n, double ds) {
-  aero::AdmittanceSpec a;
-  a.mach = mach;
-  a.aspect_ratio = r;
-  a.nx = n;
-  a.ds = ds;
-  return a;
-}
-
 // Growth rate of the energy norm over the second half of a linear time-marched run.
-double marched_growth(const structure::PlateModel& p, double mach, double lambda, double mu,
-                      double dtau, double T) {
+double second_half_growth(const structure::PlateModel& p, double mach, double lambda, double mu,
+                          double dtau, double T) {
   const aero::FlowState f{mach, lambda, mu};
   auto table = std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(
-      kernel_spec(mach, p.spec().aspect_ratio, p.size(), aero::aerodynamic_step(dtau, f))));
+      test::kernel_spec(mach, p.spec().aspect_ratio, p.size(), aero::aerodynamic_step(dtau, f))));
   aero::PotentialFlowOptions po;
   po.dtau = dtau;
   auto a = aero::make_potential(table, po);
@@ -65,14 +48,14 @@ double marched_growth(const structure::PlateModel& p, double mach, double lambda
 }
 
 double max_root_real(const structure::PlateModel& p, double mach, double lambda, double mu) {
-  const aero::AdmittanceKernels k(kernel_spec(mach, p.spec().aspect_ratio, p.size(), 0.01));
+  const aero::AdmittanceKernels k(test::kernel_spec(mach, p.spec().aspect_ratio, p.size(), 0.01));
   double g = -1e300;
   for (const auto& r : stability::potential_roots(p, k, lambda, mu)) g = std::max(g, r.real());
   return g;
 }
 
 double onset(const structure::PlateModel& p, double mach, double mu, double start, double step) {
-  const aero::AdmittanceKernels k(kernel_spec(mach, p.spec().aspect_ratio, p.size(), 0.01));
+  const aero::AdmittanceKernels k(test::kernel_spec(mach, p.spec().aspect_ratio, p.size(), 0.01));
   stability::OnsetOptions o;
   o.start = start;
   o.step = step;
@@ -92,9 +75,9 @@ TEST(PotentialMarching, GrowthRatesMatchLaplaceDomainRoots) {
   };
   for (const Case c : {Case{1.6, 0.0, 440.0, 6.0}, Case{1.2, 0.0, 30.0, 20.0},
                        Case{1.2, 0.0, 15.0, 30.0}, Case{1.8, 1.0, 760.0, 5.0}}) {
-    const structure::PlateModel p = linear_panel(c.r, 4);
+    const structure::PlateModel p = test::pinned_panel(c.r, 4);
     const double expected = max_root_real(p, c.mach, c.lambda, 0.1);
-    const double actual = marched_growth(p, c.mach, c.lambda, 0.1, 1e-4, c.T);
+    const double actual = second_half_growth(p, c.mach, c.lambda, 0.1, 1e-4, c.T);
     std::printf(
         "[ p-method ] M=%g a/b=%g lambda=%g: Laplace-domain growth %.5f, time marching %.5f\n",
         c.mach, c.r, c.lambda, expected, actual);
@@ -112,20 +95,22 @@ TEST(PotentialMarching, FlutterBoundariesOfTable54) {
   };
   for (const Case c : {Case{1.6, 0.0, 404.0}, Case{1.8, 0.0, 498.8}, Case{1.6, 1.0, 580.0},
                        Case{1.8, 1.0, 720.1}}) {
-    const structure::PlateModel p = linear_panel(c.r, 4);
+    const structure::PlateModel p = test::pinned_panel(c.r, 4);
     const double lc = onset(p, c.mach, 0.1, 0.9 * c.thesis, 0.04 * c.thesis);
     std::printf("[ table5.4 ] M=%g a/b=%g: lambda_crit %.2f (thesis %.1f, %+.1f%%)\n", c.mach, c.r,
                 lc, c.thesis, 100 * (lc / c.thesis - 1));
     EXPECT_TRUE(test::near_rel(lc, c.thesis, 0.08));
-    EXPECT_LT(marched_growth(p, c.mach, 0.97 * lc, 0.1, 1e-4, 8.0), 0.0) << "3% below should decay";
-    EXPECT_GT(marched_growth(p, c.mach, 1.03 * lc, 0.1, 1e-4, 8.0), 0.0) << "3% above should grow";
+    EXPECT_LT(second_half_growth(p, c.mach, 0.97 * lc, 0.1, 1e-4, 8.0), 0.0)
+        << "3% below should decay";
+    EXPECT_GT(second_half_growth(p, c.mach, 1.03 * lc, 0.1, 1e-4, 8.0), 0.0)
+        << "3% above should grow";
   }
 }
 
 TEST(PotentialMarching, TransonicDip) {
   // 2-D pinned, mu = 0.1: critical lambda of order 20 for M = 1.1 .. 1.3 (appendix C was
   // fitted to cross it near M = 1.115 and 1.315), far below the M = 1.6 boundary.
-  const structure::PlateModel p = linear_panel(0.0, 4);
+  const structure::PlateModel p = test::pinned_panel(0.0, 4);
   for (double m : {1.1, 1.2, 1.3}) {
     const double lc = onset(p, m, 0.1, 5.0, 5.0);
     std::printf("[ dip      ] M=%g: lambda_crit %.2f\n", m, lc);
@@ -136,7 +121,7 @@ TEST(PotentialMarching, TransonicDip) {
 
 TEST(PotentialMarching, HighMachTendsToQuasiSteady) {
   // lambda/beta -> 343.3 for the 2-D pinned panel (Ackeret's quasi-steady limit).
-  const structure::PlateModel p = linear_panel(0.0, 6);
+  const structure::PlateModel p = test::pinned_panel(0.0, 6);
   const double m = 10.0, beta = std::sqrt(m * m - 1);
   const double lc = onset(p, m, 0.1, 330.0 * beta, 5.0 * beta);
   std::printf("[ high M   ] M=%g: lambda_crit/beta %.2f\n", m, lc / beta);
