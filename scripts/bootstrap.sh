@@ -20,8 +20,10 @@ packages=(build-essential cmake pkg-config git libeigen3-dev libhdf5-dev libcli1
           snakemake slurmctld slurmd slurm-client munge)
 # libFuzzer is in Debian's compiler-rt package of clang 14; only the fuzz build needs it.
 ((fuzz)) && packages+=(clang libclang-rt-14-dev)
-# One dpkg-query for all packages (one per package takes minutes on a loaded machine).
-installed=" $(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null |
+# One dpkg-query for all packages (one per package takes minutes on a loaded machine). It exits
+# 1 when a package is unknown to dpkg (never installed: the usual case on a fresh machine), which
+# under pipefail would end this script silently before it installs anything.
+installed=" $( (dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null || true) |
   awk '/install ok installed$/ {printf "%s ", $1}') "
 missing=()
 for p in "${packages[@]}"; do
