@@ -1,4 +1,8 @@
 cmake_minimum_required(VERSION 3.18)
+# Release is -O3 (the benchmark figures of docs/ are measured so). Only the initial value of the
+# cache variable CMAKE_CXX_FLAGS_RELEASE: -DCMAKE_CXX_FLAGS_RELEASE=... still overrides it.
+set(CMAKE_C_FLAGS_RELEASE_INIT "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O3 -DNDEBUG")
 project(taifun VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -7,7 +11,6 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(TAIFUN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAIFUN_BUILD_BENCH "Build the Google Benchmark programs" ON)
@@ -46,26 +49,56 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
-# Provenance: every output file records the version and the commit it was built from.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE TAIFUN_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT TAIFUN_GIT_COMMIT)
-  set(TAIFUN_GIT_COMMIT "unknown")
-endif()
-configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/taifun/version.hpp @ONLY)
+# Provenance: every output file records the version and the commit it was built from. The
+# version is configured once (taifun/version.hpp); the commit is looked up at BUILD time by
+# cmake/git_commit.cmake, which rewrites generated/git_commit.cpp only when the hash changed, so
+# a rebuild after a commit records the new hash and recompiles one file.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/taifun/version.hpp @ONLY)
+set(TAIFUN_GIT_COMMIT_CPP ${PROJECT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(taifun_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${TAIFUN_GIT_COMMIT_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${TAIFUN_GIT_COMMIT_CPP}
+  COMMENT "Looking up the git commit"
+  VERBATIM)
+# The first configure writes it too, so that the file exists before the first build.
+execute_process(COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DOUTPUT=${TAIFUN_GIT_COMMIT_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake)
 
-# One library, one folder per physics concept (lib/<concept>/*.cpp).
-file(GLOB_RECURSE TAIFUN_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.cpp)
-add_library(taifun STATIC ${TAIFUN_LIB_SOURCES})
-target_include_directories(taifun PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
-target_include_directories(taifun SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(taifun PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
-target_compile_definitions(taifun PUBLIC ${HDF5_DEFINITIONS})
-target_compile_options(taifun PRIVATE ${TAIFUN_WARNINGS})
+# The library: one static library per folder lib/<name> (target taifun_<name>), each linking
+# the folders it uses. The layers, bottom up (cmake/layering.cmake checks the graph):
+include(cmake/layering.cmake)
+taifun_layer(core       DEPS)
+taifun_layer(modes      DEPS core)
+taifun_layer(structure  DEPS modes core)
+taifun_layer(aero       DEPS structure modes core)
+taifun_layer(analysis   DEPS core)
+taifun_layer(input      DEPS aero structure modes core)
+taifun_layer(trajectory DEPS input core)
+taifun_layer(stability  DEPS aero structure input core)
+taifun_layer(io         DEPS stability analysis input aero modes core)
+taifun_layer(surface    DEPS io input modes core)
+taifun_layer(integrate  DEPS surface io stability trajectory analysis input aero structure core)
+taifun_layer(study      DEPS integrate io analysis input core)
+taifun_layers_done()
+
+target_sources(taifun_core PRIVATE ${TAIFUN_GIT_COMMIT_CPP})
+add_dependencies(taifun_core taifun_git_commit)
+target_include_directories(taifun_core PUBLIC ${PROJECT_SOURCE_DIR}/lib
+                                              ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(taifun_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads)
+# HDF5 is an implementation detail of io (only lib/io/hdf5.cpp includes hdf5.h; no io header
+# shows an HDF5 type): PRIVATE, so no other folder can use it.
+target_include_directories(taifun_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(taifun_io PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(taifun_io PRIVATE ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+
+# What the tools, tests, benches and fuzz harnesses link: every folder.
+add_library(taifun INTERFACE)
+target_link_libraries(taifun INTERFACE ${TAIFUN_LAYERS})
 
 # Tools: tools/<name>/*.cpp becomes the executable <name>; main only parses options.
-file(GLOB TAIFUN_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*)
+file(GLOB TAIFUN_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*)
 foreach(dir ${TAIFUN_TOOL_DIRS})
   if(IS_DIRECTORY ${dir})
     get_filename_component(tool ${dir} NAME)
@@ -85,12 +118,12 @@ if(TAIFUN_BUILD_TESTS)
   # Two GoogleTest programs, so that CTest can label them: taifun_tests (label unit: every
   # tests/*_test.cpp, seconds in all) and taifun_validation_tests (label validation: the files
   # below, the physics validations that march potential flow for minutes).
-  file(GLOB TAIFUN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+  file(GLOB TAIFUN_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
   set(TAIFUN_VALIDATION_TEST_SOURCES
-    ${CMAKE_SOURCE_DIR}/tests/potential_marching_test.cpp
-    ${CMAKE_SOURCE_DIR}/tests/potential_trajectory_test.cpp
-    ${CMAKE_SOURCE_DIR}/tests/potential_convolution_validation_test.cpp
-    ${CMAKE_SOURCE_DIR}/tests/study_examples_test.cpp)
+    ${PROJECT_SOURCE_DIR}/tests/potential_marching_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/potential_trajectory_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/potential_convolution_validation_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/study_examples_test.cpp)
   list(REMOVE_ITEM TAIFUN_TEST_SOURCES ${TAIFUN_VALIDATION_TEST_SOURCES})
   include(GoogleTest)
   foreach(suite unit validation)
@@ -105,15 +138,15 @@ if(TAIFUN_BUILD_TESTS)
     target_link_libraries(${target} PRIVATE taifun GTest::gtest GTest::gtest_main)
     target_compile_options(${target} PRIVATE ${TAIFUN_WARNINGS})
     target_compile_definitions(${target} PRIVATE
-      TAIFUN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      TAIFUN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+      TAIFUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      TAIFUN_BINARY_DIR="${PROJECT_BINARY_DIR}")
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${suite})
   endforeach()
   # Whole-tool tests (shell scripts in tests/cli) run the built executables.
-  file(GLOB TAIFUN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli/*.sh)
+  file(GLOB TAIFUN_CLI_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/cli/*.sh)
   foreach(t ${TAIFUN_CLI_TESTS})
     get_filename_component(name ${t} NAME_WE)
-    add_test(NAME cli.${name} COMMAND bash ${t} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+    add_test(NAME cli.${name} COMMAND bash ${t} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
     set_tests_properties(cli.${name} PROPERTIES TIMEOUT 900 LABELS cli)
   endforeach()
   # The Slurm test starts and stops its own single-node cluster (tests/slurm/cluster.sh; ~1 min).
@@ -125,7 +158,7 @@ endif()
 # Fuzz harnesses (tests/fuzz/fuzz_<name>.cpp): with TAIFUN_FUZZ the libFuzzer programs
 # fuzz_<name>; in every test build the same entry point with a plain main as fuzz_<name>_replay,
 # which replays the committed regression inputs and the seed corpus (CTest fuzz.replay.<name>).
-file(GLOB TAIFUN_FUZZ_HARNESSES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_*.cpp)
+file(GLOB TAIFUN_FUZZ_HARNESSES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_*.cpp)
 foreach(src ${TAIFUN_FUZZ_HARNESSES})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" harness ${name})
@@ -136,11 +169,11 @@ foreach(src ${TAIFUN_FUZZ_HARNESSES})
     target_compile_options(${name} PRIVATE ${TAIFUN_WARNINGS})
   endif()
   if(TAIFUN_BUILD_TESTS)
-    add_executable(${name}_replay ${src} ${CMAKE_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
+    add_executable(${name}_replay ${src} ${PROJECT_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
     target_link_libraries(${name}_replay PRIVATE taifun)
     target_compile_options(${name}_replay PRIVATE ${TAIFUN_WARNINGS})
     add_test(NAME fuzz.replay.${harness} COMMAND ${name}_replay
-      ${CMAKE_SOURCE_DIR}/tests/fuzz/regressions/${harness} ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/${harness})
+      ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/${harness} ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${harness})
     set_tests_properties(fuzz.replay.${harness} PROPERTIES LABELS unit TIMEOUT 300)
   endif()
 endforeach()
@@ -148,14 +181,14 @@ endforeach()
 if(TAIFUN_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    file(GLOB TAIFUN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+    file(GLOB TAIFUN_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
     foreach(src ${TAIFUN_BENCH_SOURCES})
       get_filename_component(name ${src} NAME_WE)
       add_executable(${name} ${src})
       target_link_libraries(${name} PRIVATE taifun benchmark::benchmark)
       target_compile_options(${name} PRIVATE ${TAIFUN_WARNINGS})
       # Benchmarks of shipped example cases (stability_bench) find them here.
-      target_compile_definitions(${name} PRIVATE TAIFUN_BENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+      target_compile_definitions(${name} PRIVATE TAIFUN_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endforeach()
   endif()
 endif()

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "aero/potential/admittance.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
 #include "io/output.hpp"
@@ -73,9 +74,9 @@ void from_cache(benchmark::State& state, double r) {
   io::CacheOptions co;
   co.dir = (d / "cache").string();
   std::string origin;
-  io::load_or_compute(spec(r), {}, co, &origin);  // fill
+  integrate::load_or_compute(spec(r), {}, co, &origin);  // fill
   for (auto _ : state) {
-    aero::AdmittanceTable t = io::load_or_compute(spec(r), {}, co, &origin);
+    aero::AdmittanceTable t = integrate::load_or_compute(spec(r), {}, co, &origin);
     if (origin != "cache") state.SkipWithError("not served from the cache");
     benchmark::DoNotOptimize(t.H.data());
   }

@@ -19,6 +19,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
@@ -337,7 +338,7 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
       (tmp.dir / "cache" / "sub" / ("admittance-" + io::cache_key(sp, acc) + ".h5")).string());
 
   std::string origin;
-  const AdmittanceTable first = io::load_or_compute(sp, acc, co, &origin);
+  const AdmittanceTable first = integrate::load_or_compute(sp, acc, co, &origin);
   EXPECT_EQ(origin, "computed");
   ASSERT_TRUE(fs::exists(path));
   // Nothing but the entry is left in the directory (no temporaries).
@@ -349,7 +350,7 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
   EXPECT_EQ(files, 1);
 
   const auto mtime = fs::last_write_time(path);
-  const AdmittanceTable second = io::load_or_compute(sp, acc, co, &origin);
+  const AdmittanceTable second = integrate::load_or_compute(sp, acc, co, &origin);
   EXPECT_EQ(origin, "cache");
   expect_same(first, second);
   EXPECT_EQ(fs::last_write_time(path), mtime);  // not rewritten
@@ -357,20 +358,20 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
   // Truncated entry: warned about, recomputed, replaced.
   fs::resize_file(path, fs::file_size(path) / 3);
   ::testing::internal::CaptureStderr();
-  const AdmittanceTable third = io::load_or_compute(sp, acc, co, &origin);
+  const AdmittanceTable third = integrate::load_or_compute(sp, acc, co, &origin);
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(origin, "computed");
   EXPECT_NE(err.find("warning: admittance cache: unusable entry: " + path), std::string::npos)
       << err;
   expect_same(first, third);
-  io::load_or_compute(sp, acc, co, &origin);
+  integrate::load_or_compute(sp, acc, co, &origin);
   EXPECT_EQ(origin, "cache");
 
   // An entry holding another table (e.g. copied by hand): not used.
   const AdmittanceTable other = aero::compute_admittance(small_3d(), acc);
   write_file(path, other, acc);
   ::testing::internal::CaptureStderr();
-  const AdmittanceTable fourth = io::load_or_compute(sp, acc, co, &origin);
+  const AdmittanceTable fourth = integrate::load_or_compute(sp, acc, co, &origin);
   err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(origin, "computed");
   EXPECT_NE(err.find("holds the table of other parameters"), std::string::npos) << err;
@@ -382,7 +383,7 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
     f.set_string_attr("cache_key", "0000000000000000");
   }
   ::testing::internal::CaptureStderr();
-  io::load_or_compute(sp, acc, co, &origin);
+  integrate::load_or_compute(sp, acc, co, &origin);
   err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(origin, "computed");
   EXPECT_NE(err.find("cache_key 0000000000000000 does not match"), std::string::npos) << err;
@@ -390,7 +391,7 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
   // A different accuracy is a different entry.
   AccuracyOptions finer = acc;
   finer.min_points = 30;
-  io::load_or_compute(sp, finer, co, &origin);
+  integrate::load_or_compute(sp, finer, co, &origin);
   EXPECT_EQ(origin, "computed");
   EXPECT_NE(io::cache_path(sp, finer, co), path);
 }
@@ -401,7 +402,7 @@ TEST(AdmittanceCache, DisabledComputesOnly) {
   co.enabled = false;
   co.dir = tmp / "never";
   std::string origin;
-  const AdmittanceTable t = io::load_or_compute(small_2d(), {}, co, &origin);
+  const AdmittanceTable t = integrate::load_or_compute(small_2d(), {}, co, &origin);
   EXPECT_EQ(origin, "computed");
   EXPECT_EQ(t.spec.nsteps, 40);
   EXPECT_FALSE(fs::exists(co.dir));
@@ -413,8 +414,8 @@ TEST(AdmittanceCache, ConcurrentLookupsComputeOnce) {
   co.dir = tmp / "c";
   std::string o1, o2;
   AdmittanceTable t1, t2;
-  std::thread a([&] { t1 = io::load_or_compute(small_3d(), {}, co, &o1); });
-  std::thread b([&] { t2 = io::load_or_compute(small_3d(), {}, co, &o2); });
+  std::thread a([&] { t1 = integrate::load_or_compute(small_3d(), {}, co, &o1); });
+  std::thread b([&] { t2 = integrate::load_or_compute(small_3d(), {}, co, &o2); });
   a.join();
   b.join();
   EXPECT_TRUE((o1 == "computed" && o2 == "cache") || (o1 == "cache" && o2 == "computed"))
@@ -429,7 +430,7 @@ TEST(AdmittanceCache, UnusableDirectoryStillReturnsTheTable) {
   co.dir = tmp / "plain/cache";  // cannot be created, even by root
   std::string origin;
   ::testing::internal::CaptureStderr();
-  const AdmittanceTable t = io::load_or_compute(small_2d(), {}, co, &origin);
+  const AdmittanceTable t = integrate::load_or_compute(small_2d(), {}, co, &origin);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(origin, "computed");
   EXPECT_EQ(t.spec.nsteps, 40);

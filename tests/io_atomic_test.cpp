@@ -23,6 +23,7 @@
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
@@ -35,6 +36,7 @@ using taifun::Error;
 using taifun::ErrorKind;
 using taifun::test::TempDir;
 using namespace taifun::io;
+using taifun::integrate::load_or_compute;
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

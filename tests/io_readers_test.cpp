@@ -19,6 +19,7 @@
 #include "aero/potential/admittance.hpp"
 #include "analysis/analysis.hpp"
 #include "core/error.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
 #include "io/hdf5.hpp"
@@ -280,19 +281,19 @@ TEST(AdmittanceChecksum, DamagedOrLegacyCacheEntryIsRecomputedWithAWarning) {
   o.dir = tmp / "cache";
   const aero::AdmittanceSpec spec = small_table();
   std::string origin;
-  const aero::AdmittanceTable t = io::load_or_compute(spec, {}, o, &origin);
+  const aero::AdmittanceTable t = integrate::load_or_compute(spec, {}, o, &origin);
   ASSERT_EQ(origin, "computed");
   const std::string entry = io::cache_path(spec, {}, o);
   // One flipped byte inside H: recomputed with a warning, and the entry replaced.
   flip_stored_value(entry, t.H[2 * 9 + 4]);
   ::testing::internal::CaptureStderr();
-  const aero::AdmittanceTable r = io::load_or_compute(spec, {}, o, &origin);
+  const aero::AdmittanceTable r = integrate::load_or_compute(spec, {}, o, &origin);
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(origin, "computed");
   EXPECT_NE(err.find("warning: admittance cache: unusable entry"), std::string::npos) << err;
   EXPECT_NE(err.find(":/H: values do not match the stored checksum"), std::string::npos) << err;
   EXPECT_EQ(r.H, t.H);
-  io::load_or_compute(spec, {}, o, &origin);
+  integrate::load_or_compute(spec, {}, o, &origin);
   EXPECT_EQ(origin, "cache");
   // An entry written before checksums: recomputed too.
   {
@@ -300,11 +301,11 @@ TEST(AdmittanceChecksum, DamagedOrLegacyCacheEntryIsRecomputedWithAWarning) {
     f.set_int_attr("taifun_schema_version", 1);
   }
   ::testing::internal::CaptureStderr();
-  io::load_or_compute(spec, {}, o, &origin);
+  integrate::load_or_compute(spec, {}, o, &origin);
   err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(origin, "computed");
   EXPECT_NE(err.find("without checksums"), std::string::npos) << err;
-  io::load_or_compute(spec, {}, o, &origin);
+  integrate::load_or_compute(spec, {}, o, &origin);
   EXPECT_EQ(origin, "cache");
 }
 

@@ -13,6 +13,7 @@
 #include "io/output.hpp"
 #include "modes/beam_functions.hpp"
 #include "stability/boundary.hpp"
+#include "surface/surface.hpp"
 #include "test_util.hpp"
 
 namespace taifun {
@@ -94,7 +95,7 @@ TEST(StabilityBoundaryMap, ModeShapeIsTheModalSum) {
   const input::Case c = make_case("");
   Eigen::VectorXcd x(4);
   x << 1.0, std::complex<double>(0.3, -0.2), 0.0, std::complex<double>(0.0, 0.1);
-  const stability::ModeShape s = stability::flutter_mode_shape(c, x, 11, 7);
+  const surface::ModeShape s = surface::flutter_mode_shape(c, x, 11, 7);
   ASSERT_EQ(s.x.size(), 11u);
   ASSERT_EQ(s.y.size(), 1u);  // the 2-D panel: one line
   for (std::size_t i = 0; i < s.x.size(); ++i) {
@@ -104,7 +105,7 @@ TEST(StabilityBoundaryMap, ModeShapeIsTheModalSum) {
   }
   input::Case plate = make_case("");
   plate.aspect_ratio = 1.0;
-  const stability::ModeShape p = stability::flutter_mode_shape(plate, x, 5, 3);
+  const surface::ModeShape p = surface::flutter_mode_shape(plate, x, 5, 3);
   ASSERT_EQ(p.w.size(), 15u);
   // Pinned: zero on the edges, sin(pi/2) Y at the centre row.
   EXPECT_NEAR(std::abs(p.w[0]), 0.0, 1e-12);

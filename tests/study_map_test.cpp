@@ -259,7 +259,8 @@ TEST(MapFiles, PointFileRoundTripAndMapLayout) {
     results.push_back(back);
   }
   const std::string map = tmp / "map.h5";
-  io::write_map_file(map, s.axes, results, {s.case_file, s.raw, s.load.sets}, "test", 0, nullptr);
+  io::write_map_file(map, study::map_axes(s.axes), results, {s.case_file, s.raw, s.load.sets},
+                     "test", 0, nullptr);
   io::File f = io::File::open_read(map);
   EXPECT_EQ(f.string_attr("taifun_file_kind"), "map");
   const io::Dataset m = f.open_dataset("motion");

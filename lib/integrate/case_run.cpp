@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/signals.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "integrate/simulation.hpp"
 #include "io/admittance_file.hpp"
 #include "io/analysis_file.hpp"
@@ -26,56 +27,26 @@ std::string default_output_path(const input::Case& c) {
 
 namespace {
 
-void write_model(const io::Group& root, const Simulation& sim) {
+// What /model records of a run (io::write_model).
+io::ModelRecord model_record(const Simulation& sim) {
   const structure::PlateModel& p = *sim.plate;
-  io::Group g = root.require_group("model");
-  g.set_string_attr("long_name", "Galerkin model of the run (non-dimensional)");
-  g.set_string_attr("edges", std::string(modes::to_string(sim.config.bc)));
-  g.set_string_attr("aerodynamic_model", sim.aero->name());
-  g.set_int_attr("adams_bashforth_order", sim.options.order);
-  g.set_string_attr("integration_method", to_string(sim.options.method));
-  g.set_double_attr("divergence_bound", sim.options.divergence_bound);
-  if (!sim.mach_nodes.empty()) {
-    g.set_doubles_attr("trajectory_mach_nodes", sim.mach_nodes);
-    g.set_double_attr("trajectory_grid_ds", sim.trajectory_grid_ds);
-    g.set_int_attr("trajectory_moment_order", sim.trajectory_moment_order);
-  }
+  io::ModelRecord m;
+  m.edges = std::string(modes::to_string(sim.config.bc));
+  m.aerodynamic_model = sim.aero->name();
+  m.adams_bashforth_order = sim.options.order;
+  m.integration_method = to_string(sim.options.method);
+  m.divergence_bound = sim.options.divergence_bound;
+  m.trajectory_mach_nodes = sim.mach_nodes;
+  m.trajectory_grid_ds = sim.trajectory_grid_ds;
+  m.trajectory_moment_order = sim.trajectory_moment_order;
   const Eigen::VectorXd w = stability::natural_frequencies(p);
-  io::Dataset mode = root.open_dataset("mode");
-  io::Dataset nf =
-      g.write_vector("natural_frequency", std::span<const double>(w.data(), w.size()), "1",
-                     "natural circular frequencies omega (per unit tau), ascending");
-  nf.attach_scale(mode, 0);
+  m.natural_frequency.assign(w.data(), w.data() + w.size());
   if (sim.config.plot_b && p.has_nonlinear()) {
-    // The cubic membrane tensor ("Plot B"): f_j = sum_{m, pair} T[j*N+m, pair] q_m q_k q_l.
-    const Eigen::MatrixXd& T = p.nonlinear_tensor();
-    io::Dataset rows = g.create_index_scale("tensor_row", static_cast<std::uint64_t>(T.rows()),
-                                            "row j*N + m (0-based) of the membrane tensor");
-    io::Dataset pairs = g.create_index_scale("mode_pair", static_cast<std::uint64_t>(T.cols()),
-                                             "mode pair (k <= l), 0-based");
-    io::Dataset t = g.write_matrix("membrane_tensor", io::RowMatrix(T), "1",
-                                   "cubic membrane force tensor T: f_j = sum T q_m q_k q_l");
-    t.attach_scale(rows, 0);
-    t.attach_scale(pairs, 1);
-    std::vector<std::int64_t> pk, pl;
-    for (const auto& [k, l] : p.pairs()) pk.push_back(k + 1), pl.push_back(l + 1);
-    g.write_vector("pair_k", std::span<const std::int64_t>(pk), "1", "first mode k of the pair")
-        .attach_scale(pairs, 0);
-    g.write_vector("pair_l", std::span<const std::int64_t>(pl), "1", "second mode l of the pair")
-        .attach_scale(pairs, 0);
+    m.membrane_tensor = io::RowMatrix(p.nonlinear_tensor());
+    for (const auto& [k, l] : p.pairs()) m.pair_k.push_back(k + 1), m.pair_l.push_back(l + 1);
   }
+  return m;
 }
-
-// Locks the HDF5 mutex of a study, or nothing.
-struct MaybeLock {
-  explicit MaybeLock(std::mutex* m) : m_(m) {
-    if (m_) m_->lock();
-  }
-  ~MaybeLock() {
-    if (m_) m_->unlock();
-  }
-  std::mutex* m_;
-};
 
 }  // namespace
 
@@ -92,7 +63,7 @@ std::shared_ptr<const aero::AdmittanceTable> admittance_for(
   std::string origin;
   const auto t0 = std::chrono::steady_clock::now();
   auto table = std::make_shared<const aero::AdmittanceTable>(
-      io::load_or_compute(want, aero::AccuracyOptions{}, cache, &origin));
+      load_or_compute(want, aero::AccuracyOptions{}, cache, &origin));
   if (verbose)
     log.info(fmt::format(
         "admittance table: M = {}, {}x{} modes, ds = {:.6g}, {} steps, s_max = "
@@ -110,10 +81,9 @@ aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::T
   int computed = 0;
   for (const aero::AdmittanceSpec& s : specs) {
     std::string origin;
-    MaybeLock lock(options.hdf5_lock);
     nodes.mach.push_back(s.mach);
     nodes.tables.push_back(std::make_shared<const aero::AdmittanceTable>(
-        io::load_or_compute(s, aero::AccuracyOptions{}, options.cache, &origin)));
+        load_or_compute(s, aero::AccuracyOptions{}, options.cache, &origin)));
     computed += origin == "computed";
   }
   if (options.verbose)
@@ -152,260 +122,341 @@ analysis::Options analysis_options(const input::Case& c) {
   return o;
 }
 
-CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
-                       const std::string& raw_input, Log& log, const CaseRunOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  AeroResources res;
-  if (c.trajectory.enabled) {
-    res.trajectory = load_trajectory(c, parameters.file());
-    const trajectory::Trajectory& t = *res.trajectory;
-    log.info(fmt::format("trajectory {}: {} rows, tau {} .. {}, M {} .. {}, lambda {} .. {} ({})",
-                         t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
-                         t.mach.back(), t.lambda.front(), t.lambda.back(),
-                         c.trajectory.polynomial_interpolation ? "Lagrange, 4 nodes" : "linear"));
+namespace {
+
+// One run of a case, step by step (run_case): each member function is one step, in the order
+// run_case calls them.
+class CaseRun {
+ public:
+  CaseRun(const input::ParameterSet& parameters, const input::Case& c, const std::string& raw_input,
+          Log& log, const CaseRunOptions& options)
+      : parameters_(parameters), c_(c), raw_input_(raw_input), log_(log), options_(options) {}
+
+  // The trajectory (Compute trajectory) and the admittance tables of potential flow.
+  void load_resources();
+  // The models of the run, with the run's divergence bound and end rule.
+  void assemble_models();
+  // The model, flow and warnings lines of the log.
+  void log_setup() const;
+  // The history file (Plot solution): opened, with provenance, case, /model and /admittance.
+  void open_history();
+  // The surface grid file (Plot surface solution), beside the history.
+  void open_surface();
+  // March from tau = 0, writing the states and feeding the in-run analysis.
+  void march();
+  // Close the history and the surface file (both kept when interrupted).
+  void close_history();
+  void close_surface();
+  // The closing log lines; rethrows a signal as Interrupted.
+  void report();
+
+  CaseRunResult take_result() { return std::move(result_); }
+
+ private:
+  void write_state(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+  bool observe(std::size_t n, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+
+  const input::ParameterSet& parameters_;
+  const input::Case& c_;
+  const std::string& raw_input_;
+  Log& log_;
+  const CaseRunOptions& options_;
+  const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+
+  AeroResources res_;
+  std::optional<Simulation> sim_;
+  std::string end_rule_;
+  CaseRunResult result_;
+  std::optional<io::AtomicOutput> out_;
+  std::optional<io::HistoryWriter> writer_;
+  std::optional<io::AtomicOutput> sout_;
+  std::optional<surface::SurfaceRecorder> srec_;
+
+  // Marching state: the in-run analysis, what was written, the last state seen.
+  std::optional<analysis::Analyzer> analyzer_;
+  int apoint_ = 0;
+  std::size_t check_every_ = 1, every_ = 1, nsteps_ = 0;
+  Eigen::VectorXd w_, wd_, part_;
+  std::size_t last_written_ = static_cast<std::size_t>(-1), last_seen_ = 0;
+  double last_tau_ = 0;
+  Eigen::VectorXd last_q_, last_v_;
+  int signal_received_ = 0;
+  bool stopped_by_signal_ = false;
+};
+
+void CaseRun::load_resources() {
+  if (c_.trajectory.enabled) {
+    res_.trajectory = load_trajectory(c_, parameters_.file());
+    const trajectory::Trajectory& t = *res_.trajectory;
+    log_.info(fmt::format("trajectory {}: {} rows, tau {} .. {}, M {} .. {}, lambda {} .. {} ({})",
+                          t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
+                          t.mach.back(), t.lambda.front(), t.lambda.back(),
+                          c_.trajectory.polynomial_interpolation ? "Lagrange, 4 nodes" : "linear"));
     if (t.seconds_per_tau > 0)
-      log.info(
+      log_.info(
           fmt::format("trajectory converted from SI rows (eq. 5.2/5.3): {:.6g} s per unit "
                       "tau, {} pressure, a^3/D factor {}",
-                      t.seconds_per_tau, c.trajectory.static_pressure ? "static" : "dynamic",
-                      c.trajectory.a3_over_d_factor));
-    else if (c.trajectory.a3_over_d_factor != 1.0)
-      log.info(fmt::format("trajectory shifted: a^3/D factor {} (lambda x {}, tau x {:.6g})",
-                           c.trajectory.a3_over_d_factor, c.trajectory.a3_over_d_factor,
-                           1.0 / std::sqrt(c.trajectory.a3_over_d_factor)));
+                      t.seconds_per_tau, c_.trajectory.static_pressure ? "static" : "dynamic",
+                      c_.trajectory.a3_over_d_factor));
+    else if (c_.trajectory.a3_over_d_factor != 1.0)
+      log_.info(fmt::format("trajectory shifted: a^3/D factor {} (lambda x {}, tau x {:.6g})",
+                            c_.trajectory.a3_over_d_factor, c_.trajectory.a3_over_d_factor,
+                            1.0 / std::sqrt(c_.trajectory.a3_over_d_factor)));
   }
-  if (c.aero == input::AeroModelKind::Potential && c.trajectory.enabled) {
-    if (options.admittance)
+  if (c_.aero == input::AeroModelKind::Potential && c_.trajectory.enabled) {
+    if (options_.admittance)
       throw Error(ErrorKind::Input, "--admittance",
                   "a potential-flow trajectory run needs tables at several Mach numbers; they "
                   "come from the cache (drop --admittance)");
-    res.mach_nodes = trajectory_tables(c, *res.trajectory, options, log);
-  } else if (c.aero == input::AeroModelKind::Potential) {
-    MaybeLock lock(options.hdf5_lock);  // the cache reads and writes HDF5
-    res.table = admittance_for(c, options.admittance, options.cache, log, options.verbose);
+    res_.mach_nodes = trajectory_tables(c_, *res_.trajectory, options_, log_);
+  } else if (c_.aero == input::AeroModelKind::Potential) {
+    res_.table = admittance_for(c_, options_.admittance, options_.cache, log_, options_.verbose);
   }
-  Simulation sim = assemble(c, res);
-  sim.options.divergence_bound = options.divergence_bound;
+}
+
+void CaseRun::assemble_models() {
+  sim_.emplace(assemble(c_, res_));
+  Simulation& sim = *sim_;
+  sim.options.divergence_bound = options_.divergence_bound;
   // With the analysis on, the run ends when the analysis has identified the motion (or gave
   // up after Stop analysis at amplitudes), not at Max tau: Max tau is extended to the cap
   // (docs/analysis.md, "When an analysed run ends"). Said once in the log, recorded in the file.
-  const std::string end_rule = analysed_end_rule(c);
-  if (c.analysis_extends_run()) {
-    sim.options.max_tau = c.run_end_tau();
+  end_rule_ = analysed_end_rule(c_);
+  if (c_.analysis_extends_run()) {
+    sim.options.max_tau = c_.run_end_tau();
     // A study says it once for all its runs (study::announce_end_rule).
-    if (options.verbose && c.max_tau < c.analysis.start_tau)
-      log.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c.max_tau,
-                            c.analysis.start_tau, end_rule));
-    else if (options.verbose)
-      log.info(fmt::format("analysis: {}", end_rule));
+    if (options_.verbose && c_.max_tau < c_.analysis.start_tau)
+      log_.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c_.max_tau,
+                             c_.analysis.start_tau, end_rule_));
+    else if (options_.verbose)
+      log_.info(fmt::format("analysis: {}", end_rule_));
   }
-  for (const input::NamedValue& v : c.derived_values())
-    log.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
-  for (const std::string& w : sim.warnings) log.warning(w);
-  if (options.verbose)
-    log.info(
-        fmt::format("model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
-                    "{} membrane forces",
-                    sim.plate->size(), c.modes_x, c.modes_y, modes::to_string(c.bc), c.aspect_ratio,
-                    sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
-  if (options.verbose)
-    log.info(fmt::format(
-        "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({}{} steps, "
-        "{} order {})",
-        sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
-        c.dtau, c.max_tau, sim.options.max_tau > c.max_tau ? "at most " : "",
-        step_count(sim.options),
-        sim.options.method == Method::Exponential ? "exponential Adams-Bashforth"
-                                                  : "Adams-Bashforth",
-        sim.options.order));
+  result_.warnings = sim.warnings;
+  result_.linear_growth = sim.linear_growth;
+  const Eigen::VectorXd omega = stability::natural_frequencies(*sim.plate);
+  const double w1 = omega.size() > 0 ? omega.minCoeff() : 0.0;
+  result_.lowest_period = w1 > 0 && std::isfinite(w1) ? 2.0 * 3.14159265358979323846 / w1 : 0.0;
+}
 
-  CaseRunResult result;
-  result.warnings = sim.warnings;
-  result.linear_growth = sim.linear_growth;
-  {
-    const Eigen::VectorXd omega = stability::natural_frequencies(*sim.plate);
-    const double w1 = omega.size() > 0 ? omega.minCoeff() : 0.0;
-    result.lowest_period = w1 > 0 && std::isfinite(w1) ? 2.0 * 3.14159265358979323846 / w1 : 0.0;
-  }
-  std::optional<io::AtomicOutput> out;
-  std::optional<io::HistoryWriter> writer;
-  if (c.plot_solution) {
-    MaybeLock lock(options.hdf5_lock);
-    result.output_path = options.output.empty() ? default_output_path(c) : options.output;
-    io::create_parent_directories(result.output_path);
-    out.emplace(result.output_path);
-    io::File& f = out->file();
-    io::write_provenance(f, options.tool, options.argc, options.argv,
-                         "TAIFUN panel flutter time history");
-    io::HistoryLayout layout;
-    layout.x = sim.xi;
-    for (const auto& mi : sim.plate->index()) {
-      layout.mode_m.push_back(mi.m);
-      layout.mode_n.push_back(mi.n);
-    }
-    layout.participation = c.plot_modal_participation;
-    layout.flow = static_cast<bool>(sim.schedule);
-    layout.flow_mu = sim.trajectory && !sim.trajectory->mu.empty();
-    writer.emplace(f, layout);
-    io::write_case_metadata(f, parameters, c, raw_input);
-    write_model(f, sim);
-    if (c.plot_admittance && res.table)  // "Plot adm. fcn.": the table used, in /admittance
-      io::write_admittance(f.require_group("admittance"), *res.table, aero::AccuracyOptions{});
-    io::write_run_status(f, "running", "", 0, 0.0);
-  } else if (options.verbose) {
-    log.info("Plot solution = .false.: no time history is written");
-  }
+void CaseRun::log_setup() const {
+  const Simulation& sim = *sim_;
+  for (const input::NamedValue& v : c_.derived_values())
+    log_.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
+  for (const std::string& w : sim.warnings) log_.warning(w);
+  if (!options_.verbose) return;
+  log_.info(fmt::format(
+      "model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
+      "{} membrane forces",
+      sim.plate->size(), c_.modes_x, c_.modes_y, modes::to_string(c_.bc), c_.aspect_ratio,
+      sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
+  log_.info(fmt::format(
+      "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({}{} steps, "
+      "{} order {})",
+      sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
+      c_.dtau, c_.max_tau, sim.options.max_tau > c_.max_tau ? "at most " : "",
+      step_count(sim.options),
+      sim.options.method == Method::Exponential ? "exponential Adams-Bashforth" : "Adams-Bashforth",
+      sim.options.order));
+}
 
-  // Surface grid (Plot surface solution): written beside the history, the same layout as
-  // taifun-surface.
-  std::optional<io::AtomicOutput> sout;
-  std::optional<surface::SurfaceRecorder> srec;
-  if (c.plot_surface) {
-    MaybeLock lock(options.hdf5_lock);
-    // Named after the history, unless that is a device or FIFO (-o /dev/null): then as for -o -.
-    const std::string sp = surface::surface_output_path(
-        c, io::is_special_target(options.output) ? std::string("-") : options.output);
-    io::create_parent_directories(sp);
-    sout.emplace(sp);
-    io::write_provenance(sout->file(), options.tool, options.argc, options.argv,
-                         "TAIFUN panel surface deflection");
-    srec.emplace(sout->file(), surface::spec_from_case(c));
-    result.surface_path = sp;
+void CaseRun::open_history() {
+  const Simulation& sim = *sim_;
+  if (!c_.plot_solution) {
+    if (options_.verbose) log_.info("Plot solution = .false.: no time history is written");
+    return;
   }
+  result_.output_path = options_.output.empty() ? default_output_path(c_) : options_.output;
+  io::create_parent_directories(result_.output_path);
+  out_.emplace(result_.output_path);
+  io::File& f = out_->file();
+  io::write_provenance(f, options_.tool, options_.argc, options_.argv,
+                       "TAIFUN panel flutter time history");
+  io::HistoryLayout layout;
+  layout.x = sim.xi;
+  for (const auto& mi : sim.plate->index()) {
+    layout.mode_m.push_back(mi.m);
+    layout.mode_n.push_back(mi.n);
+  }
+  layout.participation = c_.plot_modal_participation;
+  layout.flow = static_cast<bool>(sim.schedule);
+  layout.flow_mu = sim.trajectory && !sim.trajectory->mu.empty();
+  writer_.emplace(f, layout);
+  io::write_case_metadata(f, parameters_, c_, raw_input_);
+  io::write_model(f, model_record(sim));
+  if (c_.plot_admittance && res_.table)  // "Plot adm. fcn.": the table used, in /admittance
+    io::write_used_admittance(f, *res_.table, aero::AccuracyOptions{});
+  io::write_run_status(f, "running", "", 0, 0.0);
+}
 
+void CaseRun::open_surface() {
+  if (!c_.plot_surface) return;
+  // Named after the history, unless that is a device or FIFO (-o /dev/null): then as for -o -.
+  const std::string sp = surface::surface_output_path(
+      c_, io::is_special_target(options_.output) ? std::string("-") : options_.output);
+  io::create_parent_directories(sp);
+  sout_.emplace(sp);
+  io::write_provenance(sout_->file(), options_.tool, options_.argc, options_.argv,
+                       "TAIFUN panel surface deflection");
+  srec_.emplace(sout_->file(), surface::spec_from_case(c_));
+  result_.surface_path = sp;
+}
+
+void CaseRun::write_state(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  const Simulation& sim = *sim_;
+  w_.noalias() = sim.shapes * q;
+  wd_.noalias() = sim.shapes * v;
+  const Eigen::VectorXd* pp = nullptr;
+  if (c_.plot_modal_participation) {
+    const double n2 = q.squaredNorm();
+    part_ = n2 > 0 ? Eigen::VectorXd(q.cwiseAbs2() / n2) : Eigen::VectorXd::Zero(q.size());
+    pp = &part_;
+  }
+  const aero::FlowState fs = sim.schedule ? sim.schedule(tau) : sim.flow;
+  writer_->append(tau, q, v, w_, wd_, pp, fs.mach, fs.lambda, fs.mu);
+}
+
+// The observer of the integrator: false stops the run.
+bool CaseRun::observe(std::size_t n, double tau, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& v) {
+  if (interrupted()) {  // SIGINT/SIGTERM/SIGHUP: stop here, the history is kept (close_history)
+    last_q_ = q;
+    last_v_ = v;
+    last_tau_ = tau;
+    return false;
+  }
+  if (writer_ && (n % every_ == 0 || n == nsteps_)) {
+    write_state(tau, q, v);
+    last_written_ = n;
+  } else if (writer_) {
+    last_q_ = q;
+    last_v_ = v;
+    last_tau_ = tau;
+  }
+  last_seen_ = n;
+  if (srec_) srec_->record(tau, q);
+  return true;
+}
+
+void CaseRun::march() {
+  const Simulation& sim = *sim_;
   // In-run oscillation analysis: identifies the motion and stops the run once it is known.
-  std::optional<analysis::Analyzer> analyzer;
-  int apoint = 0;
-  if (c.analysis.enabled) {
-    analyzer.emplace(analysis_options(c));
-    apoint = c.analysis.point - 1;
-    result.analysed = true;
+  if (c_.analysis.enabled) {
+    analyzer_.emplace(analysis_options(c_));
+    apoint_ = c_.analysis.point - 1;
+    result_.analysed = true;
   }
-  const std::size_t check_every = static_cast<std::size_t>(std::max(1, c.analysis.increment));
-
-  const std::size_t nsteps = step_count(sim.options);
-  Progress progress("taifun-run", static_cast<double>(nsteps), options.progress);
-  Eigen::VectorXd w(sim.xi.size()), wd(sim.xi.size()), part(sim.plate->size());
-  const std::size_t every = static_cast<std::size_t>(std::max(1, options.output_every));
-  auto write_state = [&](double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-    w.noalias() = sim.shapes * q;
-    wd.noalias() = sim.shapes * v;
-    const Eigen::VectorXd* pp = nullptr;
-    if (c.plot_modal_participation) {
-      const double n2 = q.squaredNorm();
-      part = n2 > 0 ? Eigen::VectorXd(q.cwiseAbs2() / n2) : Eigen::VectorXd::Zero(q.size());
-      pp = &part;
-    }
-    MaybeLock lock(options.hdf5_lock);
-    const aero::FlowState fs = sim.schedule ? sim.schedule(tau) : sim.flow;
-    writer->append(tau, q, v, w, wd, pp, fs.mach, fs.lambda, fs.mu);
-  };
+  check_every_ = static_cast<std::size_t>(std::max(1, c_.analysis.increment));
+  nsteps_ = step_count(sim.options);
+  every_ = static_cast<std::size_t>(std::max(1, options_.output_every));
+  w_.resize(static_cast<Eigen::Index>(sim.xi.size()));
+  wd_.resize(static_cast<Eigen::Index>(sim.xi.size()));
+  part_.resize(static_cast<Eigen::Index>(sim.plate->size()));
+  Progress progress("taifun-run", static_cast<double>(nsteps_), options_.progress);
   // The last state is always written, also when the run ends early (divergence).
-  std::size_t last_written = static_cast<std::size_t>(-1), last_seen = 0;
-  double last_tau = 0;
-  Eigen::VectorXd last_q, last_v;
   auto observer = [&](std::size_t n, double tau, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& v) {
-    if (interrupted()) {  // SIGINT/SIGTERM/SIGHUP: stop here, the history is kept (below)
-      last_q = q;
-      last_v = v;
-      last_tau = tau;
-      return false;
-    }
-    if (writer && (n % every == 0 || n == nsteps)) {
-      write_state(tau, q, v);
-      last_written = n;
-    } else if (writer) {
-      last_q = q;
-      last_v = v;
-      last_tau = tau;
-    }
-    last_seen = n;
-    if (srec) {
-      MaybeLock lock(options.hdf5_lock);
-      srec->record(tau, q);
-    }
+    if (!observe(n, tau, q, v)) return false;
     if ((n & 255) == 0) progress.update(static_cast<double>(n));
-    if (analyzer) {
+    if (analyzer_) {
       if (!std::isfinite(q(0))) return true;  // divergence is reported by the integrator
-      analyzer->push(tau, sim.shapes.row(apoint).dot(q));
-      if (n > 0 && n % check_every == 0) {
-        result.analysis = analyzer->check();
-        if (result.analysis.done()) return false;  // identified: no need to reach Max tau
+      analyzer_->push(tau, sim.shapes.row(apoint_).dot(q));
+      if (n > 0 && n % check_every_ == 0) {
+        result_.analysis = analyzer_->check();
+        if (result_.analysis.done()) return false;  // identified: no need to reach Max tau
       }
     }
     return true;
   };
-  result.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
-                             observer, sim.schedule);
+  result_.summary = integrate(*sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
+                              observer, sim.schedule);
   progress.finish();
   // A signal stops the run like a divergence: the states so far are kept, the file closed
   // as a valid history with status "interrupted", then the tool exits 128 + signal.
-  const int signal_received = interrupted();
-  const bool stopped_by_signal = signal_received != 0 && result.summary.status == Status::Stopped;
-  if (stopped_by_signal) {
-    result.summary.message = "interrupted by " + signal_name(signal_received);
-    last_seen = result.summary.steps;
+  signal_received_ = interrupted();
+  stopped_by_signal_ = signal_received_ != 0 && result_.summary.status == Status::Stopped;
+  if (stopped_by_signal_) {
+    result_.summary.message = "interrupted by " + signal_name(signal_received_);
+    last_seen_ = result_.summary.steps;
   }
-  if (writer && last_written != last_seen && last_q.size() > 0)
-    write_state(last_tau, last_q, last_v);
-  if (analyzer) result.analysis = analyzer->check();
-  result.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (writer_ && last_written_ != last_seen_ && last_q_.size() > 0)
+    write_state(last_tau_, last_q_, last_v_);
+  if (analyzer_) result_.analysis = analyzer_->check();
+  result_.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
 
-  if (writer) {
-    MaybeLock lock(options.hdf5_lock);
-    result.rows = writer->rows();
-    writer->close();
-    writer.reset();
-    if (analyzer) {
-      const io::Group g = out->file().require_group("analysis");
-      io::write_analysis(g, result.analysis, c.analysis.point, sim.xi[apoint], c.plot_amplitudes);
-      // The end rule applied and its numbers (the actual end is the root's tau_end).
-      g.set_double_attr("max_tau", c.max_tau);
-      g.set_double_attr("tau_limit", sim.options.max_tau);
-      g.set_string_attr("end_rule", c.analysis_extends_run() ? end_rule : "Max tau");
-    }
-    io::write_run_status(out->file(),
-                         stopped_by_signal ? "interrupted" : to_string(result.summary.status),
-                         result.summary.message, result.summary.steps, result.summary.tau_end);
-    out->commit(io::Commit::EvenIfInterrupted);
+void CaseRun::close_history() {
+  if (!writer_) return;
+  result_.rows = writer_->rows();
+  writer_->close();
+  writer_.reset();
+  if (analyzer_) {
+    // The end rule applied and its numbers (the actual end is the root's tau_end).
+    const io::AnalysisEnd end{c_.max_tau, sim_->options.max_tau,
+                              c_.analysis_extends_run() ? end_rule_ : "Max tau"};
+    io::write_history_analysis(out_->file(), result_.analysis, c_.analysis.point, sim_->xi[apoint_],
+                               c_.plot_amplitudes, end);
   }
-  if (srec) {
-    MaybeLock lock(options.hdf5_lock);
-    srec->close();
-    srec.reset();
-    sout->commit(io::Commit::EvenIfInterrupted);
-    log.info("surface: " + result.surface_path);
+  io::write_run_status(out_->file(),
+                       stopped_by_signal_ ? "interrupted" : to_string(result_.summary.status),
+                       result_.summary.message, result_.summary.steps, result_.summary.tau_end);
+  out_->commit(io::Commit::EvenIfInterrupted);
+}
+
+void CaseRun::close_surface() {
+  if (!srec_) return;
+  srec_->close();
+  srec_.reset();
+  sout_->commit(io::Commit::EvenIfInterrupted);
+  log_.info("surface: " + result_.surface_path);
+}
+
+void CaseRun::report() {
+  const Simulation& sim = *sim_;
+  const CaseRunResult& r = result_;
+  if (signal_received_) {
+    if (!r.output_path.empty() && r.output_path != "-")
+      log_.info(fmt::format("{} after {} steps, tau = {}; history kept: {}",
+                            r.summary.message.empty() ? "interrupted" : r.summary.message,
+                            r.summary.steps, r.summary.tau_end, r.output_path));
+    throw Interrupted(signal_received_);
   }
-  if (signal_received) {
-    if (!result.output_path.empty() && result.output_path != "-")
-      log.info(fmt::format("{} after {} steps, tau = {}; history kept: {}",
-                           result.summary.message.empty() ? "interrupted" : result.summary.message,
-                           result.summary.steps, result.summary.tau_end, result.output_path));
-    throw Interrupted(signal_received);
-  }
-  if (analyzer)
-    log.info(
-        fmt::format("analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
-                    "{:.4g}, frequency {:.4g}: {}",
-                    sim.xi[apoint], analysis::to_string(result.analysis.classification),
-                    result.analysis.attempt, result.analysis.log_decrement,
-                    result.analysis.amplitude, result.analysis.frequency, result.analysis.reason));
-  if (options.verbose && !sim.aero->summary().empty()) log.info(sim.aero->summary());
-  if (options.verbose && sim.options.method == Method::Exponential)
-    log.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
-                         result.summary.linear_updates));
-  if (analyzer && c.analysis_extends_run() && result.summary.status == Status::Completed &&
-      result.summary.tau_end > c.max_tau)
-    log.warning(
+  if (analyzer_)
+    log_.info(fmt::format(
+        "analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
+        "{:.4g}, frequency {:.4g}: {}",
+        sim.xi[apoint_], analysis::to_string(r.analysis.classification), r.analysis.attempt,
+        r.analysis.log_decrement, r.analysis.amplitude, r.analysis.frequency, r.analysis.reason));
+  if (options_.verbose && !sim.aero->summary().empty()) log_.info(sim.aero->summary());
+  if (options_.verbose && sim.options.method == Method::Exponential)
+    log_.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
+                          r.summary.linear_updates));
+  if (analyzer_ && c_.analysis_extends_run() && r.summary.status == Status::Completed &&
+      r.summary.tau_end > c_.max_tau)
+    log_.warning(
         fmt::format("analysis: the run reached its cap tau = {:.6g} (Max tau = {}) without "
                     "the analysis identifying the motion",
-                    result.summary.tau_end, c.max_tau));
-  log.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(result.summary.status),
-                       result.summary.steps, result.summary.tau_end, result.wall_seconds,
-                       result.output_path.empty() ? "" : ", history: " + result.output_path));
-  return result;
+                    r.summary.tau_end, c_.max_tau));
+  log_.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(r.summary.status),
+                        r.summary.steps, r.summary.tau_end, r.wall_seconds,
+                        r.output_path.empty() ? "" : ", history: " + r.output_path));
+}
+
+}  // namespace
+
+CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
+                       const std::string& raw_input, Log& log, const CaseRunOptions& options) {
+  CaseRun run(parameters, c, raw_input, log, options);
+  run.load_resources();
+  run.assemble_models();
+  run.log_setup();
+  run.open_history();
+  run.open_surface();
+  run.march();
+  run.close_history();
+  run.close_surface();
+  run.report();
+  return run.take_result();
 }
 
 }  // namespace taifun::integrate

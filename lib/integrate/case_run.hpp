@@ -2,7 +2,6 @@
 // One run of a case from start to output file: assemble the models, march, write the time
 // history atomically (schemas/history.json). Used by taifun-run and by the studies.
 #include <cstdint>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,9 +29,6 @@ struct CaseRunOptions {
   std::shared_ptr<const aero::AdmittanceTable> admittance;
   io::CacheOptions cache;
   bool verbose = true;  // model/flow lines in the log (off inside studies)
-  // The HDF5 library of Debian is not thread-safe: concurrent runs of a study share this lock
-  // around every HDF5 call (nullptr: no other thread touches HDF5).
-  std::mutex* hdf5_lock = nullptr;
 };
 
 struct CaseRunResult {

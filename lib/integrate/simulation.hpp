@@ -11,6 +11,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_trajectory.hpp"
 #include "input/case.hpp"
+#include "input/model_specs.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "structure/plate.hpp"
 #include "trajectory/trajectory.hpp"
@@ -41,8 +42,10 @@ struct Simulation {
   int trajectory_moment_order = 0;
 };
 
-// The structural description of a case (edge conditions, modes, loads, membrane model).
-structure::PlateSpec plate_spec(const input::Case& c);
+// The model specs of a case (input/model_specs.hpp), also under their former names here.
+using input::admittance_spec;
+using input::piston_options;
+using input::plate_spec;
 
 // What a potential-flow run needs from outside (the admittance table, from a file or the cache).
 struct AeroResources {
@@ -76,14 +79,6 @@ TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Traject
 std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
                                                               const trajectory::Trajectory& t,
                                                               double relative_spacing = 0.1);
-
-// The admittance table a potential-flow case asks for: its Mach number, aspect ratio, edges,
-// modes, and ds = Delta s (Set delta s) or the run's own ds = dtau sqrt(lambda/mu) (eq. 4.1),
-// length Number of time steps (Set nr. of time steps) or up to s_max.
-aero::AdmittanceSpec admittance_spec(const input::Case& c);
-
-// The piston theory form of the case (`Piston theory`, docs/piston.md).
-aero::PistonOptions piston_options(const input::Case& c);
 
 // Builds the models. Throws Error(Input) for combinations that cannot run; 'potential' needs
 // resources.table (Error(Internal) otherwise).

@@ -11,9 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <map>
-#include <memory>
-#include <mutex>
 #include <vector>
 
 #include "core/error.hpp"
@@ -56,19 +53,6 @@ void warn(const CacheOptions& o, const std::string& msg) {
   std::cerr << fs::path(args.front()).filename().string() << ": warning: " << msg << "\n";
 }
 
-// One mutex per key, so that threads of one process asking for the same table compute it once.
-std::shared_ptr<std::mutex> key_mutex(const std::string& key) {
-  static std::mutex guard;
-  static std::map<std::string, std::weak_ptr<std::mutex>> locks;
-  std::lock_guard<std::mutex> lk(guard);
-  std::shared_ptr<std::mutex> m = locks[key].lock();
-  if (!m) {
-    m = std::make_shared<std::mutex>();
-    locks[key] = m;
-  }
-  return m;
-}
-
 // Creates the cache directory (0700, parents as usual) and checks that nobody else can plant
 // entries in it, as ssh does with ~/.ssh: it must be a directory owned by us (or root) and not
 // group- or world-writable. Anything else is refused (Error Io): a planted table would be served
@@ -105,10 +89,11 @@ std::string check_cache_dir(const std::string& dir) {
   return "";
 }
 
-// Stores `t` at `path` atomically (a private temporary renamed onto the entry); returns false
-// (with a warning) when it could not be stored.
-bool store(const std::string& path, const aero::AdmittanceTable& t,
-           const aero::AccuracyOptions& acc, const CacheOptions& o) {
+}  // namespace
+
+bool cache_store(const CacheEntry& entry, const aero::AdmittanceTable& t,
+                 const aero::AccuracyOptions& acc, const CacheOptions& o) {
+  const std::string& path = entry.path;
   try {
     OutputOptions oo;
     oo.private_file = true;
@@ -128,8 +113,6 @@ bool store(const std::string& path, const aero::AdmittanceTable& t,
   }
 }
 
-}  // namespace
-
 std::string cache_dir(const CacheOptions& o) {
   if (!o.dir.empty()) return o.dir;
   if (std::string d = env("TAIFUN_CACHE_DIR"); !d.empty()) return d;
@@ -145,26 +128,25 @@ std::string cache_path(const aero::AdmittanceSpec& spec, const aero::AccuracyOpt
   return (fs::path(cache_dir(o)) / ("admittance-" + cache_key(spec, acc) + ".h5")).string();
 }
 
-aero::AdmittanceTable load_or_compute(const aero::AdmittanceSpec& spec,
-                                      const aero::AccuracyOptions& acc, const CacheOptions& o,
-                                      std::string* origin) {
-  if (!o.enabled) {
-    aero::AdmittanceTable t = aero::compute_admittance(spec, acc);
-    if (origin) *origin = "computed";
-    return t;
-  }
-  const std::string text = cache_key_text(spec, acc);  // validates the spec
-  const std::string key = fnv1a64_hex(text);
-  const std::string path = cache_path(spec, acc, o);
-  const std::shared_ptr<std::mutex> m = key_mutex(key);
-  std::lock_guard<std::mutex> lk(*m);
+void cache_warning(const CacheOptions& o, const std::string& message) { warn(o, message); }
 
+CacheEntry cache_entry(const aero::AdmittanceSpec& spec, const aero::AccuracyOptions& acc,
+                       const CacheOptions& o) {
+  CacheEntry e;
+  e.text = cache_key_text(spec, acc);  // validates the spec
+  e.key = fnv1a64_hex(e.text);
+  e.path = cache_path(spec, acc, o);
   if (const std::string why = check_cache_dir(cache_dir(o)); !why.empty()) {
     warn(o, fmt::format("admittance cache: {}; the table is used without being cached", why));
-    aero::AdmittanceTable t = aero::compute_admittance(spec, acc);
-    if (origin) *origin = "computed";
-    return t;
+    return e;
   }
+  e.usable = true;
+  return e;
+}
+
+std::optional<aero::AdmittanceTable> cache_load(const CacheEntry& entry, const CacheOptions& o) {
+  if (!entry.usable) return std::nullopt;
+  const std::string& path = entry.path;
   struct stat st {};
   const bool present = ::lstat(path.c_str(), &st) == 0;
   if (present && !S_ISREG(st.st_mode)) {
@@ -184,21 +166,17 @@ aero::AdmittanceTable load_or_compute(const aero::AdmittanceSpec& spec,
       // recomputed (and replaced by a checksummed one) like a damaged entry.
       if (!info.checksummed)
         throw Error(ErrorKind::Io, path, "written without checksums (admittance schema version 1)");
-      if (info.cache_key != key || info.algorithm_version != kAdmittanceAlgorithmVersion ||
-          cache_key_text(t.spec, info.accuracy) != text)
+      if (info.cache_key != entry.key || info.algorithm_version != kAdmittanceAlgorithmVersion ||
+          cache_key_text(t.spec, info.accuracy) != entry.text)
         throw Error(ErrorKind::Io, path,
                     fmt::format("holds the table of other parameters (key {}, wanted {})",
-                                info.cache_key, key));
-      if (origin) *origin = "cache";
+                                info.cache_key, entry.key));
       return t;
     } catch (const std::exception& e) {
       warn(o, fmt::format("admittance cache: unusable entry: {}; recomputing it", e.what()));
     }
   }
-  aero::AdmittanceTable t = aero::compute_admittance(spec, acc);
-  store(path, t, acc, o);
-  if (origin) *origin = "computed";
-  return t;
+  return std::nullopt;
 }
 
 }  // namespace taifun::io

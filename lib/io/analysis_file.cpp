@@ -81,4 +81,13 @@ std::string analysis_json(const analysis::Result& r, int point, double xi) {
       json_quote(r.reason));
 }
 
+void write_history_analysis(const Group& root, const analysis::Result& r, int point, double xi,
+                            bool tables, const AnalysisEnd& end) {
+  const Group g = root.require_group("analysis");
+  write_analysis(g, r, point, xi, tables);
+  g.set_double_attr("max_tau", end.max_tau);
+  g.set_double_attr("tau_limit", end.tau_limit);
+  g.set_string_attr("end_rule", end.end_rule);
+}
+
 }  // namespace taifun::io

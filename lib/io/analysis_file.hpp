@@ -16,6 +16,19 @@ inline constexpr int kAnalysisSchemaVersion = 1;
 // their own index dimensions `extremum` and `amplitude`.
 void write_analysis(const Group& g, const analysis::Result& r, int point, double xi, bool tables);
 
+// When an analysed run ended (integrate::analysed_end_rule): Max tau, the limit the run had
+// and the rule applied ("Max tau" when the analysis did not extend the run).
+struct AnalysisEnd {
+  double max_tau = 0;
+  double tau_limit = 0;
+  std::string end_rule;
+};
+
+// The in-run analysis of a history: the group /analysis (write_analysis) with the end rule
+// as its attributes max_tau, tau_limit, end_rule.
+void write_history_analysis(const Group& root, const analysis::Result& r, int point, double xi,
+                            bool tables, const AnalysisEnd& end);
+
 // One-object JSON summary: classification, attempt, log_decrement, amplitude, frequency, ...
 std::string analysis_json(const analysis::Result& r, int point, double xi);
 

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <type_traits>
 
 #include "core/error.hpp"
@@ -24,6 +25,25 @@ static_assert(H5S_UNLIMITED == taifun::io::kUnlimited);
 namespace taifun::io {
 namespace {
 
+// The one lock of every HDF5 call in the process. The libhdf5 of Debian is not a thread-safe
+// build, and TAIFUN runs HDF5 from several threads (study runs, taifun-map -j, the admittance
+// cache of concurrent runs): every function of this file that calls HDF5, closing handles and
+// destructors included, holds it for its whole body, so that the call and the error stack it
+// leaves are never interleaved with another thread's. Callers never lock. Recursive: wrappers
+// call wrappers. Never destroyed (handles may be closed during static destruction).
+std::recursive_mutex& hdf5_mutex() {
+  static auto* m = new std::recursive_mutex;
+  return *m;
+}
+
+class Hdf5Lock {
+ public:
+  Hdf5Lock() { hdf5_mutex().lock(); }
+  ~Hdf5Lock() { hdf5_mutex().unlock(); }
+  Hdf5Lock(const Hdf5Lock&) = delete;
+  Hdf5Lock& operator=(const Hdf5Lock&) = delete;
+};
+
 // HDF5's automatic error printing is silenced once per thread (error stacks are per thread in
 // a thread-safe build); the stack is walked instead to build messages.
 // HDF5's clean-up at exit is ours (see Handle::reset): it runs H5close() unless a file could
@@ -31,6 +51,7 @@ namespace {
 std::atomic<bool> g_file_close_failed{false};
 
 extern "C" void terminate_hdf5() {
+  const Hdf5Lock lock;
   if (!g_file_close_failed.load()) H5close();
 }
 
@@ -204,6 +225,7 @@ struct FileContext {
 };
 
 Handle& Handle::operator=(Handle&& o) noexcept {
+  const Hdf5Lock lock;
   if (this != &o) {
     reset();
     id_ = o.id_;
@@ -214,6 +236,7 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 }
 
 bool Handle::reset() noexcept {
+  const Hdf5Lock lock;
   if (id_ < 0) return true;
   herr_t r = 0;
   switch (kind_) {
@@ -409,12 +432,14 @@ bool looks_like_hdf5(std::span<const std::uint8_t> bytes) { return find_superblo
 // Dataspace, Datatype
 
 Dataspace Dataspace::adopt(std::int64_t id) {
+  const Hdf5Lock lock;
   Dataspace s;
   s.h_ = Handle(id, HandleKind::Dataspace);
   return s;
 }
 
 Dataspace Dataspace::scalar() {
+  const Hdf5Lock lock;
   ensure_init();
   hid_t id = H5Screate(H5S_SCALAR);
   if (id < 0) throw_hdf5("<dataspace>", "", "cannot create scalar dataspace");
@@ -424,6 +449,7 @@ Dataspace Dataspace::scalar() {
 Dataspace Dataspace::simple(const Dims& dims) { return simple(dims, dims); }
 
 Dataspace Dataspace::simple(const Dims& dims, const Dims& maxdims) {
+  const Hdf5Lock lock;
   ensure_init();
   if (dims.size() != maxdims.size() || dims.empty() || dims.size() > H5S_MAX_RANK)
     throw_plain(ErrorKind::Internal, "<dataspace>", "", "bad dataspace rank");
@@ -433,14 +459,19 @@ Dataspace Dataspace::simple(const Dims& dims, const Dims& maxdims) {
   return adopt(id);
 }
 
-bool Dataspace::is_scalar() const { return H5Sget_simple_extent_type(id()) == H5S_SCALAR; }
+bool Dataspace::is_scalar() const {
+  const Hdf5Lock lock;
+  return H5Sget_simple_extent_type(id()) == H5S_SCALAR;
+}
 
 int Dataspace::rank() const {
+  const Hdf5Lock lock;
   int r = H5Sget_simple_extent_ndims(id());
   return r < 0 ? 0 : r;
 }
 
 Dims Dataspace::dims() const {
+  const Hdf5Lock lock;
   int r = rank();
   std::vector<hsize_t> d(static_cast<std::size_t>(r));
   if (r > 0) H5Sget_simple_extent_dims(id(), d.data(), nullptr);
@@ -448,6 +479,7 @@ Dims Dataspace::dims() const {
 }
 
 Dims Dataspace::maxdims() const {
+  const Hdf5Lock lock;
   int r = rank();
   std::vector<hsize_t> d(static_cast<std::size_t>(r)), m(static_cast<std::size_t>(r));
   if (r > 0) H5Sget_simple_extent_dims(id(), d.data(), m.data());
@@ -455,17 +487,20 @@ Dims Dataspace::maxdims() const {
 }
 
 std::uint64_t Dataspace::num_elements() const {
+  const Hdf5Lock lock;
   hssize_t n = H5Sget_simple_extent_npoints(id());
   return n < 0 ? 0 : static_cast<std::uint64_t>(n);
 }
 
 Datatype Datatype::adopt(std::int64_t id) {
+  const Hdf5Lock lock;
   Datatype t;
   t.h_ = Handle(id, HandleKind::Datatype);
   return t;
 }
 
 Datatype Datatype::fixed_string(std::size_t bytes, bool utf8) {
+  const Hdf5Lock lock;
   ensure_init();
   hid_t t = H5Tcopy(H5T_C_S1);
   if (t < 0) throw_hdf5("<datatype>", "", "cannot create string type");
@@ -480,10 +515,12 @@ Datatype Datatype::fixed_string(std::size_t bytes, bool utf8) {
 // Attribute
 
 void Attribute::fail(std::string_view action) const {
+  const Hdf5Lock lock;
   throw_hdf5(ctx_->name, where_, fmt::format("attribute '{}': {}", name_, action));
 }
 
 Dataspace Attribute::space() const {
+  const Hdf5Lock lock;
   hid_t s = H5Aget_space(id());
   if (s < 0) fail("cannot get dataspace");
   return Dataspace::adopt(s);
@@ -492,6 +529,7 @@ Dataspace Attribute::space() const {
 std::uint64_t Attribute::num_elements() const { return space().num_elements(); }
 
 std::string Attribute::read_string() const {
+  const Hdf5Lock lock;
   hid_t t = H5Aget_type(id());
   if (t < 0) fail("cannot get type");
   Datatype th = Datatype::adopt(t);
@@ -511,6 +549,7 @@ std::string Attribute::read_string() const {
 }
 
 std::vector<double> Attribute::read_doubles() const {
+  const Hdf5Lock lock;
   hid_t t = H5Aget_type(id());
   if (t < 0) fail("cannot get type");
   Datatype th = Datatype::adopt(t);
@@ -524,6 +563,7 @@ std::vector<double> Attribute::read_doubles() const {
 }
 
 std::vector<std::int64_t> Attribute::read_ints() const {
+  const Hdf5Lock lock;
   hid_t t = H5Aget_type(id());
   if (t < 0) fail("cannot get type");
   Datatype th = Datatype::adopt(t);
@@ -536,6 +576,7 @@ std::vector<std::int64_t> Attribute::read_ints() const {
 }
 
 double Attribute::read_double() const {
+  const Hdf5Lock lock;
   auto v = read_doubles();
   if (v.size() != 1)
     throw_plain(ErrorKind::Io, ctx_->name, where_,
@@ -544,6 +585,7 @@ double Attribute::read_double() const {
 }
 
 std::int64_t Attribute::read_int() const {
+  const Hdf5Lock lock;
   auto v = read_ints();
   if (v.size() != 1)
     throw_plain(ErrorKind::Io, ctx_->name, where_,
@@ -555,6 +597,7 @@ std::int64_t Attribute::read_int() const {
 // Object
 
 const std::string& Object::file_name() const {
+  const Hdf5Lock lock;
   static const std::string none = "<closed>";
   return ctx_ ? ctx_->name : none;
 }
@@ -562,12 +605,14 @@ const std::string& Object::file_name() const {
 std::string Object::where() const { return where_of(file_name(), path_); }
 
 void Object::close() {
+  const Hdf5Lock lock;
   if (!h_.reset()) throw_hdf5(file_name(), path_, "cannot close");
 }
 
 void Object::fail(std::string_view action) const { throw_hdf5(file_name(), path_, action); }
 
 std::string Object::child_path(std::string_view name) const {
+  const Hdf5Lock lock;
   if (!name.empty() && name.front() == '/') return std::string(name);
   if (path_ == "/" || path_.empty()) return "/" + std::string(name);
   return path_ + "/" + std::string(name);
@@ -575,6 +620,7 @@ std::string Object::child_path(std::string_view name) const {
 
 void Object::write_attr(std::string_view name, std::int64_t file_type, std::int64_t mem_type,
                         const Dataspace& space, const void* data) const {
+  const Hdf5Lock lock;
   if (!valid()) throw_plain(ErrorKind::Internal, file_name(), path_, "object is not open");
   if (name.empty()) throw_plain(ErrorKind::Internal, file_name(), path_, "empty attribute name");
   const std::string n(name);
@@ -589,6 +635,7 @@ void Object::write_attr(std::string_view name, std::int64_t file_type, std::int6
 }
 
 void Object::set_string_attr(std::string_view name, std::string_view value) const {
+  const Hdf5Lock lock;
   if (value.size() > kMaxAttributeBytes)
     throw_plain(ErrorKind::Internal, file_name(), path_,
                 fmt::format("attribute '{}' is {} bytes; attributes must stay below 64 KiB "
@@ -600,14 +647,17 @@ void Object::set_string_attr(std::string_view name, std::string_view value) cons
 }
 
 void Object::set_double_attr(std::string_view name, double value) const {
+  const Hdf5Lock lock;
   write_attr(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, Dataspace::scalar(), &value);
 }
 
 void Object::set_int_attr(std::string_view name, std::int64_t value) const {
+  const Hdf5Lock lock;
   write_attr(name, H5T_STD_I64LE, H5T_NATIVE_INT64, Dataspace::scalar(), &value);
 }
 
 void Object::set_doubles_attr(std::string_view name, std::span<const double> values) const {
+  const Hdf5Lock lock;
   if (values.size() * sizeof(double) > kMaxAttributeBytes)
     throw_plain(ErrorKind::Internal, file_name(), path_,
                 fmt::format("attribute '{}' too large (use a dataset)", name));
@@ -616,6 +666,7 @@ void Object::set_doubles_attr(std::string_view name, std::span<const double> val
 }
 
 void Object::set_ints_attr(std::string_view name, std::span<const std::int64_t> values) const {
+  const Hdf5Lock lock;
   if (values.size() * sizeof(std::int64_t) > kMaxAttributeBytes)
     throw_plain(ErrorKind::Internal, file_name(), path_,
                 fmt::format("attribute '{}' too large (use a dataset)", name));
@@ -624,6 +675,7 @@ void Object::set_ints_attr(std::string_view name, std::span<const std::int64_t> 
 }
 
 bool Object::has_attr(std::string_view name) const {
+  const Hdf5Lock lock;
   const std::string n(name);
   htri_t ex = H5Aexists(id(), n.c_str());
   if (ex < 0) fail(fmt::format("cannot query attribute '{}'", n));
@@ -638,6 +690,7 @@ herr_t collect_attr_name(hid_t, const char* name, const H5A_info_t*, void* data)
 }  // namespace
 
 std::vector<std::string> Object::attr_names() const {
+  const Hdf5Lock lock;
   std::vector<std::string> names;
   hsize_t idx = 0;
   if (H5Aiterate2(id(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr_name, &names) < 0)
@@ -646,6 +699,7 @@ std::vector<std::string> Object::attr_names() const {
 }
 
 Attribute Object::open_attr(std::string_view name) const {
+  const Hdf5Lock lock;
   const std::string n(name);
   if (!valid()) throw_plain(ErrorKind::Internal, file_name(), path_, "object is not open");
   htri_t ex = H5Aexists(id(), n.c_str());
@@ -659,6 +713,7 @@ Attribute Object::open_attr(std::string_view name) const {
 // Group
 
 Group Group::create_group(std::string_view name) const {
+  const Hdf5Lock lock;
   std::string p = child_path(name);
   Handle gcpl = make_gcpl(H5P_GROUP_CREATE, file_name(), p);
   hid_t g = H5Gcreate2(id(), std::string(name).c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT);
@@ -667,6 +722,7 @@ Group Group::create_group(std::string_view name) const {
 }
 
 Group Group::open_group(std::string_view name) const {
+  const Hdf5Lock lock;
   std::string p = child_path(name);
   if (name != "/" && !exists(name)) throw_plain(ErrorKind::Io, file_name(), p, "no such group");
   hid_t g = H5Gopen2(id(), std::string(name).c_str(), H5P_DEFAULT);
@@ -675,10 +731,12 @@ Group Group::open_group(std::string_view name) const {
 }
 
 Group Group::require_group(std::string_view name) const {
+  const Hdf5Lock lock;
   return exists(name) ? open_group(name) : create_group(name);
 }
 
 bool Group::exists(std::string_view path) const {
+  const Hdf5Lock lock;
   if (!valid()) throw_plain(ErrorKind::Internal, file_name(), path_, "group is not open");
   std::string acc = (!path.empty() && path.front() == '/') ? "/" : "";
   std::size_t i = 0;
@@ -704,6 +762,7 @@ bool Group::exists(std::string_view path) const {
 }
 
 std::vector<Member> Group::members() const {
+  const Hdf5Lock lock;
   H5G_info_t info;
   if (H5Gget_info(id(), &info) < 0) fail("cannot get group info");
   H5_index_t index = H5_INDEX_NAME;
@@ -739,6 +798,7 @@ std::vector<Member> Group::members() const {
 }
 
 Dataset Group::open_dataset(std::string_view name) const {
+  const Hdf5Lock lock;
   std::string p = child_path(name);
   if (!exists(name)) throw_plain(ErrorKind::Io, file_name(), p, "no such dataset");
   hid_t d = H5Dopen2(id(), std::string(name).c_str(), H5P_DEFAULT);
@@ -748,6 +808,7 @@ Dataset Group::open_dataset(std::string_view name) const {
 
 Dataset Group::create_dataset(std::string_view name, std::int64_t file_type, const Dataspace& space,
                               std::int64_t dcpl) const {
+  const Hdf5Lock lock;
   if (!valid()) throw_plain(ErrorKind::Internal, file_name(), path_, "group is not open");
   std::string p = child_path(name);
   if (name.empty()) throw_plain(ErrorKind::Internal, file_name(), p, "empty dataset name");
@@ -759,6 +820,7 @@ Dataset Group::create_dataset(std::string_view name, std::int64_t file_type, con
 
 Dataset Group::write_vector(std::string_view name, std::span<const double> values,
                             std::string_view units, std::string_view long_name) const {
+  const Hdf5Lock lock;
   Handle dcpl = make_dcpl(file_name(), child_path(name));
   Dataset ds = create_dataset(name, H5T_IEEE_F64LE, Dataspace::simple({values.size()}), dcpl.id());
   if (!values.empty()) ds.write_raw(H5T_NATIVE_DOUBLE, values.data());
@@ -769,6 +831,7 @@ Dataset Group::write_vector(std::string_view name, std::span<const double> value
 
 Dataset Group::write_vector(std::string_view name, std::span<const std::int64_t> values,
                             std::string_view units, std::string_view long_name) const {
+  const Hdf5Lock lock;
   Handle dcpl = make_dcpl(file_name(), child_path(name));
   Dataset ds = create_dataset(name, H5T_STD_I64LE, Dataspace::simple({values.size()}), dcpl.id());
   if (!values.empty()) ds.write_raw(H5T_NATIVE_INT64, values.data());
@@ -779,6 +842,7 @@ Dataset Group::write_vector(std::string_view name, std::span<const std::int64_t>
 
 Dataset Group::write_vector(std::string_view name, std::span<const std::int32_t> values,
                             std::string_view units, std::string_view long_name) const {
+  const Hdf5Lock lock;
   Handle dcpl = make_dcpl(file_name(), child_path(name));
   Dataset ds = create_dataset(name, H5T_STD_I32LE, Dataspace::simple({values.size()}), dcpl.id());
   if (!values.empty()) ds.write_raw(H5T_NATIVE_INT32, values.data());
@@ -789,6 +853,7 @@ Dataset Group::write_vector(std::string_view name, std::span<const std::int32_t>
 
 Dataset Group::write_matrix(std::string_view name, const Eigen::Ref<const RowMatrix>& m,
                             std::string_view units, std::string_view long_name) const {
+  const Hdf5Lock lock;
   const Dims dims{static_cast<std::uint64_t>(m.rows()), static_cast<std::uint64_t>(m.cols())};
   const double* data = m.data();
   RowMatrix tmp;
@@ -803,6 +868,7 @@ Dataset Group::write_matrix(std::string_view name, const Eigen::Ref<const RowMat
 Dataset Group::write_numeric(std::string_view name, const void* values, std::size_t count,
                              std::int64_t file_type, std::int64_t mem_type, const Dims& dims,
                              std::string_view units, std::string_view long_name) const {
+  const Hdf5Lock lock;
   const std::string p = child_path(name);
   if (dims.empty() || product(dims) != count)
     throw_plain(ErrorKind::Internal, file_name(), p,
@@ -817,6 +883,7 @@ Dataset Group::write_numeric(std::string_view name, const void* values, std::siz
 
 Dataset Group::write_array(std::string_view name, std::span<const double> values, const Dims& dims,
                            std::string_view units, std::string_view long_name) const {
+  const Hdf5Lock lock;
   return write_numeric(name, values.data(), values.size(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims,
                        units, long_name);
 }
@@ -824,12 +891,14 @@ Dataset Group::write_array(std::string_view name, std::span<const double> values
 Dataset Group::write_array(std::string_view name, std::span<const std::int64_t> values,
                            const Dims& dims, std::string_view units,
                            std::string_view long_name) const {
+  const Hdf5Lock lock;
   return write_numeric(name, values.data(), values.size(), H5T_STD_I64LE, H5T_NATIVE_INT64, dims,
                        units, long_name);
 }
 
 Dataset Group::write_text(std::string_view name, std::string_view text,
                           std::string_view long_name) const {
+  const Hdf5Lock lock;
   const std::string buf = valid_utf8(text);  // null-terminated, valid UTF-8
   Datatype t = Datatype::fixed_string(buf.size(), !is_ascii(buf));
   Handle dcpl = make_dcpl(file_name(), child_path(name));
@@ -841,6 +910,7 @@ Dataset Group::write_text(std::string_view name, std::string_view text,
 
 Dataset Group::create_index_scale(std::string_view name, std::uint64_t n,
                                   std::string_view long_name) const {
+  const Hdf5Lock lock;
   std::vector<std::int64_t> idx(n);
   for (std::uint64_t i = 0; i < n; ++i) idx[i] = static_cast<std::int64_t>(i);
   Dataset ds = write_vector(name, std::span<const std::int64_t>(idx), "1", long_name);
@@ -853,6 +923,7 @@ Dataset Group::create_index_scale(std::string_view name, std::uint64_t n,
 AppendableDataset Group::create_appendable(std::string_view name, const Dims& row_shape,
                                            std::string_view units, std::string_view long_name,
                                            const AppendOptions& options) const {
+  const Hdf5Lock lock;
   std::string p = child_path(name);
   for (auto d : row_shape)
     if (d == 0 || d == kUnlimited)
@@ -907,6 +978,7 @@ AppendableDataset Group::create_appendable(std::string_view name, const Dims& ro
 // Dataset
 
 Dataspace Dataset::space() const {
+  const Hdf5Lock lock;
   hid_t s = H5Dget_space(id());
   if (s < 0) fail("cannot get dataspace");
   return Dataspace::adopt(s);
@@ -917,6 +989,7 @@ int Dataset::rank() const { return space().rank(); }
 std::uint64_t Dataset::num_elements() const { return space().num_elements(); }
 
 void Dataset::write_raw(std::int64_t mem_type, const void* data) const {
+  const Hdf5Lock lock;
   if (H5Dwrite(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail("cannot write dataset");
 }
@@ -944,6 +1017,7 @@ std::string storage_shortfall(hid_t dset, hid_t file_type, std::uint64_t element
 }  // namespace
 
 std::vector<double> Dataset::read_doubles() const {
+  const Hdf5Lock lock;
   hid_t t = H5Dget_type(id());
   if (t < 0) fail("cannot get type");
   Datatype th = Datatype::adopt(t);
@@ -959,6 +1033,7 @@ std::vector<double> Dataset::read_doubles() const {
 }
 
 std::vector<std::int64_t> Dataset::read_ints() const {
+  const Hdf5Lock lock;
   hid_t t = H5Dget_type(id());
   if (t < 0) fail("cannot get type");
   Datatype th = Datatype::adopt(t);
@@ -973,6 +1048,7 @@ std::vector<std::int64_t> Dataset::read_ints() const {
 }
 
 RowMatrix Dataset::read_matrix() const {
+  const Hdf5Lock lock;
   Dims d = dims();
   if (d.size() != 2)
     throw_plain(ErrorKind::Io, file_name(), path_,
@@ -984,6 +1060,7 @@ RowMatrix Dataset::read_matrix() const {
 }
 
 std::vector<double> Dataset::read_rows(std::uint64_t first, std::uint64_t count) const {
+  const Hdf5Lock lock;
   Dataspace fs = space();
   Dims d = fs.dims();
   if (d.empty()) throw_plain(ErrorKind::Io, file_name(), path_, "a scalar dataset has no rows");
@@ -1014,6 +1091,7 @@ std::vector<double> Dataset::read_rows(std::uint64_t first, std::uint64_t count)
 }
 
 std::string Dataset::read_text() const {
+  const Hdf5Lock lock;
   hid_t t = H5Dget_type(id());
   if (t < 0) fail("cannot get type");
   Datatype th = Datatype::adopt(t);
@@ -1032,18 +1110,21 @@ std::string Dataset::read_text() const {
 }
 
 void Dataset::make_scale(std::string_view dim_name) const {
+  const Hdf5Lock lock;
   if (rank() != 1)
     throw_plain(ErrorKind::Internal, file_name(), path_, "a dimension scale must be 1-D");
   if (H5DSset_scale(id(), std::string(dim_name).c_str()) < 0) fail("cannot make dimension scale");
 }
 
 bool Dataset::is_scale() const {
+  const Hdf5Lock lock;
   htri_t r = H5DSis_scale(id());
   if (r < 0) fail("cannot query dimension scale");
   return r > 0;
 }
 
 void Dataset::attach_scale(const Dataset& scale, unsigned dim) const {
+  const Hdf5Lock lock;
   if (!scale.valid() || !valid())
     throw_plain(ErrorKind::Internal, file_name(), path_, "attach_scale: dataset not open");
   Dataspace sp = space();
@@ -1079,6 +1160,7 @@ AppendableDataset::AppendableDataset(AppendableDataset&& o) noexcept
 }
 
 AppendableDataset& AppendableDataset::operator=(AppendableDataset&& o) noexcept {
+  const Hdf5Lock lock;
   if (this != &o) {
     this->~AppendableDataset();
     new (this) AppendableDataset(std::move(o));
@@ -1096,6 +1178,7 @@ AppendableDataset::~AppendableDataset() {
 }
 
 void AppendableDataset::append_row(const double* row, std::size_t n) {
+  const Hdf5Lock lock;
   if (!ds_.valid())
     throw_plain(ErrorKind::Internal, ds_.file_name(), ds_.path(), "append to a closed dataset");
   if (n != row_size_)
@@ -1106,6 +1189,7 @@ void AppendableDataset::append_row(const double* row, std::size_t n) {
 }
 
 void AppendableDataset::append_rows(const double* rows, std::size_t nrows) {
+  const Hdf5Lock lock;
   if (!ds_.valid())
     throw_plain(ErrorKind::Internal, ds_.file_name(), ds_.path(), "append to a closed dataset");
   buffer_.insert(buffer_.end(), rows, rows + nrows * row_size_);
@@ -1113,6 +1197,7 @@ void AppendableDataset::append_rows(const double* rows, std::size_t nrows) {
 }
 
 void AppendableDataset::flush() {
+  const Hdf5Lock lock;
   const std::uint64_t b = buffered_rows();
   if (b == 0 || !ds_.valid()) return;
   std::vector<hsize_t> ext{written_ + b}, start{written_}, count{b};
@@ -1135,6 +1220,7 @@ void AppendableDataset::flush() {
 }
 
 void AppendableDataset::close() {
+  const Hdf5Lock lock;
   if (!ds_.valid()) return;
   flush();
   ds_.close();
@@ -1177,6 +1263,7 @@ void check_readable(const std::string& path, const std::string& name) {
 }  // namespace
 
 File File::create(const std::string& path, const std::string& display_name) {
+  const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name.empty() ? path : display_name);
   Handle fcpl = make_gcpl(H5P_FILE_CREATE, ctx->name, "");
@@ -1190,6 +1277,7 @@ File File::create(const std::string& path, const std::string& display_name) {
 
 File File::create_new(const std::string& path, const std::string& display_name, bool private_file,
                       bool* name_taken) {
+  const Hdf5Lock lock;
   ensure_init();
   if (name_taken) *name_taken = false;
   auto ctx = new_context(display_name.empty() ? path : display_name);
@@ -1228,6 +1316,7 @@ File File::create_new(const std::string& path, const std::string& display_name, 
 }
 
 bool File::disk_identity(std::uint64_t* dev, std::uint64_t* ino) const {
+  const Hdf5Lock lock;
   if (!fh_.valid() || in_memory()) return false;
   void* vh = nullptr;
   struct stat st;
@@ -1242,6 +1331,7 @@ bool File::disk_identity(std::uint64_t* dev, std::uint64_t* ino) const {
 }
 
 File File::open_read(const std::string& path, const std::string& display_name) {
+  const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name.empty() ? path : display_name);
   check_readable(path, ctx->name);
@@ -1254,6 +1344,7 @@ File File::open_read(const std::string& path, const std::string& display_name) {
 }
 
 File File::open_rw(const std::string& path, const std::string& display_name) {
+  const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name.empty() ? path : display_name);
   check_readable(path, ctx->name);
@@ -1266,6 +1357,7 @@ File File::open_rw(const std::string& path, const std::string& display_name) {
 }
 
 File File::create_in_memory(const std::string& display_name, std::size_t increment) {
+  const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name);
   Handle fcpl = make_gcpl(H5P_FILE_CREATE, ctx->name, "");
@@ -1289,6 +1381,7 @@ File File::create_in_memory(const std::string& display_name, std::size_t increme
 }
 
 File File::open_image(Bytes bytes, const std::string& display_name) {
+  const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name);
   if (bytes.empty() || !looks_like_hdf5(bytes))
@@ -1305,6 +1398,7 @@ File File::open_image(Bytes bytes, const std::string& display_name) {
 bool File::in_memory() const noexcept { return ctx_ && (ctx_->sink || !ctx_->image.empty()); }
 
 std::size_t File::open_objects() const {
+  const Hdf5Lock lock;
   if (!fh_.valid()) return 0;
   ssize_t n = H5Fget_obj_count(
       fh_.id(), H5F_OBJ_DATASET | H5F_OBJ_GROUP | H5F_OBJ_DATATYPE | H5F_OBJ_ATTR | H5F_OBJ_LOCAL);
@@ -1314,11 +1408,13 @@ std::size_t File::open_objects() const {
 }
 
 void File::flush() const {
+  const Hdf5Lock lock;
   if (!fh_.valid()) throw_plain(ErrorKind::Internal, file_name(), "", "file is not open");
   if (H5Fflush(fh_.id(), H5F_SCOPE_LOCAL) < 0) throw_hdf5(file_name(), "", "cannot flush file");
 }
 
 void File::close_impl(bool check_open) {
+  const Hdf5Lock lock;
   if (!fh_.valid()) return;
   if (check_open) {
     std::size_t n = open_objects();
@@ -1335,12 +1431,14 @@ void File::close_impl(bool check_open) {
 void File::close() { close_impl(true); }
 
 void File::abandon() noexcept {
+  const Hdf5Lock lock;
   h_.reset();
   fh_.reset();
   H5Eclear2(H5E_DEFAULT);
 }
 
 Bytes File::close_to_image() {
+  const Hdf5Lock lock;
   if (!ctx_ || !ctx_->sink)
     throw Error(ErrorKind::Internal, file_name(), "close_to_image: not an in-memory output file");
   close_impl(true);

@@ -6,6 +6,7 @@
 
 #include "input/case.hpp"
 #include "input/parameters.hpp"
+#include "io/admittance_file.hpp"
 
 namespace taifun::io {
 
@@ -130,6 +131,47 @@ void HistoryWriter::close() {
   for (AppendableDataset* a : {&q_, &qdot_, &w_, &wdot_, &part_, &mach_, &lambda_, &mu_})
     if (a->valid()) a->close();
   if (time_.valid()) time_.close();
+}
+
+void write_used_admittance(const Group& root, const aero::AdmittanceTable& table,
+                           const aero::AccuracyOptions& acc) {
+  write_admittance(root.require_group("admittance"), table, acc);
+}
+
+void write_model(const Group& root, const ModelRecord& m) {
+  Group g = root.require_group("model");
+  g.set_string_attr("long_name", "Galerkin model of the run (non-dimensional)");
+  g.set_string_attr("edges", m.edges);
+  g.set_string_attr("aerodynamic_model", m.aerodynamic_model);
+  g.set_int_attr("adams_bashforth_order", m.adams_bashforth_order);
+  g.set_string_attr("integration_method", m.integration_method);
+  g.set_double_attr("divergence_bound", m.divergence_bound);
+  if (!m.trajectory_mach_nodes.empty()) {
+    g.set_doubles_attr("trajectory_mach_nodes", m.trajectory_mach_nodes);
+    g.set_double_attr("trajectory_grid_ds", m.trajectory_grid_ds);
+    g.set_int_attr("trajectory_moment_order", m.trajectory_moment_order);
+  }
+  Dataset mode = root.open_dataset("mode");
+  Dataset nf = g.write_vector("natural_frequency", std::span<const double>(m.natural_frequency),
+                              "1", "natural circular frequencies omega (per unit tau), ascending");
+  nf.attach_scale(mode, 0);
+  if (m.membrane_tensor.rows() > 0) {
+    const RowMatrix& T = m.membrane_tensor;
+    Dataset rows = g.create_index_scale("tensor_row", static_cast<std::uint64_t>(T.rows()),
+                                        "row j*N + m (0-based) of the membrane tensor");
+    Dataset pairs = g.create_index_scale("mode_pair", static_cast<std::uint64_t>(T.cols()),
+                                         "mode pair (k <= l), 0-based");
+    Dataset t = g.write_matrix("membrane_tensor", T, "1",
+                               "cubic membrane force tensor T: f_j = sum T q_m q_k q_l");
+    t.attach_scale(rows, 0);
+    t.attach_scale(pairs, 1);
+    g.write_vector("pair_k", std::span<const std::int64_t>(m.pair_k), "1",
+                   "first mode k of the pair")
+        .attach_scale(pairs, 0);
+    g.write_vector("pair_l", std::span<const std::int64_t>(m.pair_l), "1",
+                   "second mode l of the pair")
+        .attach_scale(pairs, 0);
+  }
 }
 
 void write_case_metadata(const Group& root, const input::ParameterSet& parameters,

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "aero/potential/admittance.hpp"
 #include "io/hdf5.hpp"
 
 namespace taifun::input {
@@ -43,6 +44,33 @@ class HistoryWriter {
   HistoryLayout layout_;
   AppendableDataset time_, q_, qdot_, w_, wdot_, part_, mach_, lambda_, mu_;
 };
+
+// The Galerkin model of a run, as /model records it (integrate::run_case fills it in).
+struct ModelRecord {
+  std::string edges;              // modes::to_string of the edge condition
+  std::string aerodynamic_model;  // aero::AeroModel::name()
+  int adams_bashforth_order = 0;
+  std::string integration_method;  // integrate::to_string(Method)
+  double divergence_bound = 0;
+  // Potential flow along a trajectory (empty: none): the Mach nodes of the tables, their s-grid
+  // spacing and the order option of the Mach expansion.
+  std::vector<double> trajectory_mach_nodes;
+  double trajectory_grid_ds = 0;
+  int trajectory_moment_order = 0;
+  std::vector<double> natural_frequency;  // omega per unit tau, ascending (over `mode`)
+  // "Plot B": the cubic membrane tensor f_j = sum_{m, pair} T[j*N+m, pair] q_m q_k q_l and its
+  // mode pairs (k <= l, 1-based); 0 rows: not written.
+  RowMatrix membrane_tensor;
+  std::vector<std::int64_t> pair_k, pair_l;
+};
+
+// Writes the group /model of a history (after HistoryWriter made the `mode` scale).
+void write_model(const Group& root, const ModelRecord& model);
+
+// "Plot adm. fcn.": the admittance table a run used, as the group /admittance
+// (io/admittance_file.hpp, computed with `acc`).
+void write_used_admittance(const Group& root, const aero::AdmittanceTable& table,
+                           const aero::AccuracyOptions& acc);
 
 // Parameters of the run: /input (every identifier with value, source and line as JSON, typed
 // attributes, the raw input text) and /derived (values derived from dimensioned input).

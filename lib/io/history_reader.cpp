@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "input/registry.hpp"
 #include "io/layout_check.hpp"
+#include "io/output.hpp"
 
 namespace taifun::io {
 
@@ -55,11 +56,63 @@ HistoryData read_history(const File& f) {
                                        static_cast<std::uint64_t>(h.w.cols())}),
                             h.time.size(), h.x.size()));
   if (f.has_attr("status")) h.status = f.string_attr("status");
-  if (f.exists("input")) {
-    h.parameters = read_parameters(f.open_group("input"));
-    h.has_parameters = true;
-  }
+  if (!f.exists("input"))
+    throw Error(ErrorKind::Io, f.file_name() + ":/input",
+                "missing in the history file (the run's parameters)");
+  h.parameters = read_parameters(f.open_group("input"));
+  h.input_where = f.file_name() + ":/input";
   return h;
+}
+
+HistoryData read_history(const std::string& path) {
+  HistoryData h;
+  {
+    const File f = open_input(path);
+    h = read_history(f);
+  }
+  h.input_where = (path == "-" ? "<stdin>" : path) + ":/input";
+  return h;
+}
+
+HistoryModel read_history_model(const File& h) {
+  const std::string file = h.file_name();
+  const std::string kind = h.has_attr("taifun_file_kind") ? h.string_attr("taifun_file_kind") : "";
+  if (kind != "history")
+    throw Error(ErrorKind::Input, file,
+                kind.empty()
+                    ? std::string("not a TAIFUN history file (no taifun_file_kind)")
+                    : fmt::format("not a TAIFUN history file (taifun_file_kind = '{}')", kind));
+  for (const char* p : {"model", "derived", "input", "mode_m", "mode_n", "q", "time"})
+    if (!h.exists(p)) throw Error(ErrorKind::Input, file + ":/" + p, "missing in the history file");
+  check_dimensions(h, history_layout());  // q of [time, mode], mode_m/mode_n of [mode]
+  HistoryModel m;
+  m.edges = h.open_group("model").string_attr("edges");
+  m.edges_where = file + ":/model";
+  m.aspect_ratio = h.open_group("derived").double_attr("aspect_ratio");
+  for (std::int64_t v : h.open_dataset("mode_m").read_ints())
+    m.mode_m.push_back(static_cast<int>(v));
+  for (std::int64_t v : h.open_dataset("mode_n").read_ints())
+    m.mode_n.push_back(static_cast<int>(v));
+  m.parameters = read_parameters(h.open_group("input"));
+  m.input_where = file + ":/input";
+  return m;
+}
+
+HistoryStates::HistoryStates(const File& f, int modes)
+    : time_(f.open_dataset("time")), q_(f.open_dataset("q")) {
+  const Dims qd = q_.dims();
+  rows_ = time_.dims().at(0);
+  if (qd.size() != 2 || qd[0] < rows_ || qd[1] != static_cast<std::uint64_t>(modes))
+    throw Error(ErrorKind::Input, f.file_name() + ":/q",
+                fmt::format("expected [time = {}, mode = {}]", rows_, modes));
+}
+
+std::vector<double> HistoryStates::times(std::uint64_t first, std::uint64_t n) const {
+  return time_.read_rows(first, n);
+}
+
+std::vector<double> HistoryStates::states(std::uint64_t first, std::uint64_t n) const {
+  return q_.read_rows(first, n);
 }
 
 }  // namespace taifun::io

@@ -32,21 +32,57 @@ std::vector<std::string> split_lines(const std::string& s) {
 
 }  // namespace
 
-void write_point_file(const std::string& path, const study::PointResult& r, std::string_view tool,
+int motion_code(analysis::Motion m) {
+  switch (m) {
+    case analysis::Motion::Flat:
+      return 0;
+    case analysis::Motion::Buckled:
+      return 1;
+    case analysis::Motion::Lco:
+      return 2;
+    case analysis::Motion::QuasiPeriodic:
+      return 3;
+    case analysis::Motion::Chaotic:
+      return 4;
+    case analysis::Motion::Diverged:
+      return 5;
+    case analysis::Motion::Undetermined:
+      return 6;
+  }
+  return 6;
+}
+
+analysis::Motion motion_from_code(int code) {
+  static const analysis::Motion all[] = {
+      analysis::Motion::Flat,          analysis::Motion::Buckled, analysis::Motion::Lco,
+      analysis::Motion::QuasiPeriodic, analysis::Motion::Chaotic, analysis::Motion::Diverged,
+      analysis::Motion::Undetermined};
+  if (code < 0 || code > 6)
+    throw Error(ErrorKind::Input, "motion", fmt::format("code must be 0..6 (got {})", code));
+  return all[code];
+}
+
+int status_code(const std::string& status) {
+  if (status == "completed") return 0;
+  if (status == "diverged") return 1;
+  return 2;
+}
+
+void write_point_file(const std::string& path, const PointResult& r, std::string_view tool,
                       int argc, const char* const* argv) {
   AtomicOutput out(path);
   File& f = out.file();
   write_provenance(f, tool, argc, argv, "TAIFUN map point");
   f.set_string_attr("taifun_file_kind", "map-point");
   f.set_int_attr("taifun_schema_version", kMapPointSchemaVersion);
-  f.set_int_attr("result_version", study::kMapResultVersion);
+  f.set_int_attr("result_version", kMapResultVersion);
   f.set_string_attr("key", r.key);
   f.set_string_attr("point", r.label);
   f.set_string_attr("axis_identifiers", join_lines(r.axis_identifiers));
   f.set_doubles_attr("axis_values", r.axis_values);
   f.write_text("case_text", r.case_text, "canonical effective case of the point (the key's text)");
   f.set_string_attr("motion", analysis::to_string(r.motion));
-  f.set_int_attr("motion_code", study::motion_code(r.motion));
+  f.set_int_attr("motion_code", motion_code(r.motion));
   f.set_string_attr("motion_reason", r.motion_reason);
   put(f, "amplitude", r.amplitude);
   put(f, "frequency", r.frequency);
@@ -67,28 +103,28 @@ void write_point_file(const std::string& path, const study::PointResult& r, std:
   out.commit();
 }
 
-study::PointResult read_point_file(const std::string& path) {
+PointResult read_point_file(const std::string& path) {
   return read_point_file(File::open_read(path));
 }
 
-study::PointResult read_point_file(const File& f) {
+PointResult read_point_file(const File& f) {
   const std::string& path = f.file_name();
   auto need = [&](bool ok, const std::string& why) {
     if (!ok) throw Error(ErrorKind::Input, path, why);
   };
-  study::PointResult r;
+  PointResult r;
   try {
     need(f.has_attr("taifun_file_kind") && f.string_attr("taifun_file_kind") == "map-point",
          "not a taifun-map point file");
-    need(f.has_attr("result_version") && f.int_attr("result_version") == study::kMapResultVersion,
+    need(f.has_attr("result_version") && f.int_attr("result_version") == kMapResultVersion,
          fmt::format("written by a taifun-map of another result version (this one: {})",
-                     study::kMapResultVersion));
+                     kMapResultVersion));
     r.key = f.string_attr("key");
     r.label = f.string_attr("point");
     r.axis_identifiers = split_lines(f.string_attr("axis_identifiers"));
     r.axis_values = f.doubles_attr("axis_values");
     r.case_text = f.open_dataset("case_text").read_text();
-    r.motion = study::motion_from_code(static_cast<int>(f.int_attr("motion_code")));
+    r.motion = motion_from_code(static_cast<int>(f.int_attr("motion_code")));
     r.motion_reason = f.string_attr("motion_reason");
     r.amplitude = f.double_attr("amplitude");
     r.frequency = f.double_attr("frequency");
@@ -115,10 +151,11 @@ study::PointResult read_point_file(const File& f) {
   return r;
 }
 
-void write_map_file(const std::string& path, const std::vector<study::Axis>& axes,
-                    const std::vector<study::PointResult>& results, const MapFileInfo& info,
+void write_map_file(const std::string& path, const std::vector<MapAxis>& axes,
+                    const std::vector<PointResult>& results, const MapFileInfo& info,
                     std::string_view tool, int argc, const char* const* argv) {
-  const std::size_t n = study::point_count(axes);
+  std::size_t n = 1;
+  for (const MapAxis& a : axes) n *= a.values.size();
   if (results.size() != n)
     throw Error(ErrorKind::Internal, path,
                 fmt::format("{} results for {} points", results.size(), n));
@@ -127,7 +164,7 @@ void write_map_file(const std::string& path, const std::vector<study::Axis>& axe
   write_provenance(f, tool, argc, argv, "TAIFUN post-flutter map");
   f.set_string_attr("taifun_file_kind", "map");
   f.set_int_attr("taifun_schema_version", kMapSchemaVersion);
-  f.set_int_attr("result_version", study::kMapResultVersion);
+  f.set_int_attr("result_version", kMapResultVersion);
   f.set_string_attr("case_file", info.case_file);
   if (info.raw.size() <= kMaxAttributeBytes) f.set_string_attr("case_text", info.raw);
   f.set_string_attr("case_sets", join_lines(info.sets));
@@ -141,10 +178,9 @@ void write_map_file(const std::string& path, const std::vector<study::Axis>& axe
 
   Dims dims;
   std::vector<Dataset> scales;
-  for (const study::Axis& a : axes) {
-    dims.push_back(a.size());
-    const std::string unit = a.spec->unit == "-" || a.spec->unit.empty() ? "1" : a.spec->unit;
-    Dataset d = f.write_vector(a.name, std::span<const double>(a.values), unit, a.identifier);
+  for (const MapAxis& a : axes) {
+    dims.push_back(a.values.size());
+    Dataset d = f.write_vector(a.name, std::span<const double>(a.values), a.unit, a.identifier);
     d.make_scale(a.name);
     d.set_string_attr("taifun_identifier", a.identifier);
     scales.push_back(std::move(d));
@@ -166,13 +202,13 @@ void write_map_file(const std::string& path, const std::vector<study::Axis>& axe
     attach(d);
     return d;
   };
-  using R = study::PointResult;
+  using R = PointResult;
   Dataset m = integer(
-      "motion", [](const R& r) { return study::motion_code(r.motion); },
+      "motion", [](const R& r) { return motion_code(r.motion); },
       "motion after the transient (analysis/motion.hpp)");
   const std::int64_t mflags[7] = {0, 1, 2, 3, 4, 5, 6};
   m.set_ints_attr("flag_values", std::span<const std::int64_t>(mflags, 7));
-  m.set_string_attr("flag_meanings", study::kMotionMeanings);
+  m.set_string_attr("flag_meanings", kMotionMeanings);
   real(
       "amplitude", [](const R& r) { return r.amplitude; }, "1",
       "lco: half peak-to-peak of w/h at the analysis point over the window");
@@ -195,10 +231,10 @@ void write_map_file(const std::string& path, const std::vector<study::Axis>& axe
       "lyapunov", [](const R& r) { return r.lyapunov; }, "1",
       "largest Lyapunov exponent per unit tau (Benettin) over the window");
   Dataset s = integer(
-      "status", [](const R& r) { return study::status_code(r.status); }, "status of the run");
+      "status", [](const R& r) { return status_code(r.status); }, "status of the run");
   const std::int64_t sflags[3] = {0, 1, 2};
   s.set_ints_attr("flag_values", std::span<const std::int64_t>(sflags, 3));
-  s.set_string_attr("flag_meanings", study::kStatusMeanings);
+  s.set_string_attr("flag_meanings", kStatusMeanings);
   real(
       "runtime", [](const R& r) { return r.runtime; }, "s", "wall time of the point");
   real(

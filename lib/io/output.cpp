@@ -181,7 +181,8 @@ bool is_special_target(const std::string& path) {
 
 std::string temp_prefix(const std::string& target) {
   const fs::path p(target);
-  // fmt::format, not "." + string: GCC 12 gives a false -Wrestrict on operator+(const char*, string&&).
+  // fmt::format, not "." + string: GCC 12 gives a false -Wrestrict on operator+(const char*,
+  // string&&).
   return (p.parent_path() / fmt::format(".{}.tmp.", p.filename().string())).string();
 }
 

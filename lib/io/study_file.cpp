@@ -26,33 +26,32 @@ std::int64_t code(analysis::Classification c) {
 }
 }  // namespace
 
-std::string runs_json(const std::vector<study::Evaluation>& runs) {
+std::string runs_json(const std::vector<StudyRun>& runs) {
   std::string s = "[";
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const study::Evaluation& e = runs[i];
+    const StudyRun& e = runs[i];
     s += fmt::format(
         "{}{{\"value\": {}, \"classification\": {}, \"diverged\": {}, \"attempt\": {}, "
         "\"log_decrement\": {}, \"amplitude\": {}, \"frequency\": {}, \"tau_end\": {}, "
         "\"steps\": {}, \"wall_seconds\": {}, \"history\": {}, \"reason\": {}}}",
         i ? ", " : "", num(e.value), json_quote(analysis::to_string(e.classification)),
-        e.status == integrate::Status::Diverged ? "true" : "false", e.attempt, num(e.log_decrement),
-        num(e.amplitude), num(e.frequency), num(e.tau_end), e.steps, num(e.wall_seconds),
-        json_quote(e.history), json_quote(e.reason));
+        e.diverged ? "true" : "false", e.attempt, num(e.log_decrement), num(e.amplitude),
+        num(e.frequency), num(e.tau_end), e.steps, num(e.wall_seconds), json_quote(e.history),
+        json_quote(e.reason));
   }
   return s + "]";
 }
 
-std::string adjustment_json(const study::AdjustmentResult& r) {
+std::string adjustment_json(const StudySearch& r) {
   return fmt::format(
       "{{\"critical\": {{\"parameter\": {}, \"value\": {}, \"lower\": {}, \"upper\": {}, "
       "\"status\": {}, \"runs\": {}, \"message\": {}}}, \"evaluations\": {}}}",
-      json_quote(r.parameter), num(r.critical), num(r.lower), num(r.upper),
-      json_quote(study::to_string(r.status)), r.runs.size(), json_quote(r.message),
-      runs_json(r.runs));
+      json_quote(r.parameter), num(r.critical), num(r.lower), num(r.upper), json_quote(r.status),
+      r.runs.size(), json_quote(r.message), runs_json(r.runs));
 }
 
 void write_study_runs(const Group& root, const std::string& study_kind,
-                      const std::string& parameter, const std::vector<study::Evaluation>& runs) {
+                      const std::string& parameter, const std::vector<StudyRun>& runs) {
   root.set_string_attr("taifun_file_kind", "study");
   root.set_int_attr("taifun_schema_version", kStudySchemaVersion);
   root.set_string_attr("study", study_kind);
@@ -62,7 +61,7 @@ void write_study_runs(const Group& root, const std::string& study_kind,
   std::vector<double> value(n), dec(n), amp(n), freq(n), tau(n), wall(n);
   std::vector<std::int64_t> cls(n), att(n), div(n), steps(n);
   for (std::uint64_t i = 0; i < n; ++i) {
-    const study::Evaluation& e = runs[i];
+    const StudyRun& e = runs[i];
     value[i] = e.value;
     dec[i] = e.log_decrement;
     amp[i] = e.amplitude;
@@ -71,7 +70,7 @@ void write_study_runs(const Group& root, const std::string& study_kind,
     wall[i] = e.wall_seconds;
     cls[i] = code(e.classification);
     att[i] = e.attempt;
-    div[i] = e.status == integrate::Status::Diverged ? 1 : 0;
+    div[i] = e.diverged ? 1 : 0;
     steps[i] = static_cast<std::int64_t>(e.steps);
   }
   auto d = [&](const char* name, const std::vector<double>& v, const char* ln) {
@@ -98,9 +97,9 @@ void write_study_runs(const Group& root, const std::string& study_kind,
   root.write_text("runs", runs_json(runs), "every run as JSON, with interim history paths");
 }
 
-void write_adjustment(const Group& root, const study::AdjustmentResult& r) {
+void write_adjustment(const Group& root, const StudySearch& r) {
   write_study_runs(root, "adjustment", r.parameter, r.runs);
-  root.set_string_attr("search_status", study::to_string(r.status));
+  root.set_string_attr("search_status", r.status);
   root.set_double_attr("critical_value", r.critical);
   root.set_double_attr("critical_lower", r.lower);
   root.set_double_attr("critical_upper", r.upper);

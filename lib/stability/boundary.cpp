@@ -16,11 +16,10 @@
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
-#include "integrate/simulation.hpp"
+#include "input/model_specs.hpp"
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
-#include "surface/surface.hpp"
 
 namespace taifun::stability {
 
@@ -89,7 +88,7 @@ void check_case(const input::Case& c) {
 }
 
 structure::PlateModel linear_plate(const input::Case& c) {
-  structure::PlateSpec ps = integrate::plate_spec(c);
+  structure::PlateSpec ps = input::plate_spec(c);
   ps.nonlinear = false;
   ps.pressure = 0;  // the static load does not enter the linear stability of the flat panel
   return structure::PlateModel(ps);
@@ -98,7 +97,7 @@ structure::PlateModel linear_plate(const input::Case& c) {
 std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m) {
   input::Case cm = c;
   cm.mach = m;
-  aero::AdmittanceSpec s = integrate::admittance_spec(cm);
+  aero::AdmittanceSpec s = input::admittance_spec(cm);
   s.ds = 0.01;  // the p-method uses the exact kernels; ds only sets the breakpoints' table
   s.nsteps = 0;
   const aero::AdmittanceKernels k(s);
@@ -113,7 +112,7 @@ BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate,
       throw Error(ErrorKind::Input, "Mach number",
                   fmt::format("piston theory needs M >= 1 (got {})", m));
     // Piston theory: the run's own linearized operators, through the same tracker.
-    const aero::PistonOptions po = integrate::piston_options(c);
+    const aero::PistonOptions po = input::piston_options(c);
     return track([&](const TrackOptions& t) { return piston_flutter(plate, m, c.mu, t, po); }, m,
                  options);
   }
@@ -222,31 +221,6 @@ std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
       throw Error(e.kind(), where(first_point), e.what());
     }
   }
-  return out;
-}
-
-ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny) {
-  if (nx < 1 || ny < 1)
-    throw Error(ErrorKind::Usage, "--mode-grid",
-                fmt::format("needs at least one point each way (got {}, {})", nx, ny));
-  surface::SurfaceSpec s = surface::spec_from_case(c);
-  s.nx = nx;
-  s.ny = c.aspect_ratio == 0.0 ? 1 : ny;  // the 2-D panel: one line (Y = 1)
-  s.scale = 1.0;
-  const surface::SurfaceGrid g(s);
-  ModeShape out;
-  out.x = g.x();
-  out.y = g.y();
-  const Eigen::Index np = static_cast<Eigen::Index>(g.points());
-  out.w.assign(static_cast<std::size_t>(np), std::complex<double>(0.0, 0.0));
-  if (mode.size() != g.shape_t().rows()) return out;  // no mode (not found): zero, caller NaNs
-  // W = x^T PhiT, real and imaginary parts through the surface grid's own shape matrix.
-  surface::RowMatrix q(2, mode.size());
-  q.row(0) = mode.real().transpose();
-  q.row(1) = mode.imag().transpose();
-  surface::RowMatrix w;
-  g.evaluate(q, w);
-  for (Eigen::Index p = 0; p < np; ++p) out.w[static_cast<std::size_t>(p)] = {w(0, p), w(1, p)};
   return out;
 }
 

@@ -92,13 +92,6 @@ std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
                                        const std::function<void(std::size_t)>& done = {},
                                        const std::function<std::string(std::size_t)>& where = {});
 
-// The flutter mode's deflection W(xi, eta) = sum_k x_k X_m(k)(xi) Y_n(k)(eta) (complex; modes
-// and their evaluation as the surface grid, lib/surface) on nx x ny points xi = i/(nx-1),
-// eta = j/(ny-1) (edges included; the 2-D panel, aspect ratio 0: ny = 1, eta = 1/2, Y = 1).
-struct ModeShape {
-  std::vector<double> x, y;             // xi, eta of the grid
-  std::vector<std::complex<double>> w;  // [j * nx + i] (row-major [y, x])
-};
-ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny);
+// The flutter mode's deflection on a grid: surface::flutter_mode_shape (lib/surface).
 
 }  // namespace taifun::stability

@@ -46,6 +46,43 @@ void write_study_file(const std::string& path, const input::ParameterSet& parame
   out.commit();
 }
 
+// A run and a search as the study file stores them (io/study_file.hpp).
+io::StudyRun study_run(const Evaluation& e) {
+  io::StudyRun r;
+  r.value = e.value;
+  r.classification = e.classification;
+  r.diverged = e.status == integrate::Status::Diverged;
+  r.attempt = e.attempt;
+  r.log_decrement = e.log_decrement;
+  r.amplitude = e.amplitude;
+  r.frequency = e.frequency;
+  r.tau_end = e.tau_end;
+  r.steps = e.steps;
+  r.wall_seconds = e.wall_seconds;
+  r.history = e.history;
+  r.reason = e.reason;
+  return r;
+}
+
+std::vector<io::StudyRun> study_runs(const std::vector<Evaluation>& runs) {
+  std::vector<io::StudyRun> out;
+  out.reserve(runs.size());
+  for (const Evaluation& e : runs) out.push_back(study_run(e));
+  return out;
+}
+
+io::StudySearch study_search(const AdjustmentResult& a) {
+  io::StudySearch s;
+  s.parameter = a.parameter;
+  s.status = to_string(a.status);
+  s.lower = a.lower;
+  s.upper = a.upper;
+  s.critical = a.critical;
+  s.message = a.message;
+  s.runs = study_runs(a.runs);
+  return s;
+}
+
 }  // namespace
 
 DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
@@ -60,12 +97,12 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
     so.interim_folder = interim_folder(c, path);
     const IterationResult r = run_iteration(parameters, c, raw_input, log, so);
     write_study_file(path, parameters, c, raw_input, o, [&](const io::Group& root) {
-      io::write_study_runs(root, "iteration", r.parameter, r.runs);
+      io::write_study_runs(root, "iteration", r.parameter, study_runs(r.runs));
     });
     log.info(fmt::format("iteration: {} runs, study file {}", r.runs.size(), path));
     outcome.json =
         fmt::format("{{\"iteration\": {{\"parameter\": {}, \"runs\": {}}}, \"evaluations\": {}}}",
-                    io::json_quote(r.parameter), r.runs.size(), io::runs_json(r.runs));
+                    io::json_quote(r.parameter), r.runs.size(), io::runs_json(study_runs(r.runs)));
     return outcome;
   }
   // The critical-value search classifies its runs by the oscillation analysis; the thesis
@@ -80,7 +117,7 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
     so.interim_folder = interim_folder(c, path);
     const AdjustmentResult r = run_adjustment(parameters, c, raw_input, log, so);
     write_study_file(path, parameters, c, raw_input, o,
-                     [&](const io::Group& root) { io::write_adjustment(root, r); });
+                     [&](const io::Group& root) { io::write_adjustment(root, study_search(r)); });
     if (r.status == SearchStatus::Converged)
       log.info(
           fmt::format("critical value: {} = {:.8g} (bracket [{:.8g}, {:.8g}], {} runs), study "
@@ -92,7 +129,7 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
     else
       log.warning(fmt::format("critical-value search ended without convergence ({}): {}",
                               to_string(r.status), r.message));
-    outcome.json = io::adjustment_json(r);
+    outcome.json = io::adjustment_json(study_search(r));
     // Unstable: the step of the input cannot run this case (all runs diverged at once):
     // an input problem, exit 1, with the study file of those runs kept.
     outcome.exit_code = r.status == SearchStatus::Converged  ? kExitOk

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <thread>
 
 #include "analysis/lyapunov.hpp"
@@ -92,40 +93,12 @@ std::vector<MapPoint> plan(const MapSpec& spec, Log& log) {
   return points;
 }
 
-int motion_code(analysis::Motion m) {
-  switch (m) {
-    case analysis::Motion::Flat:
-      return 0;
-    case analysis::Motion::Buckled:
-      return 1;
-    case analysis::Motion::Lco:
-      return 2;
-    case analysis::Motion::QuasiPeriodic:
-      return 3;
-    case analysis::Motion::Chaotic:
-      return 4;
-    case analysis::Motion::Diverged:
-      return 5;
-    case analysis::Motion::Undetermined:
-      return 6;
-  }
-  return 6;
-}
-
-analysis::Motion motion_from_code(int code) {
-  static const analysis::Motion all[] = {
-      analysis::Motion::Flat,          analysis::Motion::Buckled, analysis::Motion::Lco,
-      analysis::Motion::QuasiPeriodic, analysis::Motion::Chaotic, analysis::Motion::Diverged,
-      analysis::Motion::Undetermined};
-  if (code < 0 || code > 6)
-    throw Error(ErrorKind::Input, "motion", fmt::format("code must be 0..6 (got {})", code));
-  return all[code];
-}
-
-int status_code(const std::string& status) {
-  if (status == "completed") return 0;
-  if (status == "diverged") return 1;
-  return 2;
+std::vector<io::MapAxis> map_axes(const std::vector<Axis>& axes) {
+  std::vector<io::MapAxis> out;
+  for (const Axis& a : axes)
+    out.push_back({a.identifier, a.name, a.given,
+                   a.spec->unit == "-" || a.spec->unit.empty() ? "1" : a.spec->unit, a.values});
+  return out;
 }
 
 PointResult compute_point(const MapPoint& point, const PointOptions& options, Log& log) {
@@ -143,8 +116,6 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
                 "Compute trajectory is on: a map needs constant flow (a motion after the "
                 "transient)");
   if (c.aero == input::AeroModelKind::Potential) {
-    std::unique_lock<std::mutex> lock;
-    if (options.hdf5_lock) lock = std::unique_lock<std::mutex>(*options.hdf5_lock);
     res.table = integrate::admittance_for(c, nullptr, options.cache, log, false);
   }
   integrate::Simulation sim = integrate::assemble(c, res);

@@ -13,7 +13,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -21,13 +20,20 @@
 #include "core/log.hpp"
 #include "input/load_case.hpp"
 #include "io/admittance_cache.hpp"
+#include "io/map_file.hpp"
 #include "study/grid.hpp"
 
 namespace taifun::study {
 
-// Version of what a point computes (classification, Lyapunov estimate, stored fields): part of
-// every key, so a program whose results differ never reuses older point files.
-inline constexpr int kMapResultVersion = 1;
+// The result of one point, the result version, the motion and status codes: what a point file
+// and the map file store (io/map_file.hpp), the map's own vocabulary here.
+using io::kMapResultVersion;
+using io::kMotionMeanings;
+using io::kStatusMeanings;
+using io::motion_code;
+using io::motion_from_code;
+using io::PointResult;
+using io::status_code;
 
 // What the map is made of: the case file, its --set lines and the axes.
 struct MapSpec {
@@ -62,34 +68,11 @@ MapPoint load_point(const MapSpec& spec, std::size_t flat, Log& log);
 // Every point (grid order), each checked as above.
 std::vector<MapPoint> plan(const MapSpec& spec, Log& log);
 
-// The result of one point.
-struct PointResult {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::string key, case_text, label;
-  std::vector<std::string> axis_identifiers;
-  std::vector<double> axis_values;
-  analysis::Motion motion = analysis::Motion::Undetermined;
-  std::string motion_reason;
-  double amplitude = kNaN, frequency = kNaN, static_deflection = kNaN, max_deflection = kNaN;
-  double mean = kNaN;  // lco: (max + min) / 2
-  int peaks_per_period = 0;
-  double chaos_k = kNaN;
-  double lyapunov = kNaN;
-  std::string lyapunov_reason;  // why it is NaN ("" when computed)
-  std::string status;           // "completed" or "diverged" (the run, integrate::Status)
-  std::string status_message;
-  double tau_end = kNaN, from_tau = kNaN;
-  std::uint64_t steps = 0;
-  double runtime = 0;  // wall seconds of the point
-  double xi = kNaN;    // the analysis point
-};
-
 struct PointOptions {
-  bool lyapunov = true;             // estimate the exponent (doubles the cost of the window)
-  double lyapunov_interval = 0.5;   // T of Benettin's method (tau); a whole number of steps
-  double divergence_bound = 100.;   // |w/h| that declares divergence (taifun-run's default)
-  std::mutex* hdf5_lock = nullptr;  // concurrent points: the admittance cache uses HDF5
-  io::CacheOptions cache;           // potential flow: the admittance table's cache
+  bool lyapunov = true;            // estimate the exponent (doubles the cost of the window)
+  double lyapunov_interval = 0.5;  // T of Benettin's method (tau); a whole number of steps
+  double divergence_bound = 100.;  // |w/h| that declares divergence (taifun-run's default)
+  io::CacheOptions cache;          // potential flow: the admittance table's cache
 };
 
 // Runs one point: the case marched from tau = 0 to Max tau (as taifun-run marches it, without
@@ -102,16 +85,8 @@ struct PointOptions {
 // result (motion diverged), not an error. Interrupted when a signal arrives.
 PointResult compute_point(const MapPoint& point, const PointOptions& options, Log& log);
 
-// The word of a motion code and back: codes 0..6 = flat buckled lco quasi-periodic chaotic
-// diverged undetermined (the map's CF flag_values).
-inline constexpr const char* kMotionMeanings =
-    "flat buckled lco quasi-periodic chaotic diverged undetermined";
-int motion_code(analysis::Motion m);
-analysis::Motion motion_from_code(int code);  // Error(Input) outside 0..6
-
-// Run status codes of the map's `status` variable: 0 completed, 1 diverged, 2 missing.
-inline constexpr const char* kStatusMeanings = "completed diverged missing";
-int status_code(const std::string& status);
+// The axes of a map as the map file describes them (identifier, dimension name, unit, values).
+std::vector<io::MapAxis> map_axes(const std::vector<Axis>& axes);
 
 // Runs `points` on `threads` workers (0: all cores); `done` is called (under a lock) after each
 // point with the count finished so far. Returns the results in the order of `points`. The first

@@ -118,16 +118,13 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
     cases.push_back(std::move(c));
   }
   if (!o.interim_folder.empty()) std::filesystem::create_directories(o.interim_folder);
-  std::mutex hdf5, logm;
+  std::mutex logm;  // the failure, the warnings said so far
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   auto worker = [&] {
     for (std::size_t i = next++; i < values.size(); i = next++) {
       try {
         integrate::CaseRunOptions ro = study_run_options(o, i, values[i]);
-        // The runs share HDF5 (one lock); the cache's warnings go to the study's log under
-        // that lock too (the cache is only used while it is held), so log lines here take it.
-        ro.hdf5_lock = &hdf5;
         Log quiet("taifun-run", false);
         const integrate::CaseRunResult r =
             integrate::run_case(sets[i], cases[i], raw_input, quiet, ro);
@@ -147,7 +144,7 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
             r.summary.status == integrate::Status::Diverged ? r.summary.message : r.analysis.reason;
         e.lowest_period = r.lowest_period;
         e.linear_growth = r.linear_growth;
-        std::lock_guard<std::mutex> lk(hdf5);
+        std::lock_guard<std::mutex> lk(logm);
         for (const std::string& w : r.warnings) {
           const std::string kind = w.substr(0, w.find(':'));
           if (std::find(warned.kinds.begin(), warned.kinds.end(), kind) != warned.kinds.end())

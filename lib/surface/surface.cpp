@@ -11,7 +11,6 @@
 #include "input/case.hpp"
 #include "input/load_case.hpp"
 #include "io/history_reader.hpp"
-#include "io/layout_check.hpp"
 
 namespace taifun::surface {
 
@@ -220,42 +219,40 @@ SurfaceSpec spec_from_case(const input::Case& c) {
 }
 
 SurfaceSpec spec_from_history(const io::File& h) {
-  const std::string file = h.file_name();
-  const std::string kind = h.has_attr("taifun_file_kind") ? h.string_attr("taifun_file_kind") : "";
-  if (kind != "history")
-    throw Error(ErrorKind::Input, file,
-                kind.empty()
-                    ? std::string("not a TAIFUN history file (no taifun_file_kind)")
-                    : fmt::format("not a TAIFUN history file (taifun_file_kind = '{}')", kind));
-  for (const char* p : {"model", "derived", "mode_m", "mode_n", "q", "time"})
-    if (!h.exists(p)) throw Error(ErrorKind::Input, file + ":/" + p, "missing in the history file");
-  io::check_dimensions(h, io::history_layout());  // q of [time, mode], mode_m/mode_n of [mode]
-  SurfaceSpec s;
-  const io::Group model = h.open_group("model");
-  s.edges = parse_edges(model.string_attr("edges"), file + ":/model");
-  s.aspect_ratio = h.open_group("derived").double_attr("aspect_ratio");
-  for (std::int64_t v : h.open_dataset("mode_m").read_ints())
-    s.mode_m.push_back(static_cast<int>(v));
-  for (std::int64_t v : h.open_dataset("mode_n").read_ints())
-    s.mode_n.push_back(static_cast<int>(v));
-
-  if (h.exists("input")) {
-    // The stored parameters rebuilt into the case as taifun-run validated it (the one input
-    // path, input/load_case.hpp): the same defaults and rules as the run that wrote the file.
-    const input::Case c =
-        input::build_stored_case(io::read_parameters(h.open_group("input")), file + ":/input");
-    const SurfaceSpec fc = spec_from_case(c);
-    s.nx = fc.nx;
-    s.ny = fc.ny;
-    s.scale = fc.scale;
-    s.every = fc.every;
-    s.start_tau = fc.start_tau;
-    s.windows = fc.windows;
-    s.tecplot_header = fc.tecplot_header;
-  } else {
-    s.windows.push_back({0.0, 0.0});
-  }
+  const io::HistoryModel m = io::read_history_model(h);
+  // The stored parameters rebuilt into the case as taifun-run validated it (the one input
+  // path, input/load_case.hpp): the same defaults and rules as the run that wrote the file.
+  SurfaceSpec s = spec_from_case(input::build_stored_case(m.parameters, m.input_where));
+  s.edges = parse_edges(m.edges, m.edges_where);
+  s.aspect_ratio = m.aspect_ratio;
+  s.mode_m = m.mode_m;
+  s.mode_n = m.mode_n;
   return s;
+}
+
+ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny) {
+  if (nx < 1 || ny < 1)
+    throw Error(ErrorKind::Usage, "--mode-grid",
+                fmt::format("needs at least one point each way (got {}, {})", nx, ny));
+  SurfaceSpec s = spec_from_case(c);
+  s.nx = nx;
+  s.ny = c.aspect_ratio == 0.0 ? 1 : ny;  // the 2-D panel: one line (Y = 1)
+  s.scale = 1.0;
+  const SurfaceGrid g(s);
+  ModeShape out;
+  out.x = g.x();
+  out.y = g.y();
+  const Eigen::Index np = static_cast<Eigen::Index>(g.points());
+  out.w.assign(static_cast<std::size_t>(np), std::complex<double>(0.0, 0.0));
+  if (mode.size() != g.shape_t().rows()) return out;  // no mode (not found): zero, caller NaNs
+  // W = x^T PhiT, real and imaginary parts through the surface grid's own shape matrix.
+  RowMatrix q(2, mode.size());
+  q.row(0) = mode.real().transpose();
+  q.row(1) = mode.imag().transpose();
+  RowMatrix w;
+  g.evaluate(q, w);
+  for (Eigen::Index p = 0; p < np; ++p) out.w[static_cast<std::size_t>(p)] = {w(0, p), w(1, p)};
+  return out;
 }
 
 }  // namespace taifun::surface

@@ -10,6 +10,7 @@
 // The shape matrix is computed once; frames are evaluated a block of time steps at a time by one
 // matrix product, so writing dominates.
 #include <Eigen/Core>
+#include <complex>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -135,5 +136,14 @@ SurfaceSpec spec_from_history(const io::File& history);
 std::string surface_output_path(const input::Case& c, const std::string& history_output);
 
 modes::Edge parse_edges(const std::string& edges, const std::string& where);
+
+// The flutter mode's deflection W(xi, eta) = sum_k x_k X_m(k)(xi) Y_n(k)(eta) (complex; modes
+// and their evaluation as the surface grid) on nx x ny points xi = i/(nx-1),
+// eta = j/(ny-1) (edges included; the 2-D panel, aspect ratio 0: ny = 1, eta = 1/2, Y = 1).
+struct ModeShape {
+  std::vector<double> x, y;             // xi, eta of the grid
+  std::vector<std::complex<double>> w;  // [j * nx + i] (row-major [y, x])
+};
+ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny);
 
 }  // namespace taifun::surface

@@ -28,6 +28,7 @@
 #include "input/cli_options.hpp"
 #include "input/load_case.hpp"
 #include "input/parameters.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
 #include "io/output.hpp"
@@ -305,7 +306,7 @@ int main(int argc, char** argv) {
         taifun::io::CacheOptions co;
         co.dir = cache_dir;
         co.log = &log;
-        table = taifun::io::load_or_compute(spec, acc, co, &origin);
+        table = taifun::integrate::load_or_compute(spec, acc, co, &origin);
       } else {
         table = taifun::aero::compute_admittance(spec, acc);
       }

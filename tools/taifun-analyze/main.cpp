@@ -98,13 +98,8 @@ int main(int argc, char** argv) {
     if (json && output == "-")
       throw taifun::Error(taifun::ErrorKind::Usage, "--json",
                           "stdout carries the HDF5 output with -o -");
-    taifun::io::HistoryData h;
-    {
-      taifun::io::File f = taifun::io::open_input(input);
-      h = taifun::io::read_history(f);
-    }
-    const taifun::input::Case c = taifun::input::build_stored_case(
-        h.parameters, (input == "-" ? "<stdin>" : input) + ":/input");
+    const taifun::io::HistoryData h = taifun::io::read_history(input);
+    const taifun::input::Case c = taifun::input::build_stored_case(h.parameters, h.input_where);
     const double outlier = o.outlier_fraction;
     o = taifun::integrate::analysis_options(c);
     o.outlier_fraction = outlier;

@@ -318,7 +318,8 @@ int main(int argc, char** argv) {
                             [](const auto& ci) { return ci.aspect_ratio == 0.0; });
       const int ny = d.two_d ? 1 : mode_ny;
       for (std::size_t i = 0; i < np; ++i) {
-        const st::ModeShape s = st::flutter_mode_shape(cases[i], curve[i].mode, mode_nx, ny);
+        const taifun::surface::ModeShape s =
+            taifun::surface::flutter_mode_shape(cases[i], curve[i].mode, mode_nx, ny);
         if (i == 0 || s.y.size() > d.y.size()) {
           d.x = s.x;
           d.y = s.y;

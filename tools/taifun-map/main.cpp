@@ -220,8 +220,6 @@ int main(int argc, char** argv) {
       for (const auto& s : stale) log.warning(s + ": recomputed");
       fs::create_directories(dir);
       io::create_parent_directories(map_out);
-      std::mutex hdf5;
-      popt.hdf5_lock = &hdf5;
       std::map<const study::MapPoint*, std::size_t> where;
       for (std::size_t i = 0; i < points.size(); ++i) where[&points[i]] = i;
       Progress progress("taifun-map", static_cast<double>(todo.size()),
@@ -236,10 +234,7 @@ int main(int argc, char** argv) {
             todo, popt, threads, log, [&](const study::MapPoint& p, const study::PointResult& r0) {
               study::PointResult r = r0;
               fill_identity(r, spec);
-              {
-                std::lock_guard<std::mutex> g(hdf5);
-                io::write_point_file(point_path(dir, p.key), r, "taifun-map", argc, argv);
-              }
+              io::write_point_file(point_path(dir, p.key), r, "taifun-map", argc, argv);
               results[where[&p]] = r;
               progress.update(static_cast<double>(++finished));
             });
@@ -251,7 +246,8 @@ int main(int argc, char** argv) {
       if (pending) std::rethrow_exception(pending);
     }
     for (auto& r : results) fill_identity(r, spec);
-    io::write_map_file(map_out, spec.axes, results, map_info(spec), "taifun-map", argc, argv);
+    io::write_map_file(map_out, study::map_axes(spec.axes), results, map_info(spec), "taifun-map",
+                       argc, argv);
     log.info(fmt::format("map: {} ({} points)", map_out, points.size()));
     return kExitOk;
   } catch (const Interrupted& e) {

@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "io/hdf5.hpp"
+#include "io/history_reader.hpp"
 #include "io/output.hpp"
 #include "surface/surface.hpp"
 #include "taifun/version.hpp"
@@ -108,12 +109,8 @@ int main(int argc, char** argv) {
     spec.flush_file = false;  // the output is a temporary until commit
     spec.validate();
 
-    const taifun::io::Dataset time = h.open_dataset("time"), q = h.open_dataset("q");
-    const taifun::io::Dims qd = q.dims();
-    const std::uint64_t rows = time.dims().at(0);
-    if (qd.size() != 2 || qd[0] < rows || qd[1] != static_cast<std::uint64_t>(spec.modes()))
-      throw taifun::Error(taifun::ErrorKind::Input, h.file_name() + ":/q",
-                          fmt::format("expected [time = {}, mode = {}]", rows, spec.modes()));
+    const taifun::io::HistoryStates states(h, spec.modes());
+    const std::uint64_t rows = states.rows();
 
     taifun::io::AtomicOutput out(output);
     taifun::io::write_provenance(out.file(), "taifun-surface", argc, argv,
@@ -126,9 +123,9 @@ int main(int argc, char** argv) {
       for (std::uint64_t first = 0; first < rows; first += kBlock) {
         taifun::throw_if_interrupted();  // the temporary is removed on the way out
         const std::uint64_t n = std::min(kBlock, rows - first);
-        const std::vector<double> t = time.read_rows(first, n);
+        const std::vector<double> t = states.times(first, n);
         if (rec.selector().finished(t.front())) break;
-        const std::vector<double> qv = q.read_rows(first, n);
+        const std::vector<double> qv = states.states(first, n);
         rec.record_block(t, Eigen::Map<const taifun::io::RowMatrix>(
                                 qv.data(), static_cast<Eigen::Index>(n), spec.modes()));
       }
