@@ -1,8 +1,4 @@
 cmake_minimum_required(VERSION 3.18)
-# Release is -O3 (the benchmark figures of docs/ are measured so). Only the initial value of the
-# cache variable CMAKE_CXX_FLAGS_RELEASE: -DCMAKE_CXX_FLAGS_RELEASE=... still overrides it.
-set(CMAKE_C_FLAGS_RELEASE_INIT "-O3 -DNDEBUG")
-set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O3 -DNDEBUG")
 project(taifun VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -10,6 +6,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Release flags are CMake's own default, "-O3 -DNDEBUG" with GCC and Clang (the benchmark
+# figures of docs/ are measured so), kept in the cache variable CMAKE_CXX_FLAGS_RELEASE that
+# -DCMAKE_CXX_FLAGS_RELEASE=... overrides; they are no longer forced here.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CMAKE_CXX_FLAGS_RELEASE MATCHES "-O3")
+  message(STATUS "CMAKE_CXX_FLAGS_RELEASE = '${CMAKE_CXX_FLAGS_RELEASE}' (not -O3): benchmark "
+                 "figures will differ from docs/")
 endif()
 
 option(TAIFUN_BUILD_TESTS "Build the GoogleTest suite" ON)

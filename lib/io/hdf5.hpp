@@ -31,8 +31,10 @@
 // "cannot close: N object(s) ... still open") while other handles into the file are alive, so
 // that a closed file is always complete. Destructors never throw.
 //
-// Thread safety: the linked libhdf5 serialises calls internally when it is a thread-safe build,
-// but handles must not be shared between threads without external locking.
+// Thread safety: every function here that calls HDF5 (closing and destructors included) holds
+// one process-wide lock inside io/hdf5.cpp, so that several threads may use HDF5 at once with
+// the non-thread-safe libhdf5 of Debian; callers never lock. One handle (and the objects of one
+// file) is still used by one thread at a time.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>

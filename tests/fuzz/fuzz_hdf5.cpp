@@ -20,8 +20,8 @@
 #include "io/hdf5.hpp"
 #include "io/history_reader.hpp"
 #include "io/map_file.hpp"
+#include "io/text_export.hpp"
 #include "surface/surface.hpp"
-#include "surface/text_export.hpp"
 
 namespace {
 
@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using taifun::fuzz::expect_clean;
   expect_clean([&] {
     const io::File f = io::File::open_image(io::Bytes(data, data + size), "fuzz.h5");
-    expect_clean([&] { (void)taifun::surface::file_kind(f); });
+    expect_clean([&] { (void)taifun::io::file_kind(f); });
     expect_clean([&] {
       const io::HistoryData h = io::read_history(f);
       const taifun::input::Case c = taifun::input::build_case(h.parameters);
@@ -65,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     expect_clean([&] {
       NullBuffer buffer;
       std::ostream out(&buffer);
-      (void)taifun::surface::export_text(f, out, {});
+      (void)taifun::io::export_text(f, out, {});
     });
   });
   return 0;

@@ -9,14 +9,14 @@
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "io/output.hpp"
-#include "surface/text_export.hpp"
+#include "io/text_export.hpp"
 #include "taifun/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"taifun-export: Tecplot/Gnuplot column text of a TAIFUN history or surface file"};
   std::string input, output = "-";
   bool header = false, no_header = false, version = false;
-  taifun::surface::ExportOptions opt;
+  taifun::io::ExportOptions opt;
   app.add_option("file", input, "history or surface file (HDF5); '-' reads stdin");
   app.add_option("-o,--output", output, "text file (written atomically); '-' = stdout (default)");
   app.add_flag("--tecplot-header", header, "write the Tecplot header (TITLE, VARIABLES, ZONE)");
@@ -50,9 +50,9 @@ int main(int argc, char** argv) {
     if (no_header) opt.tecplot_header = false;
     std::ios::sync_with_stdio(false);
     const taifun::io::File f = taifun::io::open_input(input);
-    taifun::surface::file_kind(f);  // refuse other files before creating any output
-    taifun::surface::write_text_file(
-        output, [&](std::ostream& os) { taifun::surface::export_text(f, os, opt); });
+    taifun::io::file_kind(f);  // refuse other files before creating any output
+    taifun::io::write_text_file(output,
+                                [&](std::ostream& os) { taifun::io::export_text(f, os, opt); });
     return taifun::kExitOk;
   } catch (const taifun::Interrupted& e) {
     std::cerr << "taifun-export: " << e.what() << "\n";

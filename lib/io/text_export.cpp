@@ -1,4 +1,4 @@
-#include "surface/text_export.hpp"
+#include "io/text_export.hpp"
 
 #include <fmt/format.h>
 
@@ -10,30 +10,29 @@
 #include "io/layout_check.hpp"
 #include "io/output.hpp"
 
-namespace taifun::surface {
+namespace taifun::io {
 
 namespace {
 
 constexpr std::uint64_t kBlock = 1024;
 
-std::string title_of(const io::File& f, const char* what) {
+std::string title_of(const File& f, const char* what) {
   return fmt::format("TAIFUN {} ({})", what, f.file_name());
 }
 
-void require(const io::File& f, std::initializer_list<const char*> names) {
+void require(const File& f, std::initializer_list<const char*> names) {
   for (const char* n : names)
     if (!f.exists(n))
       throw Error(ErrorKind::Input, f.file_name() + ":/" + n, "missing in the file");
 }
 
-std::uint64_t export_history(const io::File& f, std::ostream& out, bool header, int digits) {
+std::uint64_t export_history(const File& f, std::ostream& out, bool header, int digits) {
   require(f, {"time", "x", "w", "wdot"});
-  io::check_dimensions(f, io::history_layout());
-  const io::Dataset time = f.open_dataset("time"), w = f.open_dataset("w"),
-                    wd = f.open_dataset("wdot");
+  check_dimensions(f, history_layout());
+  const Dataset time = f.open_dataset("time"), w = f.open_dataset("w"), wd = f.open_dataset("wdot");
   const std::vector<double> x = f.open_dataset("x").read_doubles();
   const std::uint64_t rows = time.dims().at(0), P = x.size();
-  const io::Dims wdims = w.dims(), wddims = wd.dims();
+  const Dims wdims = w.dims(), wddims = wd.dims();
   if (wdims.size() != 2 || wdims[1] != P || wdims[0] < rows || wddims != wdims)
     throw Error(ErrorKind::Input, f.file_name() + ":/w", "expected w and wdot of [time, x]");
   fmt::memory_buffer buf;
@@ -66,14 +65,14 @@ std::uint64_t export_history(const io::File& f, std::ostream& out, bool header, 
   return rows;
 }
 
-std::uint64_t export_surface(const io::File& f, std::ostream& out, bool header, int digits) {
+std::uint64_t export_surface(const File& f, std::ostream& out, bool header, int digits) {
   require(f, {"time", "x", "y", "w"});
-  io::check_dimensions(f, io::surface_layout());
-  const io::Dataset time = f.open_dataset("time"), w = f.open_dataset("w");
+  check_dimensions(f, surface_layout());
+  const Dataset time = f.open_dataset("time"), w = f.open_dataset("w");
   const std::vector<double> x = f.open_dataset("x").read_doubles(),
                             y = f.open_dataset("y").read_doubles();
   const std::uint64_t frames = time.dims().at(0), nx = x.size(), ny = y.size();
-  const io::Dims wdims = w.dims();
+  const Dims wdims = w.dims();
   if (wdims.size() != 3 || wdims[1] != ny || wdims[2] != nx || wdims[0] < frames)
     throw Error(ErrorKind::Input, f.file_name() + ":/w", "expected w of [time, y, x]");
   fmt::memory_buffer buf;
@@ -113,7 +112,7 @@ std::uint64_t export_surface(const io::File& f, std::ostream& out, bool header, 
 
 }  // namespace
 
-std::string file_kind(const io::File& f) {
+std::string file_kind(const File& f) {
   const std::string kind = f.has_attr("taifun_file_kind") ? f.string_attr("taifun_file_kind") : "";
   if (kind != "history" && kind != "surface")
     throw Error(ErrorKind::Input, f.file_name(),
@@ -123,17 +122,17 @@ std::string file_kind(const io::File& f) {
   return kind;
 }
 
-bool tecplot_header(const io::File& f, const ExportOptions& options) {
+bool tecplot_header(const File& f, const ExportOptions& options) {
   if (options.tecplot_header) return *options.tecplot_header;
   if (f.exists("input")) {
-    const io::Group in = f.open_group("input");
+    const Group in = f.open_group("input");
     if (in.has_attr("Write tecplot header"))
       return in.string_attr("Write tecplot header") != ".false.";
   }
   return true;
 }
 
-std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOptions& options) {
+std::uint64_t export_text(const File& f, std::ostream& out, const ExportOptions& options) {
   const std::string kind = file_kind(f);
   const bool header = tecplot_header(f, options);
   const int digits = std::clamp(options.digits, 1, 17);
@@ -142,9 +141,9 @@ std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOpti
 }
 
 void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  io::AtomicTextOutput out(path);
+  AtomicTextOutput out(path);
   write(out.stream());
   out.commit();
 }
 
-}  // namespace taifun::surface
+}  // namespace taifun::io

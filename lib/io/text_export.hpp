@@ -14,7 +14,7 @@
 
 #include "io/hdf5.hpp"
 
-namespace taifun::surface {
+namespace taifun::io {
 
 struct ExportOptions {
   // Tecplot header: nullopt = the file's /input attribute "Write tecplot header" (default true).
@@ -23,14 +23,14 @@ struct ExportOptions {
 };
 
 // The kind of a TAIFUN file ("history", "surface"); throws Error(Input) for other files.
-std::string file_kind(const io::File& f);
+std::string file_kind(const File& f);
 // Whether the header is written: the option, else /input "Write tecplot header", else true.
-bool tecplot_header(const io::File& f, const ExportOptions& options);
+bool tecplot_header(const File& f, const ExportOptions& options);
 // Writes the text of `f` to `out`; returns the number of data rows written.
-std::uint64_t export_text(const io::File& f, std::ostream& out, const ExportOptions& options);
+std::uint64_t export_text(const File& f, std::ostream& out, const ExportOptions& options);
 
-// Writes `path` through io::AtomicTextOutput (atomic, checked; "-" = stdout): `write` fills the
+// Writes `path` through AtomicTextOutput (atomic, checked; "-" = stdout): `write` fills the
 // stream; any lost byte is an Error(Io), the temporary is removed on failure.
 void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& write);
 
-}  // namespace taifun::surface
+}  // namespace taifun::io
