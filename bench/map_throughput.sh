@@ -21,22 +21,8 @@ for t in taifun-map taifun-run; do
   [[ -x $build/$t ]] || { echo "map_throughput: $build/$t not built" >&2; exit 1; }
 done
 command -v snakemake >/dev/null || { echo "map_throughput: snakemake not found" >&2; exit 1; }
-cat >case.inp <<EOF
-Aerodynamic model = 'piston'
-Boundary constraints = 'pinned'
-Aspect ratio = 0
-Mach number = 2
-Lambda = 300
-Density ratio = 0.02
-Poisson ratio = 0.3
-Number of modes = 4
-Nonlinear = .true.
-Zero edge displacement = .true.
-Delta tau = 0.001
-Max tau = $max_tau
-Initial velocity (1) = 0.01
-Output to file = .false.
-EOF
+# The shared small case (tests/data/pinned-2d-piston.inp) with this run's Max tau.
+sed "s/^Max tau = .*/Max tau = $max_tau/" "$here/tests/data/pinned-2d-piston.inp" >case.inp
 axes=(--axis "Pre-stress Rx=$rx" --axis "Lambda=$lam")
 "$build/taifun-map" plan case.inp "${axes[@]}" >plan.txt
 n=$(wc -l <plan.txt)

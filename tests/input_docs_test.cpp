@@ -2,8 +2,11 @@
 // same type, default and unit.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -78,6 +81,58 @@ TEST(InputDocs, EveryIdentifierDocumentedAndViceVersa) {
     EXPECT_TRUE(known) << "docs/input.md documents unknown identifier '" << id << "'";
   }
   EXPECT_EQ(rows.size(), registry().size());
+}
+
+// The committed table of docs/input.md is exactly what the registry generates. With
+// TAIFUN_UPDATE_DOCS=1 the test rewrites the generated part (temporary file + rename) instead.
+TEST(InputDocs, GeneratedTableIsCurrent) {
+  const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/docs/input.md";
+  std::ifstream in(path, std::ios::binary);
+  ASSERT_TRUE(in) << "cannot open " << path;
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string doc = buffer.str();
+  const std::string begin_mark = "<!-- BEGIN generated table",
+                    end_mark = "<!-- END generated table -->";
+  const auto b = doc.find(begin_mark);
+  ASSERT_NE(b, std::string::npos) << path << " lacks the marker '" << begin_mark << "'";
+  const auto first = doc.find("-->\n", b);
+  ASSERT_NE(first, std::string::npos);
+  const auto start = first + 4;
+  const auto end = doc.find(end_mark, start);
+  ASSERT_NE(end, std::string::npos) << path << " lacks the marker '" << end_mark << "'";
+  const std::string committed = doc.substr(start, end - start);
+  const std::string generated = registry_markdown_table();
+  if (committed == generated) return;
+  if (const char* update = std::getenv("TAIFUN_UPDATE_DOCS");
+      update && std::string(update) == "1") {
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary);
+      out << doc.substr(0, start) << generated << doc.substr(end);
+      ASSERT_TRUE(out.flush()) << "cannot write " << tmp;
+    }
+    ASSERT_EQ(std::rename(tmp.c_str(), path.c_str()), 0) << "cannot replace " << path;
+    GTEST_SKIP() << "regenerated the identifier table of " << path;
+  }
+  std::istringstream a(committed), g(generated);
+  std::string la, lg;
+  int line = 0;
+  while (true) {
+    const bool ha = static_cast<bool>(std::getline(a, la)),
+               hg = static_cast<bool>(std::getline(g, lg));
+    ++line;
+    if (!ha && !hg) break;
+    if (!ha || !hg || la != lg) {
+      ADD_FAILURE() << "docs/input.md is out of date with the registry at line " << line
+                    << " of the generated table:\n  committed: " << (ha ? la : "<end>")
+                    << "\n  generated: " << (hg ? lg : "<end>")
+                    << "\nregenerate: TAIFUN_UPDATE_DOCS=1 build/taifun_tests "
+                       "--gtest_filter=InputDocs.GeneratedTableIsCurrent";
+      break;
+    }
+  }
+  FAIL() << "docs/input.md's identifier table differs from registry_markdown_table()";
 }
 
 }  // namespace

@@ -5,14 +5,24 @@
 #include <fstream>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
+#include "core/error.hpp"
+#include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "input/registry.hpp"
 
 namespace {
 
 using namespace taifun::input;
+
+std::string fmt_double(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
 
 TEST(InputRegistry, SizeAndUniqueKeys) {
   // 86 scalar identifiers of appendix D, 4 indexed ones, 9 TAIFUN extensions (the last three:
@@ -27,6 +37,68 @@ TEST(InputRegistry, SizeAndUniqueKeys) {
     EXPECT_FALSE(s.section.empty()) << s.identifier;
     EXPECT_EQ(s.type == ValueType::Choice, !s.choices.empty()) << s.identifier;
   }
+}
+
+// Every identifier reaches the Case: a row either binds a field (set and get) or names the
+// build_case step that reads it; no two rows bind the same field. A new row without a binding
+// fails here (and a value that is read nowhere is the silent failure to avoid).
+TEST(InputRegistry, EveryIdentifierIsBoundToACaseField) {
+  const std::set<std::string> steps = {"set_initial_conditions", "read_surface_windows"};
+  std::set<std::string> fields;
+  for (const auto& s : registry()) {
+    const Binding& b = s.binding;
+    EXPECT_FALSE(b.field.empty()) << s.identifier << ": no Case field";
+    EXPECT_TRUE(fields.insert(b.field).second)
+        << s.identifier << ": field " << b.field << " is bound twice";
+    EXPECT_EQ(s.maps_to.rfind(b.field, 0), 0u) << s.identifier << ": maps_to " << s.maps_to;
+    if (b.set) {
+      EXPECT_NE(b.get, nullptr) << s.identifier;
+      EXPECT_TRUE(b.step.empty()) << s.identifier;
+      EXPECT_FALSE(s.indexed) << s.identifier << ": an indexed value needs a step";
+    } else {
+      EXPECT_TRUE(steps.count(b.step))
+          << s.identifier << ": neither a setter nor a known step ('" << b.step << "')";
+    }
+  }
+}
+
+// Binding each value: the default case holds every identifier's default in its field, and a
+// value set on a field-bound identifier is the value its field holds (each identifier alone,
+// so that the cross-field rules of the others hold).
+TEST(InputRegistry, EveryBoundFieldHoldsItsValue) {
+  const ParameterSet defaults;
+  const Case c = build_case(defaults);
+  for (const auto& s : registry()) {
+    if (!s.binding.get) continue;
+    EXPECT_EQ(s.binding.get(c), defaults.get(s.identifier).value) << s.identifier;
+  }
+  int changed = 0;
+  for (const auto& s : registry()) {
+    if (!s.binding.get ||
+        (s.type != ValueType::Real && s.type != ValueType::Int && s.type != ValueType::Bool))
+      continue;
+    ParameterSet p;
+    const Entry before = p.get(s.identifier);
+    std::string text;
+    if (s.type == ValueType::Bool)
+      text = std::get<bool>(before.value) ? ".false." : ".true.";
+    else if (s.type == ValueType::Int)
+      text = std::to_string(std::get<int>(before.value) + 1);
+    else
+      text = fmt_double(std::get<double>(before.value) * 1.25 + 0.5);
+    p.apply_override(s.identifier + " = " + text);
+    Case other;
+    try {
+      other = build_case(p);
+    } catch (const taifun::Error&) {
+      continue;  // the changed value breaks a cross-field rule: nothing to compare
+    }
+    const Value want = p.get(s.identifier).value;
+    // Values that a step derives from (the dimensioned ones are used only when dimensioned).
+    EXPECT_EQ(s.binding.get(other), want) << s.identifier << " = " << text;
+    ++changed;
+  }
+  EXPECT_GT(changed, 60);
 }
 
 TEST(InputRegistry, DefaultsAreValidValues) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -87,6 +88,13 @@ TEST(IntegrateAdamsBashforth, OrderOfAccuracyOnFreeVibration) {
   }
 }
 
+// README "Validation": "piston-theory flutter onset from eigenvalues, lambda/M: 2-D pinned
+// 343.3, square pinned 512.6, 2-D clamped 636.6 (within 0.5%), confirmed by time marching 3%
+// below / above, with growth rates equal to the eigenvalues within 10%".
+constexpr double kReadmeOnsetRelTol = 5e-3;
+constexpr double kReadmeMarchingFactor = 0.03;
+constexpr double kReadmeGrowthRelTol = 0.1;
+
 TEST(IntegrateMarching, LinearFlutterOnsetConfirmedByTimeMarching) {
   // Eigenvalue onset at mu/M = 0.01; runs 3% below decay and 3% above grow, and the growth
   // rates agree with the eigenvalues (two independent computations).
@@ -94,15 +102,22 @@ TEST(IntegrateMarching, LinearFlutterOnsetConfirmedByTimeMarching) {
     modes::Edge f;
     double r;
     int nx;
+    double readme;  // the onset lambda/M the README states
   };
-  for (const Case c : {Case{modes::Edge::Pinned, 0.0, 6}, Case{modes::Edge::Pinned, 1.0, 6},
-                       Case{modes::Edge::Clamped, 0.0, 8}}) {
+  for (const Case c :
+       {Case{modes::Edge::Pinned, 0.0, 6, 343.3}, Case{modes::Edge::Pinned, 1.0, 6, 512.6},
+        Case{modes::Edge::Clamped, 0.0, 8, 636.6}}) {
     const structure::PlateModel p(test::panel_spec(c.f, c.r, c.nx, false));
     const auto onset = stability::piston_flutter_onset(p, 0.01);
     ASSERT_TRUE(onset.found);
+    std::printf("[ onset ] %s r=%g: lambda/M expected %.1f (README), actual %.4f (%+.3f%%)\n",
+                c.f == modes::Edge::Pinned ? "pinned" : "clamped", c.r, c.readme, onset.value,
+                100 * (onset.value / c.readme - 1));
+    EXPECT_TRUE(near_rel(onset.value, c.readme, kReadmeOnsetRelTol))
+        << "expected " << c.readme << ", actual " << onset.value;
     const double dtau =
         0.3 * integrate::stability_limit(4) / stability::natural_frequencies(p).maxCoeff();
-    for (double factor : {0.97, 1.03}) {
+    for (double factor : {1 - kReadmeMarchingFactor, 1 + kReadmeMarchingFactor}) {
       const double lm = factor * onset.value;
       const double ge = eigen_growth(p, lm, 0.01);
       // Long enough for the flutter mode to dominate, short enough not to overflow.
@@ -112,7 +127,9 @@ TEST(IntegrateMarching, LinearFlutterOnsetConfirmedByTimeMarching) {
         EXPECT_LT(m.growth, 0.0) << "lambda/M = " << lm << " should decay";
       else
         EXPECT_GT(m.growth, 0.0) << "lambda/M = " << lm << " should grow";
-      EXPECT_TRUE(near_rel(m.growth, ge, 0.1)) << "r = " << c.r << " lambda/M = " << lm;
+      EXPECT_TRUE(near_rel(m.growth, ge, kReadmeGrowthRelTol))
+          << "r = " << c.r << " lambda/M = " << lm << ": growth expected " << ge << ", actual "
+          << m.growth;
     }
   }
 }
@@ -123,6 +140,10 @@ TEST(IntegrateMarching, LinearRunBeyondOnsetDiverges) {
   EXPECT_EQ(m.summary.status, integrate::Status::Diverged);
   EXPECT_LT(m.summary.steps, integrate::step_count({2e-4, 50.0}));
 }
+
+// README "Validation": "limit cycle, 2-D pinned, mu/M = 0.01, lambda/M = 500: |w/h|(0.75) =
+// 0.7565, converged in modes and time step, equal to an independent SciPy solution to 1e-6".
+constexpr double kReadmeLcoRelTol = 1e-6;  // measured 5.5e-7 (the references have 6 digits)
 
 TEST(IntegrateMarching, LimitCycleConvergesInModesAndTimeStep) {
   // 2-D pinned panel, piston theory, mu/M = 0.01, lambda/M = 500, immovable edges, nu = 0.3.
@@ -137,8 +158,12 @@ TEST(IntegrateMarching, LimitCycleConvergesInModesAndTimeStep) {
   // Independent reference: closed-form matrices and SciPy DOP853 (rtol 1e-10), from
   // `/usr/bin/python3 scripts/reference/lco_2d_pinned.py 4 6 8`.
   const double reference[3] = {0.783188, 0.758810, 0.756485};
-  for (int i = 0; i < 3; ++i)
-    EXPECT_TRUE(near_rel(amp[i], reference[i], 2e-5)) << "modes " << 4 + 2 * i;
+  for (int i = 0; i < 3; ++i) {
+    std::printf("[ LCO ] %d modes: |w/h|(0.75) expected %.6f (SciPy), actual %.8f (rel %.2e)\n",
+                4 + 2 * i, reference[i], amp[i], std::abs(amp[i] / reference[i] - 1));
+    EXPECT_TRUE(near_rel(amp[i], reference[i], kReadmeLcoRelTol))
+        << "modes " << 4 + 2 * i << ": expected " << reference[i] << ", actual " << amp[i];
+  }
   EXPECT_TRUE(near_rel(amp[1], amp[2], 5e-3)) << "6 vs 8 modes";
   EXPECT_GT(std::abs(amp[0] - amp[2]), std::abs(amp[1] - amp[2]));
   const structure::PlateModel p6(test::panel_spec(modes::Edge::Pinned, 0.0, 6, true));

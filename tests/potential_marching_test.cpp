@@ -66,6 +66,18 @@ double onset(const structure::PlateModel& p, double mach, double mu, double star
   return res.value;
 }
 
+// The claims of README "Validation" (potential flow) these tests check, at the stated
+// tolerance. The growth rates were claimed "to 1e-4" while this test asserted 0.01 + 1%;
+// measured (dtau = 1e-4, 4 modes) the differences are 3.6e-5 to 4.6e-4 (M = 1.8, a/b = 1), so
+// the README now states 5e-4.
+constexpr double kReadmeGrowthAbsTol = 5e-4;  // README "... equal the Laplace-domain roots to 5e-4"
+constexpr double kReadmeTable54MaxRel = 0.052;  // README "table 5.4 of the thesis within 2.6-5.2%"
+// README "transonic dip lambda_crit 18.0-22.2 at M = 1.1-1.3" (was "~ 18-22"; measured 20.77,
+// 18.05, 22.20).
+constexpr double kReadmeDipLow = 18.0, kReadmeDipHigh = 22.2;
+constexpr double kReadmeHighMach = 344.2;       // README "lambda/beta at M = 10 is 344.2"
+constexpr double kReadmeHighMachAbsTol = 0.05;  // the rounding of the stated digit
+
 }  // namespace
 
 TEST(PotentialMarching, GrowthRatesMatchLaplaceDomainRoots) {
@@ -79,9 +91,10 @@ TEST(PotentialMarching, GrowthRatesMatchLaplaceDomainRoots) {
     const double expected = max_root_real(p, c.mach, c.lambda, 0.1);
     const double actual = second_half_growth(p, c.mach, c.lambda, 0.1, 1e-4, c.T);
     std::printf(
-        "[ p-method ] M=%g a/b=%g lambda=%g: Laplace-domain growth %.5f, time marching %.5f\n",
-        c.mach, c.r, c.lambda, expected, actual);
-    EXPECT_NEAR(actual, expected, 0.01 + 0.01 * std::abs(expected))
+        "[ p-method ] M=%g a/b=%g lambda=%g: Laplace-domain growth %.7f, time marching %.7f "
+        "(difference %.2e, README tolerance %.0e)\n",
+        c.mach, c.r, c.lambda, expected, actual, actual - expected, kReadmeGrowthAbsTol);
+    EXPECT_NEAR(actual, expected, kReadmeGrowthAbsTol)
         << "M = " << c.mach << " a/b = " << c.r << " lambda = " << c.lambda;
   }
 }
@@ -99,7 +112,8 @@ TEST(PotentialMarching, FlutterBoundariesOfTable54) {
     const double lc = onset(p, c.mach, 0.1, 0.9 * c.thesis, 0.04 * c.thesis);
     std::printf("[ table5.4 ] M=%g a/b=%g: lambda_crit %.2f (thesis %.1f, %+.1f%%)\n", c.mach, c.r,
                 lc, c.thesis, 100 * (lc / c.thesis - 1));
-    EXPECT_TRUE(test::near_rel(lc, c.thesis, 0.08));
+    EXPECT_LE(std::abs(lc / c.thesis - 1), kReadmeTable54MaxRel)
+        << "expected within 5.2% of the thesis' " << c.thesis << ", actual " << lc;
     EXPECT_LT(second_half_growth(p, c.mach, 0.97 * lc, 0.1, 1e-4, 8.0), 0.0)
         << "3% below should decay";
     EXPECT_GT(second_half_growth(p, c.mach, 1.03 * lc, 0.1, 1e-4, 8.0), 0.0)
@@ -113,9 +127,10 @@ TEST(PotentialMarching, TransonicDip) {
   const structure::PlateModel p = test::pinned_panel(0.0, 4);
   for (double m : {1.1, 1.2, 1.3}) {
     const double lc = onset(p, m, 0.1, 5.0, 5.0);
-    std::printf("[ dip      ] M=%g: lambda_crit %.2f\n", m, lc);
-    EXPECT_GT(lc, 10.0);
-    EXPECT_LT(lc, 40.0);
+    std::printf("[ dip      ] M=%g: lambda_crit %.4f (README %.1f-%.1f)\n", m, lc, kReadmeDipLow,
+                kReadmeDipHigh);
+    EXPECT_GE(lc, kReadmeDipLow);
+    EXPECT_LE(lc, kReadmeDipHigh);
   }
 }
 
@@ -124,6 +139,8 @@ TEST(PotentialMarching, HighMachTendsToQuasiSteady) {
   const structure::PlateModel p = test::pinned_panel(0.0, 6);
   const double m = 10.0, beta = std::sqrt(m * m - 1);
   const double lc = onset(p, m, 0.1, 330.0 * beta, 5.0 * beta);
-  std::printf("[ high M   ] M=%g: lambda_crit/beta %.2f\n", m, lc / beta);
-  EXPECT_TRUE(test::near_rel(lc / beta, 343.3, 0.01));
+  std::printf("[ high M   ] M=%g: lambda_crit/beta %.4f (README %.1f)\n", m, lc / beta,
+              kReadmeHighMach);
+  EXPECT_NEAR(lc / beta, kReadmeHighMach, kReadmeHighMachAbsTol);
+  EXPECT_TRUE(test::near_rel(lc / beta, 343.3, 0.01)) << "quasi-steady limit 343.3";
 }

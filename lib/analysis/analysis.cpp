@@ -338,110 +338,235 @@ double frequency_of(const std::vector<double>& t, double events_per_period) {
   return static_cast<double>(t.size() - 1) / (events_per_period * (t.back() - t.front()));
 }
 
+// Amplitudes: half peak-to-peak of successive (e_0, e_1), (e_2, e_3), ...; the first
+// n_skipped_amplitudes are dropped and at most stop_analysis_at are kept.
+std::vector<Amplitude> analysed_amplitudes(const std::vector<Extremum>& extrema,
+                                           const Options& opt) {
+  std::vector<Amplitude> all;
+  for (std::size_t k = 0; k + 1 < extrema.size(); k += 2) {
+    Amplitude a;
+    a.first = k;
+    a.tau = 0.5 * (extrema[k].tau + extrema[k + 1].tau);
+    a.value = 0.5 * std::abs(extrema[k].value - extrema[k + 1].value);
+    if (a.value > 0.0) all.push_back(a);
+  }
+  const auto skip = static_cast<std::size_t>(opt.n_skipped_amplitudes);
+  const auto stop = static_cast<std::size_t>(opt.stop_analysis_at);
+  if (all.size() <= skip) return {};
+  const std::size_t end = std::min(all.size(), skip + stop);
+  return {all.begin() + static_cast<std::ptrdiff_t>(skip),
+          all.begin() + static_cast<std::ptrdiff_t>(end)};
+}
+
+// The local decrements ln(a_k / a_{k+1}) (eq. 4.4), the global decrement (least squares of
+// ln a_k over k) with its standard error, and the growth decrement of the half means.
+void fit_decrements(Result& res) {
+  const std::vector<Amplitude>& a = res.amplitudes;
+  const std::size_t n = a.size();
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    res.local_decrements.push_back(std::log(a[k].value / a[k + 1].value));
+  if (n < 2) return;
+  // Least squares of ln a_k over k: slope = -Lambda.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = static_cast<double>(k), y = std::log(a[k].value);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double nn = static_cast<double>(n);
+  const double slope = (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
+  const double icpt = (sy - slope * sx) / nn;
+  res.log_decrement = -slope;
+  if (n >= 3) {
+    // Standard error of the slope from the residuals, inflated for their lag-1
+    // autocorrelation rho (n_eff = n (1 - rho) / (1 + rho)): the residuals of a beat are
+    // smooth and far from independent, those of noise are not.
+    std::vector<double> e(n);
+    double ss = 0.0, s1 = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      e[k] = std::log(a[k].value) - (icpt + slope * static_cast<double>(k));
+      ss += e[k] * e[k];
+      if (k > 0) s1 += e[k] * e[k - 1];
+    }
+    const double rho = ss > 0.0 ? std::clamp(s1 / ss, 0.0, 0.999) : 0.0;
+    res.log_decrement_se =
+        std::sqrt(ss / (nn - 2.0) / (sxx - sx * sx / nn) * (1.0 + rho) / (1.0 - rho));
+  }
+  // Growth between the means of the first and the second half (centres n - h apart).
+  const std::size_t h = n / 2;
+  const double m1 = mean_of(a, 0, h), m2 = mean_of(a, n - h, n);
+  res.growth_decrement = -std::log(m2 / m1) / static_cast<double>(n - h);
+}
+
+// Trailing amplitudes inside the relative band `band` (max_amp_fluctuation) about their mean.
+void count_stable_amplitudes(Result& res, double band) {
+  const std::vector<Amplitude>& a = res.amplitudes;
+  const std::size_t n = a.size();
+  double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (std::size_t k = n; k-- > 0;) {
+    sum += a[k].value;
+    lo = std::min(lo, a[k].value);
+    hi = std::max(hi, a[k].value);
+    const double mean = sum / static_cast<double>(n - k);
+    if (hi / mean - 1.0 > band || 1.0 - lo / mean > band) break;
+    res.n_stable = n - k;
+  }
+}
+
+// Frequency from the maxima (else minima) of the analysed range, cross-checked with the
+// reference crossings inside the same range.
+void measure_frequency(Result& res, const std::vector<Extremum>& extrema,
+                       const std::vector<double>& crossings) {
+  const std::vector<Amplitude>& a = res.amplitudes;
+  std::size_t e0 = 0, e1 = extrema.size();
+  if (!a.empty()) {
+    e0 = a.front().first;
+    e1 = a.back().first + 2;
+  }
+  std::vector<double> tmax, tmin;
+  for (std::size_t k = e0; k < e1 && k < extrema.size(); ++k)
+    (extrema[k].is_max ? tmax : tmin).push_back(extrema[k].tau);
+  res.frequency = frequency_of(tmax.size() >= 2 ? tmax : tmin, 1.0);
+  if (e1 > e0 && e1 <= extrema.size()) {
+    const double t0 = extrema[e0].tau, t1 = extrema[e1 - 1].tau;
+    std::vector<double> tc;
+    for (double t : crossings)
+      if (t >= t0 && t <= t1) tc.push_back(t);
+    // An even number of half-periods, so that alternating crossing levels cancel.
+    if (tc.size() >= 3 && tc.size() % 2 == 0) tc.pop_back();
+    res.frequency_crossings = frequency_of(tc, 2.0);
+  }
+}
+
+// The three attempts of thesis 4.4 on the decrements of `res`; each either decides (and sets
+// classification, attempt and reason) or adds a note saying why not.
+class Verdict {
+ public:
+  Verdict(Result& res, const Options& opt)
+      : res_(res), opt_(opt), n_(res.amplitudes.size()), m_(res.local_decrements.size()) {
+    // A damped/excited global decrement must stand out of the scatter of ln a_k about the fit.
+    cg_ = cls(res.log_decrement);
+    weak_ = cg_ != 0 && n_ >= 3 &&
+            !(std::abs(res.log_decrement) > opt.min_significance * res.log_decrement_se);
+    weak_note_ = fmt::format("global decrement {:.3e} within {:g} standard errors ({:.3e})",
+                             res.log_decrement, opt.min_significance, res.log_decrement_se);
+  }
+
+  // Attempt 1: every local decrement in the same class.
+  bool all_local_decrements_agree() {
+    if (!reached(opt_.start_attempt1)) return false;
+    const std::vector<double>& L = res_.local_decrements;
+    const int c = cls(L[0]);
+    bool same = true;
+    for (double l : L) same = same && cls(l) == c;
+    if (!same) {
+      notes_ += "attempt 1: local decrements disagree; ";
+      return false;
+    }
+    return decide(c, 1, fmt::format("all {} local decrements {} (|dev| {:g})", m_, word(c), dev()));
+  }
+
+  // Attempt 2: a main fraction of the local decrements, agreeing with the global trend.
+  bool main_fraction_of_local_decrements() {
+    if (!reached(opt_.start_attempt2)) return false;
+    std::size_t count[3] = {0, 0, 0};  // excited, zero, damped
+    for (double l : res_.local_decrements) ++count[cls(l) + 1];
+    int c = 2;
+    for (int k = 0; k < 3; ++k)
+      if (static_cast<double>(count[k]) > opt_.majority_fraction * static_cast<double>(m_))
+        c = k - 1;
+    if (c == 2) {
+      notes_ += fmt::format("attempt 2: no main fraction ({} damped, {} zero, {} excited of {}); ",
+                            count[2], count[1], count[0], m_);
+      return false;
+    }
+    if (c != 0 && (cg_ != c || weak_)) {
+      // A trend of the majority must be the trend of the whole series as well.
+      notes_ += fmt::format(
+          "attempt 2: {} of {} local decrements {}, but {}; ", count[c + 1], m_, word(c),
+          weak_ ? weak_note_
+                : fmt::format("global decrement {:.3e} is {}", res_.log_decrement, word(cg_)));
+      return false;
+    }
+    return decide(c, 2, fmt::format("{} of {} local decrements {}", count[c + 1], m_, word(c)));
+  }
+
+  // Attempt 3: the global decrement and the growth of the half means agree.
+  bool global_and_growth_decrements_agree() {
+    if (!reached(opt_.start_attempt3)) return false;
+    const int ch = cls(res_.growth_decrement);
+    if (weak_) {
+      notes_ += "attempt 3: " + weak_note_ + "; ";
+      return false;
+    }
+    if (cg_ != ch) {
+      notes_ += fmt::format(
+          "attempt 3: global decrement {:.3e} ({}) and growth {:.3e} ({}) "
+          "disagree; ",
+          res_.log_decrement, word(cg_), res_.growth_decrement, word(ch));
+      return false;
+    }
+    return decide(cg_, 3,
+                  fmt::format("global decrement {:.3e} and half-mean growth decrement {:.3e} "
+                              "both {}",
+                              res_.log_decrement, res_.growth_decrement, word(cg_)));
+  }
+
+  // No attempt decided: the reason is the notes.
+  void undecided() {
+    if (notes_.empty())
+      notes_ = fmt::format("{} amplitudes, attempt 1 needs {}; ", n_, opt_.start_attempt1);
+    if (res_.final) notes_ += fmt::format("analysis stopped at {} amplitudes; ", n_);
+    notes_.resize(notes_.size() - 2);
+    res_.reason = notes_;
+  }
+
+ private:
+  double dev() const { return opt_.max_allowed_deviation; }
+  int cls(double lam) const { return lam > dev() ? 1 : (lam < -dev() ? -1 : 0); }
+  static const char* word(int c) { return c > 0 ? "damped" : (c < 0 ? "excited" : "zero"); }
+  bool reached(int start_attempt) const {
+    return n_ >= 2 && n_ >= static_cast<std::size_t>(start_attempt);
+  }
+  bool decide(int c, int attempt, const std::string& why) {
+    if (c != 0) {
+      res_.classification = c > 0 ? Classification::Damped : Classification::Excited;
+    } else if (res_.n_stable >= static_cast<std::size_t>(opt_.min_stable_amplitudes)) {
+      res_.classification = Classification::Sustained;
+      res_.amplitude = mean_of(res_.amplitudes, n_ - res_.n_stable, n_);
+    } else {
+      notes_ += fmt::format("attempt {}: {}, but only {} of {} amplitudes stable; ", attempt, why,
+                            res_.n_stable, opt_.min_stable_amplitudes);
+      return false;
+    }
+    res_.attempt = attempt;
+    res_.reason = fmt::format("attempt {}: {} -> {}", attempt, why, to_string(res_.classification));
+    return true;
+  }
+
+  Result& res_;
+  const Options& opt_;
+  std::size_t n_, m_;
+  int cg_ = 0;
+  bool weak_ = false;
+  std::string weak_note_, notes_;
+};
+
 }  // namespace
 
 Result Analyzer::check() const {
   Result res;
   res.extrema = extrema_;
   res.n_rejected = n_rejected_;
+  res.amplitudes = analysed_amplitudes(extrema_, opt_);
+  res.final = res.amplitudes.size() >= static_cast<std::size_t>(opt_.stop_analysis_at);
+  fit_decrements(res);
+  count_stable_amplitudes(res, opt_.max_amp_fluctuation);
+  if (!res.amplitudes.empty()) res.amplitude = res.amplitudes.back().value;
+  measure_frequency(res, extrema_, crossings_);
 
-  // Amplitudes: half peak-to-peak of successive (e_0, e_1), (e_2, e_3), ...
-  std::vector<Amplitude> all;
-  for (std::size_t k = 0; k + 1 < extrema_.size(); k += 2) {
-    Amplitude a;
-    a.first = k;
-    a.tau = 0.5 * (extrema_[k].tau + extrema_[k + 1].tau);
-    a.value = 0.5 * std::abs(extrema_[k].value - extrema_[k + 1].value);
-    if (a.value > 0.0) all.push_back(a);
-  }
-  const auto skip = static_cast<std::size_t>(opt_.n_skipped_amplitudes);
-  const auto stop = static_cast<std::size_t>(opt_.stop_analysis_at);
-  if (all.size() > skip) {
-    const std::size_t end = std::min(all.size(), skip + stop);
-    res.amplitudes.assign(all.begin() + static_cast<std::ptrdiff_t>(skip),
-                          all.begin() + static_cast<std::ptrdiff_t>(end));
-  }
-  const std::vector<Amplitude>& a = res.amplitudes;
-  const std::size_t n = a.size();
-  res.final = n >= stop;
-
-  for (std::size_t k = 0; k + 1 < n; ++k)
-    res.local_decrements.push_back(std::log(a[k].value / a[k + 1].value));
-
-  if (n >= 2) {
-    // Least squares of ln a_k over k: slope = -Lambda.
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double x = static_cast<double>(k), y = std::log(a[k].value);
-      sx += x;
-      sy += y;
-      sxx += x * x;
-      sxy += x * y;
-    }
-    const double nn = static_cast<double>(n);
-    const double slope = (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
-    const double icpt = (sy - slope * sx) / nn;
-    res.log_decrement = -slope;
-    if (n >= 3) {
-      // Standard error of the slope from the residuals, inflated for their lag-1
-      // autocorrelation rho (n_eff = n (1 - rho) / (1 + rho)): the residuals of a beat are
-      // smooth and far from independent, those of noise are not.
-      std::vector<double> e(n);
-      double ss = 0.0, s1 = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        e[k] = std::log(a[k].value) - (icpt + slope * static_cast<double>(k));
-        ss += e[k] * e[k];
-        if (k > 0) s1 += e[k] * e[k - 1];
-      }
-      const double rho = ss > 0.0 ? std::clamp(s1 / ss, 0.0, 0.999) : 0.0;
-      res.log_decrement_se =
-          std::sqrt(ss / (nn - 2.0) / (sxx - sx * sx / nn) * (1.0 + rho) / (1.0 - rho));
-    }
-    // Growth between the means of the first and the second half (centres n - h apart).
-    const std::size_t h = n / 2;
-    const double m1 = mean_of(a, 0, h), m2 = mean_of(a, n - h, n);
-    res.growth_decrement = -std::log(m2 / m1) / static_cast<double>(n - h);
-  }
-
-  // Trailing amplitudes inside the relative band max_amp_fluctuation about their mean.
-  {
-    double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-    for (std::size_t k = n; k-- > 0;) {
-      sum += a[k].value;
-      lo = std::min(lo, a[k].value);
-      hi = std::max(hi, a[k].value);
-      const double mean = sum / static_cast<double>(n - k);
-      if (hi / mean - 1.0 > opt_.max_amp_fluctuation || 1.0 - lo / mean > opt_.max_amp_fluctuation)
-        break;
-      res.n_stable = n - k;
-    }
-  }
-  if (n > 0) res.amplitude = a.back().value;
-
-  // Frequency from the maxima (else minima) of the analysed range, cross-checked with the
-  // reference crossings inside the same range.
-  {
-    std::size_t e0 = 0, e1 = extrema_.size();
-    if (n > 0) {
-      e0 = a.front().first;
-      e1 = a.back().first + 2;
-    }
-    std::vector<double> tmax, tmin;
-    for (std::size_t k = e0; k < e1 && k < extrema_.size(); ++k)
-      (extrema_[k].is_max ? tmax : tmin).push_back(extrema_[k].tau);
-    res.frequency = frequency_of(tmax.size() >= 2 ? tmax : tmin, 1.0);
-    if (e1 > e0 && e1 <= extrema_.size()) {
-      const double t0 = extrema_[e0].tau, t1 = extrema_[e1 - 1].tau;
-      std::vector<double> tc;
-      for (double t : crossings_)
-        if (t >= t0 && t <= t1) tc.push_back(t);
-      // An even number of half-periods, so that alternating crossing levels cancel.
-      if (tc.size() >= 3 && tc.size() % 2 == 0) tc.pop_back();
-      res.frequency_crossings = frequency_of(tc, 2.0);
-    }
-  }
-
-  // Verdict.
   if (n_pushed_ == 0) {
     res.reason = "no samples";
     return res;
@@ -451,90 +576,18 @@ Result Analyzer::check() const {
                              opt_.start_analyse_at_tau);
     return res;
   }
-  const double dev = opt_.max_allowed_deviation;
-  auto cls = [dev](double lam) { return lam > dev ? 1 : (lam < -dev ? -1 : 0); };
-  auto word = [](int c) { return c > 0 ? "damped" : (c < 0 ? "excited" : "zero"); };
-  std::string notes;
-  auto decide = [&](int c, int attempt, const std::string& why) {
-    if (c != 0) {
-      res.classification = c > 0 ? Classification::Damped : Classification::Excited;
-    } else if (res.n_stable >= static_cast<std::size_t>(opt_.min_stable_amplitudes)) {
-      res.classification = Classification::Sustained;
-      res.amplitude = mean_of(a, n - res.n_stable, n);
-    } else {
-      notes += fmt::format("attempt {}: {}, but only {} of {} amplitudes stable; ", attempt, why,
-                           res.n_stable, opt_.min_stable_amplitudes);
-      return false;
-    }
-    res.attempt = attempt;
-    res.reason = fmt::format("attempt {}: {} -> {}", attempt, why, to_string(res.classification));
-    return true;
-  };
-
-  const std::vector<double>& L = res.local_decrements;
-  const std::size_t m = L.size();
-  if (n >= 2 && n >= static_cast<std::size_t>(opt_.start_attempt1)) {
-    const int c = cls(L[0]);
-    bool same = true;
-    for (double l : L) same = same && cls(l) == c;
-    if (same) {
-      if (decide(c, 1, fmt::format("all {} local decrements {} (|dev| {:g})", m, word(c), dev)))
-        return res;
-    } else {
-      notes += "attempt 1: local decrements disagree; ";
-    }
-  }
-  // A damped/excited global decrement must stand out of the scatter of ln a_k about the fit.
-  const int cg = cls(res.log_decrement);
-  const bool weak = cg != 0 && n >= 3 &&
-                    !(std::abs(res.log_decrement) > opt_.min_significance * res.log_decrement_se);
-  const std::string weak_note =
-      fmt::format("global decrement {:.3e} within {:g} standard errors ({:.3e})", res.log_decrement,
-                  opt_.min_significance, res.log_decrement_se);
-  if (n >= 2 && n >= static_cast<std::size_t>(opt_.start_attempt2)) {
-    std::size_t count[3] = {0, 0, 0};  // excited, zero, damped
-    for (double l : L) ++count[cls(l) + 1];
-    int c = 2;
-    for (int k = 0; k < 3; ++k)
-      if (static_cast<double>(count[k]) > opt_.majority_fraction * static_cast<double>(m))
-        c = k - 1;
-    if (c == 2) {
-      notes += fmt::format("attempt 2: no main fraction ({} damped, {} zero, {} excited of {}); ",
-                           count[2], count[1], count[0], m);
-    } else if (c != 0 && (cg != c || weak)) {
-      // A trend of the majority must be the trend of the whole series as well.
-      notes += fmt::format(
-          "attempt 2: {} of {} local decrements {}, but {}; ", count[c + 1], m, word(c),
-          weak ? weak_note
-               : fmt::format("global decrement {:.3e} is {}", res.log_decrement, word(cg)));
-    } else if (decide(c, 2,
-                      fmt::format("{} of {} local decrements {}", count[c + 1], m, word(c)))) {
-      return res;
-    }
-  }
-  if (n >= 2 && n >= static_cast<std::size_t>(opt_.start_attempt3)) {
-    const int ch = cls(res.growth_decrement);
-    if (weak) {
-      notes += "attempt 3: " + weak_note + "; ";
-    } else if (cg == ch) {
-      if (decide(cg, 3,
-                 fmt::format("global decrement {:.3e} and half-mean growth decrement {:.3e} "
-                             "both {}",
-                             res.log_decrement, res.growth_decrement, word(cg))))
-        return res;
-    } else {
-      notes += fmt::format(
-          "attempt 3: global decrement {:.3e} ({}) and growth {:.3e} ({}) "
-          "disagree; ",
-          res.log_decrement, word(cg), res.growth_decrement, word(ch));
-    }
-  }
-  if (notes.empty())
-    notes = fmt::format("{} amplitudes, attempt 1 needs {}; ", n, opt_.start_attempt1);
-  if (res.final) notes += fmt::format("analysis stopped at {} amplitudes; ", n);
-  notes.resize(notes.size() - 2);
-  res.reason = notes;
+  Verdict verdict(res, opt_);
+  if (verdict.all_local_decrements_agree() || verdict.main_fraction_of_local_decrements() ||
+      verdict.global_and_growth_decrements_agree())
+    return res;
+  verdict.undecided();
   return res;
+}
+
+std::string brief(const Result& r, bool run_diverged) {
+  return fmt::format("{}{} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, frequency {:.4g}",
+                     to_string(r.classification), r.diverged || run_diverged ? ", diverged" : "",
+                     r.attempt, r.log_decrement, r.amplitude, r.frequency);
 }
 
 Result analyze(std::span<const double> tau, std::span<const double> w, const Options& options) {

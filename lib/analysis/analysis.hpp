@@ -192,4 +192,9 @@ Result analyze(std::span<const double> tau, std::span<const double> w, const Opt
 Result analyze_finite(std::span<const double> tau, std::span<const double> w,
                       const Options& options = {});
 
+// The one-line report of a result, the same in every tool, study and log:
+// "damped (attempt 2), log decrement 0.0123, amplitude 0.456, frequency 1.23" (", diverged"
+// after the classification when r.diverged or `run_diverged`); the reason is not included.
+std::string brief(const Result& r, bool run_diverged = false);
+
 }  // namespace taifun::analysis

@@ -1,13 +1,18 @@
 #include "input/registry.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
+#include <utility>
 
 #include "core/error.hpp"
 #include "input/case.hpp"
+#include "input/parameters.hpp"
 
 namespace taifun::input {
 
@@ -15,14 +20,111 @@ namespace {
 
 using VT = ValueType;
 
+// ---- Bindings: how a value reaches its Case field.
+
+// The enumeration of a Choice field and its array of every value (the registry's words are
+// made from the array, and a word is mapped back by the same array).
+constexpr const auto& all_values(AeroModelKind) { return kAeroModelKinds; }
+constexpr const auto& all_values(PistonTheory) { return kPistonTheories; }
+constexpr const auto& all_values(Interpolation) { return kInterpolations; }
+constexpr const auto& all_values(IntegrationMethod) { return kIntegrationMethods; }
+constexpr const auto& all_values(modes::Edge) { return modes::kEdges; }
+
+template <class T>
+void assign(T& target, const Entry& e) {
+  target = std::get<T>(e.value);
+}
+template <class E>
+requires std::is_enum_v<E>
+void assign(E& target, const Entry& e) {
+  // The parser has refused every other word, so a word without a value here is a bug.
+  const std::string& word = std::get<std::string>(e.value);
+  for (E v : all_values(E{})) {
+    if (to_string(v) == word) {
+      target = v;
+      return;
+    }
+  }
+  throw Error(ErrorKind::Internal, e.identifier, fmt::format("the word '{}' has no value", word));
+}
+
+template <class T>
+Value as_value(const T& v) {
+  if constexpr (std::is_enum_v<T>)
+    return std::string(to_string(v));
+  else
+    return v;
+}
+
+// The binding of the field that the captureless lambda `Access` (Case& -> T&) returns.
+template <class Access>
+Binding field(const char* name, Access) {
+  Binding b;
+  b.field = name;
+  b.set = [](Case& c, const Entry& e) { assign(Access{}(c), e); };
+  b.get = [](const Case& c) { return as_value(Access{}(const_cast<Case&>(c))); };
+  using T = std::remove_reference_t<decltype(Access{}(std::declval<Case&>()))>;
+  if constexpr (std::is_enum_v<T>) {
+    for (T v : all_values(T{})) b.choices.emplace_back(to_string(v));
+  }
+  return b;
+}
+
+// F(path): the Case field c.path.
+// clang-format off
+#define F(path) field(#path, [](Case& c) -> auto& { return c.path; })
+// clang-format on
+
+// A value that the build_case step `step` reads (with others) into the Case field `field`.
+Binding read_by(const char* field, const char* step) { return {field, nullptr, nullptr, step, {}}; }
+
+// Trajectory units = 'nondimensional' | 'dimensional'.
+Binding trajectory_units() {
+  Binding b;
+  b.field = "trajectory.dimensional";
+  b.set = [](Case& c, const Entry& e) {
+    c.trajectory.dimensional = std::get<std::string>(e.value) == "dimensional";
+  };
+  b.get = [](const Case& c) -> Value {
+    return std::string(c.trajectory.dimensional ? "dimensional" : "nondimensional");
+  };
+  return b;
+}
+
+// Trajectory pressure = 'dynamic' | 'static' | 'atmosphere' (atmosphere is static too).
+Binding trajectory_pressure() {
+  Binding b;
+  b.field = "trajectory.static_pressure, trajectory.atmosphere";
+  b.set = [](Case& c, const Entry& e) {
+    const std::string& word = std::get<std::string>(e.value);
+    c.trajectory.atmosphere = word == "atmosphere";
+    c.trajectory.static_pressure = c.trajectory.atmosphere || word == "static";
+  };
+  b.get = [](const Case& c) -> Value {
+    return std::string(c.trajectory.atmosphere        ? "atmosphere"
+                       : c.trajectory.static_pressure ? "static"
+                                                      : "dynamic");
+  };
+  return b;
+}
+
+// ---- The identifiers' own rules.
+constexpr Rule not_empty() { return {Rule::NotEmpty, 0, 0}; }
+constexpr Rule at_least(double lo) { return {Rule::AtLeast, lo, 0}; }
+constexpr Rule greater(double lo) { return {Rule::Greater, lo, 0}; }
+constexpr Rule between(double lo, double hi) { return {Rule::Between, lo, hi}; }
+constexpr Rule open(double lo, double hi) { return {Rule::Open, lo, hi}; }
+
 struct Row {
   const char* identifier;
   ValueType type;
   const char* default_value;
   const char* unit;
   const char* description;
-  const char* maps_to;
-  std::vector<std::string> choices = {};
+  Binding binding;
+  const char* honoured_by = "";  // the part of the program that honours the field
+  Rule rule = {};
+  std::vector<std::string> choices = {};  // Choice rows whose field is not an enumeration
 };
 
 std::vector<ParameterSpec> build_registry() {
@@ -34,240 +136,247 @@ std::vector<ParameterSpec> build_registry() {
       {kSectionOutput,
        {
            {"Output folder", VT::String, "'output'", "-",
-            "Folder for the solution files and the log file", "output_folder (tools, lib/io)"},
+            "Folder for the solution files and the log file", F(output_folder), "tools, lib/io",
+            not_empty()},
            {"Output to shell", VT::Bool, ".true.", "-",
-            "Write the parsing log and the progress to the terminal", "output_to_shell (tools)"},
+            "Write the parsing log and the progress to the terminal", F(output_to_shell), "tools"},
            {"Output to file", VT::Bool, ".true.", "-",
-            "Write the parsing log and the progress to a log file", "output_to_file (tools)"},
+            "Write the parsing log and the progress to a log file", F(output_to_file), "tools"},
        }},
       {kSectionNonDimensional,
        {
-           {"Mach number", VT::Real, "1.35", "-", "Free-stream Mach number M (>= 1)", "mach"},
+           {"Mach number", VT::Real, "1.35", "-", "Free-stream Mach number M (>= 1)", F(mach), "",
+            at_least(1)},
            {"Aspect ratio", VT::Real, "1", "-", "Length-to-width ratio a/b (0: 2-D panel)",
-            "aspect_ratio"},
-           {"Lambda", VT::Real, "250", "-", "Non-dimensional dynamic pressure lambda", "lambda"},
-           {"Density ratio", VT::Real, "0.1", "-", "Mass ratio mu = rho a / (rho_m h)", "mu"},
-           {"Poisson ratio", VT::Real, "0.33", "-", "Poisson ratio nu of the plate", "poisson"},
-           {"Number of modes", VT::Int, "12", "-", "Number of streamwise modes", "modes_x"},
+            F(aspect_ratio)},
+           {"Lambda", VT::Real, "250", "-", "Non-dimensional dynamic pressure lambda", F(lambda)},
+           {"Density ratio", VT::Real, "0.1", "-", "Mass ratio mu = rho a / (rho_m h)", F(mu)},
+           {"Poisson ratio", VT::Real, "0.33", "-", "Poisson ratio nu of the plate", F(poisson), "",
+            open(-1, 0.5)},
+           {"Number of modes", VT::Int, "12", "-", "Number of streamwise modes", F(modes_x), "",
+            between(1, 64)},
            {"Spanwise modes", VT::Int, "1", "-",
-            "Number of spanwise modes (TAIFUN extension, not in appendix D)", "modes_y"},
+            "Number of spanwise modes (TAIFUN extension, not in appendix D)", F(modes_y), "",
+            between(1, 16)},
            {"Stat. pressure diff", VT::Real, "0", "-", "Non-dimensional static pressure difference",
-            "static_pressure"},
+            F(static_pressure)},
            {"Cavity pressure diff", VT::Real, "0", "-",
-            "Non-dimensional pressure difference between panel top and cavity", "cavity_pressure"},
+            "Non-dimensional pressure difference between panel top and cavity", F(cavity_pressure)},
            {"Pre-stress Rx", VT::Real, "0", "-", "Non-dimensional in-plane pre-stress in x",
-            "prestress_x"},
+            F(prestress_x)},
            {"Pre-stress Ry", VT::Real, "0", "-", "Non-dimensional in-plane pre-stress in y",
-            "prestress_y"},
+            F(prestress_y)},
            {"Thermal load", VT::Real, "0", "-",
             "Non-dimensional thermal load R_T = 12 (1 + nu) alpha Delta T (a/h)^2 of a panel "
             "restrained in-plane, added as -R_T to Pre-stress Rx and Ry (TAIFUN extension)",
-            "thermal_load (prestress_x, prestress_y)"},
+            F(thermal_load), "prestress_x, prestress_y"},
            {"Structural Damping", VT::Real, "0", "-", "Structural damping coefficient",
-            "structural_damping"},
+            F(structural_damping)},
            {"Delta tau", VT::Real, "0.001", "-", "Non-dimensional time step of the integration",
-            "dtau (lib/integrate)"},
+            F(dtau), "lib/integrate", greater(0)},
            {"Max tau", VT::Real, "0.2", "-",
             "Non-dimensional time at which the run stops (with Analyse solution: when the "
             "motion is identified, see docs/analysis.md)",
-            "max_tau (lib/integrate)"},
+            F(max_tau), "lib/integrate"},
            {"Integration order", VT::Int, "4", "-",
             "Adams-Bashforth order 1..4 (TAIFUN extension, not in appendix D)",
-            "integration_order (lib/integrate)"},
+            F(integration_order), "lib/integrate", between(1, 4)},
            {"Integration method", VT::Choice, "'exponential'", "-",
             "Time marching: 'exponential' (linear part exact, no step-size bound from the "
             "stiffest mode) or 'adams-bashforth' (TAIFUN extension, not in appendix D)",
-            "integration_method (lib/integrate)", choice_words(kIntegrationMethods)},
+            F(integration_method), "lib/integrate"},
            {"Boundary constraints", VT::Choice, "'clamped'", "-",
-            "Edge condition of the panel: 'clamped' or 'pinned'", "bc (lib/modes)",
-            choice_words(modes::kEdges)},
+            "Edge condition of the panel: 'clamped' or 'pinned'", F(bc), "lib/modes"},
            {"Nonlinear", VT::Bool, ".true.", "-", "Include the von Karman nonlinearity",
-            "nonlinear (lib/structure)"},
+            F(nonlinear), "lib/structure"},
            {"Zero edge displacement", VT::Bool, ".false.", "-",
-            "Include a zero in-plane edge displacement condition",
-            "zero_edge_displacement (lib/structure)"},
+            "Include a zero in-plane edge displacement condition", F(zero_edge_displacement),
+            "lib/structure"},
            {"Set delta s", VT::Bool, ".false.", "-",
-            "Set the time step of the admittance functions manually",
-            "admittance.set_ds (admittance functions, lib/aero)"},
+            "Set the time step of the admittance functions manually", F(admittance.set_ds),
+            "admittance functions, lib/aero"},
            {"Set nr. of time steps", VT::Bool, ".false.", "-",
             "Set the number of time steps of the admittance functions manually",
-            "admittance.set_nsteps (admittance functions, lib/aero)"},
+            F(admittance.set_nsteps), "admittance functions, lib/aero"},
            {"Delta s", VT::Real, "0.001", "-", "Time step s of the admittance functions",
-            "admittance.ds (admittance functions, lib/aero)"},
+            F(admittance.ds), "admittance functions, lib/aero"},
            {"Number of time steps", VT::Int, "1000", "-",
-            "Number of time steps of the admittance functions",
-            "admittance.nsteps (admittance functions, lib/aero)"},
+            "Number of time steps of the admittance functions", F(admittance.nsteps),
+            "admittance functions, lib/aero"},
            {"Aerodynamic model", VT::Choice, "'potential'", "-",
-            "Aerodynamics: 'potential' (linearised potential theory), 'piston' or 'none'",
-            "aero (lib/aero)", choice_words(kAeroModelKinds)},
+            "Aerodynamics: 'potential' (linearised potential theory), 'piston' or 'none'", F(aero),
+            "lib/aero"},
            {"Piston theory", VT::Choice, "'classical'", "-",
             "Piston theory form: 'classical' (rho U^2/M, thesis eq. 3.33), 'supersonic' (rho "
             "U^2/beta with the (M^2-2)/(M^2-1) damping factor) or 'third-order' (nonlinear); "
             "docs/piston.md (TAIFUN extension)",
-            "piston_theory (lib/aero/piston.cpp)", choice_words(kPistonTheories)},
+            F(piston_theory), "lib/aero/piston.cpp"},
            {"Thickness ratio", VT::Real, "0", "-",
             "Panel thickness over length h/a for 'third-order' piston theory (0: Thickness / "
             "Edge a when Dimensioned values = .true.) (TAIFUN extension)",
-            "thickness_ratio (lib/aero/piston.cpp)"},
+            F(thickness_ratio), "lib/aero/piston.cpp", at_least(0)},
            {"Interpolate adm. fcn.", VT::Bool, ".false.", "-",
             "Interpolate the admittance functions (implied by Set delta s / Set nr. of time "
             "steps)",
-            "admittance.interpolate (admittance functions, lib/aero)"},
+            F(admittance.interpolate), "admittance functions, lib/aero"},
            {"Interpolation type", VT::Choice, "'polynomic'", "-",
             "Admittance interpolation: 'linear' or 'polynomic' (Lagrange)",
-            "admittance.interpolation (admittance functions, lib/aero)",
-            choice_words(kInterpolations)},
+            F(admittance.interpolation), "admittance functions, lib/aero"},
            {"Interpolation degree", VT::Int, "3", "-",
-            "Number of nodes of the Lagrange interpolation",
-            "admittance.interpolation_degree (admittance functions, lib/aero)"},
+            "Number of nodes of the Lagrange interpolation", F(admittance.interpolation_degree),
+            "admittance functions, lib/aero", at_least(1)},
            {"Overwrite adm. fcn.", VT::Bool, ".false.", "-",
-            "Replace the original admittance functions in the output file",
-            "admittance.overwrite (admittance functions, lib/aero + lib/io)"},
+            "Replace the original admittance functions in the output file", F(admittance.overwrite),
+            "admittance functions, lib/aero + lib/io"},
        }},
       {kSectionDimensioned,
        {
            {"Dimensioned values", VT::Bool, ".false.", "-",
-            "Input in SI units; lambda, mu and a/b are computed from them",
-            "dimensioned (build_case conversion, eq. 5.2/5.3)"},
-           {"Edge a", VT::Real, "0.875", "m", "Panel length a (streamwise)", "dimensional.edge_a"},
-           {"Edge b", VT::Real, "0.875", "m", "Panel width b (spanwise)", "dimensional.edge_b"},
+            "Input in SI units; lambda, mu and a/b are computed from them", F(dimensioned),
+            "build_case conversion, eq. 5.2/5.3"},
+           {"Edge a", VT::Real, "0.875", "m", "Panel length a (streamwise)", F(dimensional.edge_a)},
+           {"Edge b", VT::Real, "0.875", "m", "Panel width b (spanwise)", F(dimensional.edge_b)},
            {"Youngs modulus", VT::Real, "4.739", "Pa", "Young's modulus E of the material",
-            "dimensional.youngs_modulus"},
-           {"Thickness", VT::Real, "1.0e-3", "m", "Panel thickness h", "dimensional.thickness"},
+            F(dimensional.youngs_modulus)},
+           {"Thickness", VT::Real, "1.0e-3", "m", "Panel thickness h", F(dimensional.thickness)},
            {"Structure density", VT::Real, "2909.9", "kg/m^3", "Density rho_m of the material",
-            "dimensional.structure_density"},
+            F(dimensional.structure_density)},
            {"Fluid density", VT::Real, "0.7207", "kg/m^3", "Density rho of the fluid",
-            "dimensional.fluid_density"},
+            F(dimensional.fluid_density)},
            {"Pressure", VT::Real, "48355.0", "Pa", "Static pressure p of the flow",
-            "dimensional.pressure"},
+            F(dimensional.pressure)},
            {"Isentropic exponent", VT::Real, "1.4", "-", "Isentropic exponent kappa",
-            "dimensional.isentropic_exponent"},
+            F(dimensional.isentropic_exponent)},
            {"Gas constant", VT::Real, "287", "J/(kg K)", "Specific gas constant R",
-            "dimensional.gas_constant"},
+            F(dimensional.gas_constant)},
            {"Fluid temperature", VT::Real, "233.75714885495", "K", "Static temperature T",
-            "dimensional.fluid_temperature"},
+            F(dimensional.fluid_temperature)},
            {"Temperature difference", VT::Real, "0", "K",
             "Uniform temperature rise Delta T of the panel over its stress-free state, with "
             "Thermal expansion: the thermal load R_T (TAIFUN extension)",
-            "thermal_load (dimensional.delta_t)"},
+            F(dimensional.delta_t), "thermal_load"},
            {"Thermal expansion", VT::Real, "0", "1/K",
             "Coefficient of thermal expansion alpha of the material (TAIFUN extension)",
-            "dimensional.alpha"},
+            F(dimensional.alpha)},
        }},
       {kSectionInitial,
        {
            {"Initial displ. (k)", VT::Real, "0", "-",
-            "Initial generalised displacement q_k(0) of mode k", "q0[k-1] (lib/integrate)"},
+            "Initial generalised displacement q_k(0) of mode k",
+            read_by("q0[k-1]", "set_initial_conditions"), "lib/integrate"},
            {"Initial velocity (k)", VT::Real, "0", "-",
-            "Initial generalised velocity dq_k/dtau(0) of mode k", "qdot0[k-1] (lib/integrate)"},
+            "Initial generalised velocity dq_k/dtau(0) of mode k",
+            read_by("qdot0[k-1]", "set_initial_conditions"), "lib/integrate"},
        }},
       {kSectionIteration,
        {
            {"Iteration status", VT::Bool, ".false.", "-", "Run an automatic parameter iteration",
-            "iteration.enabled (parameter-study driver)"},
+            F(iteration.enabled), "parameter-study driver"},
            {"Iteration parameter", VT::Identifier, "Lambda", "-",
             "Numeric identifier that is iterated (its value is the start value)",
-            "iteration.parameter (parameter-study driver)"},
+            F(iteration.parameter), "parameter-study driver"},
            {"Iteration increment", VT::Real, "5", "-", "Increment (or factor) of the iteration",
-            "iteration.increment (parameter-study driver)"},
+            F(iteration.increment), "parameter-study driver"},
            {"Multiplication", VT::Bool, ".false.", "-",
-            "Multiply by the increment instead of adding it",
-            "iteration.multiply (parameter-study driver)"},
+            "Multiply by the increment instead of adding it", F(iteration.multiply),
+            "parameter-study driver"},
            {"Iteration limit", VT::Real, "550", "-", "Value up to which the iteration runs",
-            "iteration.limit (parameter-study driver)"},
+            F(iteration.limit), "parameter-study driver"},
        }},
       {kSectionAnalysis,
        {
            {"Analyse solution", VT::Bool, ".false.", "-",
-            "Run the automatic analysis of the solution",
-            "analysis.enabled (solution analysis, lib/analysis)"},
+            "Run the automatic analysis of the solution", F(analysis.enabled),
+            "solution analysis, lib/analysis"},
            {"Analyse sol. at point", VT::Int, "2", "-",
-            "Plot point (1..Plot points) whose displacement is analysed",
-            "analysis.point (solution analysis, lib/analysis)"},
+            "Plot point (1..Plot points) whose displacement is analysed", F(analysis.point),
+            "solution analysis, lib/analysis"},
            {"Compare slopes", VT::Bool, ".false.", "-",
-            "Find amplitudes by comparing slopes instead of values",
-            "analysis.compare_slopes (solution analysis, lib/analysis)"},
+            "Find amplitudes by comparing slopes instead of values", F(analysis.compare_slopes),
+            "solution analysis, lib/analysis"},
            {"No. of values to comp.", VT::Int, "5", "-", "Number of slopes that are compared",
-            "analysis.values_to_compare (solution analysis, lib/analysis)"},
+            F(analysis.values_to_compare), "solution analysis, lib/analysis"},
            {"Min. stable amplitudes", VT::Int, "100", "-",
             "Number of stable amplitudes that declare a sustained oscillation",
-            "analysis.min_stable_amplitudes (solution analysis, lib/analysis)"},
+            F(analysis.min_stable_amplitudes), "solution analysis, lib/analysis"},
            {"Max. adjustment steps", VT::Int, "50", "-",
             "Adjustment steps after which the critical-value search is cancelled",
-            "adjustment.max_steps (critical-value search, lib/stability)"},
+            F(adjustment.max_steps), "critical-value search, lib/stability"},
            {"Max. allowed deviation", VT::Real, "0.0005", "-",
             "Range in which the growth of the mean amplitude counts as stable",
-            "analysis.max_deviation (solution analysis, lib/analysis)"},
+            F(analysis.max_deviation), "solution analysis, lib/analysis"},
            {"Max. amp. fluctuation", VT::Real, "0.001", "-",
             "Range in which amplitude differences count as stable",
-            "analysis.max_amplitude_fluctuation (solution analysis, lib/analysis)"},
+            F(analysis.max_amplitude_fluctuation), "solution analysis, lib/analysis"},
            {"Start analyse at tau", VT::Real, "15", "-",
-            "Non-dimensional time after which the analysis starts",
-            "analysis.start_tau (solution analysis, lib/analysis)"},
+            "Non-dimensional time after which the analysis starts", F(analysis.start_tau),
+            "solution analysis, lib/analysis"},
            {"Skip until tau", VT::Real, "5", "-",
-            "Non-dimensional time up to which the solution is excluded",
-            "analysis.skip_until_tau (solution analysis, lib/analysis)"},
+            "Non-dimensional time up to which the solution is excluded", F(analysis.skip_until_tau),
+            "solution analysis, lib/analysis"},
            {"Nr. of skipped amp.", VT::Int, "0", "-",
-            "Amplitudes after the skipped time that are excluded",
-            "analysis.skipped_amplitudes (solution analysis, lib/analysis)"},
+            "Amplitudes after the skipped time that are excluded", F(analysis.skipped_amplitudes),
+            "solution analysis, lib/analysis"},
            {"Start 1st attempt at", VT::Int, "5", "-",
             "Amplitudes needed for the 1st attempt (all local log. decrements)",
-            "analysis.start_attempt[0] (solution analysis, lib/analysis)"},
+            F(analysis.start_attempt[0]), "solution analysis, lib/analysis"},
            {"Start 2nd attempt at", VT::Int, "10", "-",
             "Amplitudes needed for the 2nd attempt (majority of local decrements)",
-            "analysis.start_attempt[1] (solution analysis, lib/analysis)"},
+            F(analysis.start_attempt[1]), "solution analysis, lib/analysis"},
            {"Start 3rd attempt at", VT::Int, "15", "-",
             "Amplitudes needed for the 3rd attempt (mean decrement vs growth)",
-            "analysis.start_attempt[2] (solution analysis, lib/analysis)"},
+            F(analysis.start_attempt[2]), "solution analysis, lib/analysis"},
            {"Stop analysis at", VT::Int, "500", "-",
-            "Number of amplitudes after which the analysis is aborted",
-            "analysis.stop_at (solution analysis, lib/analysis)"},
+            "Number of amplitudes after which the analysis is aborted", F(analysis.stop_at),
+            "solution analysis, lib/analysis"},
            {"Analysis increment", VT::Int, "500", "-", "Time steps between two analysis attempts",
-            "analysis.increment (solution analysis, lib/analysis)"},
+            F(analysis.increment), "solution analysis, lib/analysis"},
        }},
       {kSectionAdjustment,
        {
            {"Automatic adjustment", VT::Bool, ".false.", "-",
-            "Search the critical value of a parameter automatically",
-            "adjustment.enabled (critical-value search, lib/stability)"},
+            "Search the critical value of a parameter automatically", F(adjustment.enabled),
+            "critical-value search, lib/stability"},
            {"Adjustment parameter", VT::Identifier, "Lambda", "-",
-            "Numeric identifier whose critical value is searched",
-            "adjustment.parameter (critical-value search, lib/stability)"},
+            "Numeric identifier whose critical value is searched", F(adjustment.parameter),
+            "critical-value search, lib/stability"},
            {"Lower range value", VT::Real, "485", "-", "Lower bound of the search range",
-            "adjustment.lower (critical-value search, lib/stability)"},
+            F(adjustment.lower), "critical-value search, lib/stability"},
            {"Upper range value", VT::Real, "500", "-", "Upper bound of the search range",
-            "adjustment.upper (critical-value search, lib/stability)"},
+            F(adjustment.upper), "critical-value search, lib/stability"},
            {"Expand upper range by", VT::Real, "10", "-",
             "Increase of the upper bound when it is not yet unstable",
-            "adjustment.expand_upper_by (critical-value search, lib/stability)"},
+            F(adjustment.expand_upper_by), "critical-value search, lib/stability"},
            {"Keep interim solutions", VT::Bool, ".true.", "-",
-            "Keep the solutions of the intermediate runs",
-            "adjustment.keep_interim (critical-value search, lib/stability + lib/io)"},
+            "Keep the solutions of the intermediate runs", F(adjustment.keep_interim),
+            "critical-value search, lib/stability + lib/io"},
            {"Range precision", VT::Real, "0.5", "-",
-            "Width of the range in which the critical value is located",
-            "adjustment.precision (critical-value search, lib/stability)"},
+            "Width of the range in which the critical value is located", F(adjustment.precision),
+            "critical-value search, lib/stability"},
        }},
       {kSectionTrajectory,
        {
            {"Compute trajectory", VT::Bool, ".false.", "-",
-            "Vary Mach number and lambda in time from a trajectory file",
-            "trajectory.enabled (time-variable flow, lib/integrate + lib/aero)"},
+            "Vary Mach number and lambda in time from a trajectory file", F(trajectory.enabled),
+            "time-variable flow, lib/integrate + lib/aero"},
            {"Trajectory file", VT::String, "''", "-",
-            "File with the trajectory table (tau, M, lambda)",
-            "trajectory.file (trajectory reader, lib/io)"},
+            "File with the trajectory table (tau, M, lambda)", F(trajectory.file),
+            "trajectory reader, lib/io"},
            {"1st line of data", VT::Int, "6", "-",
-            "Line of the trajectory file where the data start",
-            "trajectory.first_data_line (trajectory reader, lib/io)"},
+            "Line of the trajectory file where the data start", F(trajectory.first_data_line),
+            "trajectory reader, lib/io"},
            {"Polyn. interpolation", VT::Bool, ".true.", "-",
             "Lagrange (.true.) or linear interpolation of the trajectory",
-            "trajectory.polynomial_interpolation (time-variable flow, lib/integrate)"},
+            F(trajectory.polynomial_interpolation), "time-variable flow, lib/integrate"},
            {"Trajectory units",
             VT::Choice,
             "'nondimensional'",
             "-",
             "Trajectory columns: (tau, M, lambda) or (t [s], M, pressure [Pa]) converted with the "
             "panel's SI properties, eq. 5.2/5.3 (TAIFUN extension)",
-            "trajectory.dimensional (trajectory reader, lib/trajectory)",
+            trajectory_units(),
+            "trajectory reader, lib/trajectory",
+            {},
             {"nondimensional", "dimensional"}},
            {"Trajectory pressure",
             VT::Choice,
@@ -277,56 +386,60 @@ std::vector<ParameterSpec> build_registry() {
             "(lambda = 2 q a^3/D) or the static pressure p (lambda = kappa M^2 p a^3/D, eq. 5.2); "
             "'atmosphere': four columns t, M, rho [kg/m^3], p [Pa] of the altitude, lambda by "
             "eq. 5.2 and mu = rho a/m along the path (TAIFUN extension)",
-            "trajectory.static_pressure, trajectory.atmosphere (trajectory reader, lib/trajectory)",
+            trajectory_pressure(),
+            "trajectory reader, lib/trajectory",
+            {},
             {"dynamic", "static", "atmosphere"}},
            {"Trajectory a3/D factor", VT::Real, "1", "-",
             "Shift of the trajectory (thesis 5.4.1): a^3/D is multiplied by this factor through "
             "the bending stiffness D (a and mass fixed): lambda x f, tau x 1/sqrt(f) (TAIFUN "
             "extension)",
-            "trajectory.a3_over_d_factor (trajectory reader, lib/trajectory)"},
+            F(trajectory.a3_over_d_factor), "trajectory reader, lib/trajectory"},
        }},
       {kSectionPlot,
        {
            {"Plot solution", VT::Bool, ".true.", "-", "Write displacements and velocities",
-            "plot_solution (lib/io)"},
+            F(plot_solution), "lib/io"},
            {"Plot surface solution", VT::Bool, ".false.", "-", "Write the surface deformation grid",
-            "plot_surface (lib/io)"},
+            F(plot_surface), "lib/io"},
            {"Plot adm. fcn.", VT::Bool, ".false.", "-", "Write the admittance functions",
-            "plot_admittance (lib/io)"},
-           {"Plot B", VT::Bool, ".false.", "-", "Write the B matrix", "plot_b (lib/io)"},
+            F(plot_admittance), "lib/io"},
+           {"Plot B", VT::Bool, ".false.", "-", "Write the B matrix", F(plot_b), "lib/io"},
            {"Plot amplitudes", VT::Bool, ".false.", "-", "Write the identified amplitudes",
-            "plot_amplitudes (lib/io)"},
+            F(plot_amplitudes), "lib/io"},
            {"Plot results", VT::Bool, ".false.", "-", "Write the identified critical values",
-            "plot_results (lib/io)"},
+            F(plot_results), "lib/io"},
            {"Write tecplot header", VT::Bool, ".true.", "-",
-            "Write a Tecplot 360 header line into the solution files",
-            "write_tecplot_header (lib/io)"},
+            "Write a Tecplot 360 header line into the solution files", F(write_tecplot_header),
+            "lib/io"},
            {"Plot points", VT::Int, "3", "-",
             "Number of points along the plate length where w and dw/dtau are written",
-            "plot_points (lib/io)"},
+            F(plot_points), "lib/io", at_least(1)},
            {"Plot modal particip.", VT::Bool, ".false.", "-",
-            "Write the modal participation into the solution file",
-            "plot_modal_participation (lib/io)"},
+            "Write the modal participation into the solution file", F(plot_modal_participation),
+            "lib/io"},
        }},
       {kSectionSurface,
        {
            {"Surface plot period", VT::Int, "1", "-",
-            "Time-step increment between two surface outputs", "surface.period (lib/io)"},
+            "Time-step increment between two surface outputs", F(surface.period), "lib/io"},
            {"Start surface solution", VT::Real, "0", "-",
-            "Non-dimensional time from which the surface is written", "surface.start_tau (lib/io)"},
+            "Non-dimensional time from which the surface is written", F(surface.start_tau),
+            "lib/io"},
            {"No. of elements in x", VT::Int, "50", "-", "Grid points of the surface in x",
-            "surface.elements_x (lib/io)"},
+            F(surface.elements_x), "lib/io", at_least(1)},
            {"No. of elements in y", VT::Int, "50", "-", "Grid points of the surface in y",
-            "surface.elements_y (lib/io)"},
+            F(surface.elements_y), "lib/io", at_least(1)},
            {"Scaling", VT::Real, "1", "-", "Scale factor of the written surface deformations",
-            "surface.scaling (lib/io)"},
+            F(surface.scaling), "lib/io"},
            {"No. of plot periods", VT::Int, "1", "-",
             "Number of time windows in which the surface is written",
-            "surface.windows.size() (lib/io)"},
+            read_by("surface.windows.size()", "read_surface_windows"), "lib/io",
+            between(0, kMaxPlotPeriods)},
            {"Start surface plot(k)", VT::Real, "0", "-", "Start tau of surface window k",
-            "surface.windows[k-1].start (lib/io)"},
+            read_by("surface.windows[k-1].start", "read_surface_windows"), "lib/io"},
            {"End surface plot(k)", VT::Real, "0", "-", "End tau of surface window k",
-            "surface.windows[k-1].end (lib/io)"},
+            read_by("surface.windows[k-1].end", "read_surface_windows"), "lib/io"},
        }},
   };
 
@@ -340,8 +453,11 @@ std::vector<ParameterSpec> build_registry() {
       s.unit = row.unit;
       s.section = std::string(block.section);
       s.description = row.description;
-      s.maps_to = row.maps_to;
-      s.choices = row.choices;
+      s.binding = row.binding;
+      s.maps_to = s.binding.field;
+      if (*row.honoured_by) s.maps_to += std::string(" (") + row.honoured_by + ")";
+      s.rule = row.rule;
+      s.choices = row.choices.empty() ? s.binding.choices : row.choices;
       const std::string id = s.identifier;
       if (id.size() > 3 && id.compare(id.size() - 3, 3, "(k)") == 0) {
         s.indexed = true;
@@ -354,6 +470,10 @@ std::vector<ParameterSpec> build_registry() {
   }
   return out;
 }
+
+#undef F
+
+std::string num(double v) { return fmt::format("{}", v); }
 
 struct Index {
   std::unordered_map<std::string, const ParameterSpec*> scalar;
@@ -500,6 +620,51 @@ bool is_study_parameter(const ParameterSpec& s) {
   return !s.indexed && (s.type == ValueType::Real || s.type == ValueType::Int) &&
          (s.section == kSectionNonDimensional || s.section == kSectionDimensioned ||
           s.identifier == "Trajectory a3/D factor");
+}
+
+std::string rule_violation(const Rule& rule, const Entry& e) {
+  if (rule.kind == Rule::None) return {};
+  if (rule.kind == Rule::NotEmpty)
+    return std::get<std::string>(e.value).empty() ? "must not be empty" : "";
+  const double v = e.number();
+  switch (rule.kind) {
+    case Rule::None:
+    case Rule::NotEmpty:
+      break;
+    case Rule::AtLeast:
+      if (!(v >= rule.lo)) return fmt::format("must be >= {} (got {})", num(rule.lo), num(v));
+      break;
+    case Rule::Greater:
+      if (!(v > rule.lo)) return fmt::format("must be > {} (got {})", num(rule.lo), num(v));
+      break;
+    case Rule::Between:
+      if (!(v >= rule.lo && v <= rule.hi))
+        return fmt::format("must be >= {} and <= {} (got {})", num(rule.lo), num(rule.hi), num(v));
+      break;
+    case Rule::Open:
+      if (!(v > rule.lo && v < rule.hi))
+        return fmt::format("must be > {} and < {} (got {})", num(rule.lo), num(rule.hi), num(v));
+      break;
+  }
+  return {};
+}
+
+std::string to_string(const Rule& rule) {
+  switch (rule.kind) {
+    case Rule::None:
+      return "";
+    case Rule::NotEmpty:
+      return "not empty";
+    case Rule::AtLeast:
+      return ">= " + num(rule.lo);
+    case Rule::Greater:
+      return "> " + num(rule.lo);
+    case Rule::Between:
+      return num(rule.lo) + ".." + num(rule.hi);
+    case Rule::Open:
+      return "> " + num(rule.lo) + " and < " + num(rule.hi);
+  }
+  return "";
 }
 
 std::string registry_markdown_table() {

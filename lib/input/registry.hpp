@@ -1,12 +1,17 @@
 #pragma once
 // The registry of every identifier of the legacy TAIFUN input file (thesis section 4.3 and
-// appendix D). It is the one source of truth: the parser, the defaults, the report and the
-// check of docs/input.md all come from this table.
+// appendix D). It is the one source of truth: the parser, the defaults, the report, the
+// binding of each value to its Case field (build_case), the simple per-identifier rules and
+// the identifier table of docs/input.md all come from this table.
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 namespace taifun::input {
+
+struct Case;   // input/case.hpp
+struct Entry;  // input/parameters.hpp
 
 enum class ValueType {
   Real,       // floating point, Fortran exponents (1.0d-3) accepted
@@ -20,6 +25,33 @@ enum class ValueType {
 // "real", "int", "bool", "string", "choice", "identifier".
 std::string_view to_string(ValueType type);
 
+// How build_case takes an identifier's value into the Case: a setter of one Case field, or,
+// for the values that only make sense together with others (indexed identifiers, the surface
+// windows), the name of the build_case step that reads them.
+struct Binding {
+  std::string field;                           // the Case field set, e.g. "admittance.ds"
+  void (*set)(Case&, const Entry&) = nullptr;  // writes the entry's value into the field
+  // Reads the field back as a Value (parameters.hpp; tests; a Choice gives its word).
+  std::variant<double, int, bool, std::string> (*get)(const Case&) = nullptr;
+  std::string step;                  // set == nullptr: the step of build_case
+  std::vector<std::string> choices;  // an enumeration field: the words of its values
+};
+
+// A rule that one identifier's value must satisfy whatever the other values are; build_case
+// checks it before the cross-field steps. Messages: "must not be empty", "must be >= lo (got v)",
+// "must be > lo (got v)", "must be >= lo and <= hi (got v)", "must be > lo and < hi (got v)".
+struct Rule {
+  enum Kind { None, NotEmpty, AtLeast, Greater, Between, Open };
+  Kind kind = None;
+  double lo = 0, hi = 0;
+};
+
+// The violation of `rule` by `entry` (the text after "<identifier>: "), empty when it holds.
+std::string rule_violation(const Rule& rule, const Entry& entry);
+// The rule in words for the docs: "not empty", ">= 1", "> 0", "1..64", "> -1 and < 0.5"; "" for
+// None.
+std::string to_string(const Rule& rule);
+
 struct ParameterSpec {
   std::string identifier;            // exactly as printed; indexed entries end in "(k)"
   ValueType type;                    //
@@ -28,6 +60,8 @@ struct ParameterSpec {
   std::string section;               // section of appendix D it belongs to
   std::string description;           // one line
   std::string maps_to;               // Case field and the part of the program that honours it
+  Binding binding;                   // how build_case sets the Case field (maps_to names it)
+  Rule rule;                         // the identifier's own rule (None: only cross-field rules)
   std::vector<std::string> choices;  // Choice: the canonical words (lower case)
   bool indexed = false;              // Identifier "(k)", k = 1, 2, ...
   std::string key;                   // normalised identifier (without "(k)" when indexed)

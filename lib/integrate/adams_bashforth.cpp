@@ -1,5 +1,7 @@
 #include "integrate/adams_bashforth.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 
@@ -77,6 +79,22 @@ double stability_limit(int order) {
   }
 }
 
+void IntegratorOptions::validate() const {
+  if (order < 1 || order > 4) throw Error(ErrorKind::Input, "Integration order", "must be 1..4");
+  if (!(dtau > 0)) throw Error(ErrorKind::Input, "Delta tau", "must be > 0");
+  if (std::isnan(tau0) || std::isinf(tau0))
+    throw Error(ErrorKind::Input, "tau0", fmt::format("must be finite (got {})", tau0));
+  if (!(max_tau >= tau0))
+    throw Error(ErrorKind::Input, "max_tau",
+                fmt::format("must be >= tau0 = {} (got {})", tau0, max_tau));
+  if (!(flow_tolerance >= 0))
+    throw Error(ErrorKind::Input, "flow_tolerance",
+                fmt::format("must be >= 0 (got {})", flow_tolerance));
+  if (!(divergence_bound > 0))
+    throw Error(ErrorKind::Input, "divergence_bound",
+                fmt::format("must be > 0 (got {})", divergence_bound));
+}
+
 RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
                      const aero::FlowState& flow, const IntegratorOptions& o,
                      const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
@@ -84,9 +102,7 @@ RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
   if (o.method == Method::Exponential)
     return integrate_exponential(plate, aero, flow, o, q0, qdot0, observer, schedule);
   const int N = plate.size();
-  if (o.order < 1 || o.order > 4)
-    throw Error(ErrorKind::Input, "Integration order", "must be 1..4");
-  if (!(o.dtau > 0)) throw Error(ErrorKind::Input, "Delta tau", "must be > 0");
+  o.validate();
   if (q0.size() != N || qdot0.size() != N)
     throw Error(ErrorKind::Internal, "integrate", "initial state has the wrong size");
 

@@ -38,6 +38,10 @@ struct IntegratorOptions {
   // was built with; in between the difference is explicit (part of N).
   double flow_tolerance = 1e-2;
   double divergence_bound = 100.;  // |w/h| bound (upper estimate sum |q_k| max|psi_k|)
+
+  // Throws Error(Input, "<field>", "<rule>") naming the first bad field (order, dtau as the
+  // input's "Integration order" and "Delta tau"); both integrators call it before any work.
+  void validate() const;
 };
 
 enum class Status { Completed, Diverged, Stopped };

@@ -386,12 +386,8 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
     throw Interrupted(signal_received);
   }
   if (analyzer)
-    log.info(
-        fmt::format("analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
-                    "{:.4g}, frequency {:.4g}: {}",
-                    sim.xi[apoint], analysis::to_string(result.analysis.classification),
-                    result.analysis.attempt, result.analysis.log_decrement,
-                    result.analysis.amplitude, result.analysis.frequency, result.analysis.reason));
+    log.info(fmt::format("analysis at xi = {}: {}: {}", sim.xi[apoint],
+                         analysis::brief(result.analysis), result.analysis.reason));
   if (options.verbose && !sim.aero->summary().empty()) log.info(sim.aero->summary());
   if (options.verbose && sim.options.method == Method::Exponential)
     log.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",

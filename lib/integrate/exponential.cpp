@@ -81,9 +81,8 @@ RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroM
                                  const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
                                  const StepObserver& observer, const FlowSchedule& schedule) {
   const int N = plate.size();
+  o.validate();
   const int k = o.order;
-  if (k < 1 || k > 4) throw Error(ErrorKind::Input, "Integration order", "must be 1..4");
-  if (!(o.dtau > 0)) throw Error(ErrorKind::Input, "Delta tau", "must be > 0");
   if (q0.size() != N || qdot0.size() != N)
     throw Error(ErrorKind::Internal, "integrate", "initial state has the wrong size");
   const Eigen::Index n2 = 2 * N;

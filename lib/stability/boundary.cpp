@@ -127,8 +127,30 @@ BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate,
 
 }  // namespace
 
+void BoundaryOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (!(std::isfinite(lambda_start) && lambda_start > 0))
+    bad("lambda_start", fmt::format("must be finite and > 0 (got {})", lambda_start));
+  if (!(growth_factor > 1 && std::isfinite(growth_factor)))
+    bad("growth_factor", fmt::format("must be finite and > 1 (got {})", growth_factor));
+  if (!(lambda_limit > lambda_start))
+    bad("lambda_limit",
+        fmt::format("must be > lambda_start = {} (got {})", lambda_start, lambda_limit));
+  if (!(rel_tolerance > 0 && rel_tolerance < 1))
+    bad("rel_tolerance", fmt::format("must lie in (0, 1) (got {})", rel_tolerance));
+  if (!(max_factor > 1 && std::isfinite(max_factor)))
+    bad("max_factor", fmt::format("must be finite and > 1 (got {})", max_factor));
+  for (std::size_t k = 0; k < locus.size(); ++k) {
+    if (!std::isfinite(locus[k]) || (k > 0 && !(locus[k] > locus[k - 1])))
+      bad("locus", fmt::format("must be finite and ascending (value {}: {})", k + 1, locus[k]));
+  }
+}
+
 std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vector<double>& machs,
                                             const BoundaryOptions& options) {
+  options.validate();
   check_case(c);
   const structure::PlateModel plate = linear_plate(c);
   std::vector<BoundaryPoint> out;
@@ -139,6 +161,7 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vec
 
 BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOptions& options,
                             TransformCache* cache) {
+  options.validate();
   check_case(c);
   const structure::PlateModel plate = linear_plate(c);
   using Ptr = std::shared_ptr<const aero::KernelTransform>;

@@ -49,6 +49,10 @@ struct BoundaryOptions {
   std::vector<double> locus;    // lambdas of the root locus (ascending; empty: none asked)
   // Every Mach number is tracked from lambda_start: the onset is the first crossing of any
   // branch above it.
+
+  // Throws Error(Input, "<field>", "<rule>") naming the first bad field; flutter_boundary and
+  // flutter_point call it before any work.
+  void validate() const;
 };
 
 // Error(Input) for aerodynamic model 'none' or M <= 1 with potential flow (naming the value).

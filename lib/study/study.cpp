@@ -157,11 +157,9 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
           log.warning(
               fmt::format("{} = {:.8g}: {} (said once for the study)", identifier, values[i], w));
         }
-        log.info(fmt::format(
-            "  {} = {:.8g}: {}{} (log decrement {:.4g}, amplitude {:.4g}, tau {:.4g}, {:.1f} s)",
-            identifier, values[i], analysis::to_string(e.classification),
-            e.status == integrate::Status::Diverged ? ", diverged" : "", e.log_decrement,
-            e.amplitude, e.tau_end, e.wall_seconds));
+        log.info(fmt::format("  {} = {:.8g}: {} (tau {:.4g}, {:.1f} s)", identifier, values[i],
+                             analysis::brief(r.analysis, e.status == integrate::Status::Diverged),
+                             e.tau_end, e.wall_seconds));
       } catch (...) {
         std::lock_guard<std::mutex> lk(logm);
         if (!failure) failure = std::current_exception();

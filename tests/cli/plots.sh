@@ -8,7 +8,7 @@ SURF="$BUILD/taifun-surface"
 PLOT="$SRC/scripts/taifun_plot.py"
 cd "$WORK"
 if ! $PY -c "import h5py, matplotlib, numpy" 2>/dev/null; then
-  echo "skip: all plots (python3 h5py/matplotlib missing; Debian python3-matplotlib python3-h5py)"
+  missing "all plots" "python3 h5py/matplotlib/numpy (Debian python3-matplotlib python3-h5py)"
   finish
   exit $?
 fi

@@ -186,7 +186,7 @@ with h5py.File('surf.h5', 'r+') as f:
   expect_rc "taifun-export: surface w of the wrong shape" 2 $?
   expect_grep "surface mismatch named" "surf.h5:/w: shape \[[0-9]+, 2, 5\] does not match y \[3\]" err.txt
 else
-  echo "skip: crafted files (no h5py)"
+  missing "crafted files" "python3 h5py"
 fi
 
 # ---- checksums of admittance tables ---------------------------------------------------------
@@ -260,7 +260,7 @@ with h5py.File('v1.h5', 'r+') as f:
   expect_grep "legacy cache entry recomputed" "unusable entry: .*written without checksums" err.txt
   schema_check "checksummed table matches schemas/admittance.json" t.h5
 else
-  echo "skip: checksum tests (no h5py)"
+  missing "checksum tests" "python3 h5py"
 fi
 
 # ---- taifun-analyze on a history that diverged to NaN ----------------------------------------

@@ -36,7 +36,7 @@ fi
 if have_h5py && $PY -c "import xarray" 2>/dev/null; then
   for eng in netcdf4 h5netcdf; do
     mod=$([[ $eng == netcdf4 ]] && echo netCDF4 || echo h5netcdf)
-    if ! $PY -c "import $mod" 2>/dev/null; then echo "skip: xarray engine $eng (no $mod)"; continue; fi
+    if ! $PY -c "import $mod" 2>/dev/null; then missing "xarray engine $eng" "python3 $mod"; continue; fi
     if $PY - t3d.h5 $eng > xr.txt 2>&1 <<'PY'
 import sys, numpy as np, xarray as xr, h5py
 path, eng = sys.argv[1], sys.argv[2]
@@ -59,7 +59,7 @@ PY
     then pass "xarray ($eng) opens the table"; else fail "xarray ($eng): $(tail -3 xr.txt)"; fi
   done
 else
-  echo "skip: xarray (not installed)"
+  missing "xarray opens the table" "python3 xarray/h5py"
 fi
 if command -v ncdump >/dev/null; then
   ncdump -h t3d.h5 > nc.txt 2>&1
@@ -68,7 +68,7 @@ if command -v ncdump >/dev/null; then
   expect_grep "ncdump sees the key" ':cache_key = "[0-9a-f]{16}"' nc.txt
   if grep -q phony_dim nc.txt; then fail "ncdump: a dimension without scale"; else pass "every dimension has a scale"; fi
 else
-  echo "skip: ncdump (not installed)"
+  missing "ncdump -h of the table" "ncdump (netcdf-bin)"
 fi
 
 # Input files: natural ds = Delta tau sqrt(Lambda / Density ratio) (eq. 4.1), Set flags, overrides.

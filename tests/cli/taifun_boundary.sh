@@ -12,15 +12,7 @@ cp "$SRC/examples/appendix-c-dip.inp" "$SRC/examples/saturn-v-dip-ab0.traj" .
 
 # Piston theory, 2-D pinned, 6 modes, M = 2, mu = 0.01: the eigenvalue onset 687.26
 # (issue 4's critical-value search: 687.32 with range precision 0.5).
-cat > pist.inp <<'INP'
-Aerodynamic model = 'piston'
-Boundary constraints = 'pinned'
-Aspect ratio = 0
-Density ratio = 0.01
-Number of modes = 6
-Nonlinear = .false.
-Output to file = .false.
-INP
+cp "$DATA/pinned-2d-piston-linear.inp" pist.inp
 "$BND" pist.inp --mach 2 -o pist.csv 2>err.txt
 expect_rc "piston boundary" 0 $?
 expect_grep "CSV records the program and command line" "^# taifun-boundary .*pist.inp --mach 2" pist.csv

@@ -11,31 +11,8 @@ PLOT="$SRC/scripts/taifun_plot.py"
 cd "$WORK"
 export TAIFUN_CACHE_DIR="$WORK/cache"
 
-# need NAME MODULES (comma separated): true when importable; a skip, or in CI a failure, else.
-need() {
-  if [[ -x $PY ]] && $PY -c "import $2" 2>/dev/null; then return 0; fi
-  if [[ "${CI:-}" == "true" ]]; then fail "$1: python3 module(s) $2 missing (scripts/bootstrap.sh)"
-  else echo "skip: $1 (no python3 $2)"; fi
-  return 1
-}
-# pycheck NAME MODULES SCRIPT ARGS...
-pycheck() {
-  local name="$1" mods="$2" script="$3"
-  shift 3
-  need "$name" "$mods" || return
-  if $PY -c "$script" "$@" >"$WORK/py.out" 2>&1; then pass "$name"; else fail "$name"; sed 's/^/    /' "$WORK/py.out" >&2; fi
-}
-
 # 2-D pinned, piston theory (cheap): a 2 x 2 map over Mach number and density ratio.
-cat > pist.inp <<'INP'
-Aerodynamic model = 'piston'
-Boundary constraints = 'pinned'
-Aspect ratio = 0
-Density ratio = 0.01
-Number of modes = 6
-Nonlinear = .false.
-Output to file = .false.
-INP
+cp "$DATA/pinned-2d-piston-linear.inp" pist.inp
 G=(--grid "Mach number=1.5:2:0.5" --grid "Density ratio=0.01,0.1")
 "$BND" pist.inp "${G[@]}" -j 1 --locus 100:1000:10 --mode-grid 21 -q -o g1.h5
 expect_rc "2 x 2 map, -j 1" 0 $?
@@ -104,10 +81,8 @@ if command -v ncdump >/dev/null; then
   expect_rc "ncdump -h reads the map" 0 $?
   expect_grep "ncdump: lambda_crit(mach_number, density_ratio)" "double lambda_crit\(mach_number, density_ratio\)" nc.txt
   expect_grep "ncdump: growth(..., lambda, locus_branch)" "double growth\(mach_number, density_ratio, lambda, locus_branch\)" nc.txt
-elif [[ "${CI:-}" == "true" ]]; then
-  fail "ncdump missing (netcdf-bin, scripts/bootstrap.sh)"
 else
-  echo "skip: ncdump (no netcdf-bin)"
+  missing "ncdump -h of the map" "ncdump (netcdf-bin)"
 fi
 
 # The mode shape is the modal sum of the stored amplitudes (pinned: sin(k pi xi)); a plate

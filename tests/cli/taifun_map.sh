@@ -11,8 +11,6 @@ source "$(dirname "$0")/lib.sh"
 MAP="$BUILD/taifun-map"
 PLOT="$SRC/scripts/taifun_plot.py"
 cd "$WORK"
-# missing TOOL: a skip on a workstation, a failure in CI.
-missing() { if [[ "${CI:-}" == "true" ]]; then fail "$1 missing (CI=true)"; else echo "skip: $1 missing"; fi; }
 
 cat > p.inp <<'INP'
 Aerodynamic model = 'piston'
@@ -95,7 +93,7 @@ h5check "-j 1 and -j 2 give identical maps" j1.h5 "all(__import__('numpy').array
 # xarray, both engines; ncdump -h.
 for eng in netcdf4 h5netcdf; do
   mod=$([[ $eng == netcdf4 ]] && echo netCDF4 || echo h5netcdf)
-  if ! $PY -c "import xarray, $mod" 2>/dev/null; then missing "xarray engine $eng"; continue; fi
+  if ! $PY -c "import xarray, $mod" 2>/dev/null; then missing "xarray engine $eng" "python3 xarray/$mod"; continue; fi
   if $PY - map.h5 $eng > xr.txt 2>&1 <<'PY'
 import sys, xarray as xr
 path, eng = sys.argv[1], sys.argv[2]
@@ -119,7 +117,7 @@ if command -v ncdump >/dev/null; then
   expect_grep "ncdump sees motion(pre_stress_rx, lambda)" "int64 motion\(pre_stress_rx, lambda\)" nc.txt
   if grep -q phony_dim nc.txt; then fail "ncdump: a dimension without scale"; else pass "every dimension has a scale"; fi
 else
-  missing ncdump
+  missing "ncdump -h of the map" ncdump
 fi
 
 # Resume: delete 2 point files; run recomputes exactly those; the others are untouched.
@@ -204,6 +202,6 @@ PY
   $PY "$PLOT" map p.inp -o x.png 2>err.txt
   expect_rc "plot of a non-map" 1 $?
 else
-  missing "matplotlib/h5py"
+  missing "map plot" "python3 matplotlib/h5py"
 fi
 finish

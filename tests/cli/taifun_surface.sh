@@ -7,14 +7,6 @@ RUN="$BUILD/taifun-run"
 SURF="$BUILD/taifun-surface"
 EXPORT="$BUILD/taifun-export"
 cd "$WORK"
-have_py() { [[ -x $PY ]] && $PY -c "import $1" 2>/dev/null; }
-# pycheck NAME MODULE SCRIPT ARGS...: runs a Python check, skipped without MODULE.
-pycheck() {
-  local name="$1" mod="$2" script="$3"
-  shift 3
-  if ! have_py "$mod"; then echo "skip: $name (no python3 $mod)"; return; fi
-  if $PY -c "$script" "$@" >"$WORK/py.out" 2>&1; then pass "$name"; else fail "$name"; sed 's/^/    /' "$WORK/py.out" >&2; fi
-}
 
 cat > sq.inp <<'INP'
 Aerodynamic model = 'piston'
@@ -121,13 +113,13 @@ for path in sys.argv[1:]:
             float(ds["time"][-1])
         print(path, engine, "ok")
 '
-pycheck "xarray (netcdf4 and h5netcdf) open surface and history" xarray "$XR" surf.h5 surf2d.h5 hist.h5
+pycheck "xarray (netcdf4 and h5netcdf) open surface and history" xarray,netCDF4,h5netcdf "$XR" surf.h5 surf2d.h5 hist.h5
 if command -v ncdump >/dev/null; then
   ncdump -h surf.h5 > ncdump.txt 2>&1 && ncdump -h hist.h5 >> ncdump.txt 2>&1
   expect_rc "ncdump -h reads surface and history" 0 $?
   expect_grep "ncdump shows w(time, y, x)" "double w\(time, y, x\)" ncdump.txt
 else
-  echo "skip: ncdump (no netcdf-bin)"
+  missing "ncdump -h of surface and history" "ncdump (netcdf-bin)"
 fi
 VTK='
 import sys
@@ -148,7 +140,7 @@ for k in (1, len(ts) - 1):
     assert np.allclose(v, ref["w"][k].ravel(), rtol=0, atol=1e-15), "values at step %d" % k
 print(type(out).__name__, out.GetDimensions(), len(ts), "time steps")
 '
-pycheck "VTK vtkNetCDFCFReader: w on the grid, animated over the time steps" vtkmodules "$VTK" surf.h5
+pycheck "VTK vtkNetCDFCFReader: w on the grid, animated over the time steps" vtkmodules,h5py,numpy "$VTK" surf.h5
 
 # taifun-export: history columns and surface zones, header from /input or the options.
 "$EXPORT" hist.h5 -o hist.dat

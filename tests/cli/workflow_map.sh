@@ -12,22 +12,7 @@ if ! command -v snakemake >/dev/null; then
   exit
 fi
 # A short 2-D pinned panel (piston theory, immovable edges): each point is a fraction of a second.
-cat > p2d.inp <<'INP'
-Aerodynamic model = 'piston'
-Boundary constraints = 'pinned'
-Aspect ratio = 0
-Mach number = 2
-Lambda = 300
-Density ratio = 0.02
-Poisson ratio = 0.3
-Number of modes = 4
-Nonlinear = .true.
-Zero edge displacement = .true.
-Delta tau = 0.001
-Max tau = 10
-Initial velocity (1) = 0.01
-Output to file = .false.
-INP
+cp "$DATA/pinned-2d-piston.inp" p2d.inp
 # map.smk finds the tools through the config key bin (not PATH).
 smk() { snakemake -s "$SMK" --cores "${CORES:-2}" --config case=p2d.inp bin="$BUILD" "$@"; }
 AXES="Pre-stress Rx=-20:0:20;Lambda=0:600:300"

@@ -43,22 +43,7 @@ for _ in $(seq 50); do [[ $(st "$id_long") == failed ]] && break; sleep 0.2; don
 [[ $(st "$id_long") == failed ]] && pass "status.sh: a cancelled job is failed" || fail "status.sh cancelled: $(st "$id_long")"
 jobs_before=$(grep -c '^JobId=' "$CLUSTER/log/jobcomp.txt" 2>/dev/null)
 
-cat > p2d.inp <<'INP'
-Aerodynamic model = 'piston'
-Boundary constraints = 'pinned'
-Aspect ratio = 0
-Mach number = 2
-Lambda = 300
-Density ratio = 0.02
-Poisson ratio = 0.3
-Number of modes = 4
-Nonlinear = .true.
-Zero edge displacement = .true.
-Delta tau = 0.001
-Max tau = 10
-Initial velocity (1) = 0.01
-Output to file = .false.
-INP
+cp "$DATA/pinned-2d-piston.inp" p2d.inp
 # CI=true: Snakemake 7 polls the job states every second instead of every 10 s.
 smk() {
   CI=true snakemake -s "$SMK" --profile "$PROFILE" \

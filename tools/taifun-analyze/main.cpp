@@ -141,11 +141,7 @@ int main(int argc, char** argv) {
       m.reason = "the run diverged (status of the history); " + m.reason;
     }
     const double xi = h.x[static_cast<std::size_t>(p - 1)];
-    log.info(fmt::format(
-        "{} at xi = {}: {}{} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
-        "frequency {:.4g}; {}",
-        input, xi, taifun::analysis::to_string(r.classification), r.diverged ? ", diverged" : "",
-        r.attempt, r.log_decrement, r.amplitude, r.frequency, r.reason));
+    log.info(fmt::format("{} at xi = {}: {}; {}", input, xi, taifun::analysis::brief(r), r.reason));
     log.info(fmt::format("motion from tau = {:g}: {}; {}", mo.skip_until_tau,
                          taifun::analysis::to_string(m.motion), m.reason));
     if (!output.empty()) {
