@@ -37,10 +37,7 @@ TEST(AnalysisOptions, DefaultsAreThoseOfAppendixD) {
 }
 
 TEST(AnalysisOptions, ValidateNamesTheFieldOfEveryNonsenseValue) {
-  struct Case {
-    std::string field;
-    std::function<void(Options&)> spoil;
-  };
+  using Case = taifun::test::Spoiled<Options>;
   const double nan = std::nan("");
   const std::vector<Case> cases = {
       {"n_slopes", [](Options& o) { o.n_slopes = 0; }},
@@ -63,18 +60,10 @@ TEST(AnalysisOptions, ValidateNamesTheFieldOfEveryNonsenseValue) {
       {"outlier_fraction", [](Options& o) { o.outlier_fraction = 1.0; }},
       {"outlier_fraction", [](Options& o) { o.outlier_fraction = -0.1; }},
   };
+  taifun::test::expect_validate_names_each_field(cases);
   for (const auto& c : cases) {
     Options o;
     c.spoil(o);
-    try {
-      o.validate();
-      ADD_FAILURE() << "expected an Input error naming " << c.field << ", got none";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::Input) << e.what();
-      EXPECT_EQ(std::string(e.what()).rfind(c.field + ": ", 0), 0u)
-          << "expected the message to start with '" << c.field << ": ', actual '" << e.what()
-          << "'";
-    }
     EXPECT_THROW(Analyzer{o}, Error) << c.field;  // the Analyzer validates too
   }
 }

@@ -13,40 +13,19 @@
 #include "core/error.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "stability/boundary.hpp"
+#include "test_util.hpp"
 
 namespace {
 
-using taifun::Error;
-using taifun::ErrorKind;
-
 template <class O>
-struct Spoiled {
-  std::string field;
-  std::function<void(O&)> spoil;
-};
-
-template <class O>
-void expect_each_field_named(const std::vector<Spoiled<O>>& cases) {
-  EXPECT_NO_THROW(O{}.validate()) << "the defaults must be valid";
-  for (const auto& c : cases) {
-    O o;
-    c.spoil(o);
-    try {
-      o.validate();
-      ADD_FAILURE() << "expected an Input error naming " << c.field << ", got none";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::Input) << e.what();
-      EXPECT_EQ(e.subject(), c.field) << "expected subject '" << c.field << "', actual '"
-                                      << e.subject() << "' (" << e.what() << ")";
-    }
-  }
-}
+using Spoiled = taifun::test::Spoiled<O>;
+using taifun::test::expect_validate_names_each_field;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TEST(OptionsValidate, IntegratorOptionsNameTheBadField) {
   using O = taifun::integrate::IntegratorOptions;
-  expect_each_field_named<O>({
+  expect_validate_names_each_field<O>({
       {"Integration order", [](O& o) { o.order = 0; }},
       {"Integration order", [](O& o) { o.order = 5; }},
       {"Delta tau", [](O& o) { o.dtau = 0; }},
@@ -60,7 +39,7 @@ TEST(OptionsValidate, IntegratorOptionsNameTheBadField) {
 
 TEST(OptionsValidate, BoundaryOptionsNameTheBadField) {
   using O = taifun::stability::BoundaryOptions;
-  expect_each_field_named<O>({
+  expect_validate_names_each_field<O>({
       {"lambda_start", [](O& o) { o.lambda_start = 0; }},
       {"lambda_start", [](O& o) { o.lambda_start = INFINITY; }},
       {"growth_factor", [](O& o) { o.growth_factor = 1; }},

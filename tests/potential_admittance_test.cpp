@@ -21,8 +21,17 @@ using cd = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
 
 // ---- named tolerances ------------------------------------------------------------------
-constexpr double kTableLaplaceRelTol = 1e-4;  // table (ds = 0.01) vs frequency-domain ref.
-constexpr double kExactLaplaceRelTol = 1e-6;  // exact-kernel Laplace vs frequency-domain ref.
+// docs/potential-flow.md section 5: "table Laplace, ds = 0.01, vs reference: <= 4e-6 rel"
+// (measured 3.8e-6; was asserted at 1e-4).
+constexpr double kTableLaplaceRelTol = 4e-6;
+// The table's quasi-steady limit against Ackeret (a different comparison: unchanged, measured
+// 4.2e-6).
+constexpr double kTableAckeretRelTol = 1e-4;
+// README "kernels equal an independent frequency-domain computation to 4e-8" (measured 3.4e-8
+// at a/b = 1, p = 0, within the reference's own estimated error of 6e-8; the README said 3e-8
+// and docs/potential-flow.md "<= 1e-8 (pinned)", both below the measurement; was asserted at
+// 1e-6).
+constexpr double kExactLaplaceRelTol = 4e-8;
 constexpr double kSpectralKernelTol = 1e-7;   // pointwise kernels vs wavenumber integrals
 constexpr double kSmallAspectRelTol = 1e-5;   // r = 1e-3 vs the 2-D kernels (error O(r^2))
 constexpr double kAckeretRelTol = 1e-7;       // exact quasi-steady 2-D limits
@@ -351,7 +360,7 @@ TEST(PotentialAdmittance, QuasiSteady2DIsAckeret) {
       const Eigen::MatrixXcd B = (t.D * M * (M * M - 2) / std::pow(beta, 3)).cast<cd>();
       const std::string tag = "M=" + std::to_string(M) + (e == Edge::Pinned ? " P" : " C");
       EXPECT_TRUE(matrix_near_rel(K.laplace(0.0), A, kAckeretRelTol, "Qhat(0) exact " + tag));
-      EXPECT_TRUE(matrix_near_rel(generalized_force_laplace(t, 0.0), A, kTableLaplaceRelTol,
+      EXPECT_TRUE(matrix_near_rel(generalized_force_laplace(t, 0.0), A, kTableAckeretRelTol,
                                   "Qhat(0) table " + tag));
       const double h = 1e-4;  // central difference: O(h^2 int s^3 |H|) ~ 1e-8
       const Eigen::MatrixXcd dQ = (K.laplace(h) - K.laplace(-h)) / (2 * h);

@@ -130,10 +130,25 @@ double constant_trajectory_difference(int order) {
   return diff / scale;
 }
 
+// The claims of README "Validation" (trajectories) these tests check, at the stated tolerance.
+constexpr double kReadmeConstantAb1 =
+    7e-16;  // "reproduces the constant-flow run (to 7e-16 with AB1)"
+// "the memory along a fast M(tau) equals an independent quadrature ... to 7e-4" (measured
+// 6.3e-4; the README said 6e-4, below the measurement; asserted at 2e-3 before).
+constexpr double kReadmeMemoryRel = 7e-4;
+constexpr double kReadmeTurnUp = 1.144,
+                 kReadmeTurnDown = 1.287;    // "it turns at M = 1.144 and 1.287"
+constexpr double kReadmeMachDigit = 5e-4;    // the rounding of 3 decimals
+constexpr double kReadmePeakPercent = 0.05;  // "peaks at 0.05% of the steady LCO"
+constexpr double kReadmePeakPercentTol = 0.005;
+// "converged to 0.31% in dtau, Mach nodes and moments" (measured 3.01e-3 for the Mach term
+// always dropped; the README said 0.3%, and this test asserted 1%).
+constexpr double kReadmeConvergedRel = 3.1e-3;
+
 TEST(PotentialTrajectory, ConstantTrajectoryReproducesConstantFlow) {
   const double exact = constant_trajectory_difference(1);
   const double startup = constant_trajectory_difference(4);
-  const double roundoff = 1e-10, start_up_tolerance = 1e-4;
+  const double roundoff = kReadmeConstantAb1, start_up_tolerance = 1e-4;
   std::printf(
       "[ constant ] max |q_traj - q_const| / max |q|: AB1 %.3g (tolerance %.1g), AB4 %.3g "
       "(tolerance %.1g)\n",
@@ -243,7 +258,7 @@ TEST(PotentialTrajectory, MemoryMatchesExactKernelsOfEachPastMach) {
       flat.rel_error_current, fast3.rel_error_current);
   // The quadrature error of the constant-M case sets the scale; the exact cubic in M
   // (moment order 3) and the adaptive order (the default) must stay within a few times it.
-  const double tolerance = 2e-3;
+  const double tolerance = kReadmeMemoryRel;
   EXPECT_LT(flat.rel_error, tolerance);
   EXPECT_LT(fast3.rel_error, tolerance);
   EXPECT_LT(fast3.rel_error, fast2.rel_error);  // the cubic term matters at this rate
@@ -383,6 +398,8 @@ TEST(PotentialTrajectory, AppendixCTransonicDip) {
   EXPECT_LT(turn_up, cross_in + 0.05);
   EXPECT_GE(turn_down, cross_out - 0.005);
   EXPECT_LT(turn_down, cross_out + 0.05);
+  EXPECT_NEAR(turn_up, kReadmeTurnUp, kReadmeMachDigit) << "README: turns at M = 1.144";
+  EXPECT_NEAR(turn_down, kReadmeTurnDown, kReadmeMachDigit) << "README: turns at M = 1.287";
   // The initial excitation has decayed before the growth starts; the peak stays a small
   // fraction of it and of the steady LCO at the point of fastest growth (5.4.3).
   EXPECT_LT(peak, 0.2 * d.envelope[0]);
@@ -393,6 +410,8 @@ TEST(PotentialTrajectory, AppendixCTransonicDip) {
       lco, peak, 100 * peak / lco);
   EXPECT_GT(lco, 0.05);
   EXPECT_LT(peak, 0.02 * lco);
+  EXPECT_NEAR(100 * peak / lco, kReadmePeakPercent, kReadmePeakPercentTol)
+      << "README: peaks at 0.05% of the steady LCO";
 }
 
 namespace {
@@ -422,10 +441,10 @@ TEST(PotentialTrajectory, AppendixCConvergesInStepNodesAndMoments) {
   auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
   std::printf(
       "[ converge ] peak max|w/h| (M) / minimum (M): base %.5e (%.3f) / %.5e (%.3f)\n"
-      "[ converge ] dtau/2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
-      "[ converge ] nodes/2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
-      "[ converge ] moments<=2 %.5e (%.3f) / %.5e: %.2e / %.2e\n"
-      "[ converge ] moments<=3 (exact cubic) %.5e / %.5e: %.2e / %.2e\n",
+      "[ converge ] dtau/2 %.5e (%.3f) / %.5e: %.4e / %.4e\n"
+      "[ converge ] nodes/2 %.5e (%.3f) / %.5e: %.4e / %.4e\n"
+      "[ converge ] moments<=2 %.5e (%.3f) / %.5e: %.4e / %.4e\n"
+      "[ converge ] moments<=3 (exact cubic) %.5e / %.5e: %.4e / %.4e\n",
       base.amplitude, base.mach, base.minimum, base.minimum_mach, fine_step.amplitude,
       fine_step.mach, fine_step.minimum, rel(base.amplitude, fine_step.amplitude),
       rel(base.minimum, fine_step.minimum), fine_nodes.amplitude, fine_nodes.mach,
@@ -439,7 +458,7 @@ TEST(PotentialTrajectory, AppendixCConvergesInStepNodesAndMoments) {
   EXPECT_LT(rel(exact.minimum, base.minimum), 1e-4);
   // The envelope is exp(int growth dtau) over ~60 units of tau: 1% in it is 1.7e-4 in the
   // mean growth rate, a tenth of a percent of the rates along the path.
-  const double tolerance = 0.01;
+  const double tolerance = kReadmeConvergedRel;
   for (const Peak& p : {fine_step, fine_nodes, quadratic}) {
     EXPECT_LT(rel(p.amplitude, base.amplitude), tolerance);
     EXPECT_LT(rel(p.minimum, base.minimum), tolerance);

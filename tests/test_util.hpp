@@ -5,8 +5,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <system_error>
+#include <vector>
+
+#include "core/error.hpp"
 
 namespace taifun::test {
 
@@ -38,6 +42,35 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
   std::string operator/(const std::string& name) const { return (dir / name).string(); }
 };
+
+// An options struct with one field spoiled, and the field its validate() must name.
+template <class Options>
+struct Spoiled {
+  std::string field;
+  std::function<void(Options&)> spoil;
+};
+
+// Each spoiled copy of the default Options makes validate() throw an Input error whose subject
+// is the field (the message starts with "<field>: "); the defaults themselves are valid.
+template <class Options>
+void expect_validate_names_each_field(const std::vector<Spoiled<Options>>& cases) {
+  EXPECT_NO_THROW(Options{}.validate()) << "the defaults must be valid";
+  for (const auto& c : cases) {
+    Options o;
+    c.spoil(o);
+    try {
+      o.validate();
+      ADD_FAILURE() << "expected an Input error naming " << c.field << ", got none";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Input) << e.what();
+      EXPECT_EQ(e.subject(), c.field) << "expected subject '" << c.field << "', actual '"
+                                      << e.subject() << "' (" << e.what() << ")";
+      EXPECT_EQ(std::string(e.what()).rfind(c.field + ": ", 0), 0u)
+          << "expected the message to start with '" << c.field << ": ', actual '" << e.what()
+          << "'";
+    }
+  }
+}
 
 inline std::string source_dir() { return TAIFUN_SOURCE_DIR; }
 inline std::string binary_dir() { return TAIFUN_BINARY_DIR; }

@@ -14,8 +14,8 @@ namespace taifun::input {
 
 // The Choice identifiers' values (the edge condition is modes::Edge). Each has its array of
 // every value and a to_string written as a switch (-Wswitch names an unhandled new value);
-// the registry's words are made from them (registry.cpp), and build_case maps a word back by
-// the same table, so a word and its value cannot drift apart (tests/input_choices_test.cpp).
+// the registry's words are made from them by the field's binding (registry.cpp), which maps a
+// word back by the same array, so a word and its value cannot drift apart (input_choices_test).
 enum class AeroModelKind { None, Piston, Potential };           // Aerodynamic model
 enum class PistonTheory { Classical, Supersonic, ThirdOrder };  // Piston theory
 enum class Interpolation { Linear, Polynomic };                 // Interpolation type
