@@ -61,14 +61,12 @@ PY
 else
   missing "xarray opens the table" "python3 xarray/h5py"
 fi
-if command -v ncdump >/dev/null; then
+if need_cmd "ncdump -h" ncdump; then
   ncdump -h t3d.h5 > nc.txt 2>&1
   expect_rc "ncdump -h" 0 $?
   expect_grep "ncdump sees H(s, mode, mode_col)" "double H\(s, mode, mode_col\)" nc.txt
   expect_grep "ncdump sees the key" ':cache_key = "[0-9a-f]{16}"' nc.txt
   if grep -q phony_dim nc.txt; then fail "ncdump: a dimension without scale"; else pass "every dimension has a scale"; fi
-else
-  missing "ncdump -h of the table" "ncdump (netcdf-bin)"
 fi
 
 # Input files: natural ds = Delta tau sqrt(Lambda / Density ratio) (eq. 4.1), Set flags, overrides.

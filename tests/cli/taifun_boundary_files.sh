@@ -76,13 +76,11 @@ for engine in ("netcdf4", "h5netcdf"):
     print(engine, "ok")
 '
 pycheck "xarray opens the map (netcdf4 and h5netcdf) and plots lambda_crit" xarray,netCDF4,h5netcdf,matplotlib "$XR" g1.h5
-if command -v ncdump >/dev/null; then
+if need_cmd "ncdump -h" ncdump; then
   ncdump -h g1.h5 >nc.txt 2>&1
   expect_rc "ncdump -h reads the map" 0 $?
   expect_grep "ncdump: lambda_crit(mach_number, density_ratio)" "double lambda_crit\(mach_number, density_ratio\)" nc.txt
   expect_grep "ncdump: growth(..., lambda, locus_branch)" "double growth\(mach_number, density_ratio, lambda, locus_branch\)" nc.txt
-else
-  missing "ncdump -h of the map" "ncdump (netcdf-bin)"
 fi
 
 # The mode shape is the modal sum of the stored amplitudes (pinned: sin(k pi xi)); a plate

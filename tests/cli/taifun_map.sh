@@ -111,13 +111,11 @@ print("OK")
 PY
   then pass "xarray ($eng) opens the map"; else fail "xarray ($eng): $(tail -3 xr.txt)"; fi
 done
-if command -v ncdump >/dev/null; then
+if need_cmd "ncdump -h" ncdump; then
   ncdump -h map.h5 > nc.txt 2>&1
   expect_rc "ncdump -h" 0 $?
   expect_grep "ncdump sees motion(pre_stress_rx, lambda)" "int64 motion\(pre_stress_rx, lambda\)" nc.txt
   if grep -q phony_dim nc.txt; then fail "ncdump: a dimension without scale"; else pass "every dimension has a scale"; fi
-else
-  missing "ncdump -h of the map" ncdump
 fi
 
 # Resume: delete 2 point files; run recomputes exactly those; the others are untouched.

@@ -114,12 +114,10 @@ for path in sys.argv[1:]:
         print(path, engine, "ok")
 '
 pycheck "xarray (netcdf4 and h5netcdf) open surface and history" xarray,netCDF4,h5netcdf "$XR" surf.h5 surf2d.h5 hist.h5
-if command -v ncdump >/dev/null; then
+if need_cmd "ncdump -h" ncdump; then
   ncdump -h surf.h5 > ncdump.txt 2>&1 && ncdump -h hist.h5 >> ncdump.txt 2>&1
   expect_rc "ncdump -h reads surface and history" 0 $?
   expect_grep "ncdump shows w(time, y, x)" "double w\(time, y, x\)" ncdump.txt
-else
-  missing "ncdump -h of surface and history" "ncdump (netcdf-bin)"
 fi
 VTK='
 import sys
