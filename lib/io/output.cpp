@@ -425,25 +425,29 @@ File open_input(const std::string& path) {
   if (S_ISREG(st.st_mode)) return File::open_read("/dev/stdin", "-");
   if (::isatty(0)) throw Error(ErrorKind::Io, "-", "refusing to read binary HDF5 from a terminal");
   const std::uint64_t cap = stdin_max_bytes();
+  // Read into the spare room of a buffer that grows geometrically (1 MiB, doubling up to
+  // 64 MiB steps): a pipe returns at most its buffer (64 KiB) per read, and resizing to
+  // size + chunk before each read zero-filled up to 64 MiB per 64 KiB read (70 s for a 19 MB
+  // history through `taifun-run -o - | taifun-analyze -`); the growth now costs O(size).
   Bytes bytes;
-  std::size_t chunk = 1 << 20;
+  std::size_t used = 0, chunk = 1 << 20;
   for (;;) {
-    if (bytes.size() > cap)
+    if (used > cap)
       throw Error(ErrorKind::Io, "-",
                   fmt::format("input larger than {} bytes (raise TAIFUN_STDIN_MAX_BYTES)", cap));
-    std::size_t old = bytes.size();
-    std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(chunk, cap + 1 - old));
-    bytes.resize(old + want);
-    ssize_t n = ::read(0, bytes.data() + old, want);
+    if (used == bytes.size()) {
+      bytes.resize(static_cast<std::size_t>(std::min<std::uint64_t>(used + chunk, cap + 1)));
+      if (chunk < (std::size_t{64} << 20)) chunk *= 2;
+    }
+    ssize_t n = ::read(0, bytes.data() + used, bytes.size() - used);
     if (n < 0) {
-      bytes.resize(old);
       if (errno == EINTR) continue;
       throw Error(ErrorKind::Io, "-", "cannot read stdin (" + errno_text(errno) + ")");
     }
-    bytes.resize(old + static_cast<std::size_t>(n));
     if (n == 0) break;
-    if (chunk < (std::size_t{64} << 20)) chunk *= 2;
+    used += static_cast<std::size_t>(n);
   }
+  bytes.resize(used);
   if (bytes.size() > cap)
     throw Error(ErrorKind::Io, "-",
                 fmt::format("input larger than {} bytes (raise TAIFUN_STDIN_MAX_BYTES)", cap));
