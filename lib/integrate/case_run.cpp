@@ -422,11 +422,8 @@ void CaseRun::report() {
     throw Interrupted(signal_received_);
   }
   if (analyzer_)
-    log_.info(fmt::format(
-        "analysis at xi = {}: {} (attempt {}), log decrement {:.4g}, amplitude "
-        "{:.4g}, frequency {:.4g}: {}",
-        sim.xi[apoint_], analysis::to_string(r.analysis.classification), r.analysis.attempt,
-        r.analysis.log_decrement, r.analysis.amplitude, r.analysis.frequency, r.analysis.reason));
+    log_.info(fmt::format("analysis at xi = {}: {}: {}", sim.xi[apoint_], analysis::brief(r.analysis),
+                          r.analysis.reason));
   if (options_.verbose && !sim.aero->summary().empty()) log_.info(sim.aero->summary());
   if (options_.verbose && sim.options.method == Method::Exponential)
     log_.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
