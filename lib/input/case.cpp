@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "modes/limits.hpp"
 
 namespace taifun::input {
 
@@ -205,8 +206,8 @@ Case build_case(const ParameterSet& p) {
   if (!(c.poisson > -1 && c.poisson < 0.5)) {
     violate("Poisson ratio", fmt::format("must be > -1 and < 0.5 (got {})", num(c.poisson)));
   }
-  between("Number of modes", c.modes_x, 1, 64);
-  between("Spanwise modes", c.modes_y, 1, 16);
+  between("Number of modes", c.modes_x, 1, modes::kMaxStreamwiseModes);
+  between("Spanwise modes", c.modes_y, 1, modes::kMaxSpanwiseModes);
   greater("Delta tau", c.dtau, 0);
   if (!(c.max_tau >= c.dtau)) {
     violate("Max tau",
@@ -527,11 +528,12 @@ Case build_case_located(const ParameterSet& p, const std::string& file) {
     return build_case(p);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::Input) throw;
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    const std::string where =
-        colon == std::string::npos ? file : value_location(p, what.substr(0, colon), file);
-    throw Error(ErrorKind::Input, where, what);
+    // The rule names its identifier as the subject: the location is where that value came from
+    // (its file and line; else "--set" or "<file> (default value)").
+    const Entry* entry = e.subject().empty() ? nullptr : p.find(e.subject());
+    if (entry && entry->source == Source::File && entry->line > 0)
+      throw e.located({entry->file, entry->line});
+    throw e.located({entry ? value_location(p, e.subject(), file) : file});
   }
 }
 

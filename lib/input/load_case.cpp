@@ -94,7 +94,8 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
     for (const Diagnostic& d : p.diagnostics())
       if (policy_level(d, o) == Level::Warning) log.alert(d.located());
     for (std::size_t i = 0; i + 1 < errors.size(); ++i) log.error(errors[i].located());
-    throw Error(ErrorKind::Input, "", errors.back().located());
+    const Diagnostic& last = errors.back();
+    throw Error(ErrorKind::Input, last.identifier, last.message, {last.file, last.line});
   }
   for (const std::string& s : o.sets) p.apply_override(s);
   out.c = build_case_located(p, file);

@@ -128,16 +128,18 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case&
     const trajectory::Point p = trajectory::at(t, tau, kind);
     if (!t.mu.empty() && !(p.mu > 0.0)) {
       const std::size_t row = nearest_row(t, tau);
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[row]),
-                  fmt::format("mu = rho a/m = {:.6g} at tau = {:.6g}: must be > 0", p.mu, tau));
+      throw Error(ErrorKind::Input, "",
+                  fmt::format("mu = rho a/m = {:.6g} at tau = {:.6g}: must be > 0", p.mu, tau),
+                  SourceLocation{t.file, static_cast<int>(t.line[row])});
     }
     if (!(p.mach > 1.0) || !(p.lambda > 0.0)) {
       const std::size_t row = nearest_row(t, tau);
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[row]),
+      throw Error(ErrorKind::Input, "",
                   fmt::format("{} = {:.6g} at tau = {:.6g}: potential flow needs M > 1 and "
                               "lambda > 0 along the whole run (up to Max tau = {})",
                               p.mach > 1.0 ? "lambda" : "M", p.mach > 1.0 ? p.lambda : p.mach, tau,
-                              c.max_tau));
+                              c.max_tau),
+                  SourceLocation{t.file, static_cast<int>(t.line[row])});
     }
   }
   const TrajectoryRange r = trajectory_range(c, t);
@@ -217,8 +219,9 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
     const trajectory::Trajectory& t = *resources.trajectory;
     for (std::size_t i = 0; i < t.tau.size(); ++i)
       if (c.aero == input::AeroModelKind::Piston && t.mach[i] < 1.0)
-        throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
-                    fmt::format("M = {} < 1: piston theory needs supersonic flow", t.mach[i]));
+        throw Error(ErrorKind::Input, "",
+                    fmt::format("M = {} < 1: piston theory needs supersonic flow", t.mach[i]),
+                    SourceLocation{t.file, static_cast<int>(t.line[i])});
     if (c.max_tau > t.tau.back())
       sim.warnings.push_back(fmt::format(
           "Compute trajectory: the trajectory ends at tau = {} before Max tau = {}; its last "

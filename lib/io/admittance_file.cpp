@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/layout_check.hpp"
+#include "modes/limits.hpp"
 
 namespace taifun::io {
 
@@ -198,7 +199,8 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   else
     bad(f, fmt::format("edges = '{}' (expected {})", edges, modes::edge_words()));
   const std::int64_t nx = f.int_attr("nx"), ny = f.int_attr("ny"), nsteps = f.int_attr("nsteps");
-  if (nx < 1 || ny < 1 || nx > 4096 || ny > 4096 || nsteps < 1 || nsteps > 100000000)
+  if (nx < 1 || ny < 1 || nx > modes::kMaxStreamwiseModes || ny > modes::kMaxSpanwiseModes ||
+      nsteps < 1 || nsteps > 100000000)
     bad(f, fmt::format("nx = {}, ny = {}, nsteps = {} out of range", nx, ny, nsteps));
   sp.nx = static_cast<int>(nx);
   sp.ny = static_cast<int>(ny);

@@ -219,7 +219,7 @@ std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
     try {
       std::rethrow_exception(first);
     } catch (const Error& e) {
-      throw Error(e.kind(), where(first_point), e.what());
+      throw e.within(where(first_point));
     }
   }
   return out;

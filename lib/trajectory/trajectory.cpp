@@ -32,10 +32,11 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
       char* end = nullptr;
       if (!(ls >> tok) || (x = std::strtod(tok.c_str(), &end), *end != '\0') || !std::isfinite(x))
         throw Error(
-            ErrorKind::Input, fmt::format("{}:{}", file, no),
+            ErrorKind::Input, "",
             fmt::format("expected {} (got {}) (1st line of data = {})",
                         columns == 3 ? "three numbers tau, M, lambda" : "four numbers t, M, rho, p",
-                        input::echo(line), first_data_line));
+                        input::echo(line), first_data_line),
+            SourceLocation{file, static_cast<int>(no)});
     }
     // A column more than the table has is not ignored: a table written for another kind
     // (t, M, rho, p read as tau, M, lambda) would run on the wrong numbers.
@@ -43,7 +44,7 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
     if (ls >> extra) {
       int n = columns + 1;
       while (ls >> extra) ++n;
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
+      throw Error(ErrorKind::Input, "",
                   columns == 3
                       ? fmt::format("{} columns; a trajectory row has 3 (tau, M, lambda, or t, M, "
                                     "p with Trajectory units = 'dimensional'), 4 (t, M, rho, p) "
@@ -51,14 +52,17 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
                                     n)
                       : fmt::format("{} columns; a row with Trajectory pressure = 'atmosphere' "
                                     "has 4 (t, M, rho, p)",
-                                    n));
+                                    n),
+                  SourceLocation{file, static_cast<int>(no)});
     }
     if (!t.tau.empty() && !(v[0] > t.tau.back()))
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
-                  fmt::format("tau = {} does not increase (previous {})", v[0], t.tau.back()));
+      throw Error(ErrorKind::Input, "",
+                  fmt::format("tau = {} does not increase (previous {})", v[0], t.tau.back()),
+                  SourceLocation{file, static_cast<int>(no)});
     if (v[1] < 0 || v[2] < 0 || v[3] < 0)
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", file, no),
-                  columns == 3 ? "M and lambda must be >= 0" : "M, rho and p must be >= 0");
+      throw Error(ErrorKind::Input, "",
+                  columns == 3 ? "M and lambda must be >= 0" : "M, rho and p must be >= 0",
+                  SourceLocation{file, static_cast<int>(no)});
     t.tau.push_back(v[0]);
     t.mach.push_back(v[1]);
     t.lambda.push_back(columns == 3 ? v[2] : v[3]);
@@ -101,8 +105,8 @@ void apply(Trajectory& t, const Scaling& s) {
     t.tau[i] = t.time_s[i] / t.seconds_per_tau;
     const double p = t.pressure_pa[i];
     if (!(p >= 0))
-      throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
-                  fmt::format("pressure = {} Pa: must be >= 0", p));
+      throw Error(ErrorKind::Input, "", fmt::format("pressure = {} Pa: must be >= 0", p),
+                  SourceLocation{t.file, static_cast<int>(t.line[i])});
     t.lambda[i] = s.static_pressure || !t.density.empty()
                       ? s.isentropic_exponent * t.mach[i] * t.mach[i] * p * a * a * a / D  // (5.2)
                       : 2.0 * p * a * a * a / D;  // rho U^2 a^3 / D with q = rho U^2 / 2
@@ -111,8 +115,8 @@ void apply(Trajectory& t, const Scaling& s) {
     t.mu.resize(t.density.size());
     for (std::size_t i = 0; i < t.density.size(); ++i) {
       if (!(t.density[i] > 0))
-        throw Error(ErrorKind::Input, fmt::format("{}:{}", t.file, t.line[i]),
-                    fmt::format("rho = {} kg/m^3: must be > 0", t.density[i]));
+        throw Error(ErrorKind::Input, "", fmt::format("rho = {} kg/m^3: must be > 0", t.density[i]),
+                    SourceLocation{t.file, static_cast<int>(t.line[i])});
       t.mu[i] = t.density[i] * a / s.mass_per_area;
     }
   }

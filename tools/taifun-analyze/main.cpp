@@ -11,9 +11,8 @@
 
 #include "analysis/analysis.hpp"
 #include "analysis/motion.hpp"
-#include "core/cli_error.hpp"
 #include "core/error.hpp"
-#include "core/log.hpp"
+#include "core/tool.hpp"
 #include "input/case.hpp"
 #include "input/load_case.hpp"
 #include "integrate/case_run.hpp"
@@ -21,7 +20,6 @@
 #include "io/history.hpp"
 #include "io/history_reader.hpp"
 #include "io/output.hpp"
-#include "taifun/version.hpp"
 
 namespace {
 
@@ -58,9 +56,11 @@ void write_motion(const taifun::io::Group& g, const taifun::analysis::MotionResu
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"taifun-analyze: classify the motion of a TAIFUN time history (thesis 4.4)"};
+  taifun::Tool tool("taifun-analyze",
+                    "taifun-analyze: classify the motion of a TAIFUN time history (thesis 4.4)");
+  CLI::App& app = tool.app();
   std::string input = "-", output;
-  bool json = false, quiet = false, version = false;
+  bool json = false;
   std::optional<int> point;  // unset: the run's `Analyse sol. at point`
   taifun::analysis::Options o;
   std::vector<std::function<void()>> overrides;
@@ -81,20 +81,11 @@ int main(int argc, char** argv) {
   app.add_option("--skip-until", sk, "Skip until tau");
   app.add_option("--outlier-fraction", o.outlier_fraction,
                  "direct method: keep an extremum only above this fraction of the last");
-  app.add_flag("-q,--quiet", quiet, "no log on stderr");
-  app.add_flag("--version", version, "print the version and exit");
-  app.footer("Exit status: 0 analysed, 1 usage/input error, 2 I/O error, 4 internal error.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return taifun::cli_exit(app, e, "taifun-analyze");
-  }
-  if (version) {
-    std::cout << "taifun-analyze " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
-    return 0;
-  }
-  taifun::Log log("taifun-analyze", !quiet);
-  try {
+  tool.add_quiet_flag(nullptr, "no log on stderr");
+  app.footer(
+      "Exit status: 0 analysed, 1 usage/input error, 2 I/O error (also a full disk or a closed "
+      "pipe), 4 internal error, 128+N killed by signal N.");
+  return tool.run(argc, argv, [&](taifun::Log& log) {
     if (json && output == "-")
       throw taifun::Error(taifun::ErrorKind::Usage, "--json",
                           "stdout carries the HDF5 output with -o -");
@@ -120,8 +111,9 @@ int main(int argc, char** argv) {
     if (p < 1 || static_cast<std::size_t>(p) > h.x.size())
       throw taifun::Error(
           point ? taifun::ErrorKind::Usage : taifun::ErrorKind::Input,
-          point ? "--point" : input + ": Analyse sol. at point",
-          fmt::format("must be 1..{} (the plot points of {}) (got {})", h.x.size(), input, p));
+          point ? "--point" : "Analyse sol. at point",
+          fmt::format("must be 1..{} (the plot points of {}) (got {})", h.x.size(), input, p),
+          point ? taifun::SourceLocation{} : taifun::SourceLocation{input});
     std::vector<double> w(h.time.size());
     for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), p - 1);
     // A run that diverged keeps the non-finite states it reached: the finite part is analysed
@@ -162,14 +154,8 @@ int main(int argc, char** argv) {
     if (json) {
       std::string j = taifun::io::analysis_json(r, p, xi);
       j.pop_back();  // the closing brace: the motion fields follow
-      std::cout << j << motion_json(m) << std::endl;
+      taifun::io::write_text_output("-", j + motion_json(m) + "\n");  // checked: exit 2 on loss
     }
     return taifun::kExitOk;
-  } catch (const taifun::Error& e) {
-    log.error(e.what());
-    return taifun::exit_code(e.kind());
-  } catch (const std::exception& e) {
-    log.error(std::string("internal error: ") + e.what());
-    return taifun::kExitInternal;
-  }
+  });
 }

@@ -15,10 +15,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/cli_error.hpp"
 #include "core/error.hpp"
-#include "core/log.hpp"
-#include "core/signals.hpp"
+#include "core/tool.hpp"
 #include "input/case.hpp"
 #include "input/cli_options.hpp"
 #include "input/load_case.hpp"
@@ -30,19 +28,20 @@
 #include "stability/boundary.hpp"
 #include "study/grid.hpp"
 #include "surface/surface.hpp"
-#include "taifun/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "taifun-boundary: linear flutter boundary lambda_crit(M) of a case (eigenvalues for "
-      "piston theory, the p-method with the exact kernels for potential flow)"};
+  taifun::Tool tool(
+      "taifun-boundary",
+      "taifun-boundary: linear flutter boundary lambda_crit(M) of a case (eigenvalues "
+      "for piston theory, the p-method with the exact kernels for potential flow)");
+  CLI::App& app = tool.app();
   std::string input, output = "-";
   taifun::input::LoadOptions load;
   std::vector<std::string>& sets = load.sets;
   std::vector<double> machs;
   double from = 0, to = 0;
   int points = 0;
-  bool along = false, quiet = false, version = false, with_mode = false;
+  bool along = false, with_mode = false;
   taifun::stability::BoundaryOptions bo;
   app.add_option("case", input, "input file (thesis appendix D format)")->required();
   app.add_option("--set", sets, "override an input line, e.g. --set 'Density ratio = 0.1'");
@@ -83,26 +82,14 @@ int main(int argc, char** argv) {
   app.add_option("--mode-grid", mode_grid,
                  "NX[,NY]: also |w| and phase of the flutter mode on NX x NY plate points "
                  "(edges included; a 2-D panel: NX points along x); HDF5 output only");
-  app.add_flag("-q,--quiet", quiet,
-               "no log on stderr (errors and warnings about ignored input are still shown)");
+  tool.add_quiet_flag();
   taifun::input::add_input_policy_flags(app, load);
-  app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "
       "with lambda_crit = nan), 1 usage/input error, 2 I/O error (also a full disk or a closed "
-      "pipe), 4 internal error, 128+N killed by signal N (SIGINT, SIGTERM, SIGHUP).");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return taifun::cli_exit(app, e, "taifun-boundary");
-  }
-  if (version) {
-    std::cout << "taifun-boundary " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
-    return 0;
-  }
-  taifun::Log log("taifun-boundary", !quiet);
-  taifun::install_signal_handlers();
-  try {
+      "pipe), 4 internal error, 6 numerical failure (the p-method lost a root), 128+N killed by "
+      "signal N (SIGINT, SIGTERM, SIGHUP).");
+  return tool.run(argc, argv, [&](taifun::Log& log) {
     namespace io = taifun::io;
     namespace st = taifun::stability;
     if (!grids.empty() && (!machs.empty() || from > 0 || to > 0 || along))
@@ -207,7 +194,7 @@ int main(int argc, char** argv) {
                                             taifun::study::with_point_lines(load, lines), silent)
                   .c);
         } catch (const taifun::Error& e) {
-          throw taifun::Error(e.kind(), fmt::format("--grid point '{}'", text), e.what());
+          throw e.within(fmt::format("--grid point '{}'", text));
         }
         point_mach.push_back(cases.back().mach);
         point_text.push_back(text);
@@ -221,7 +208,7 @@ int main(int argc, char** argv) {
     }
     const std::size_t np = cases.size();
 
-    taifun::Progress progress("taifun-boundary", static_cast<double>(np), !quiet);
+    taifun::Progress progress("taifun-boundary", static_cast<double>(np), !tool.quiet());
     const std::vector<st::BoundaryPoint> curve = st::flutter_map(
         cases, point_mach, bo, jobs, [&](std::size_t done) { progress.update(double(done)); },
         [&](std::size_t i) { return point_text[i]; });
@@ -356,17 +343,5 @@ int main(int argc, char** argv) {
       io::write_text_output(locus_output, loc.str());
     }
     return 0;
-  } catch (const taifun::Interrupted& e) {
-    log.error(e.what());
-    return taifun::interrupt_exit_code(taifun::kExitIo);
-  } catch (const taifun::Error& e) {
-    log.error(e.what());
-    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
-  } catch (const std::filesystem::filesystem_error& e) {
-    log.error(taifun::io::filesystem_error_text(e));
-    return taifun::kExitIo;
-  } catch (const std::exception& e) {
-    log.error(std::string("internal error: ") + e.what());
-    return taifun::kExitInternal;
-  }
+  });
 }

@@ -16,17 +16,14 @@
 #include <map>
 #include <mutex>
 
-#include "core/cli_error.hpp"
 #include "core/error.hpp"
-#include "core/log.hpp"
-#include "core/signals.hpp"
+#include "core/tool.hpp"
 #include "input/cli_options.hpp"
 #include "input/load_case.hpp"
 #include "io/map_file.hpp"
 #include "io/output.hpp"
 #include "study/grid.hpp"
 #include "study/map.hpp"
-#include "taifun/version.hpp"
 
 namespace fs = std::filesystem;
 using namespace taifun;
@@ -99,11 +96,9 @@ void fill_identity(study::PointResult& r, const study::MapSpec& spec) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"taifun-map: post-flutter maps of a case over a grid of input values"};
+  Tool tool("taifun-map", "taifun-map: post-flutter maps of a case over a grid of input values");
+  CLI::App& app = tool.app();
   app.require_subcommand(1);
-  bool version = false, quiet = false;
-  app.add_flag("--version", version, "print the version and exit");
-  app.set_version_flag();  // handled by the flag above
 
   Common plan_o, point_o, gather_o, run_o;
   std::string key, point_out, gather_points, gather_out, run_out, run_points;
@@ -135,25 +130,16 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
   }
   for (CLI::App* sub : {plan, point, gather, run})
-    sub->add_flag("-q,--quiet", quiet, "no log on stderr (errors are still shown)");
+    tool.add_quiet_flag(sub, "no log on stderr (errors are still shown)");
   app.footer(
       "Exit status: 0 completed (a diverged point is a result), 1 input or usage error (also "
-      "gather with missing points), 2 I/O error, 4 internal error, 128+N stopped by signal N "
+      "gather with missing points), 2 I/O error, 4 internal error, 6 numerical failure, 128+N "
+      "stopped by signal N "
       "(run: the finished points are kept; run again to resume).");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (version) {
-      std::cout << "taifun-map " << kVersion << " (" << kGitCommit << ")\n";
-      return 0;
-    }
-    return cli_exit(app, e, "taifun-map");
-  }
-  Log log("taifun-map", !quiet);
-  install_signal_handlers();
-  popt.lyapunov = !no_lyapunov;
-  popt.cache.log = &log;
-  try {
+  tool.set_interrupted_note("; the finished points are kept (run again to resume)");
+  return tool.run(argc, argv, [&](Log& log) {
+    popt.lyapunov = !no_lyapunov;
+    popt.cache.log = &log;
     if (plan->parsed()) {
       const study::MapSpec spec = make_spec(plan_o);
       const auto points = study::plan(spec, log);
@@ -225,7 +211,7 @@ int main(int argc, char** argv) {
       std::map<const study::MapPoint*, std::size_t> where;
       for (std::size_t i = 0; i < points.size(); ++i) where[&points[i]] = i;
       Progress progress("taifun-map", static_cast<double>(todo.size()),
-                        !quiet && isatty(STDERR_FILENO));
+                        !tool.quiet() && isatty(STDERR_FILENO));
       std::size_t finished = 0;
       const std::size_t reused = points.size() - todo.size();
       log.info(fmt::format("{} points: {} to compute, {} reused from {}", points.size(),
@@ -254,17 +240,5 @@ int main(int argc, char** argv) {
     io::write_map_file(map_out, spec.axes, results, map_info(spec), "taifun-map", argc, argv);
     log.info(fmt::format("map: {} ({} points)", map_out, points.size()));
     return kExitOk;
-  } catch (const Interrupted& e) {
-    log.error(std::string(e.what()) + "; the finished points are kept (run again to resume)");
-    return interrupt_exit_code(kExitIo);
-  } catch (const Error& e) {
-    log.error(e.what());
-    return interrupt_exit_code(exit_code(e.kind()));
-  } catch (const fs::filesystem_error& e) {
-    log.error(io::filesystem_error_text(e));
-    return kExitIo;
-  } catch (const std::exception& e) {
-    log.error(std::string("internal error: ") + e.what());
-    return kExitInternal;
-  }
+  });
 }

@@ -3,16 +3,10 @@
 #include <fmt/format.h>
 #include <malloc.h>
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <sstream>
 
-#include "core/cli_error.hpp"
 #include "core/error.hpp"
-#include "core/log.hpp"
-#include "core/signals.hpp"
+#include "core/tool.hpp"
 #include "input/case.hpp"
 #include "input/cli_options.hpp"
 #include "input/load_case.hpp"
@@ -21,7 +15,6 @@
 #include "io/admittance_file.hpp"
 #include "io/output.hpp"
 #include "study/driver.hpp"
-#include "taifun/version.hpp"
 
 namespace {
 
@@ -40,13 +33,16 @@ int main(int argc, char** argv) {
   // (it cost seconds of system time on surface output).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
-  CLI::App app{"taifun-run: nonlinear panel flutter of one case (thesis input format, appendix D)"};
+  taifun::Tool tool(
+      "taifun-run",
+      "taifun-run: nonlinear panel flutter of one case (thesis input format, appendix D)");
+  CLI::App& app = tool.app();
   std::string case_file, output;
   taifun::input::LoadOptions load;
   std::vector<std::string>& sets = load.sets;
   taifun::study::DriverOptions dopt;
   taifun::integrate::CaseRunOptions& opt = dopt.run;
-  bool quiet = false, version = false, json = false;
+  bool json = false;
   app.add_option("case", case_file, "input file (thesis appendix D format)");
   app.add_option("--set", sets, "override an input line, e.g. --set 'Lambda = 300' (repeatable)");
   app.add_option("-o,--output", output,
@@ -68,9 +64,9 @@ int main(int argc, char** argv) {
                "print a one-object JSON summary on stdout (critical value, analysis)");
   app.add_option("--threads", dopt.threads, "parallel runs of a study (default: all cores)")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("-q,--quiet", quiet,
-               "no log on stderr (overrides Output to shell); errors and warnings about ignored "
-               "input are still shown");
+  tool.add_quiet_flag(nullptr,
+                      "no log on stderr (overrides Output to shell); errors and warnings about "
+                      "ignored input are still shown");
   taifun::input::add_input_policy_flags(app, load);
   taifun::input::ResourceLimits& lim = load.limits;
   app.add_option("--max-steps", lim.max_steps, "refuse a run of more time steps (default 1e9)")
@@ -85,38 +81,24 @@ int main(int argc, char** argv) {
   app.add_option("--max-runs", lim.max_runs,
                  "refuse a parameter iteration of more runs (default 1000)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--version", version, "print the version and exit");
   app.footer(
       "Studies: with 'Iteration status' or 'Automatic adjustment' the output (-o) is the study "
       "file; interim histories go to <study>_runs/ when 'Keep interim solutions'.\n"
       "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged (the history up "
-      "to the divergence is kept), 4 internal error, 5 critical-value search not converged, "
+      "to the divergence is kept), 4 internal error, 5 critical-value search not converged, 6 "
+      "numerical failure, "
       "128+N interrupted by signal N (SIGINT, SIGTERM, SIGHUP; a single run's history is kept "
       "with status 'interrupted').");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return taifun::cli_exit(app, e, "taifun-run");
-  }
-  if (version) {
-    std::cout << "taifun-run " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
-    return 0;
-  }
-  if (case_file.empty()) {
-    std::cerr << "taifun-run: no input file given (see --help)\n";
-    return taifun::kExitInput;
-  }
-
-  taifun::Log log("taifun-run", !quiet);
-  taifun::install_signal_handlers();
-  try {
+  return tool.run(argc, argv, [&](taifun::Log& log) {
+    if (case_file.empty())
+      throw taifun::Error(taifun::ErrorKind::Usage, "", "no input file given (see --help)");
     load.check_resources = true;
     load.output_every = opt.output_every;
     const taifun::input::LoadedCase loaded = taifun::input::load_case(case_file, load, log);
     const std::string& raw = loaded.raw;
     const taifun::input::ParameterSet& params = loaded.parameters;
     const taifun::input::Case& c = loaded.c;
-    log.set_stderr(!quiet && c.output_to_shell);
+    log.set_stderr(!tool.quiet() && c.output_to_shell);
     opt.output = output;
     {
       // An output that is one of the inputs would replace it (the case file, the trajectory,
@@ -159,17 +141,5 @@ int main(int argc, char** argv) {
     const auto outcome = taifun::study::drive(params, c, raw, log, dopt);
     if (json) taifun::io::write_text_output("-", outcome.json + "\n");  // checked: exit 2 on loss
     return outcome.exit_code;
-  } catch (const taifun::Interrupted& e) {
-    log.error(e.what());
-    return taifun::interrupt_exit_code(taifun::kExitIo);
-  } catch (const taifun::Error& e) {
-    log.error(e.what());
-    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
-  } catch (const std::filesystem::filesystem_error& e) {
-    log.error(taifun::io::filesystem_error_text(e));
-    return taifun::kExitIo;
-  } catch (const std::exception& e) {
-    log.error(std::string("internal error: ") + e.what());
-    return taifun::kExitInternal;
-  }
+  });
 }

@@ -9,13 +9,12 @@
 #include <iostream>
 #include <optional>
 
-#include "core/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
+#include "core/tool.hpp"
 #include "io/hdf5.hpp"
 #include "io/output.hpp"
 #include "surface/surface.hpp"
-#include "taifun/version.hpp"
 
 namespace {
 
@@ -48,13 +47,15 @@ int main(int argc, char** argv) {
   // doubled the run time (sys 3.2 s of 6.5 s for 10^4 frames of 50 x 50). Keep them on the heap.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
-  CLI::App app{
-      "taifun-surface: surface grid w/h(xi, eta, tau) of a time history (thesis 4.3, eq. 3.35)"};
+  taifun::Tool tool(
+      "taifun-surface",
+      "taifun-surface: surface grid w/h(xi, eta, tau) of a time history (thesis 4.3, eq. 3.35)");
+  CLI::App& app = tool.app();
   std::string input, output;
   std::optional<int> nx, ny, every, deflate;
   std::optional<double> scale, start;
   std::vector<std::string> windows;
-  bool all_times = false, version = false, quiet = false;
+  bool all_times = false;
   app.add_option("history", input, "history file of taifun-run (HDF5); '-' reads stdin");
   app.add_option("-o,--output", output, "surface file (HDF5); '-' writes to stdout")->required();
   app.add_option("--nx", nx, "grid points in x (default: No. of elements in x)")
@@ -70,23 +71,12 @@ int main(int argc, char** argv) {
   app.add_option("--start", start, "first time written (default: Start surface solution)");
   app.add_option("--deflate", deflate, "gzip level of w, 0..9 (default 1)")
       ->check(CLI::Range(0, 9));
-  app.add_flag("-q,--quiet", quiet, "no summary on stderr");
-  app.add_flag("--version", version, "print the version and exit");
+  tool.add_quiet_flag(nullptr, "no summary on stderr");
   app.footer(
       "Grid: N points per direction, xi_i = i/(N-1) (edges included). Defaults come from the "
       "/input parameters stored in the history. Exit status: 0 ok, 1 input or usage error, 2 I/O "
-      "error, 4 internal error.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return taifun::cli_exit(app, e, "taifun-surface");
-  }
-  if (version) {
-    std::cout << "taifun-surface " << taifun::kVersion << " (" << taifun::kGitCommit << ")\n";
-    return 0;
-  }
-  taifun::install_signal_handlers();
-  try {
+      "error, 4 internal error, 128+N killed by signal N.");
+  return tool.run(argc, argv, [&](taifun::Log& log) {
     if (input.empty())
       throw taifun::Error(taifun::ErrorKind::Usage, "", "no history file given (see --help)");
     taifun::io::refuse_output_overwriting_input(output, {input});
@@ -136,23 +126,10 @@ int main(int argc, char** argv) {
       frames = rec.frames();
     }
     out.commit();
-    if (!quiet)
-      std::cerr << fmt::format("taifun-surface: {} frames of {} x {} points from {} steps -> {}\n",
-                               frames, spec.nx, spec.ny, rows, output);
-    if (frames == 0)
-      std::cerr << "taifun-surface: warning: no time step falls into the selected windows\n";
+    log.info(fmt::format("{} frames of {} x {} points from {} steps -> {}", frames, spec.nx,
+                         spec.ny, rows, output));
+    // An alert: shown with -q too (an empty surface file is rarely what was meant).
+    if (frames == 0) log.alert("no time step falls into the selected windows");
     return taifun::kExitOk;
-  } catch (const taifun::Interrupted& e) {
-    std::cerr << "taifun-surface: " << e.what() << "\n";
-    return taifun::interrupt_exit_code(taifun::kExitIo);
-  } catch (const taifun::Error& e) {
-    std::cerr << "taifun-surface: " << e.what() << "\n";
-    return taifun::interrupt_exit_code(taifun::exit_code(e.kind()));
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "taifun-surface: " << taifun::io::filesystem_error_text(e) << "\n";
-    return taifun::kExitIo;
-  } catch (const std::exception& e) {
-    std::cerr << "taifun-surface: internal error: " << e.what() << "\n";
-    return taifun::kExitInternal;
-  }
+  });
 }

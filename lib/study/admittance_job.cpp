@@ -1,0 +1,248 @@
+#include "study/admittance_job.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "aero/potential_flow.hpp"
+#include "core/error.hpp"
+#include "core/ticker.hpp"
+#include "io/admittance_cache.hpp"
+#include "io/admittance_file.hpp"
+#include "io/output.hpp"
+#include "modes/limits.hpp"
+
+namespace taifun::study {
+
+namespace {
+
+// A value and what names it in errors: an option ("--mach"), or an identifier with the place
+// its value came from ("case.inp:12" + "Mach number").
+template <class T>
+struct Param {
+  T value{};
+  std::string subject;
+  SourceLocation where;
+  bool set = false;
+  void assign(const T& v, std::string s, SourceLocation w = {}) {
+    value = v;
+    subject = std::move(s);
+    where = std::move(w);
+    set = true;
+  }
+  // An option's value is a usage error, a file's value an input error.
+  void require(bool ok, const std::string& why) const {
+    if (ok) return;
+    const bool option = subject.rfind("--", 0) == 0;
+    throw Error(option ? ErrorKind::Usage : ErrorKind::Input, subject, why, where);
+  }
+};
+
+// Where the value of `identifier` came from: "case.inp:12", "case.inp (default value)" or the
+// file (a --set line).
+template <class T>
+void assign_from(Param<T>& p, const T& v, const input::ParameterSet& params,
+                 const std::string& file, const std::string& identifier) {
+  const input::Entry* e = params.find(identifier);
+  if (e && e->source == input::Source::File && e->line > 0)
+    p.assign(v, e->identifier, {e->file, e->line});
+  else if (e && e->source == input::Source::Default)
+    p.assign(v, e->identifier, {file + " (default value)"});
+  else
+    p.assign(v, identifier, {file});
+}
+
+void check_accuracy(const aero::AccuracyOptions& acc) {
+  const auto require = [](bool ok, const char* option, const std::string& why) {
+    if (!ok) throw Error(ErrorKind::Usage, option, why);
+  };
+  require(acc.min_points >= 1, "--min-points",
+          fmt::format("must be >= 1 (got {})", acc.min_points));
+  require(std::isfinite(acc.points_per_radian) && acc.points_per_radian >= 0, "--points-per-radian",
+          fmt::format("must be >= 0 (got {})", acc.points_per_radian));
+  require(acc.max_points >= acc.min_points, "--max-points",
+          fmt::format("must be >= --min-points ({}) (got {})", acc.min_points, acc.max_points));
+  require(acc.threads >= 0, "--threads", fmt::format("must be >= 0 (got {})", acc.threads));
+}
+
+// The output options, checked before the input file is read.
+void check_outputs(const AdmittanceRequest& r, bool use_cache) {
+  io::refuse_output_overwriting_input(r.output, {r.case_file});
+  if (r.output.empty() && !use_cache && !r.print_key)
+    throw Error(ErrorKind::Usage, "-o", "no output: give -o FILE, -o - or --cache (see --help)");
+  if (r.print_key && r.output == "-")
+    throw Error(ErrorKind::Usage, "--print-key", "stdout carries the HDF5 output with -o -");
+  if (r.output == "-" && isatty(STDOUT_FILENO))
+    throw Error(ErrorKind::Io, "-", "refusing to write binary HDF5 to a terminal");
+}
+
+}  // namespace
+
+std::pair<int, int> parse_modes_option(const std::string& text) {
+  const auto bad = [&]() -> std::pair<int, int> {
+    throw Error(ErrorKind::Usage, "--modes",
+                fmt::format("expected NX or NXxNY, e.g. 12x1 (got '{}')", text));
+  };
+  const auto x = text.find_first_of("xX");
+  auto integer = [&](const std::string& s) {
+    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos) bad();
+    return std::stoi(s);
+  };
+  if (x == std::string::npos) return {integer(text), 1};
+  return {integer(text.substr(0, x)), integer(text.substr(x + 1))};
+}
+
+AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
+  Param<double> mach, aspect, ds;
+  Param<int> nx, ny, steps;
+  Param<modes::Edge> edges;
+  edges.assign(modes::Edge::Clamped, "--bc");
+  steps.assign(0, "--steps");
+  ds.assign(0.01, "--ds");
+
+  if (!r.case_file.empty()) {
+    const input::LoadedCase loaded = input::load_case(r.case_file, r.load, log);
+    input::report_input(loaded, r.load, log, false);
+    const input::ParameterSet& p = loaded.parameters;
+    const input::Case& c = loaded.c;
+    const std::string& f = r.case_file;
+    assign_from(mach, c.mach, p, f, "Mach number");
+    assign_from(aspect, c.aspect_ratio, p, f, "Aspect ratio");
+    assign_from(nx, c.modes_x, p, f, "Number of modes");
+    assign_from(ny, c.modes_y, p, f, "Spanwise modes");
+    assign_from(edges, c.bc, p, f, "Boundary constraints");
+    if (c.admittance.set_ds) {
+      assign_from(ds, c.admittance.ds, p, f, "Delta s");
+    } else {
+      // Thesis eq. (4.1): the run's step in s is ds = dtau sqrt(lambda / mu).
+      const double natural =
+          c.mu > 0 ? aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu}) : 0.0;
+      ds.assign(natural,
+                fmt::format("Delta s (Set delta s = .false.: natural ds = Delta tau "
+                            "sqrt(Lambda / Density ratio) = {} sqrt({} / {}), eq. 4.1)",
+                            c.dtau, c.lambda, c.mu),
+                {f});
+    }
+    if (c.admittance.set_nsteps)
+      assign_from(steps, c.admittance.nsteps, p, f, "Number of time steps");
+  }
+  if (r.mach) mach.assign(*r.mach, "--mach");
+  if (r.aspect_ratio) aspect.assign(*r.aspect_ratio, "--aspect-ratio");
+  if (!r.modes.empty()) {
+    const auto [x, y] = parse_modes_option(r.modes);
+    nx.assign(x, "--modes");
+    ny.assign(y, "--modes");
+  }
+  if (!r.edges.empty()) {
+    if (const auto e = modes::parse_edge(r.edges))
+      edges.assign(*e, "--bc");
+    else
+      throw Error(ErrorKind::Usage, "--bc",
+                  fmt::format("must be {} (got '{}')", modes::edge_words(), r.edges));
+  }
+  if (r.ds) ds.assign(*r.ds, "--ds");
+  if (r.steps) steps.assign(*r.steps, "--steps");
+
+  if (!mach.set) throw Error(ErrorKind::Usage, "--mach", "required without an input file");
+  if (!aspect.set)
+    throw Error(ErrorKind::Usage, "--aspect-ratio", "required without an input file");
+  if (!nx.set) throw Error(ErrorKind::Usage, "--modes", "required without an input file");
+
+  mach.require(std::isfinite(mach.value) && mach.value > 1,
+               fmt::format("must be > 1 for the potential-flow kernels (got {})", mach.value));
+  aspect.require(std::isfinite(aspect.value) && aspect.value >= 0,
+                 fmt::format("must be >= 0 (got {})", aspect.value));
+  // The one limit of lib/modes/limits.hpp, as the input layer enforces it.
+  nx.require(
+      nx.value >= 1 && nx.value <= modes::kMaxStreamwiseModes,
+      fmt::format("streamwise modes must be 1..{} (got {})", modes::kMaxStreamwiseModes, nx.value));
+  ny.require(
+      ny.value >= 1 && ny.value <= modes::kMaxSpanwiseModes,
+      fmt::format("spanwise modes must be 1..{} (got {})", modes::kMaxSpanwiseModes, ny.value));
+  ny.require(aspect.value > 0 || ny.value == 1,
+             fmt::format("the 2-D panel (aspect ratio 0) has 1 spanwise mode (got {})", ny.value));
+  ds.require(std::isfinite(ds.value) && ds.value > 0,
+             fmt::format("must be > 0 (got {})", ds.value));
+  AdmittanceJob job;
+  job.s_max = aero::admittance_memory_length(mach.value);
+  steps.require(steps.value >= 0, fmt::format("must be >= 0 (got {})", steps.value));
+  steps.require(
+      steps.value == 0 || steps.value * ds.value >= job.s_max * (1.0 - 1e-12),
+      fmt::format("{} steps of ds = {} reach s = {:.6g}, short of s_max = M/(M-1) = {:.6g} (the "
+                  "memory would be truncated; 0 = up to s_max)",
+                  steps.value, ds.value, steps.value * ds.value, job.s_max));
+  job.rows = aero::admittance_rows(mach.value, ds.value, steps.value);
+  ds.require(job.rows <= aero::kMaxAdmittanceRows,
+             fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit {:g})", ds.value,
+                         job.rows, job.s_max, aero::kMaxAdmittanceRows));
+
+  aero::AccuracyOptions& acc = job.accuracy;
+  if (r.min_points) acc.min_points = *r.min_points;
+  if (r.points_per_radian) acc.points_per_radian = *r.points_per_radian;
+  if (r.max_points) acc.max_points = *r.max_points;
+  if (r.threads) acc.threads = *r.threads;
+  check_accuracy(acc);
+
+  aero::AdmittanceSpec& spec = job.spec;
+  spec.mach = mach.value;
+  spec.aspect_ratio = aspect.value;
+  spec.edges = edges.value;
+  spec.nx = nx.value;
+  spec.ny = ny.value;
+  spec.ds = ds.value;
+  spec.nsteps = steps.value;
+  return job;
+}
+
+int run_admittance(const AdmittanceRequest& r, Log& log) {
+  const bool use_cache = r.use_cache || !r.cache_dir.empty();
+  check_outputs(r, use_cache);
+  const AdmittanceJob job = resolve_admittance(r, log);
+  const aero::AdmittanceSpec& spec = job.spec;
+  const aero::AccuracyOptions& acc = job.accuracy;
+  const std::string key = io::cache_key(spec, acc);
+  if (r.print_key) io::write_text_output("-", key + "\n");  // checked
+  if (r.output.empty() && !use_cache) return kExitOk;
+
+  io::CacheOptions co;
+  co.dir = r.cache_dir;
+  co.log = &log;
+  const auto t0 = std::chrono::steady_clock::now();
+  aero::AdmittanceTable table;
+  std::string origin = "computed";
+  {
+    Ticker ticker(
+        fmt::format("taifun-admittance: computing {}x{} {}, M = {}, {} steps", spec.nx, spec.ny,
+                    modes::to_string(spec.edges), spec.mach, static_cast<long>(job.rows)),
+        r.ticker);
+    table = use_cache ? io::load_or_compute(spec, acc, co, &origin)
+                      : aero::compute_admittance(spec, acc);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string what =
+      fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})", spec.nx,
+                  spec.ny, modes::to_string(spec.edges), spec.mach, spec.aspect_ratio, spec.ds,
+                  static_cast<long>(table.spec.nsteps), job.s_max);
+  if (use_cache) {
+    const std::string path = io::cache_path(spec, acc, co);
+    log.info(origin == "cache"
+                 ? fmt::format("{}: from the cache {} ({:.3g} s)", what, path, secs)
+                 : fmt::format("{}: computed in {:.3g} s, cached as {}", what, secs, path));
+  } else {
+    log.info(fmt::format("{}: computed in {:.3g} s (key {})", what, secs, key));
+  }
+  if (!r.output.empty()) {
+    io::AtomicOutput out(r.output);
+    io::write_provenance(out.file(), "taifun-admittance", r.argc, r.argv,
+                         "TAIFUN admittance functions");
+    if (!r.case_file.empty()) out.file().set_string_attr("input_file", r.case_file);
+    io::write_admittance(out.file(), table, acc);
+    out.commit();
+    if (r.output != "-") log.info(fmt::format("written to {}", r.output));
+  }
+  return kExitOk;
+}
+
+}  // namespace taifun::study
