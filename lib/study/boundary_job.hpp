@@ -1,0 +1,44 @@
+#pragma once
+// The work of taifun-boundary (issue 13 item 3: the tool's main only declares options): the
+// linear flutter boundary lambda_crit(M) of a case for a list of Mach numbers, a range, the
+// Mach range of the case's trajectory or a grid of input values (a boundary map), written as
+// CSV (with the root locus in its own CSV) or as an HDF5 boundary file (schemas/boundary.json)
+// with the flutter mode, its shape and the root locus. The search itself is
+// stability::flutter_map (thesis Fig. 5.18-5.21).
+#include <string>
+#include <vector>
+
+#include "core/log.hpp"
+#include "input/load_case.hpp"
+#include "stability/boundary.hpp"
+
+namespace taifun::study {
+
+// The options of taifun-boundary (names as on its command line).
+struct BoundaryRequest {
+  std::string case_file;  // required
+  input::LoadOptions load;
+  std::string output = "-";   // -o: CSV, '-' = stdout, or .h5/.hdf5/.nc
+  std::string format;         // --format h5|csv (empty: from the extension of -o)
+  std::vector<double> machs;  // --mach
+  double from = 0, to = 0;    // --from, --to
+  int points = 0;             // --points (0: 21)
+  bool along_trajectory = false;
+  bool with_mode = false;              // --mode
+  std::string locus_range;             // --locus FROM:TO:N
+  std::string locus_output;            // --locus-output
+  std::vector<std::string> grids;      // --grid axes
+  int jobs = 0;                        // -j
+  std::string mode_grid;               // --mode-grid NX[,NY]
+  stability::BoundaryOptions options;  // --lambda-start, --lambda-limit
+  bool progress = true;                // a progress bar on a terminal
+  int argc = 0;                        // the command line, for the provenance
+  const char* const* argv = nullptr;
+};
+
+// Loads the case (input::load_case), checks the options, computes every point and writes the
+// outputs. Returns kExitOk (a point without a boundary below the limit is written as nan);
+// errors are thrown (a point's error names the point).
+int run_boundary(const BoundaryRequest& request, Log& log);
+
+}  // namespace taifun::study
