@@ -6,26 +6,12 @@
 //   point   compute one point (by key) into its point file
 //   gather  the point files into the map
 //   run     compute the missing points on N cores, then gather
-// main only parses options and wires library stages (lib/study/map.hpp, lib/io/map_file.hpp).
-#include <fmt/format.h>
-#include <unistd.h>
-
-#include <CLI/CLI.hpp>
-#include <filesystem>
-#include <iostream>
-#include <map>
-#include <mutex>
-
-#include "core/error.hpp"
+// main only declares options; the work is study::run_map (lib/study/map_job.hpp).
 #include "core/tool.hpp"
 #include "input/cli_options.hpp"
 #include "input/load_case.hpp"
-#include "io/map_file.hpp"
-#include "io/output.hpp"
-#include "study/grid.hpp"
-#include "study/map.hpp"
+#include "study/map_job.hpp"
 
-namespace fs = std::filesystem;
 using namespace taifun;
 
 namespace {
@@ -44,53 +30,6 @@ void add_common(CLI::App& sub, Common& c) {
       ->required();
   sub.add_option("--set", c.load.sets, "override an input line, e.g. --set 'Max tau = 200'");
   input::add_input_policy_flags(sub, c.load);
-}
-
-study::MapSpec make_spec(const Common& c) {
-  study::MapSpec s;
-  s.axes = study::parse_axes(c.axes, "--axis");
-  s.case_file = c.case_file;
-  s.raw = input::read_input_file(c.case_file);
-  s.load = c.load;
-  return s;
-}
-
-// The first point loaded with its diagnostics reported once (not once per point).
-void report_once(const study::MapSpec& spec, const study::MapPoint& p, Log& log) {
-  input::report_input(p.loaded, study::with_point_lines(spec.load, p.set_lines), log, false);
-}
-
-std::string point_path(const std::string& dir, const std::string& key) {
-  return (fs::path(dir) / (key + ".h5")).string();
-}
-
-// The point file of `p` when it exists, can be read and was computed from the same case.
-// `why` says what is wrong with a file that exists but is not usable.
-bool usable_point(const std::string& path, const study::MapPoint& p, study::PointResult& r,
-                  std::string& why) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return false;
-  try {
-    r = io::read_point_file(path);
-  } catch (const Error& e) {
-    why = e.what();
-    return false;
-  }
-  if (r.key != p.key || r.case_text != p.case_text) {
-    why = fmt::format("{}: computed for another case (stored key {}, point {}); stale", path, r.key,
-                      r.label);
-    return false;
-  }
-  return true;
-}
-
-io::MapFileInfo map_info(const study::MapSpec& spec) {
-  return io::MapFileInfo{spec.case_file, spec.raw, spec.load.sets};
-}
-
-void fill_identity(study::PointResult& r, const study::MapSpec& spec) {
-  r.axis_identifiers.clear();
-  for (const auto& a : spec.axes) r.axis_identifiers.push_back(a.identifier);
 }
 
 }  // namespace
@@ -138,107 +77,28 @@ int main(int argc, char** argv) {
       "(run: the finished points are kept; run again to resume).");
   tool.set_interrupted_note("; the finished points are kept (run again to resume)");
   return tool.run(argc, argv, [&](Log& log) {
-    popt.lyapunov = !no_lyapunov;
-    popt.cache.log = &log;
-    if (plan->parsed()) {
-      const study::MapSpec spec = make_spec(plan_o);
-      const auto points = study::plan(spec, log);
-      if (!points.empty()) report_once(spec, points.front(), log);
-      std::string out;
-      for (const auto& p : points) out += p.key + "\t" + p.label + "\n";
-      io::write_text_output("-", out);
-      return kExitOk;
-    }
-    if (point->parsed()) {
-      const study::MapSpec spec = make_spec(point_o);
-      const std::size_t n = study::point_count(spec.axes);
-      for (std::size_t i = 0; i < n; ++i) {
-        const study::MapPoint p = study::load_point(spec, i, log);
-        if (p.key != key) continue;
-        report_once(spec, p, log);
-        io::create_parent_directories(point_out);
-        study::PointResult r = study::compute_point(p, popt, log);
-        fill_identity(r, spec);
-        io::write_point_file(point_out, r, "taifun-map", argc, argv);
-        log.info(fmt::format("point {} ({}): {}, {:.2f} s", p.key, p.label,
-                             analysis::to_string(r.motion), r.runtime));
-        return kExitOk;
-      }
-      throw Error(ErrorKind::Usage, "--key " + key,
-                  fmt::format("not a point of this case and grid ({} points; see plan)", n));
-    }
-    const bool gathering = gather->parsed();
-    const study::MapSpec spec = make_spec(gathering ? gather_o : run_o);
-    const std::string map_out = gathering ? gather_out : run_out;
-    std::string dir = gathering ? gather_points : run_points;
-    if (dir.empty()) {
-      const fs::path m(map_out);
-      dir = (m.parent_path() / (m.stem().string() + ".points")).string();
-    }
-    io::refuse_output_overwriting_input(map_out, {spec.case_file});
-    const auto points = study::plan(spec, log);
-    if (!points.empty()) report_once(spec, points.front(), log);
-    std::vector<study::PointResult> results(points.size());
-    std::vector<const study::MapPoint*> todo;
-    std::vector<std::string> stale;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      std::string why;
-      if (usable_point(point_path(dir, points[i].key), points[i], results[i], why)) continue;
-      if (!why.empty()) stale.push_back(why);
-      todo.push_back(&points[i]);
-    }
-    if (gathering) {
-      if (!stale.empty())
-        throw Error(ErrorKind::Input, dir,
-                    fmt::format("{} point file(s) do not match the case: {}{} (run `taifun-map "
-                                "run` to recompute them)",
-                                stale.size(), stale.front(), stale.size() > 1 ? "; ..." : ""));
-      if (!todo.empty()) {
-        std::string first;
-        for (std::size_t k = 0; k < todo.size() && k < 3; ++k)
-          first += (k ? ", " : "") + todo[k]->key;
-        throw Error(ErrorKind::Input, dir,
-                    fmt::format("{} of {} points missing (first: {}{}); compute them with "
-                                "`taifun-map point` or `taifun-map run`",
-                                todo.size(), points.size(), first, todo.size() > 3 ? ", ..." : ""));
-      }
-    } else {
-      for (const auto& s : stale) log.warning(s + ": recomputed");
-      fs::create_directories(dir);
-      io::create_parent_directories(map_out);
-      std::mutex hdf5;
-      popt.hdf5_lock = &hdf5;
-      std::map<const study::MapPoint*, std::size_t> where;
-      for (std::size_t i = 0; i < points.size(); ++i) where[&points[i]] = i;
-      Progress progress("taifun-map", static_cast<double>(todo.size()),
-                        !tool.quiet() && isatty(STDERR_FILENO));
-      std::size_t finished = 0;
-      const std::size_t reused = points.size() - todo.size();
-      log.info(fmt::format("{} points: {} to compute, {} reused from {}", points.size(),
-                           todo.size(), reused, dir));
-      std::exception_ptr pending;
-      try {
-        study::run_points(
-            todo, popt, threads, log, [&](const study::MapPoint& p, const study::PointResult& r0) {
-              study::PointResult r = r0;
-              fill_identity(r, spec);
-              {
-                std::lock_guard<std::mutex> g(hdf5);
-                io::write_point_file(point_path(dir, p.key), r, "taifun-map", argc, argv);
-              }
-              results[where[&p]] = r;
-              progress.update(static_cast<double>(++finished));
-            });
-      } catch (...) {
-        pending = std::current_exception();
-      }
-      progress.finish();
-      log.info(fmt::format("computed {} points ({} reused)", finished, reused));
-      if (pending) std::rethrow_exception(pending);
-    }
-    for (auto& r : results) fill_identity(r, spec);
-    io::write_map_file(map_out, spec.axes, results, map_info(spec), "taifun-map", argc, argv);
-    log.info(fmt::format("map: {} ({} points)", map_out, points.size()));
-    return kExitOk;
+    const Common& c = plan->parsed()     ? plan_o
+                      : point->parsed()  ? point_o
+                      : gather->parsed() ? gather_o
+                                         : run_o;
+    study::MapRequest r;
+    r.command = plan->parsed()     ? study::MapCommand::Plan
+                : point->parsed()  ? study::MapCommand::Point
+                : gather->parsed() ? study::MapCommand::Gather
+                                   : study::MapCommand::Run;
+    r.case_file = c.case_file;
+    r.axes = c.axes;
+    r.load = c.load;
+    r.key = key;
+    r.output = point->parsed() ? point_out : gather->parsed() ? gather_out : run_out;
+    r.points_dir = gather->parsed() ? gather_points : run_points;
+    r.threads = threads;
+    r.point = popt;
+    r.point.lyapunov = !no_lyapunov;
+    r.point.cache.log = &log;
+    r.progress = !tool.quiet();
+    r.argc = argc;
+    r.argv = argv;
+    return study::run_map(r, log);
   });
 }
