@@ -4,9 +4,9 @@
 // produced included, leaves no temporary behind and an existing target untouched.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,15 +21,16 @@ namespace {
 namespace fs = std::filesystem;
 using taifun::test::TempDir;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// The file's text and the names in a directory (one line each: the helpers of io_atomic_test
+// are local to it).
+std::string text_of(const std::string& path) {
+  std::ostringstream os;
+  os << std::ifstream(path, std::ios::binary).rdbuf();
+  return os.str();
 }
-
-std::vector<std::string> names_in(const fs::path& dir) {
+std::vector<std::string> names(const fs::path& dir) {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
-  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -45,8 +46,8 @@ TEST(CoreTextOutput, AnExceptionWhileWritingLeavesTheTargetAndNoTemporary) {
                                                   throw std::runtime_error("writer failed");
                                                 }),
                std::runtime_error);
-  EXPECT_EQ(slurp(path), "old\n");
-  EXPECT_EQ(names_in(tmp.dir), std::vector<std::string>{"table.csv"});
+  EXPECT_EQ(text_of(path), "old\n");
+  EXPECT_EQ(names(tmp.dir), std::vector<std::string>{"table.csv"});
   // A new target: nothing at all is left.
   const std::string fresh = tmp / "new.csv";
   EXPECT_THROW(
@@ -54,18 +55,18 @@ TEST(CoreTextOutput, AnExceptionWhileWritingLeavesTheTargetAndNoTemporary) {
           fresh, [](std::ostream&) { throw taifun::Error(taifun::ErrorKind::Input, "", "bad"); }),
       taifun::Error);
   EXPECT_FALSE(fs::exists(fresh));
-  EXPECT_EQ(names_in(tmp.dir), std::vector<std::string>{"table.csv"});
+  EXPECT_EQ(names(tmp.dir), std::vector<std::string>{"table.csv"});
   // And the same writer succeeds: the target replaced, no temporary.
   taifun::surface::write_text_file(path, [](std::ostream& os) { os << "new\n"; });
-  EXPECT_EQ(slurp(path), "new\n");
-  EXPECT_EQ(names_in(tmp.dir), std::vector<std::string>{"table.csv"});
+  EXPECT_EQ(text_of(path), "new\n");
+  EXPECT_EQ(names(tmp.dir), std::vector<std::string>{"table.csv"});
 }
 
 TEST(CoreTextOutput, AFailedTargetLeavesNothing) {
   TempDir tmp;
   // The directory does not exist: an I/O error, no file created anywhere.
   EXPECT_THROW(taifun::io::write_text_output(tmp / "missing/x.csv", "a,b\n"), taifun::Error);
-  EXPECT_TRUE(names_in(tmp.dir).empty());
+  EXPECT_TRUE(names(tmp.dir).empty());
   try {
     taifun::io::write_text_output(tmp / "missing/x.csv", "a,b\n");
   } catch (const taifun::Error& e) {

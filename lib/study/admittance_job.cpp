@@ -78,8 +78,6 @@ void check_outputs(const AdmittanceRequest& r, bool use_cache) {
     throw Error(ErrorKind::Io, "-", "refusing to write binary HDF5 to a terminal");
 }
 
-}  // namespace
-
 std::pair<int, int> parse_modes_option(const std::string& text) {
   const auto bad = [&]() -> std::pair<int, int> {
     throw Error(ErrorKind::Usage, "--modes",
@@ -94,90 +92,108 @@ std::pair<int, int> parse_modes_option(const std::string& text) {
   return {integer(text.substr(0, x)), integer(text.substr(x + 1))};
 }
 
-AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
+// The table's parameters and what names each of them.
+struct Values {
   Param<double> mach, aspect, ds;
   Param<int> nx, ny, steps;
   Param<modes::Edge> edges;
-  edges.assign(modes::Edge::Clamped, "--bc");
-  steps.assign(0, "--steps");
-  ds.assign(0.01, "--ds");
+};
 
-  if (!r.case_file.empty()) {
-    const input::LoadedCase loaded = input::load_case(r.case_file, r.load, log);
-    input::report_input(loaded, r.load, log, false);
-    const input::ParameterSet& p = loaded.parameters;
-    const input::Case& c = loaded.c;
-    const std::string& f = r.case_file;
-    assign_from(mach, c.mach, p, f, "Mach number");
-    assign_from(aspect, c.aspect_ratio, p, f, "Aspect ratio");
-    assign_from(nx, c.modes_x, p, f, "Number of modes");
-    assign_from(ny, c.modes_y, p, f, "Spanwise modes");
-    assign_from(edges, c.bc, p, f, "Boundary constraints");
-    if (c.admittance.set_ds) {
-      assign_from(ds, c.admittance.ds, p, f, "Delta s");
-    } else {
-      // Thesis eq. (4.1): the run's step in s is ds = dtau sqrt(lambda / mu).
-      const double natural =
-          c.mu > 0 ? aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu}) : 0.0;
-      ds.assign(natural,
+// The values of the input file (loaded and reported as every tool does).
+void from_case_file(Values& v, const AdmittanceRequest& r, Log& log) {
+  const input::LoadedCase loaded = input::load_case(r.case_file, r.load, log);
+  input::report_input(loaded, r.load, log, false);
+  const input::ParameterSet& p = loaded.parameters;
+  const input::Case& c = loaded.c;
+  const std::string& f = r.case_file;
+  assign_from(v.mach, c.mach, p, f, "Mach number");
+  assign_from(v.aspect, c.aspect_ratio, p, f, "Aspect ratio");
+  assign_from(v.nx, c.modes_x, p, f, "Number of modes");
+  assign_from(v.ny, c.modes_y, p, f, "Spanwise modes");
+  assign_from(v.edges, c.bc, p, f, "Boundary constraints");
+  if (c.admittance.set_ds) {
+    assign_from(v.ds, c.admittance.ds, p, f, "Delta s");
+  } else {
+    // Thesis eq. (4.1): the run's step in s is ds = dtau sqrt(lambda / mu).
+    const double natural =
+        c.mu > 0 ? aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu}) : 0.0;
+    v.ds.assign(natural,
                 fmt::format("Delta s (Set delta s = .false.: natural ds = Delta tau "
                             "sqrt(Lambda / Density ratio) = {} sqrt({} / {}), eq. 4.1)",
                             c.dtau, c.lambda, c.mu),
                 {f});
-    }
-    if (c.admittance.set_nsteps)
-      assign_from(steps, c.admittance.nsteps, p, f, "Number of time steps");
   }
-  if (r.mach) mach.assign(*r.mach, "--mach");
-  if (r.aspect_ratio) aspect.assign(*r.aspect_ratio, "--aspect-ratio");
+  if (c.admittance.set_nsteps)
+    assign_from(v.steps, c.admittance.nsteps, p, f, "Number of time steps");
+}
+
+// The options override the file.
+void from_options(Values& v, const AdmittanceRequest& r) {
+  if (r.mach) v.mach.assign(*r.mach, "--mach");
+  if (r.aspect_ratio) v.aspect.assign(*r.aspect_ratio, "--aspect-ratio");
   if (!r.modes.empty()) {
     const auto [x, y] = parse_modes_option(r.modes);
-    nx.assign(x, "--modes");
-    ny.assign(y, "--modes");
+    v.nx.assign(x, "--modes");
+    v.ny.assign(y, "--modes");
   }
   if (!r.edges.empty()) {
     if (const auto e = modes::parse_edge(r.edges))
-      edges.assign(*e, "--bc");
+      v.edges.assign(*e, "--bc");
     else
       throw Error(ErrorKind::Usage, "--bc",
                   fmt::format("must be {} (got '{}')", modes::edge_words(), r.edges));
   }
-  if (r.ds) ds.assign(*r.ds, "--ds");
-  if (r.steps) steps.assign(*r.steps, "--steps");
+  if (r.ds) v.ds.assign(*r.ds, "--ds");
+  if (r.steps) v.steps.assign(*r.steps, "--steps");
+}
 
-  if (!mach.set) throw Error(ErrorKind::Usage, "--mach", "required without an input file");
-  if (!aspect.set)
+// Every rule of the table's parameters; s_max and the row count into `job`.
+void check_values(const Values& v, AdmittanceJob& job) {
+  if (!v.mach.set) throw Error(ErrorKind::Usage, "--mach", "required without an input file");
+  if (!v.aspect.set)
     throw Error(ErrorKind::Usage, "--aspect-ratio", "required without an input file");
-  if (!nx.set) throw Error(ErrorKind::Usage, "--modes", "required without an input file");
+  if (!v.nx.set) throw Error(ErrorKind::Usage, "--modes", "required without an input file");
 
-  mach.require(std::isfinite(mach.value) && mach.value > 1,
-               fmt::format("must be > 1 for the potential-flow kernels (got {})", mach.value));
-  aspect.require(std::isfinite(aspect.value) && aspect.value >= 0,
-                 fmt::format("must be >= 0 (got {})", aspect.value));
+  v.mach.require(std::isfinite(v.mach.value) && v.mach.value > 1,
+                 fmt::format("must be > 1 for the potential-flow kernels (got {})", v.mach.value));
+  v.aspect.require(std::isfinite(v.aspect.value) && v.aspect.value >= 0,
+                   fmt::format("must be >= 0 (got {})", v.aspect.value));
   // The one limit of lib/modes/limits.hpp, as the input layer enforces it.
-  nx.require(
-      nx.value >= 1 && nx.value <= modes::kMaxStreamwiseModes,
-      fmt::format("streamwise modes must be 1..{} (got {})", modes::kMaxStreamwiseModes, nx.value));
-  ny.require(
-      ny.value >= 1 && ny.value <= modes::kMaxSpanwiseModes,
-      fmt::format("spanwise modes must be 1..{} (got {})", modes::kMaxSpanwiseModes, ny.value));
-  ny.require(aspect.value > 0 || ny.value == 1,
-             fmt::format("the 2-D panel (aspect ratio 0) has 1 spanwise mode (got {})", ny.value));
-  ds.require(std::isfinite(ds.value) && ds.value > 0,
-             fmt::format("must be > 0 (got {})", ds.value));
-  AdmittanceJob job;
-  job.s_max = aero::admittance_memory_length(mach.value);
-  steps.require(steps.value >= 0, fmt::format("must be >= 0 (got {})", steps.value));
-  steps.require(
-      steps.value == 0 || steps.value * ds.value >= job.s_max * (1.0 - 1e-12),
+  v.nx.require(v.nx.value >= 1 && v.nx.value <= modes::kMaxStreamwiseModes,
+               fmt::format("streamwise modes must be 1..{} (got {})", modes::kMaxStreamwiseModes,
+                           v.nx.value));
+  v.ny.require(
+      v.ny.value >= 1 && v.ny.value <= modes::kMaxSpanwiseModes,
+      fmt::format("spanwise modes must be 1..{} (got {})", modes::kMaxSpanwiseModes, v.ny.value));
+  v.ny.require(
+      v.aspect.value > 0 || v.ny.value == 1,
+      fmt::format("the 2-D panel (aspect ratio 0) has 1 spanwise mode (got {})", v.ny.value));
+  v.ds.require(std::isfinite(v.ds.value) && v.ds.value > 0,
+               fmt::format("must be > 0 (got {})", v.ds.value));
+  job.s_max = aero::admittance_memory_length(v.mach.value);
+  v.steps.require(v.steps.value >= 0, fmt::format("must be >= 0 (got {})", v.steps.value));
+  v.steps.require(
+      v.steps.value == 0 || v.steps.value * v.ds.value >= job.s_max * (1.0 - 1e-12),
       fmt::format("{} steps of ds = {} reach s = {:.6g}, short of s_max = M/(M-1) = {:.6g} (the "
                   "memory would be truncated; 0 = up to s_max)",
-                  steps.value, ds.value, steps.value * ds.value, job.s_max));
-  job.rows = aero::admittance_rows(mach.value, ds.value, steps.value);
-  ds.require(job.rows <= aero::kMaxAdmittanceRows,
-             fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit {:g})", ds.value,
-                         job.rows, job.s_max, aero::kMaxAdmittanceRows));
+                  v.steps.value, v.ds.value, v.steps.value * v.ds.value, job.s_max));
+  job.rows = aero::admittance_rows(v.mach.value, v.ds.value, v.steps.value);
+  v.ds.require(job.rows <= aero::kMaxAdmittanceRows,
+               fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit {:g})",
+                           v.ds.value, job.rows, job.s_max, aero::kMaxAdmittanceRows));
+}
 
+}  // namespace
+
+AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
+  Values v;
+  v.edges.assign(modes::Edge::Clamped, "--bc");
+  v.steps.assign(0, "--steps");
+  v.ds.assign(0.01, "--ds");
+  if (!r.case_file.empty()) from_case_file(v, r, log);
+  from_options(v, r);
+  AdmittanceJob job;
+  check_values(v, job);
   aero::AccuracyOptions& acc = job.accuracy;
   if (r.min_points) acc.min_points = *r.min_points;
   if (r.points_per_radian) acc.points_per_radian = *r.points_per_radian;
@@ -186,13 +202,13 @@ AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
   check_accuracy(acc);
 
   aero::AdmittanceSpec& spec = job.spec;
-  spec.mach = mach.value;
-  spec.aspect_ratio = aspect.value;
-  spec.edges = edges.value;
-  spec.nx = nx.value;
-  spec.ny = ny.value;
-  spec.ds = ds.value;
-  spec.nsteps = steps.value;
+  spec.mach = v.mach.value;
+  spec.aspect_ratio = v.aspect.value;
+  spec.edges = v.edges.value;
+  spec.nx = v.nx.value;
+  spec.ny = v.ny.value;
+  spec.ds = v.ds.value;
+  spec.nsteps = v.steps.value;
   return job;
 }
 

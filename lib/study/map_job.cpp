@@ -66,51 +66,108 @@ void fill_identity(study::PointResult& r, const study::MapSpec& spec) {
   for (const auto& a : spec.axes) r.axis_identifiers.push_back(a.identifier);
 }
 
-}  // namespace
+// plan: the points' keys and values on stdout.
+void plan_command(const MapRequest& q, Log& log) {
+  const MapSpec spec = make_spec(q);
+  const auto points = plan(spec, log);
+  if (!points.empty()) report_once(spec, points.front(), log);
+  std::string out;
+  for (const auto& p : points) out += p.key + "\t" + p.label + "\n";
+  io::write_text_output("-", out);
+}
 
-int run_map(const MapRequest& q, Log& log) {
-  PointOptions popt = q.point;  // the cache log and HDF5 lock are set below
-  popt.cache.log = &log;
-  if (q.command == MapCommand::Plan) {
-    const study::MapSpec spec = make_spec(q);
-    const auto points = study::plan(spec, log);
-    if (!points.empty()) report_once(spec, points.front(), log);
-    std::string out;
-    for (const auto& p : points) out += p.key + "\t" + p.label + "\n";
-    io::write_text_output("-", out);
-    return kExitOk;
+// point: the point of --key computed into its point file.
+void point_command(const MapRequest& q, const PointOptions& popt, Log& log) {
+  const MapSpec spec = make_spec(q);
+  const std::size_t n = point_count(spec.axes);
+  for (std::size_t i = 0; i < n; ++i) {
+    const MapPoint p = load_point(spec, i, log);
+    if (p.key != q.key) continue;
+    report_once(spec, p, log);
+    io::create_parent_directories(q.output);
+    PointResult r = compute_point(p, popt, log);
+    fill_identity(r, spec);
+    io::write_point_file(q.output, r, "taifun-map", q.argc, q.argv);
+    log.info(fmt::format("point {} ({}): {}, {:.2f} s", p.key, p.label,
+                         analysis::to_string(r.motion), r.runtime));
+    return;
   }
-  if (q.command == MapCommand::Point) {
-    const study::MapSpec spec = make_spec(q);
-    const std::size_t n = study::point_count(spec.axes);
-    for (std::size_t i = 0; i < n; ++i) {
-      const study::MapPoint p = study::load_point(spec, i, log);
-      if (p.key != q.key) continue;
-      report_once(spec, p, log);
-      io::create_parent_directories(q.output);
-      study::PointResult r = study::compute_point(p, popt, log);
+  throw Error(ErrorKind::Usage, "--key " + q.key,
+              fmt::format("not a point of this case and grid ({} points; see plan)", n));
+}
+
+// gather: every point file must be there and match the case.
+void refuse_incomplete(const std::string& dir, const std::vector<std::string>& stale,
+                       const std::vector<const MapPoint*>& todo, std::size_t total) {
+  if (!stale.empty())
+    throw Error(ErrorKind::Input, dir,
+                fmt::format("{} point file(s) do not match the case: {}{} (run `taifun-map "
+                            "run` to recompute them)",
+                            stale.size(), stale.front(), stale.size() > 1 ? "; ..." : ""));
+  if (!todo.empty()) {
+    std::string first;
+    for (std::size_t k = 0; k < todo.size() && k < 3; ++k) first += (k ? ", " : "") + todo[k]->key;
+    throw Error(ErrorKind::Input, dir,
+                fmt::format("{} of {} points missing (first: {}{}); compute them with "
+                            "`taifun-map point` or `taifun-map run`",
+                            todo.size(), total, first, todo.size() > 3 ? ", ..." : ""));
+  }
+}
+
+// run: the missing and stale points computed (each written as it finishes, so that an
+// interrupted run keeps them) into `results`.
+void compute_missing(const MapRequest& q, const MapSpec& spec, PointOptions popt,
+                     const std::string& dir, const std::vector<MapPoint>& points,
+                     const std::vector<const MapPoint*>& todo,
+                     const std::vector<std::string>& stale, std::vector<PointResult>& results,
+                     Log& log) {
+  for (const auto& s : stale) log.warning(s + ": recomputed");
+  fs::create_directories(dir);
+  io::create_parent_directories(q.output);
+  std::mutex hdf5;
+  popt.hdf5_lock = &hdf5;
+  std::map<const MapPoint*, std::size_t> where;
+  for (std::size_t i = 0; i < points.size(); ++i) where[&points[i]] = i;
+  Progress progress("taifun-map", static_cast<double>(todo.size()),
+                    q.progress && isatty(STDERR_FILENO));
+  std::size_t finished = 0;
+  const std::size_t reused = points.size() - todo.size();
+  log.info(fmt::format("{} points: {} to compute, {} reused from {}", points.size(), todo.size(),
+                       reused, dir));
+  std::exception_ptr pending;
+  try {
+    run_points(todo, popt, q.threads, log, [&](const MapPoint& p, const PointResult& r0) {
+      PointResult r = r0;
       fill_identity(r, spec);
-      io::write_point_file(q.output, r, "taifun-map", q.argc, q.argv);
-      log.info(fmt::format("point {} ({}): {}, {:.2f} s", p.key, p.label,
-                           analysis::to_string(r.motion), r.runtime));
-      return kExitOk;
-    }
-    throw Error(ErrorKind::Usage, "--key " + q.key,
-                fmt::format("not a point of this case and grid ({} points; see plan)", n));
+      {
+        std::lock_guard<std::mutex> g(hdf5);
+        io::write_point_file(point_path(dir, p.key), r, "taifun-map", q.argc, q.argv);
+      }
+      results[where[&p]] = r;
+      progress.update(static_cast<double>(++finished));
+    });
+  } catch (...) {
+    pending = std::current_exception();
   }
-  const bool gathering = q.command == MapCommand::Gather;
-  const study::MapSpec spec = make_spec(q);
-  const std::string& map_out = q.output;
+  progress.finish();
+  log.info(fmt::format("computed {} points ({} reused)", finished, reused));
+  if (pending) std::rethrow_exception(pending);
+}
+
+// gather and run: the usable point files, the others computed (run) or refused (gather), then
+// the map.
+void map_command(const MapRequest& q, const PointOptions& popt, Log& log) {
+  const MapSpec spec = make_spec(q);
   std::string dir = q.points_dir;
   if (dir.empty()) {
-    const fs::path m(map_out);
+    const fs::path m(q.output);
     dir = (m.parent_path() / (m.stem().string() + ".points")).string();
   }
-  io::refuse_output_overwriting_input(map_out, {spec.case_file});
-  const auto points = study::plan(spec, log);
+  io::refuse_output_overwriting_input(q.output, {spec.case_file});
+  const auto points = plan(spec, log);
   if (!points.empty()) report_once(spec, points.front(), log);
-  std::vector<study::PointResult> results(points.size());
-  std::vector<const study::MapPoint*> todo;
+  std::vector<PointResult> results(points.size());
+  std::vector<const MapPoint*> todo;
   std::vector<std::string> stale;
   for (std::size_t i = 0; i < points.size(); ++i) {
     std::string why;
@@ -118,58 +175,32 @@ int run_map(const MapRequest& q, Log& log) {
     if (!why.empty()) stale.push_back(why);
     todo.push_back(&points[i]);
   }
-  if (gathering) {
-    if (!stale.empty())
-      throw Error(ErrorKind::Input, dir,
-                  fmt::format("{} point file(s) do not match the case: {}{} (run `taifun-map "
-                              "run` to recompute them)",
-                              stale.size(), stale.front(), stale.size() > 1 ? "; ..." : ""));
-    if (!todo.empty()) {
-      std::string first;
-      for (std::size_t k = 0; k < todo.size() && k < 3; ++k)
-        first += (k ? ", " : "") + todo[k]->key;
-      throw Error(ErrorKind::Input, dir,
-                  fmt::format("{} of {} points missing (first: {}{}); compute them with "
-                              "`taifun-map point` or `taifun-map run`",
-                              todo.size(), points.size(), first, todo.size() > 3 ? ", ..." : ""));
-    }
-  } else {
-    for (const auto& s : stale) log.warning(s + ": recomputed");
-    fs::create_directories(dir);
-    io::create_parent_directories(map_out);
-    std::mutex hdf5;
-    popt.hdf5_lock = &hdf5;
-    std::map<const study::MapPoint*, std::size_t> where;
-    for (std::size_t i = 0; i < points.size(); ++i) where[&points[i]] = i;
-    Progress progress("taifun-map", static_cast<double>(todo.size()),
-                      q.progress && isatty(STDERR_FILENO));
-    std::size_t finished = 0;
-    const std::size_t reused = points.size() - todo.size();
-    log.info(fmt::format("{} points: {} to compute, {} reused from {}", points.size(), todo.size(),
-                         reused, dir));
-    std::exception_ptr pending;
-    try {
-      run_points(todo, popt, q.threads, log,
-                 [&](const study::MapPoint& p, const study::PointResult& r0) {
-                   study::PointResult r = r0;
-                   fill_identity(r, spec);
-                   {
-                     std::lock_guard<std::mutex> g(hdf5);
-                     io::write_point_file(point_path(dir, p.key), r, "taifun-map", q.argc, q.argv);
-                   }
-                   results[where[&p]] = r;
-                   progress.update(static_cast<double>(++finished));
-                 });
-    } catch (...) {
-      pending = std::current_exception();
-    }
-    progress.finish();
-    log.info(fmt::format("computed {} points ({} reused)", finished, reused));
-    if (pending) std::rethrow_exception(pending);
-  }
+  if (q.command == MapCommand::Gather)
+    refuse_incomplete(dir, stale, todo, points.size());
+  else
+    compute_missing(q, spec, popt, dir, points, todo, stale, results, log);
   for (auto& r : results) fill_identity(r, spec);
-  io::write_map_file(map_out, spec.axes, results, map_info(spec), "taifun-map", q.argc, q.argv);
-  log.info(fmt::format("map: {} ({} points)", map_out, points.size()));
+  io::write_map_file(q.output, spec.axes, results, map_info(spec), "taifun-map", q.argc, q.argv);
+  log.info(fmt::format("map: {} ({} points)", q.output, points.size()));
+}
+
+}  // namespace
+
+int run_map(const MapRequest& q, Log& log) {
+  PointOptions popt = q.point;
+  popt.cache.log = &log;
+  switch (q.command) {
+    case MapCommand::Plan:
+      plan_command(q, log);
+      break;
+    case MapCommand::Point:
+      point_command(q, popt, log);
+      break;
+    case MapCommand::Gather:
+    case MapCommand::Run:
+      map_command(q, popt, log);
+      break;
+  }
   return kExitOk;
 }
 
