@@ -54,8 +54,8 @@ struct Located {
   const ParameterSet& p;
   const std::string& file;
   [[noreturn]] void fail(std::string_view identifier, const std::string& rule) const {
-    throw Error(ErrorKind::Input, value_location(p, identifier, file),
-                std::string(identifier) + ": " + rule);
+    throw Error(ErrorKind::Input, std::string(identifier), rule,
+                SourceLocation{value_location(p, identifier, file)});
   }
 };
 
