@@ -1,0 +1,122 @@
+#include "study/analyze_job.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "analysis/analysis.hpp"
+#include "analysis/motion.hpp"
+#include "core/error.hpp"
+#include "input/load_case.hpp"
+#include "integrate/case_run.hpp"
+#include "io/analysis_file.hpp"
+#include "io/history.hpp"
+#include "io/output.hpp"
+
+namespace taifun::study {
+
+namespace {
+
+std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+
+// The motion fields appended to the --json object (null where they do not apply).
+std::string motion_json(const analysis::MotionResult& m) {
+  return fmt::format(
+      ", \"motion\": {}, \"static_deflection\": {}, \"lco_amplitude\": {}, "
+      "\"lco_max_deflection\": {}, \"lco_frequency\": {}, \"peaks_per_period\": {}, "
+      "\"chaos_k\": {}, \"motion_from_tau\": {}, \"motion_reason\": {}}}",
+      io::json_quote(analysis::to_string(m.motion)), num(m.static_deflection), num(m.amplitude),
+      num(m.max_deflection), num(m.frequency),
+      m.peaks_per_period > 0 ? std::to_string(m.peaks_per_period) : "null", num(m.k01),
+      num(m.from_tau), io::json_quote(m.reason));
+}
+
+// The same as attributes of the analysis file (schemas/analysis.json), only those that apply.
+void write_motion(const io::Group& g, const analysis::MotionResult& m) {
+  g.set_string_attr("motion", analysis::to_string(m.motion));
+  g.set_string_attr("motion_reason", m.reason);
+  auto put = [&](const char* name, double v) {
+    if (std::isfinite(v)) g.set_double_attr(name, v);
+  };
+  put("motion_from_tau", m.from_tau);
+  put("static_deflection", m.static_deflection);
+  put("lco_amplitude", m.amplitude);
+  put("lco_max_deflection", m.max_deflection);
+  put("lco_frequency", m.frequency);
+  if (m.peaks_per_period > 0) g.set_int_attr("peaks_per_period", m.peaks_per_period);
+  put("chaos_k", m.k01);
+}
+
+}  // namespace
+
+void check_analyze_request(const AnalyzeRequest& q) {
+  if (q.json && q.output == "-")
+    throw Error(ErrorKind::Usage, "--json", "stdout carries the HDF5 output with -o -");
+}
+
+int run_analyze(const AnalyzeRequest& q, const io::HistoryData& h, Log& log) {
+  const input::Case c =
+      input::build_stored_case(h.parameters, (q.input == "-" ? "<stdin>" : q.input) + ":/input");
+  analysis::Options o = integrate::analysis_options(c);
+  o.outlier_fraction = q.outlier_fraction;
+  if (q.compare_slopes) o.compare_slopes = *q.compare_slopes;
+  if (q.slopes) o.n_slopes = *q.slopes;
+  if (q.min_stable) o.min_stable_amplitudes = *q.min_stable;
+  if (q.max_deviation) o.max_allowed_deviation = *q.max_deviation;
+  if (q.max_fluctuation) o.max_amp_fluctuation = *q.max_fluctuation;
+  if (q.start_at) o.start_analyse_at_tau = *q.start_at;
+  if (q.skip_until) o.skip_until_tau = *q.skip_until;
+  // A given --point is never replaced by the default (0 is out of range, not "default").
+  const int p = q.point ? *q.point : c.analysis.point;
+  if (p < 1 || static_cast<std::size_t>(p) > h.x.size())
+    throw Error(
+        q.point ? ErrorKind::Usage : ErrorKind::Input,
+        q.point ? "--point" : "Analyse sol. at point",
+        fmt::format("must be 1..{} (the plot points of {}) (got {})", h.x.size(), q.input, p),
+        q.point ? SourceLocation{} : SourceLocation{q.input});
+  std::vector<double> w(h.time.size());
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), p - 1);
+  // A run that diverged keeps the non-finite states it reached: the finite part is analysed
+  // and the result says `diverged` (also when the run stopped at the divergence bound).
+  analysis::Result r = analysis::analyze_finite(h.time, w, o);
+  if (h.status == "diverged" && !r.diverged) {
+    r.diverged = true;
+    r.reason += "; the run diverged (status of the history)";
+  }
+  // The motion after the transient (the same skip time), from the whole record.
+  analysis::MotionOptions mo;
+  mo.skip_until_tau = o.skip_until_tau;
+  mo.damping = o;
+  analysis::MotionResult m = analysis::classify_motion(h.time, w, mo);
+  if (h.status == "diverged" && m.motion != analysis::Motion::Diverged) {
+    m.motion = analysis::Motion::Diverged;
+    m.reason = "the run diverged (status of the history); " + m.reason;
+  }
+  const double xi = h.x[static_cast<std::size_t>(p - 1)];
+  log.info(fmt::format(
+      "{} at xi = {}: {}{} (attempt {}), log decrement {:.4g}, amplitude {:.4g}, "
+      "frequency {:.4g}; {}",
+      q.input, xi, analysis::to_string(r.classification), r.diverged ? ", diverged" : "", r.attempt,
+      r.log_decrement, r.amplitude, r.frequency, r.reason));
+  log.info(fmt::format("motion from tau = {:g}: {}; {}", mo.skip_until_tau,
+                       analysis::to_string(m.motion), m.reason));
+  if (!q.output.empty()) {
+    io::AtomicOutput out(q.output);
+    io::write_provenance(out.file(), "taifun-analyze", q.argc, q.argv,
+                         "TAIFUN oscillation analysis");
+    out.file().set_string_attr("taifun_file_kind", "analysis");
+    out.file().set_int_attr("taifun_schema_version", io::kAnalysisSchemaVersion);
+    out.file().set_string_attr("analysed_history", q.input);
+    io::write_analysis(out.file(), r, p, xi, true);
+    write_motion(out.file(), m);
+    out.commit();
+  }
+  if (q.json) {
+    std::string j = io::analysis_json(r, p, xi);
+    j.pop_back();  // the closing brace: the motion fields follow
+    io::write_text_output("-", j + motion_json(m) + "\n");  // checked: exit 2 on loss
+  }
+  return kExitOk;
+}
+
+}  // namespace taifun::study
