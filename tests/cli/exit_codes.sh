@@ -26,4 +26,16 @@ expect_rc "p-method failure is a numerical failure" 6 $?
 expect_grep "names the point and the procedure" "^taifun-boundary: M = 1.3: p-method: " err.txt
 expect_no_file "no output on a numerical failure" out.csv
 
+# One mode limit (lib/modes/limits.hpp) for the input file and taifun-admittance's options.
+"$BUILD/taifun-admittance" --mach 2 --aspect-ratio 0 --modes 65 --print-key >out.txt 2>err.txt
+expect_rc "taifun-admittance --modes 65" 1 $?
+expect_grep "the limit of the input layer" "^taifun-admittance: --modes: streamwise modes must be 1..64 \(got 65\)$" err.txt
+"$BUILD/taifun-admittance" --mach 2 --aspect-ratio 1 --modes 4x17 --print-key >out.txt 2>err.txt
+expect_rc "taifun-admittance --modes 4x17" 1 $?
+expect_grep "spanwise limit" "^taifun-admittance: --modes: spanwise modes must be 1..16 \(got 17\)$" err.txt
+printf 'Mach number = 2\nNumber of modes = 65\n' >m65.inp
+"$BUILD/taifun-admittance" m65.inp --print-key >out.txt 2>err.txt
+expect_rc "Number of modes = 65 in the file" 1 $?
+expect_grep "the file's rule names the line" "^taifun-admittance: m65.inp:2: Number of modes: " err.txt
+
 finish
