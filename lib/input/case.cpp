@@ -455,11 +455,12 @@ Case build_case_located(const ParameterSet& p, const std::string& file) {
     return build_case(p);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::Input) throw;
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    const std::string where =
-        colon == std::string::npos ? file : value_location(p, what.substr(0, colon), file);
-    throw Error(ErrorKind::Input, where, what);
+    // The rule names its identifier as the subject: the location is where that value came from
+    // (its file and line; else "--set" or "<file> (default value)").
+    const Entry* entry = e.subject().empty() ? nullptr : p.find(e.subject());
+    if (entry && entry->source == Source::File && entry->line > 0)
+      throw e.located({entry->file, entry->line});
+    throw e.located({entry ? value_location(p, e.subject(), file) : file});
   }
 }
 

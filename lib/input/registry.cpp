@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "modes/limits.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 
@@ -154,10 +155,10 @@ std::vector<ParameterSpec> build_registry() {
            {"Poisson ratio", VT::Real, "0.33", "-", "Poisson ratio nu of the plate", F(poisson), "",
             open(-1, 0.5)},
            {"Number of modes", VT::Int, "12", "-", "Number of streamwise modes", F(modes_x), "",
-            between(1, 64)},
+            between(1, modes::kMaxStreamwiseModes)},
            {"Spanwise modes", VT::Int, "1", "-",
             "Number of spanwise modes (TAIFUN extension, not in appendix D)", F(modes_y), "",
-            between(1, 16)},
+            between(1, modes::kMaxSpanwiseModes)},
            {"Stat. pressure diff", VT::Real, "0", "-", "Non-dimensional static pressure difference",
             F(static_pressure)},
            {"Cavity pressure diff", VT::Real, "0", "-",
