@@ -13,7 +13,7 @@
 
 #include "core/error.hpp"
 #include "io/output.hpp"
-#include "surface/text_export.hpp"
+#include "io/text_export.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -40,24 +40,24 @@ TEST(CoreTextOutput, AnExceptionWhileWritingLeavesTheTargetAndNoTemporary) {
   std::ofstream(path) << "old\n";
   // More than a buffer's worth, so that the temporary already holds text when the writer throws.
   const std::string line(1000, 'x');
-  EXPECT_THROW(taifun::surface::write_text_file(path,
-                                                [&](std::ostream& os) {
-                                                  for (int i = 0; i < 200; ++i) os << line << '\n';
-                                                  throw std::runtime_error("writer failed");
-                                                }),
+  EXPECT_THROW(taifun::io::write_text_file(path,
+                                           [&](std::ostream& os) {
+                                             for (int i = 0; i < 200; ++i) os << line << '\n';
+                                             throw std::runtime_error("writer failed");
+                                           }),
                std::runtime_error);
   EXPECT_EQ(text_of(path), "old\n");
   EXPECT_EQ(names(tmp.dir), std::vector<std::string>{"table.csv"});
   // A new target: nothing at all is left.
   const std::string fresh = tmp / "new.csv";
   EXPECT_THROW(
-      taifun::surface::write_text_file(
+      taifun::io::write_text_file(
           fresh, [](std::ostream&) { throw taifun::Error(taifun::ErrorKind::Input, "", "bad"); }),
       taifun::Error);
   EXPECT_FALSE(fs::exists(fresh));
   EXPECT_EQ(names(tmp.dir), std::vector<std::string>{"table.csv"});
   // And the same writer succeeds: the target replaced, no temporary.
-  taifun::surface::write_text_file(path, [](std::ostream& os) { os << "new\n"; });
+  taifun::io::write_text_file(path, [](std::ostream& os) { os << "new\n"; });
   EXPECT_EQ(text_of(path), "new\n");
   EXPECT_EQ(names(tmp.dir), std::vector<std::string>{"table.csv"});
 }

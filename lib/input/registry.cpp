@@ -11,9 +11,9 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "modes/limits.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
+#include "modes/limits.hpp"
 
 namespace taifun::input {
 

@@ -241,7 +241,8 @@ void add_mode_shapes(io::BoundaryMapData& d, const Points& pts,
                         [](const auto& ci) { return ci.aspect_ratio == 0.0; });
   const int ny = d.two_d ? 1 : mode_ny;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const surface::ModeShape s = surface::flutter_mode_shape(pts.cases[i], curve[i].mode, mode_nx, ny);
+    const surface::ModeShape s =
+        surface::flutter_mode_shape(pts.cases[i], curve[i].mode, mode_nx, ny);
     if (i == 0 || s.y.size() > d.y.size()) {
       d.x = s.x;
       d.y = s.y;

@@ -175,7 +175,8 @@ void map_command(const MapRequest& q, const PointOptions& popt, Log& log) {
   else
     compute_missing(q, spec, popt, dir, points, todo, stale, results, log);
   for (auto& r : results) fill_identity(r, spec);
-  io::write_map_file(q.output, map_axes(spec.axes), results, map_info(spec), "taifun-map", q.argc, q.argv);
+  io::write_map_file(q.output, map_axes(spec.axes), results, map_info(spec), "taifun-map", q.argc,
+                     q.argv);
   log.info(fmt::format("map: {} ({} points)", q.output, points.size()));
 }
 

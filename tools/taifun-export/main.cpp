@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
     std::ios::sync_with_stdio(false);
     const taifun::io::File f = taifun::io::open_input(input);
     taifun::io::file_kind(f);  // refuse other files before creating any output
-    taifun::io::write_text_file(
-        output, [&](std::ostream& os) { taifun::io::export_text(f, os, opt); });
+    taifun::io::write_text_file(output,
+                                [&](std::ostream& os) { taifun::io::export_text(f, os, opt); });
     return taifun::kExitOk;
   });
 }
