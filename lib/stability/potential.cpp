@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "aero/potential/compressed_transform.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::stability {
@@ -9,24 +10,29 @@ namespace taifun::stability {
 using cd = std::complex<double>;
 
 Characteristic potential_characteristic(const structure::PlateModel& plate,
-                                        const aero::KernelTransform& Q, double mu) {
+                                        const aero::KernelTransform& Q, double mu,
+                                        TransformForm form) {
   const Eigen::MatrixXcd M = plate.mass().cast<cd>(), K = plate.stiffness().cast<cd>(),
                          C = plate.damping().cast<cd>();
-  return [M, K, C, &Q, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
-    const double c = std::sqrt(mu / lambda);  // p_s = p_tau sqrt(mu/lambda)
-    Eigen::MatrixXcd q, dq;
-    Q.evaluate(p * c, q, &dq);
-    T = p * p * M + p * C + K + lambda * q;
-    dT = 2.0 * p * M + C + (lambda * c) * dq;
+  auto build = [M, K, C, mu](const auto& Qf) {
+    return [M, K, C, &Qf, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
+      const double c = std::sqrt(mu / lambda);  // p_s = p_tau sqrt(mu/lambda)
+      thread_local Eigen::MatrixXcd q, dq;
+      Qf.evaluate(p * c, q, &dq);
+      T = p * p * M + p * C + K + lambda * q;
+      dT = 2.0 * p * M + C + (lambda * c) * dq;
+    };
   };
+  if (form == TransformForm::Exact) return build(Q);
+  return build(Q.compressed());
 }
 
 FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
-                                double mu, const TrackOptions& options) {
+                                double mu, const TrackOptions& options, TransformForm form) {
   Eigen::VectorXd w;
   Eigen::MatrixXd phi;
   natural_modes(plate, w, phi);
-  return track_roots(potential_characteristic(plate, Q, mu), w, phi, options);
+  return track_roots(potential_characteristic(plate, Q, mu, form), w, phi, options);
 }
 
 std::vector<cd> potential_roots(const structure::PlateModel& plate,

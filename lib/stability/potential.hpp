@@ -20,14 +20,21 @@ class PlateModel;
 
 namespace taifun::stability {
 
+// Which form of Q^ the p-method evaluates: the compressed one (aero::CompressedTransform,
+// Q.compressed(): a few microseconds per p, error bound stated there) or the exact node sum
+// of KernelTransform (0.3-0.7 ms per p; kept for comparison: bench/stability_bench.cpp).
+enum class TransformForm { Compressed, Exact };
+
 // T(p; lambda) = p^2 M + p C + K + lambda Q^(p c), c = sqrt(mu/lambda), and dT/dp. The
 // plate and the transform must outlive the returned function.
 Characteristic potential_characteristic(const structure::PlateModel& plate,
-                                        const aero::KernelTransform& Q, double mu);
+                                        const aero::KernelTransform& Q, double mu,
+                                        TransformForm form = TransformForm::Compressed);
 
 // All branches tracked from options.lambda_start; the first onset above options.onset_from.
 FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
-                                double mu, const TrackOptions& options);
+                                double mu, const TrackOptions& options,
+                                TransformForm form = TransformForm::Compressed);
 
 // One root per structural mode at lambda, ordered like the natural frequencies (branch k
 // started from i omega_k, tracked from lambda = min(1, lambda/2) up to lambda).

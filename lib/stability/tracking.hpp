@@ -40,6 +40,10 @@ struct TrackOptions {
   // Scouts for roots no structural branch holds (the aerodynamic memory's, tracking.cpp);
   // off for piston theory, whose quadratic eigenproblem has exactly the n structural ones.
   bool scouts = true;
+  // true: every Newton iteration ends with a confirming update below the tolerance, and a scout
+  // is abandoned only within 1e-5 of a held root: the tracker before the compressed transform
+  // (about 10 % more evaluations, the same roots to 1e-10), kept for the benchmark's comparison.
+  bool confirm_convergence = false;
 };
 
 struct RootLocus {
@@ -63,6 +67,8 @@ struct FlutterResult {
   std::vector<int> found_by_scout;
   int failures = 0;  // steps accepted at the smallest step without passing the checks
   int steps = 0, rejected = 0, newton_iterations = 0;
+  // Calls of the characteristic function (each one Q^ and dQ^/dp), and those of the scouts.
+  long evaluations = 0, scout_evaluations = 0;
 };
 
 // Tracks all n branches of T from lambda_start (omega, phi: natural frequencies and modes,

@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "aero/potential/compressed_transform.hpp"
 #include "core/error.hpp"
 
 namespace taifun::aero {
@@ -290,17 +291,12 @@ Eigen::MatrixXcd AdmittanceKernels::laplace(std::complex<double> p, int npp) con
   return Q;
 }
 
-// One Gauss rule over the pieces with the kernel values at its nodes.
-struct KernelTransform::Rule {
-  double w = 0;           // resolved |Im p|
-  Eigen::VectorXd s, wt;  // nodes and weights
-  Eigen::MatrixXd HI;     // column q: H(s_q) row-major (n*n rows); then the I columns
-};
-
 struct KernelTransform::Cache {
   std::mutex m;
   std::vector<std::unique_ptr<Rule>> rules;  // ascending w; never removed (stable references)
   std::atomic<long> unresolved{0};
+  std::once_flag compressed_once;
+  std::unique_ptr<const CompressedTransform> compressed;
 };
 
 namespace {
@@ -364,6 +360,7 @@ const KernelTransform::Rule& KernelTransform::rule_for(double w) const {
   int q = 0;
   for (std::size_t b = 0; b + 1 < pieces_.size(); ++b) {
     const int np = points(W, b);
+    rule->count.push_back(np);
     const GaussRule& g = ws.rule(np);
     const double half = 0.5 * (pieces_[b + 1] - pieces_[b]);
     const double mid = 0.5 * (pieces_[b + 1] + pieces_[b]);
@@ -375,6 +372,12 @@ const KernelTransform::Rule& KernelTransform::rule_for(double w) const {
   }
   rules.push_back(std::move(rule));
   return *rules.back();
+}
+
+const CompressedTransform& KernelTransform::compressed() const {
+  std::call_once(cache_->compressed_once,
+                 [&] { cache_->compressed = std::make_unique<const CompressedTransform>(*this); });
+  return *cache_->compressed;
 }
 
 int KernelTransform::nodes_at(std::complex<double> p) const {

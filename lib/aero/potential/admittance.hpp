@@ -23,6 +23,8 @@
 
 namespace taifun::aero {
 
+class CompressedTransform;  // aero/potential/compressed_transform.hpp
+
 struct AdmittanceSpec {
   double mach = 2.0;          // M > 1
   double aspect_ratio = 0.0;  // r = a/b; exactly 0 means the 2-D panel (Y == 1)
@@ -150,9 +152,20 @@ class KernelTransform {
   long unresolved() const;
   // Nodes of the rule used at p (for tests and the documentation of the cost).
   int nodes_at(std::complex<double> p) const;
+  // The compressed form of this transform (Legendre form of the kernels in s, truncated SVD,
+  // exact moments in p: a few microseconds per p, error bound stated there), built on the
+  // first call from the rules' kernel values and kept with them. Thread-safe.
+  const CompressedTransform& compressed() const;
 
  private:
-  struct Rule;
+  friend class CompressedTransform;
+  // One Gauss rule over the pieces with the kernel values at its nodes.
+  struct Rule {
+    double w = 0;            // resolved |Im p|
+    Eigen::VectorXd s, wt;   // nodes and weights
+    std::vector<int> count;  // nodes per piece (in piece order)
+    Eigen::MatrixXd HI;      // column q: H(s_q) row-major (n*n rows); then the I columns
+  };
   const Rule& rule_for(double w) const;
   int n_ = 0;
   int npp_ = 96;

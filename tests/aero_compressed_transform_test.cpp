@@ -1,0 +1,167 @@
+// The compressed transform of the kernels (aero::CompressedTransform): the Legendre moments,
+// agreement with the exact transform and with converged references within the stated error
+// bound, and the bound honoured when the rank is forced small (so that it is the truncation
+// that is measured, not the rounding).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <thread>
+
+#include "aero/potential/admittance.hpp"
+#include "aero/potential/compressed_transform.hpp"
+#include "core/error.hpp"
+#include "modes/beam_functions.hpp"
+
+namespace {
+
+using namespace taifun;
+using cd = std::complex<double>;
+
+aero::AdmittanceSpec spec(double mach, int n, modes::Edge e, double r = 0.0) {
+  aero::AdmittanceSpec s;
+  s.mach = mach;
+  s.nx = n;
+  s.edges = e;
+  s.aspect_ratio = r;
+  s.ds = 0.01;
+  return s;
+}
+
+// The exact transform's own error (its Gauss rules at the kernels' algebraic endpoint
+// singularities: measured 1e-12 relative for appendix D, up to 2e-9 for 2-D panels, whose
+// kernels are rougher at s_max; docs/potential-flow.md: "about 1e-8") is allowed on top of the
+// bound where it is the reference.
+constexpr double kExactRelError = 1e-8;
+
+// Converged references (Gauss-Legendre with n nodes per piece, the exact kernels at every
+// node): 400 nodes for the 3-D case (converged to 1e-14 relative), 3000 for the 2-D ones
+// (their s_max singularity; 1e-13).
+Eigen::MatrixXcd reference(const aero::AdmittanceKernels& k, const aero::AdmittanceSpec& s, cd p) {
+  return k.laplace(p, s.aspect_ratio > 0 ? 400 : 3000);
+}
+
+// The p where the p-method evaluates Q^ (p = p_tau sqrt(mu/lambda)): growth and decay up to
+// |Re p| = 2, frequencies up to the high modes at small lambda.
+const cd kPoints[] = {cd(0.0, 0.0),    cd(0.3, 2.0),    cd(-0.5, 10.0), cd(1.0, 30.0),
+                      cd(-0.2, 5.0),   cd(-0.1, 200.0), cd(-2.0, 60.0), cd(0.5, -40.0),
+                      cd(0.05, 120.0), cd(2.0, 1.0)};
+
+}  // namespace
+
+// J_m(z) = int_{-1}^{1} P_m(x) e^{-zx} dx against a 3000-point Gauss rule, for small and large
+// |z|, growth and decay, where the forward and where the backward recurrence is used, and at a
+// zero of J_0 (z = i pi, where the normalization must use J_1).
+TEST(CompressedTransform, LegendreMomentsMatchQuadrature) {
+  const modes::GaussRule g = modes::gauss_legendre(3000);
+  const int D = 64;
+  for (cd z : {cd(0.0, 0.0), cd(1e-3, 1e-3), cd(0.05, -0.3), cd(0.3, 0.2), cd(2, 5), cd(-3, 20),
+               cd(8, 3), cd(-20, 40), cd(0.0, std::numbers::pi), cd(0.5, 60), cd(-1, 150),
+               cd(-60, 100), cd(30, 300), cd(0.1, 600)}) {
+    std::vector<cd> ref(D + 1, 0.0), J(D + 1);
+    std::vector<double> P(D + 1);
+    for (std::size_t q = 0; q < g.x.size(); ++q) {
+      const double x = g.x[q];
+      P[0] = 1;
+      P[1] = x;
+      for (int m = 1; m < D; ++m) P[m + 1] = ((2 * m + 1) * x * P[m] - m * P[m - 1]) / (m + 1);
+      const cd e = g.w[q] * std::exp(-z * x);
+      for (int m = 0; m <= D; ++m) ref[m] += e * P[m];
+    }
+    aero::legendre_exp_moments(z, D, J.data());
+    double scale = 0;
+    for (cd r : ref) scale = std::max(scale, std::abs(r));
+    for (int m = 0; m <= D; ++m)
+      EXPECT_LE(std::abs(J[m] - ref[m]), 1e-11 * scale) << "z " << z << " m " << m;
+  }
+}
+
+// With the default tolerance: within the bound of converged references (two p), and of the
+// exact transform (KernelTransform, whose rules resolve e^{-ps} at every p here) plus its own
+// error at every p; where 0 <= Re p <= 0.3 the bound is a useful statement (<= 1e-6 |Q^|), not a
+// formality. Appendix D's panel (12 clamped modes, a/b = 1, M = 1.35) and 2-D panels at low
+// and high supersonic Mach numbers (M = 1.05: the longest memory, s_max = 21).
+TEST(CompressedTransform, MatchesExactTransformWithinTheBound) {
+  for (const aero::AdmittanceSpec& s :
+       {spec(1.35, 12, modes::Edge::Clamped, 1.0), spec(1.05, 8, modes::Edge::Pinned),
+        spec(1.2, 8, modes::Edge::Clamped), spec(1.6, 6, modes::Edge::Pinned),
+        spec(3.0, 8, modes::Edge::Pinned)}) {
+    const aero::AdmittanceKernels k(s);
+    const aero::KernelTransform exact(k);
+    const aero::CompressedTransform& c = exact.compressed();
+    EXPECT_LE(c.rank(), 40) << "M " << s.mach;
+    for (cd p : {cd(0.0, 0.0), cd(0.3, 2.0)}) {
+      const Eigen::MatrixXcd ref = reference(k, s, p);
+      EXPECT_LE((c(p) - ref).norm(), c.error_bound(p)) << "M " << s.mach << " p " << p;
+    }
+    for (cd p : kPoints) {
+      Eigen::MatrixXcd q, dq, qe, dqe;
+      c.evaluate(p, q, &dq);
+      exact.evaluate(p, qe, &dqe);
+      EXPECT_LE((q - qe).norm(), c.error_bound(p) + kExactRelError * qe.norm())
+          << "M " << s.mach << " p " << p;
+      EXPECT_LE((dq - dqe).norm(), c.derivative_error_bound(p) + kExactRelError * dqe.norm())
+          << "M " << s.mach << " p " << p;
+      EXPECT_TRUE((c(p) - q).norm() == 0.0) << "Q^ alone is the same";
+      if (p.real() >= 0.0 && p.real() <= 0.3) {
+        EXPECT_LE(c.error_bound(p), 1e-6 * qe.norm()) << "M " << s.mach << " p " << p;
+      }
+    }
+    EXPECT_EQ(exact.unresolved(), 0) << "M " << s.mach;
+  }
+}
+
+// The rank forced small: the truncation error is large, and it stays within the bound at every
+// p; the bound is not vacuous (the error reaches at least 1e-4 of it somewhere) and both fall
+// as the rank grows.
+TEST(CompressedTransform, BoundHonouredWhenTheRankIsForcedSmall) {
+  const aero::AdmittanceKernels k(spec(1.35, 12, modes::Edge::Clamped, 1.0));
+  const aero::KernelTransform exact(k);
+  std::vector<Eigen::MatrixXcd> refs;
+  for (cd p : kPoints) refs.push_back(exact(p));
+  double last_error = 1e300, last_bound = 1e300;
+  for (int r : {2, 5, 10, 16}) {
+    aero::CompressionOptions o;
+    o.max_rank = r;
+    const aero::CompressedTransform c(exact, o);
+    ASSERT_EQ(c.rank(), r);
+    double worst = 0, max_error = 0, max_bound = 0;
+    for (std::size_t i = 0; i < std::size(kPoints); ++i) {
+      const cd p = kPoints[i];
+      Eigen::MatrixXcd q, dq;
+      c.evaluate(p, q, &dq);
+      const double err = (q - refs[i]).norm(), bound = c.error_bound(p);
+      EXPECT_LE(err, bound + kExactRelError * refs[i].norm()) << "rank " << r << " p " << p;
+      Eigen::MatrixXcd qe, dqe;
+      exact.evaluate(p, qe, &dqe);
+      EXPECT_LE((dq - dqe).norm(), c.derivative_error_bound(p) + kExactRelError * dqe.norm())
+          << "rank " << r << " p " << p;
+      worst = std::max(worst, err / bound);
+      max_error = std::max(max_error, err);
+      max_bound = std::max(max_bound, bound);
+    }
+    EXPECT_GE(worst, 1e-4) << "rank " << r << ": the bound is far above every error";
+    EXPECT_LT(max_error, last_error) << "rank " << r;
+    EXPECT_LT(max_bound, last_bound) << "rank " << r;
+    last_error = max_error;
+    last_bound = max_bound;
+  }
+}
+
+// One compressed form per transform, whichever thread asks first.
+TEST(CompressedTransform, BuiltOnceAndShared) {
+  const aero::AdmittanceKernels k(spec(2.0, 4, modes::Edge::Pinned));
+  const aero::KernelTransform exact(k);
+  const aero::CompressedTransform* a = nullptr;
+  const aero::CompressedTransform* b = nullptr;
+  std::thread t1([&] { a = &exact.compressed(); });
+  std::thread t2([&] { b = &exact.compressed(); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, &exact.compressed());
+  aero::CompressionOptions bad;
+  bad.tolerance = 0;
+  EXPECT_THROW(aero::CompressedTransform(exact, bad), Error);
+}
