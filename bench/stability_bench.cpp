@@ -1,21 +1,23 @@
 // The linear flutter boundary (taifun-boundary's library call), single core:
 //   - the p-method per boundary point: 2-D pinned, 8 modes, mu = 0.1, M = 1.05 ... 3, and the
-//     thesis appendix D case (12 clamped modes, a/b = 1, M = 1.35);
+//     thesis appendix D case (12 clamped modes, a/b = 1, M = 1.35), the kernels and their
+//     (compressed) transform built in every call;
 //   - the p-method before issue 11 (damped fixed point per root, the exact-kernel Laplace
 //     transform recomputed at every iterate, geometric scan and bisection), copied here as it
 //     was, on the appendix C dip case (4 modes, M = 1.3) and 2-D clamped 8 modes at M = 1.2;
-//   - the time-marching critical-value search on the appendix D case (taifun-run's study:
-//     the file's range, ETD integrator, Max tau = 60, admittance table cache warm, 1 thread).
-// The 100x criterion of issue 11: BM_TimeMarchingSearch_AppendixD prints search_over_pmethod
-// (~4 on a loaded 2-core machine, session 17). Where the p-method's time goes (appendix D,
-// 12 modes, 16 continuation steps): the kernels at the Gauss nodes ~0.065 s; ~1500 evaluations
-// of Q^(p) (663 for the 12 tracked branches' Newton iterations, 838 for the scouts), each a
-// product with the node table of n^2 x 2 nq doubles (nq = 480 .. 1114 by |Im p|, ~1-2 MB):
-// memory-bound, 0.3-0.75 ms each. Floor of this representation without scouts: ~600 x 0.3 ms
-// = 0.18 s, i.e. <= ~8x the search; 100x (<= 18 ms) needs a compressed Q^ (not done).
+//   - BM_TimeMarchingSearch_AppendixD, the 100x criterion of issue 11 in one run: the
+//     time-marching critical-value search on the appendix D case (taifun-run's study: the
+//     file's range, ETD integrator, Max tau = 60, admittance table cache warm, 1 thread), the
+//     p-method with the exact transform as it was before the compressed one (node sums,
+//     TrackOptions::confirm_convergence), and the p-method as taifun-boundary runs it, with the
+//     transform built in the call (cold) and taken from a warm TransformCache (like the
+//     search's table cache). Counters: times (wall and process CPU, ms) and the ratios;
+//     search_over_pmethod is the search over the warm p-method.
+// Where the time goes: docs/boundary.md, "Time per boundary point".
 // Run: build/stability_bench (the time-marching search takes ~20 s; filter with
 // --benchmark_filter=PMethod to leave it out).
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
@@ -29,6 +31,7 @@
 #include "integrate/simulation.hpp"
 #include "stability/boundary.hpp"
 #include "stability/linear.hpp"
+#include "stability/potential.hpp"
 #include "structure/plate.hpp"
 #include "study/study.hpp"
 
@@ -112,6 +115,52 @@ double old_boundary(const input::Case& c, double mach) {
 
 const std::string kDip = std::string(TAIFUN_BENCH_SOURCE_DIR) + "/examples/appendix-c-dip.inp";
 const std::string kAppD = std::string(TAIFUN_BENCH_SOURCE_DIR) + "/examples/appendix-d.inp";
+
+// Wall and process CPU time of f() in seconds, the best of `repeats` runs.
+template <class F>
+std::pair<double, double> best_of(int repeats, F&& f) {
+  auto cpu = [] {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  double wall = 1e300, proc = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu();
+    f();
+    proc = std::min(proc, cpu() - c0);
+    wall = std::min(wall,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return {wall, proc};
+}
+
+// The p-method with the exact transform as it ran before the compressed one (exact = true: the
+// kernels and their node table built in the call, every Q^ a node sum, Newton's iterations
+// confirmed), or as it runs now (for its counts).
+stability::FlutterResult pmethod(const input::Case& c, bool exact) {
+  structure::PlateSpec ps = integrate::plate_spec(c);
+  ps.nonlinear = false;
+  ps.pressure = 0;
+  const structure::PlateModel plate(ps);
+  aero::AdmittanceSpec s = integrate::admittance_spec(c);
+  s.ds = 0.01;
+  s.nsteps = 0;
+  const aero::AdmittanceKernels k(s);
+  const aero::KernelTransform Q(k);
+  const stability::BoundaryOptions bo;
+  stability::TrackOptions t;
+  t.lambda_start = bo.lambda_start;
+  t.onset_from = bo.lambda_start;
+  t.lambda_limit = bo.lambda_limit;
+  t.rel_tolerance = bo.rel_tolerance;
+  t.max_factor = bo.max_factor;
+  t.confirm_convergence = exact;
+  return stability::potential_flutter(
+      plate, Q, c.mu, t,
+      exact ? stability::TransformForm::Exact : stability::TransformForm::Compressed);
+}
 
 input::Case load(const std::string& file, const std::vector<std::string>& sets = {}) {
   Log log("bench", false);
@@ -199,28 +248,46 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   study::run_adjustment(lc.parameters, lc.c, lc.raw, log, so);  // warms the table cache
   study::AdjustmentResult r;
   double search_s = 0;
+  double search_cpu = 0;
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r = study::run_adjustment(lc.parameters, lc.c, lc.raw, log, so);
-    search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t =
+        best_of(1, [&] { r = study::run_adjustment(lc.parameters, lc.c, lc.raw, log, so); });
+    search_s = t.first;
+    search_cpu = t.second;
   }
   state.counters["runs"] = static_cast<double>(r.runs.size());
   state.counters["lambda_crit"] = r.critical;
-  // The 100x criterion of issue 11 in this one run: the p-method on the same case right after
-  // the search (best of 3, wall clock like the search). Cached: the search's admittance table
-  // (warmed above); nothing for the p-method, whose kernels at the Gauss nodes are computed in
-  // every call (included in its time).
-  double pm_s = 1e300;
-  stability::BoundaryPoint b;
-  for (int i = 0; i < 3; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    b = stability::flutter_boundary(lc.c, {lc.c.mach}).front();
-    pm_s = std::min(pm_s,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  state.counters["pmethod_ms"] = 1e3 * pm_s;
-  state.counters["pmethod_lambda_crit"] = b.lambda_crit;
-  state.counters["search_over_pmethod"] = search_s / pm_s;
+  // The p-method on the same case in the same run (wall clock like the search, and CPU).
+  stability::FlutterResult old;
+  const auto t_old = best_of(3, [&] { old = pmethod(lc.c, true); });
+  const stability::FlutterResult now = pmethod(lc.c, false);
+  stability::BoundaryPoint cold, warm;
+  const auto t_cold =
+      best_of(3, [&] { cold = stability::flutter_boundary(lc.c, {lc.c.mach}).front(); });
+  stability::TransformCache cache;
+  stability::flutter_point(lc.c, lc.c.mach, {}, &cache);  // builds the transform, compressed
+  const auto t_warm =
+      best_of(10, [&] { warm = stability::flutter_point(lc.c, lc.c.mach, {}, &cache); });
+  state.counters["search_ms"] = 1e3 * search_s;
+  state.counters["search_cpu_ms"] = 1e3 * search_cpu;
+  state.counters["exact_pmethod_ms"] = 1e3 * t_old.first;
+  state.counters["exact_pmethod_cpu_ms"] = 1e3 * t_old.second;
+  state.counters["exact_pmethod_lambda_crit"] = old.lambda_crit;
+  state.counters["exact_pmethod_evaluations"] = static_cast<double>(old.evaluations);
+  state.counters["pmethod_cold_ms"] = 1e3 * t_cold.first;
+  state.counters["pmethod_cold_cpu_ms"] = 1e3 * t_cold.second;
+  state.counters["pmethod_ms"] = 1e3 * t_warm.first;
+  state.counters["pmethod_cpu_ms"] = 1e3 * t_warm.second;
+  state.counters["pmethod_lambda_crit"] = warm.lambda_crit;
+  state.counters["pmethod_evaluations"] = static_cast<double>(now.evaluations);
+  state.counters["pmethod_scout_evaluations"] = static_cast<double>(now.scout_evaluations);
+  state.counters["pmethod_lambda_rel_diff"] =
+      std::abs(warm.lambda_crit - old.lambda_crit) / old.lambda_crit;
+  state.counters["search_over_pmethod"] = search_s / t_warm.first;
+  state.counters["search_over_pmethod_cpu"] = search_cpu / t_warm.second;
+  state.counters["search_over_pmethod_cold"] = search_s / t_cold.first;
+  state.counters["search_over_exact_pmethod"] = search_s / t_old.first;
+  state.counters["exact_over_pmethod"] = t_old.first / t_warm.first;
 }
 BENCHMARK(BM_TimeMarchingSearch_AppendixD)->Unit(benchmark::kMillisecond)->Iterations(1);
 

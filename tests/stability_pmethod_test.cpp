@@ -277,3 +277,42 @@ TEST(StabilityPmethod, PistonTrackerMatchesEigenvalues) {
   const auto e = stability::piston_flutter_onset(plate, 0.01 / 2.0, oo);
   EXPECT_TRUE(near_rel(r.lambda_crit / 2.0, e.value, 1e-7));
 }
+
+// The compressed transform (the default) gives the boundaries of the exact one with the tracker
+// as it was (TrackOptions::confirm_convergence): the onset, its frequency and branch, to 1e-9
+// (measured: 5e-12 and below). M = 1.05 is the fragile case: its onset is a root of the
+// aerodynamic memory (branch 11, 20.094) that the scouts find only when the branches' roots
+// are converged to their last digits (an early Newton stop gave 271.6 on branch 10 instead).
+TEST(StabilityPmethod, CompressedTransformGivesTheExactBoundaries) {
+  struct Point {
+    std::string text;
+    double mach;
+  };
+  for (const Point& pt :
+       {Point{potential_2d("pinned", 8), 1.05}, Point{potential_2d("pinned", 8), 1.1},
+        Point{potential_2d("pinned", 6), 1.6}, Point{potential_2d("clamped", 8), 1.2}}) {
+    const input::Case c = make_case(pt.text);
+    structure::PlateSpec ps;
+    ps.modes_x = c.modes_x;
+    ps.edges = c.bc;
+    ps.nonlinear = false;
+    const structure::PlateModel plate(ps);
+    const aero::AdmittanceKernels k(spec2d(pt.mach, c.modes_x, ps.edges));
+    const aero::KernelTransform Q(k);
+    stability::TrackOptions old;
+    old.confirm_convergence = true;
+    const auto e =
+        stability::potential_flutter(plate, Q, c.mu, old, stability::TransformForm::Exact);
+    const auto r = stability::potential_flutter(plate, Q, c.mu, stability::TrackOptions{});
+    ASSERT_TRUE(e.found && r.found) << pt.mach;
+    EXPECT_TRUE(near_rel(r.lambda_crit, e.lambda_crit, 1e-9))
+        << pt.mach << ": " << r.lambda_crit << " vs " << e.lambda_crit;
+    EXPECT_TRUE(near_rel(r.frequency, e.frequency, 1e-9)) << pt.mach;
+    EXPECT_EQ(r.branch, e.branch) << pt.mach;
+    EXPECT_LE(r.evaluations, e.evaluations) << pt.mach;
+    if (pt.mach == 1.05) {
+      EXPECT_TRUE(near_rel(r.lambda_crit, 20.0942045, 1e-7)) << r.lambda_crit;
+      EXPECT_EQ(r.branch, 10);
+    }
+  }
+}

@@ -9,22 +9,39 @@ namespace taifun::stability {
 
 using cd = std::complex<double>;
 
+namespace {
+// The exact transform's accuracy (Gauss rules at the kernels' algebraic singularities, about
+// 1e-8 relative: tests/stability_pmethod_test.cpp, docs/potential-flow.md section 5).
+constexpr double kExactAccuracy = 1e-8;
+}  // namespace
+
 Characteristic potential_characteristic(const structure::PlateModel& plate,
                                         const aero::KernelTransform& Q, double mu,
                                         TransformForm form) {
   const Eigen::MatrixXcd M = plate.mass().cast<cd>(), K = plate.stiffness().cast<cd>(),
                          C = plate.damping().cast<cd>();
-  auto build = [M, K, C, mu](const auto& Qf) {
-    return [M, K, C, &Qf, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
+  if (form == TransformForm::Exact)
+    return [M, K, C, &Q, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
       const double c = std::sqrt(mu / lambda);  // p_s = p_tau sqrt(mu/lambda)
       thread_local Eigen::MatrixXcd q, dq;
-      Qf.evaluate(p * c, q, &dq);
+      Q.evaluate(p * c, q, &dq);
       T = p * p * M + p * C + K + lambda * q;
       dT = 2.0 * p * M + C + (lambda * c) * dq;
     };
+  const aero::CompressedTransform& Qc = Q.compressed();
+  return [M, K, C, &Q, &Qc, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
+    const double c = std::sqrt(mu / lambda);
+    thread_local Eigen::MatrixXcd q, dq;
+    Qc.evaluate(p * c, q, &dq);
+    // Error control: the compressed form only where its bound is below kExactAccuracy of
+    // |Q^| (the exact form's own accuracy); elsewhere the exact node sum. The bound grows like
+    // e^{|Re p| s_max}: strongly damped roots at low supersonic Mach numbers (s_max = 21 at
+    // M = 1.05, where the 2-D kernels' s_max singularity also makes the bound loose) get the
+    // exact form, most evaluations of the other cases the compressed one.
+    if (Qc.error_bound(p * c) > kExactAccuracy * q.norm()) Q.evaluate(p * c, q, &dq);
+    T = p * p * M + p * C + K + lambda * q;
+    dT = 2.0 * p * M + C + (lambda * c) * dq;
   };
-  if (form == TransformForm::Exact) return build(Q);
-  return build(Q.compressed());
 }
 
 FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,

@@ -31,16 +31,13 @@ struct Point {
 
 // Newton's method on [T(p) x; v^H x - 1] = 0 from r (v = the starting vector, scaled so that
 // v^H x0 = 1). Returns the iterations used, or -1 when it did not converge in max_it, or -2
-// when `abandon` (if given) says so after an iteration. Converged: the last update is below
-// the tolerance (1e-10 relative in p, 1e-8 in x), or, unless `strict`, the error it leaves
-// is estimated below it (see below).
+// when `abandon` (if given) says so after an iteration.
 int newton(const Characteristic& T, double lambda, Root& r, int max_it,
-           const std::function<bool(const Root&)>& abandon = {}, bool strict = false) {
+           const std::function<bool(const Root&)>& abandon = {}) {
   const Eigen::Index n = r.x.size();
   const Eigen::VectorXcd v = r.x / r.x.squaredNorm();
   Eigen::MatrixXcd A, dA, J(n + 1, n + 1);
   Eigen::VectorXcd rhs(n + 1);
-  double dp_prev = 0, dx_prev = 0;
   for (int it = 1; it <= max_it; ++it) {
     T(lambda, r.p, A, dA);
     J.topLeftCorner(n, n) = A;
@@ -55,20 +52,12 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
     if (!std::isfinite(std::abs(r.p)) || !r.x.allFinite()) return -1;
     // The update just applied converges quadratically: its size bounds the error before it,
     // so the remaining error is of the order of its square.
-    const double dp = std::abs(d(n)), dx = d.head(n).norm();
-    const double tol_p = 1e-10 * std::max(1.0, std::abs(r.p)), tol_x = 1e-8 * r.x.norm();
-    if (dp <= tol_p && dx <= tol_x) return it;
-    // Quadratic convergence, e_{k+1} ~ C e_k^2, seen in the last two updates (each about the
-    // error before it, C ~ |d_k| / |d_{k-1}|^2): the error left after d_k is about
-    // |d_k|^3 / |d_{k-1}|^2. Below the tolerance, with the updates contracting at least
-    // tenfold, the confirming iteration (whose update would be that small) is skipped: it
-    // would only move the root by less than the tolerance. The onset refinement keeps it
-    // (`strict`), so lambda_crit does not see these last digits.
-    if (!strict && it >= 2 && dp <= 0.1 * dp_prev && dx <= 0.1 * dx_prev &&
-        dp * dp * dp <= tol_p * dp_prev * dp_prev && dx * dx * dx <= tol_x * dx_prev * dx_prev)
+    // Not stopped earlier on an estimate of the remaining error (the quadratic model): at
+    // M = 1.05 (2-D pinned, 8 modes) the last digits of the roots decide which root of the
+    // aerodynamic memory a scout finds first, and the onset changed (20.09 -> 271.6).
+    if (std::abs(d(n)) <= 1e-10 * std::max(1.0, std::abs(r.p)) &&
+        d.head(n).norm() <= 1e-8 * r.x.norm())
       return it;
-    dp_prev = dp;
-    dx_prev = dx;
     if (abandon && abandon(r)) return -2;
   }
   return -1;
@@ -102,10 +91,6 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
     ++res.evaluations;
     T_in(lambda, p, A, dA);
   };
-  auto newton_at = [&](double lambda, Root& r, int max_it,
-                       const std::function<bool(const Root&)>& abandon = {}, bool strict = false) {
-    return newton(T, lambda, r, max_it, abandon, strict || o.confirm_convergence);
-  };
   if (!(o.lambda_start > 0) || !(o.lambda_limit > o.lambda_start) || !(o.max_factor > 1))
     throw Error(ErrorKind::Input, "root tracking",
                 fmt::format("need 0 < lambda_start < lambda_limit and max_factor > 1 (got {}, "
@@ -120,7 +105,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
   cur.lambda = o.lambda_start;
   for (int k = 0; k < nstruct; ++k) {
     Root r{cd(0.0, omega(k)), phi.col(k).cast<cd>()};
-    int it = newton_at(cur.lambda, r, 50);
+    int it = newton(T, cur.lambda, r, 50);
     if (it < 0)
       throw Error(ErrorKind::Numeric, "p-method",
                   fmt::format("the root of mode {} did not converge at lambda = {} (start "
@@ -216,7 +201,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
     };
     for (int k = 0; k < n && ok; ++k) {
       Root r = pred[k];
-      const int it = newton_at(target, r, 8);
+      const int it = newton(T, target, r, 8);
       if (it < 0) {
         ok = false;
         break;
@@ -242,7 +227,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
         });
         for (int c = 0; c < std::min(n, 4); ++c) {
           Root alt{pred[k].p + es.eigenvalues()(order[c]), es.eigenvectors().col(order[c])};
-          if (newton_at(target, alt, 20) >= 0 && !taken(alt, k) &&
+          if (newton(T, target, alt, 20) >= 0 && !taken(alt, k) &&
               std::abs(alt.p - pred[k].p) <= 0.1 * std::abs(pred[k].p)) {
             r = alt;
             break;
@@ -268,7 +253,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
         nxt.r.resize(n);
         for (int k = 0; k < n; ++k) {
           Root r = pred[k];
-          if (newton_at(target, r, 50) < 0)
+          if (newton(T, target, r, 50) < 0)
             throw Error(ErrorKind::Numeric, "p-method",
                         fmt::format("branch {} lost at lambda = {}", k + 1, target));
           nxt.r[k] = r;
@@ -292,7 +277,8 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
         // The same one iteration earlier when the iterates approach that root quadratically
         // (distance d_k <= d_{k-1} / 10) and the quadratic model, d_{k+1} ~ d_k^3 / d_{k-1}^2,
         // puts the next iterate that close: the scouts from 0.7 i omega_k then take 2 instead
-        // of 3 iterations (appendix D: 838 -> 690 evaluations, the boundaries unchanged).
+        // of 3 iterations (appendix D: 838 -> 690 evaluations, every boundary of the tests and the
+        // benchmark unchanged to 1e-15).
         double d_prev = -1;
         int j_prev = -1;
         auto onto_held = [&](const Root& it) {
@@ -308,7 +294,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
           j_prev = j;
           return j >= 0 && (d <= kScoutAbandon || (quadratic && !o.confirm_convergence));
         };
-        if (newton_at(nxt.lambda, sc, 30, onto_held) < 0 || !(sc.p.imag() > 0)) continue;
+        if (newton(T, nxt.lambda, sc, 30, onto_held) < 0 || !(sc.p.imag() > 0)) continue;
         bool held = false;
         for (const Root& r : nxt.r)
           if (std::abs(sc.p - r.p) <= 1e-6 * std::abs(sc.p)) held = true;
@@ -319,7 +305,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
         bool ok_back = true;
         for (int i = 1; i <= 8 && ok_back; ++i) {
           const double l = nxt.lambda * std::pow(cur.lambda / nxt.lambda, i / 8.0);
-          ok_back = newton_at(l, back, 30) >= 0;
+          ok_back = newton(T, l, back, 30) >= 0;
         }
         ++n;
         nxt.r.push_back(sc);
@@ -349,11 +335,11 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
           if (!(um > ua && um < ub)) um = 0.5 * (ua + ub);
           const double t = (um - std::log(cur.lambda)) / (std::log(nxt.lambda / cur.lambda));
           rm = lerp(cur.r[k], nxt.r[k], t);
-          if (newton_at(std::exp(um), rm, 30, {}, true) < 0) {  // keep the bracket: bisect
+          if (newton(T, std::exp(um), rm, 30) < 0) {  // keep the bracket: bisect instead
             um = 0.5 * (ua + ub);
             rm = lerp(cur.r[k], nxt.r[k],
                       (um - std::log(cur.lambda)) / std::log(nxt.lambda / cur.lambda));
-            newton_at(std::exp(um), rm, 50, {}, true);
+            newton(T, std::exp(um), rm, 50);
           }
           const double fm = rm.p.real() - floor;
           if (fm > 0) {
@@ -379,7 +365,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
             continue;
           }
           all[k] = lerp(cur.r[k], nxt.r[k], t);
-          if (newton_at(best, all[k], 30, {}, true) < 0) all[k] = lerp(cur.r[k], nxt.r[k], t);
+          if (newton(T, best, all[k], 30) < 0) all[k] = lerp(cur.r[k], nxt.r[k], t);
         }
         set_onset(best, bb, br, all);
         if (grid.empty()) {

@@ -40,9 +40,9 @@ struct TrackOptions {
   // Scouts for roots no structural branch holds (the aerodynamic memory's, tracking.cpp);
   // off for piston theory, whose quadratic eigenproblem has exactly the n structural ones.
   bool scouts = true;
-  // true: every Newton iteration ends with a confirming update below the tolerance, and a scout
-  // is abandoned only within 1e-5 of a held root: the tracker before the compressed transform
-  // (about 10 % more evaluations, the same roots to 1e-10), kept for the benchmark's comparison.
+  // true: a scout is abandoned only within 1e-5 of a held root, not one iteration earlier on
+  // the quadratic model (tracking.cpp): the tracker as it was before the compressed transform
+  // (appendix D: 1501 instead of 1353 evaluations, the same roots), for the benchmark.
   bool confirm_convergence = false;
 };
 
