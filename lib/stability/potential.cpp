@@ -18,8 +18,8 @@ constexpr double kExactAccuracy = 1e-8;
 Characteristic potential_characteristic(const structure::PlateModel& plate,
                                         const aero::KernelTransform& Q, double mu,
                                         TransformForm form) {
-  const Eigen::MatrixXcd M = plate.mass().cast<cd>(), K = plate.stiffness().cast<cd>(),
-                         C = plate.damping().cast<cd>();
+  // Real structural matrices: complex scalar x real matrix costs half of complex x complex.
+  const Eigen::MatrixXd M = plate.mass(), K = plate.stiffness(), C = plate.damping();
   if (form == TransformForm::Exact)
     return [M, K, C, &Q, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
       const double c = std::sqrt(mu / lambda);  // p_s = p_tau sqrt(mu/lambda)

@@ -37,7 +37,8 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
   const Eigen::Index n = r.x.size();
   const Eigen::VectorXcd v = r.x / r.x.squaredNorm();
   Eigen::MatrixXcd A, dA, J(n + 1, n + 1);
-  Eigen::VectorXcd rhs(n + 1);
+  Eigen::VectorXcd rhs(n + 1), d(n + 1);
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(n + 1);  // reused: no allocation per iteration
   for (int it = 1; it <= max_it; ++it) {
     T(lambda, r.p, A, dA);
     J.topLeftCorner(n, n) = A;
@@ -46,7 +47,8 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
     J(n, n) = 0.0;
     rhs.head(n) = -A * r.x;
     rhs(n) = 1.0 - v.dot(r.x);
-    const Eigen::VectorXcd d = J.partialPivLu().solve(rhs);
+    lu.compute(J);
+    d = lu.solve(rhs);
     r.x += d.head(n);
     r.p += d(n);
     if (!std::isfinite(std::abs(r.p)) || !r.x.allFinite()) return -1;
