@@ -12,12 +12,13 @@
 //     at the Gauss nodes of KernelTransform's rules (a discrete Legendre transform, exact for
 //     degree < nodes). The kernels are smooth on the pieces: the coefficients fall to 1e-12
 //     of the largest within 40-100 terms (algebraically near s_max and the side-edge point,
-//     about m^-7.5). A piece whose last eighth of coefficients is above the tolerance is taken
-//     from the next, finer rule instead; its degree D_b is the smallest whose discarded tail is
-//     below the tolerance.
+//     about m^-7.5; 2-D panels at s_max about m^-3.3). A piece whose last eighth of
+//     coefficients is above the tolerance is taken from the next, finer rule while that cuts it
+//     100-fold (unresolved oscillation), not at an algebraic singularity; its degree D_b is the
+//     smallest whose discarded tail is below the tolerance.
 //  2. Low rank: the coefficient matrix C (2 n^2 x sum_b D_b) is truncated by its SVD,
-//     C ~ U_r Sigma_r V_r^T. The 2 n^2 kernels span few functions of s: r = 22-30 keeps
-//     1e-11 of ||C|| for 8 and 12 modes (2 n^2 = 128, 288).
+//     C ~ U_r Sigma_r V_r^T. The 2 n^2 kernels span few functions of s: r = 18-26 keeps
+//     1e-11 of ||C|| for 6-12 modes (2 n^2 = 72 .. 288; appendix D: 288 x 181, r = 26).
 //  3. Exact moments in p: int phi_m e^{-ps} ds = c_m h e^{-p mid} J_m(p h), with
 //     J_m(z) = int_{-1}^{1} P_m(x) e^{-zx} dx = 2 (-1)^m i_m(z) (modified spherical Bessel
 //     functions), from the three-term recurrence J_{m+1} = J_{m-1} + (2m+1)/z J_m (forward where
@@ -39,6 +40,8 @@
 // norm times ||e^{-ps}|| at p_min. Q^ here is the transform of the kernels as resolved by the
 // Gauss rules, i.e. what KernelTransform computes where its rule resolves e^{-ps}
 // (tests/aero_compressed_transform_test.cpp checks both, and the bound with r forced small).
+// The bound grows like e^{|Re p| s_max} for Re p < 0: stability/potential.cpp uses this form
+// only where the bound is below 1e-8 |Q^| and the exact node sum elsewhere.
 #include <Eigen/Dense>
 #include <complex>
 #include <vector>
