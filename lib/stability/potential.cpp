@@ -2,31 +2,54 @@
 
 #include <cmath>
 
+#include "aero/potential/compressed_transform.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::stability {
 
 using cd = std::complex<double>;
 
+namespace {
+// The exact transform's accuracy (Gauss rules at the kernels' algebraic singularities, about
+// 1e-8 relative: tests/stability_pmethod_test.cpp, docs/potential-flow.md section 5).
+constexpr double kExactAccuracy = 1e-8;
+}  // namespace
+
 Characteristic potential_characteristic(const structure::PlateModel& plate,
-                                        const aero::KernelTransform& Q, double mu) {
-  const Eigen::MatrixXcd M = plate.mass().cast<cd>(), K = plate.stiffness().cast<cd>(),
-                         C = plate.damping().cast<cd>();
-  return [M, K, C, &Q, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
-    const double c = std::sqrt(mu / lambda);  // p_s = p_tau sqrt(mu/lambda)
-    Eigen::MatrixXcd q, dq;
-    Q.evaluate(p * c, q, &dq);
+                                        const aero::KernelTransform& Q, double mu,
+                                        TransformForm form) {
+  // Real structural matrices: complex scalar x real matrix costs half of complex x complex.
+  const Eigen::MatrixXd M = plate.mass(), K = plate.stiffness(), C = plate.damping();
+  if (form == TransformForm::Exact)
+    return [M, K, C, &Q, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
+      const double c = std::sqrt(mu / lambda);  // p_s = p_tau sqrt(mu/lambda)
+      thread_local Eigen::MatrixXcd q, dq;
+      Q.evaluate(p * c, q, &dq);
+      T = p * p * M + p * C + K + lambda * q;
+      dT = 2.0 * p * M + C + (lambda * c) * dq;
+    };
+  const aero::CompressedTransform& Qc = Q.compressed();
+  return [M, K, C, &Q, &Qc, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
+    const double c = std::sqrt(mu / lambda);
+    thread_local Eigen::MatrixXcd q, dq;
+    Qc.evaluate(p * c, q, &dq);
+    // Error control: the compressed form only where its bound is below kExactAccuracy of
+    // |Q^| (the exact form's own accuracy); elsewhere the exact node sum. The bound grows like
+    // e^{|Re p| s_max}: strongly damped roots at low supersonic Mach numbers (s_max = 21 at
+    // M = 1.05, where the 2-D kernels' s_max singularity also makes the bound loose) get the
+    // exact form, most evaluations of the other cases the compressed one.
+    if (Qc.error_bound(p * c) > kExactAccuracy * q.norm()) Q.evaluate(p * c, q, &dq);
     T = p * p * M + p * C + K + lambda * q;
     dT = 2.0 * p * M + C + (lambda * c) * dq;
   };
 }
 
 FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
-                                double mu, const TrackOptions& options) {
+                                double mu, const TrackOptions& options, TransformForm form) {
   Eigen::VectorXd w;
   Eigen::MatrixXd phi;
   natural_modes(plate, w, phi);
-  return track_roots(potential_characteristic(plate, Q, mu), w, phi, options);
+  return track_roots(potential_characteristic(plate, Q, mu, form), w, phi, options);
 }
 
 std::vector<cd> potential_roots(const structure::PlateModel& plate,

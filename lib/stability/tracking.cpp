@@ -37,7 +37,8 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
   const Eigen::Index n = r.x.size();
   const Eigen::VectorXcd v = r.x / r.x.squaredNorm();
   Eigen::MatrixXcd A, dA, J(n + 1, n + 1);
-  Eigen::VectorXcd rhs(n + 1);
+  Eigen::VectorXcd rhs(n + 1), d(n + 1);
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(n + 1);  // reused: no allocation per iteration
   for (int it = 1; it <= max_it; ++it) {
     T(lambda, r.p, A, dA);
     J.topLeftCorner(n, n) = A;
@@ -46,12 +47,16 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
     J(n, n) = 0.0;
     rhs.head(n) = -A * r.x;
     rhs(n) = 1.0 - v.dot(r.x);
-    const Eigen::VectorXcd d = J.partialPivLu().solve(rhs);
+    lu.compute(J);
+    d = lu.solve(rhs);
     r.x += d.head(n);
     r.p += d(n);
     if (!std::isfinite(std::abs(r.p)) || !r.x.allFinite()) return -1;
     // The update just applied converges quadratically: its size bounds the error before it,
     // so the remaining error is of the order of its square.
+    // Not stopped earlier on an estimate of the remaining error (the quadratic model): at
+    // M = 1.05 (2-D pinned, 8 modes) the last digits of the roots decide which root of the
+    // aerodynamic memory a scout finds first, and the onset changed (20.09 -> 271.6).
     if (std::abs(d(n)) <= 1e-10 * std::max(1.0, std::abs(r.p)) &&
         d.head(n).norm() <= 1e-8 * r.x.norm())
       return it;
@@ -79,11 +84,15 @@ Eigen::VectorXcd normalize_mode(const Eigen::VectorXcd& x) {
   return x / x(k);
 }
 
-FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
+FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& omega,
                           const Eigen::MatrixXd& phi, const TrackOptions& o) {
   const int nstruct = static_cast<int>(omega.size());
   int n = nstruct;  // grows when a scout finds a root no branch holds
   FlutterResult res;
+  const Characteristic T = [&](double lambda, cd p, Eigen::MatrixXcd& A, Eigen::MatrixXcd& dA) {
+    ++res.evaluations;
+    T_in(lambda, p, A, dA);
+  };
   if (!(o.lambda_start > 0) || !(o.lambda_limit > o.lambda_start) || !(o.max_factor > 1))
     throw Error(ErrorKind::Input, "root tracking",
                 fmt::format("need 0 < lambda_start < lambda_limit and max_factor > 1 (got {}, "
@@ -261,16 +270,31 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
     // dip's single-mode flutter is one). At every step Newton's method is started from each
     // (i omega_k, phi_k) at the new lambda; a root that no branch holds becomes a new branch,
     // continued back to the previous lambda so that its growth rate is known on the step.
+    const long before_scouts = res.evaluations;
     for (int k = 0; k < nstruct && o.scouts; ++k) {
       for (double f : {1.0, 0.7}) {
         Root sc{cd(0.0, f * omega(k)), phi.col(k).cast<cd>()};
         // Most scouts run into a root a branch already holds: once an iterate is that close
         // to a held root (and its mode), Newton's quadratic convergence would only confirm it.
+        // The same one iteration earlier when the iterates approach that root quadratically
+        // (distance d_k <= d_{k-1} / 10) and the quadratic model, d_{k+1} ~ d_k^3 / d_{k-1}^2,
+        // puts the next iterate that close: the scouts from 0.7 i omega_k then take 2 instead
+        // of 3 iterations (appendix D: 838 -> 690 evaluations, every boundary of the tests and the
+        // benchmark unchanged to 1e-15).
+        double d_prev = -1;
+        int j_prev = -1;
         auto onto_held = [&](const Root& it) {
-          for (const Root& r : nxt.r)
-            if (std::abs(it.p - r.p) <= kScoutAbandon * std::abs(it.p) && mac(it.x, r.x) > 0.999)
-              return true;
-          return false;
+          int j = -1;
+          double d = 1e300;
+          for (int i = 0; i < static_cast<int>(nxt.r.size()); ++i) {
+            const double di = std::abs(it.p - nxt.r[i].p) / std::abs(it.p);
+            if (di < d && mac(it.x, nxt.r[i].x) > 0.999) d = di, j = i;
+          }
+          const bool quadratic = j >= 0 && j == j_prev && d <= 0.1 * d_prev &&
+                                 d * d * d <= kScoutAbandon * d_prev * d_prev;
+          d_prev = d;
+          j_prev = j;
+          return j >= 0 && (d <= kScoutAbandon || (quadratic && !o.confirm_convergence));
         };
         if (newton(T, nxt.lambda, sc, 30, onto_held) < 0 || !(sc.p.imag() > 0)) continue;
         bool held = false;
@@ -293,6 +317,7 @@ FlutterResult track_roots(const Characteristic& T, const Eigen::VectorXd& omega,
         res.found_by_scout.push_back(k);
       }
     }
+    res.scout_evaluations += res.evaluations - before_scouts;
     // Onset: the first sign change of a branch's growth rate inside this step.
     const bool searching = !res.found && cur.lambda >= from * (1 - 1e-12);
     if (searching) {
