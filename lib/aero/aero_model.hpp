@@ -65,6 +65,8 @@ struct PistonOptions {
   PistonTheory theory = PistonTheory::Classical;
   double gamma = 1.4;            // ratio of specific heats (ThirdOrder)
   double thickness_ratio = 0.0;  // h/a (ThirdOrder: the nonlinear terms scale with w/a)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 // The linear coefficients (ks, cs) of f = ks S q + cs D q' at the flow (for all three forms,

@@ -152,12 +152,27 @@ double third_order_pressure(double v, double mach, double gamma) {
   return (v + g1 / 4.0 * mach * v * v + g1 / 12.0 * mach * mach * v * v * v) / mach;
 }
 
+// The thickness ratio is a length ratio (>= 0); third-order theory scales its nonlinear terms
+// with h/a and (gamma + 1), so it needs h/a > 0 and a ratio of specific heats > 1.
+void PistonOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (!(std::isfinite(thickness_ratio) && thickness_ratio >= 0))
+    bad("Thickness ratio", fmt::format("must be finite and >= 0 (got {})", thickness_ratio));
+  if (theory != PistonTheory::ThirdOrder) return;
+  if (!(thickness_ratio > 0))
+    bad("Thickness ratio",
+        fmt::format("third-order piston theory needs h/a > 0 (got {})", thickness_ratio));
+  if (!(std::isfinite(gamma) && gamma > 1))
+    bad("gamma", fmt::format("third-order piston theory needs a ratio of specific heats > 1 "
+                             "(got {})",
+                             gamma));
+}
+
 std::unique_ptr<AeroModel> make_piston(const structure::PlateModel& plate,
                                        const PistonOptions& options) {
-  if (options.theory == PistonTheory::ThirdOrder &&
-      !(options.thickness_ratio > 0 && options.gamma > 1))
-    throw Error(ErrorKind::Input, "Thickness ratio",
-                "third-order piston theory needs h/a > 0 and a ratio of specific heats > 1");
+  options.validate();
   return std::make_unique<Piston>(plate, options);
 }
 

@@ -1,6 +1,9 @@
 #include "aero/potential_flow.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "aero/convolution.hpp"
@@ -166,8 +169,26 @@ class PotentialFlow final : public AeroModel {
 
 }  // namespace
 
+// dtau fixes the aerodynamic step (eq. 4.1); the Lagrange interpolation needs a node (one
+// node is taken as the linear two, as the input's "Interpolation degree" >= 1 allows); the
+// memory sum's partitions are those MemoryConvolution can split (powers of two >= 4).
+void PotentialFlowOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (!(std::isfinite(dtau) && dtau > 0))
+    bad("Delta tau", fmt::format("must be finite and > 0 (got {})", dtau));
+  if (interpolation == KernelInterpolation::Lagrange && interpolation_nodes < 1)
+    bad("Interpolation degree", fmt::format("must be >= 1 (got {})", interpolation_nodes));
+  const int b = convolution_block;
+  if (!(b == -1 || b == 0 || (b >= 4 && (b & (b - 1)) == 0)))
+    bad("convolution_block",
+        fmt::format("must be -1 (cost model), 0 (direct) or a power of two >= 4 (got {})", b));
+}
+
 std::unique_ptr<AeroModel> make_potential(std::shared_ptr<const AdmittanceTable> table,
                                           const PotentialFlowOptions& options) {
+  options.validate();
   if (!table) throw Error(ErrorKind::Internal, "make_potential", "no admittance table");
   return std::make_unique<PotentialFlow>(std::move(table), options);
 }

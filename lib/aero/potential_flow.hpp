@@ -32,6 +32,8 @@ struct PotentialFlowOptions {
   // Memory sum: -1 = by the measured cost model (MemoryConvolution::preferred_block),
   // 0 = direct product, B > 0 = partitioned FFT with partitions of B taps (power of two).
   int convolution_block = -1;
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 // H'(0), I'(0) (n x n, row = test, column = mode) of the exact kernels: a one-sided

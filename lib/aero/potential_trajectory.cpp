@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <string>
 
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
@@ -514,8 +515,21 @@ class PotentialTrajectory final : public AeroModel {
 
 }  // namespace
 
+// The Mach expansion has the terms p = 0..3 (the exact cubic across four nodes); the adaptive
+// order compares the dropped terms with a relative tolerance, which must be positive.
+void TrajectoryFlowOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (moment_order < -1 || moment_order > 3)
+    bad("moment_order", fmt::format("must be -1 (adaptive) or 0..3 (got {})", moment_order));
+  if (!(std::isfinite(moment_tolerance) && moment_tolerance > 0))
+    bad("moment_tolerance", fmt::format("must be finite and > 0 (got {})", moment_tolerance));
+}
+
 std::unique_ptr<AeroModel> make_potential_trajectory(MachNodeTables nodes,
                                                      const TrajectoryFlowOptions& options) {
+  options.validate();
   return std::make_unique<PotentialTrajectory>(std::move(nodes), options);
 }
 

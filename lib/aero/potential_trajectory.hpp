@@ -44,6 +44,8 @@ struct TrajectoryFlowOptions {
   // thesis' interpolation reorganised). 0..3: fixed (3 = always exact).
   int moment_order = -1;
   double moment_tolerance = 1e-4;
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 // Mach nodes for a run whose Mach number stays within [m_lo, m_hi]: the trajectory's own Mach

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -53,12 +54,30 @@ std::string read_input_file(const std::string& path) {
   return buf.str();
 }
 
+// The output estimate divides by output_every (>= 1, taifun-run --output-every); a limit
+// refuses a run above it, so it must be a number > 0.
+void LoadOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (output_every < 1) bad("--output-every", fmt::format("must be >= 1 (got {})", output_every));
+  const std::pair<const char*, double> lims[] = {
+      {"limits.max_steps", limits.max_steps},
+      {"limits.max_output_bytes", limits.max_output_bytes},
+      {"limits.max_memory_bytes", limits.max_memory_bytes},
+      {"limits.max_runs", limits.max_runs}};
+  for (const auto& [field, v] : lims)
+    if (!(v > 0)) bad(field, fmt::format("must be > 0 (got {})", v));
+}
+
 LoadedCase load_case(const std::string& path, const LoadOptions& options, Log& log) {
+  options.validate();
   return load_case_text(read_input_file(path), path, options, log);
 }
 
 LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOptions& o,
                           Log& log) {
+  o.validate();
   // Lines ending in CR alone (classic Mac OS) make the whole file one line: said as such when
   // the file read with CR as line end has assignments (else it is no input file at all).
   if (raw.find('\n') == std::string::npos && raw.find('\r') != std::string::npos) {

@@ -32,6 +32,8 @@ struct LoadOptions {
   bool check_resources = false;   // estimate the run's cost and refuse it above `limits`
   ResourceLimits limits;
   int output_every = 1;  // taifun-run --output-every, for the output estimate
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 struct LoadedCase {

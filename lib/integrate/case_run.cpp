@@ -422,8 +422,8 @@ void CaseRun::report() {
     throw Interrupted(signal_received_);
   }
   if (analyzer_)
-    log_.info(fmt::format("analysis at xi = {}: {}: {}", sim.xi[apoint_], analysis::brief(r.analysis),
-                          r.analysis.reason));
+    log_.info(fmt::format("analysis at xi = {}: {}: {}", sim.xi[apoint_],
+                          analysis::brief(r.analysis), r.analysis.reason));
   if (options_.verbose && !sim.aero->summary().empty()) log_.info(sim.aero->summary());
   if (options_.verbose && sim.options.method == Method::Exponential)
     log_.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
@@ -441,8 +441,23 @@ void CaseRun::report() {
 
 }  // namespace
 
+// Every n-th step is written (n >= 1); divergence is |w/h| above a positive bound; the
+// provenance attributes read argc entries of argv. The subjects are taifun-run's options.
+void CaseRunOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (output_every < 1) bad("--output-every", fmt::format("must be >= 1 (got {})", output_every));
+  if (!(std::isfinite(divergence_bound) && divergence_bound > 0))
+    bad("--divergence-bound", fmt::format("must be finite and > 0 (got {})", divergence_bound));
+  if (argc < 0 || (argc > 0 && argv == nullptr))
+    bad("argc", fmt::format("must be >= 0, with argv given when > 0 (got {}, argv {})", argc,
+                            argv ? "given" : "null"));
+}
+
 CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
                        const std::string& raw_input, Log& log, const CaseRunOptions& options) {
+  options.validate();
   CaseRun run(parameters, c, raw_input, log, options);
   run.load_resources();
   run.assemble_models();

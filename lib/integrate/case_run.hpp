@@ -29,6 +29,8 @@ struct CaseRunOptions {
   std::shared_ptr<const aero::AdmittanceTable> admittance;
   io::CacheOptions cache;
   bool verbose = true;  // model/flow lines in the log (off inside studies)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 struct CaseRunResult {

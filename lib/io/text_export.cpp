@@ -132,10 +132,18 @@ bool tecplot_header(const File& f, const ExportOptions& options) {
   return true;
 }
 
+// 17 digits after the point already hold every double exactly (round trip); 0 would print the
+// mantissa's leading digit only.
+void ExportOptions::validate() const {
+  if (digits < 1 || digits > 17)
+    throw Error(ErrorKind::Input, "--digits", fmt::format("must be 1..17 (got {})", digits));
+}
+
 std::uint64_t export_text(const File& f, std::ostream& out, const ExportOptions& options) {
+  options.validate();
   const std::string kind = file_kind(f);
   const bool header = tecplot_header(f, options);
-  const int digits = std::clamp(options.digits, 1, 17);
+  const int digits = options.digits;
   return kind == "history" ? export_history(f, out, header, digits)
                            : export_surface(f, out, header, digits);
 }

@@ -20,6 +20,8 @@ struct ExportOptions {
   // Tecplot header: nullopt = the file's /input attribute "Write tecplot header" (default true).
   std::optional<bool> tecplot_header;
   int digits = 10;  // significant digits after the point (scientific notation)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 // The kind of a TAIFUN file ("history", "surface"); throws Error(Input) for other files.

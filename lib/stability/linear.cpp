@@ -1,10 +1,14 @@
 #include "stability/linear.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "aero/aero_model.hpp"
+#include "core/error.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::stability {
@@ -38,8 +42,24 @@ double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka
   return eigenvalues(plate, Ka, Ca).real().maxCoeff();
 }
 
+// The scan must advance (step > 0) and end (finite limit), the bisection must be able to meet
+// its tolerance (> 0: a bracket of adjacent doubles never shrinks to 0).
+void OnsetOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (!std::isfinite(start)) bad("start", fmt::format("must be finite (got {})", start));
+  if (!(std::isfinite(step) && step > 0))
+    bad("step", fmt::format("must be finite and > 0 (got {})", step));
+  if (!(std::isfinite(limit) && limit >= start))
+    bad("limit", fmt::format("must be finite and >= start = {} (got {})", start, limit));
+  if (!(rel_tolerance > 0 && rel_tolerance < 1))
+    bad("rel_tolerance", fmt::format("must lie in (0, 1) (got {})", rel_tolerance));
+}
+
 OnsetResult find_onset(const std::function<double(double, double*)>& growth,
                        const OnsetOptions& o) {
+  o.validate();
   OnsetResult res;
   double lo = o.start, hi = o.start;
   double f = 0.0;

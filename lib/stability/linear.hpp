@@ -34,6 +34,8 @@ struct OnsetOptions {
   double step = 10.0;           // scan increment
   double limit = 1e5;           // give up above this value
   double rel_tolerance = 1e-9;  // bisection tolerance (relative)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 struct OnsetResult {

@@ -67,6 +67,7 @@ std::vector<cd> potential_roots(const structure::PlateModel& plate,
 OnsetResult potential_flutter_onset(const structure::PlateModel& plate,
                                     const aero::AdmittanceKernels& kernels, double mu,
                                     const OnsetOptions& options) {
+  options.validate();
   const aero::KernelTransform Q(kernels);
   TrackOptions o;
   o.lambda_start = options.start > 0 ? std::min(1.0, options.start) : 1.0;

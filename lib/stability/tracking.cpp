@@ -84,6 +84,29 @@ Eigen::VectorXcd normalize_mode(const Eigen::VectorXcd& x) {
   return x / x(k);
 }
 
+// The rules the tracker needs: a positive start (the steps are in log lambda), finite limits
+// (the continuation runs until it reaches them), a step factor > 1 and a tolerance the
+// Illinois refinement can meet.
+void TrackOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (!(std::isfinite(lambda_start) && lambda_start > 0))
+    bad("lambda_start", fmt::format("must be finite and > 0 (got {})", lambda_start));
+  if (!(std::isfinite(lambda_limit) && lambda_limit > lambda_start))
+    bad("lambda_limit",
+        fmt::format("must be finite and > lambda_start = {} (got {})", lambda_start, lambda_limit));
+  if (!std::isfinite(onset_from))
+    bad("onset_from", fmt::format("must be finite (got {})", onset_from));
+  if (!(std::isfinite(max_factor) && max_factor > 1))
+    bad("max_factor", fmt::format("must be finite and > 1 (got {})", max_factor));
+  if (!(rel_tolerance > 0 && rel_tolerance < 1))
+    bad("rel_tolerance", fmt::format("must lie in (0, 1) (got {})", rel_tolerance));
+  for (std::size_t k = 0; k < locus.size(); ++k)
+    if (!std::isfinite(locus[k]))
+      bad("locus", fmt::format("must be finite (value {}: {})", k + 1, locus[k]));
+}
+
 FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& omega,
                           const Eigen::MatrixXd& phi, const TrackOptions& o) {
   const int nstruct = static_cast<int>(omega.size());
@@ -93,11 +116,7 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
     ++res.evaluations;
     T_in(lambda, p, A, dA);
   };
-  if (!(o.lambda_start > 0) || !(o.lambda_limit > o.lambda_start) || !(o.max_factor > 1))
-    throw Error(ErrorKind::Input, "root tracking",
-                fmt::format("need 0 < lambda_start < lambda_limit and max_factor > 1 (got {}, "
-                            "{}, {})",
-                            o.lambda_start, o.lambda_limit, o.max_factor));
+  o.validate();
   // "Growing" beyond a relative noise floor: an undamped system has Re p = 0 to round-off.
   const double floor = 1e-9 * std::max(1.0, omega.maxCoeff());
   const double from = std::max(o.onset_from, o.lambda_start);

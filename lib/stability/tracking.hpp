@@ -44,6 +44,8 @@ struct TrackOptions {
   // the quadratic model (tracking.cpp): the tracker as it was before the compressed transform
   // (appendix D: 1501 instead of 1353 evaluations, the same roots), for the benchmark.
   bool confirm_convergence = false;
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 struct RootLocus {

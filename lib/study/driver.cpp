@@ -85,8 +85,16 @@ io::StudySearch study_search(const AdjustmentResult& a) {
 
 }  // namespace
 
+// The single run's options, and a thread count (0 = all cores).
+void DriverOptions::validate() const {
+  run.validate();
+  if (threads < 0)
+    throw Error(ErrorKind::Input, "--threads", fmt::format("must be >= 0 (got {})", threads));
+}
+
 DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
                     const std::string& raw_input, Log& log, const DriverOptions& o) {
+  o.validate();
   DriverOutcome outcome;
   StudyOptions so;
   so.run = o.run;  // every option of the single run (only the output path is the study's)

@@ -13,6 +13,8 @@ namespace taifun::study {
 struct DriverOptions {
   integrate::CaseRunOptions run;  // output path, progress, provenance
   int threads = 0;                // study runs in parallel (0 = all cores)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 struct DriverOutcome {

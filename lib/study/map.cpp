@@ -101,7 +101,20 @@ std::vector<io::MapAxis> map_axes(const std::vector<Axis>& axes) {
   return out;
 }
 
+// Benettin's interval and the divergence bound are lengths: finite and > 0 (an interval
+// shorter than a step is one step, map.cpp; a given non-positive one is refused, not rounded).
+void PointOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (!(std::isfinite(lyapunov_interval) && lyapunov_interval > 0))
+    bad("--lyapunov-interval", fmt::format("must be finite and > 0 (got {})", lyapunov_interval));
+  if (!(std::isfinite(divergence_bound) && divergence_bound > 0))
+    bad("divergence_bound", fmt::format("must be finite and > 0 (got {})", divergence_bound));
+}
+
 PointResult compute_point(const MapPoint& point, const PointOptions& options, Log& log) {
+  options.validate();
   const auto t0 = std::chrono::steady_clock::now();
   const input::Case& c = point.loaded.c;
   PointResult r;
@@ -270,6 +283,7 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
 void run_points(const std::vector<const MapPoint*>& points, const PointOptions& options,
                 int threads, Log& log,
                 const std::function<void(const MapPoint&, const PointResult&)>& done) {
+  options.validate();
   int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   n = std::max(1, std::min<int>(n, static_cast<int>(points.size())));
   std::atomic<std::size_t> next{0};

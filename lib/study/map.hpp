@@ -73,6 +73,8 @@ struct PointOptions {
   double lyapunov_interval = 0.5;  // T of Benettin's method (tau); a whole number of steps
   double divergence_bound = 100.;  // |w/h| that declares divergence (taifun-run's default)
   io::CacheOptions cache;          // potential flow: the admittance table's cache
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 // Runs one point: the case marched from tau = 0 to Max tau (as taifun-run marches it, without

@@ -92,9 +92,18 @@ integrate::CaseRunOptions study_run_options(const StudyOptions& o, std::size_t i
   return ro;
 }
 
+// The single run's options (every study run gets a copy), and a thread count (0 = all
+// cores; taifun-run --threads).
+void StudyOptions::validate() const {
+  run.validate();
+  if (threads < 0)
+    throw Error(ErrorKind::Input, "--threads", fmt::format("must be >= 0 (got {})", threads));
+}
+
 std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::string& raw_input,
                                  const std::string& identifier, const std::vector<double>& values,
                                  Log& log, const StudyOptions& o, StudyWarnings* warnings) {
+  o.validate();
   std::vector<Evaluation> out(values.size());
   StudyWarnings own;
   StudyWarnings& warned = warnings ? *warnings : own;
@@ -188,6 +197,7 @@ std::vector<double> iteration_values(double start, const input::IterationOptions
 
 IterationResult run_iteration(const input::ParameterSet& base, const input::Case&,
                               const std::string& raw_input, Log& log, const StudyOptions& o) {
+  o.validate();
   const input::Case c = input::build_case(base);
   IterationResult res;
   res.parameter = c.iteration.parameter;
@@ -206,6 +216,7 @@ IterationResult run_iteration(const input::ParameterSet& base, const input::Case
 
 AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Case& c,
                                 const std::string& raw_input, Log& log, const StudyOptions& o) {
+  o.validate();
   AdjustmentResult res;
   const input::AdjustmentOptions& a = c.adjustment;
   res.parameter = a.parameter;

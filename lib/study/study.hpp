@@ -50,6 +50,8 @@ struct StudyOptions {
   integrate::CaseRunOptions run;
   int threads = 0;             // 0 = hardware concurrency
   std::string interim_folder;  // where interim histories go ("" = not kept)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 // The options of run `index` of a study: a copy of o.run with the output path (an interim

@@ -1,5 +1,7 @@
 #include "aero/potential/admittance.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -98,6 +100,22 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
         }
 }
 
+// n = min_points + ceil(points_per_radian * phase) nodes, capped at max_points: at least one
+// node, a finite non-negative density and a cap not below the minimum; threads 0 = all cores.
+// The subjects are taifun-admittance's options, which set these fields.
+void AccuracyOptions::validate() const {
+  auto bad = [](const char* field, const std::string& rule) {
+    throw Error(ErrorKind::Input, field, rule);
+  };
+  if (min_points < 1) bad("--min-points", fmt::format("must be >= 1 (got {})", min_points));
+  if (!(std::isfinite(points_per_radian) && points_per_radian >= 0))
+    bad("--points-per-radian", fmt::format("must be finite and >= 0 (got {})", points_per_radian));
+  if (max_points < min_points)
+    bad("--max-points",
+        fmt::format("must be >= --min-points = {} (got {})", min_points, max_points));
+  if (threads < 0) bad("--threads", fmt::format("must be >= 0 (got {})", threads));
+}
+
 AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOptions& acc)
     : mach_(sp.mach),
       r_(sp.aspect_ratio),
@@ -108,8 +126,7 @@ AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOpt
   AdmittanceSpec v = sp;
   if (v.nsteps == 0) v.nsteps = 1 + static_cast<int>(std::ceil(s_max_ / v.ds));
   validate(v);
-  if (acc_.min_points < 1 || acc_.max_points < acc_.min_points || !(acc_.points_per_radian >= 0))
-    throw Error(ErrorKind::Input, "admittance", "invalid AccuracyOptions");
+  acc_.validate();
   cx_ = FamilyCorrelation(sp.edges, nx_);
   if (r_ > 0.0) cy_ = FamilyCorrelation(sp.edges, ny_);
   piston_matrices(sp, S_, D_);
@@ -431,6 +448,7 @@ Eigen::MatrixXcd KernelTransform::operator()(std::complex<double> p) const {
 }
 
 AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOptions& acc) {
+  acc.validate();
   AdmittanceTable t;
   t.spec = spec;
   t.s_max = admittance_memory_length(spec.mach);

@@ -53,6 +53,8 @@ struct AccuracyOptions {
   double points_per_radian = 0.6;
   int max_points = 2000;
   int threads = 2;  // worker threads for the table (0 = std::thread::hardware_concurrency)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
+  void validate() const;
 };
 
 struct AdmittanceTable {
