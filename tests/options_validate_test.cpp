@@ -58,6 +58,7 @@ TEST(OptionsValidate, BoundaryOptionsNameTheBadField) {
       {"lambda_start", [](O& o) { o.lambda_start = INFINITY; }},
       {"growth_factor", [](O& o) { o.growth_factor = 1; }},
       {"lambda_limit", [](O& o) { o.lambda_limit = 0.5; }},
+      {"lambda_limit", [](O& o) { o.lambda_limit = INFINITY; }},
       {"rel_tolerance", [](O& o) { o.rel_tolerance = 0; }},
       {"max_factor", [](O& o) { o.max_factor = 1; }},
       {"locus",

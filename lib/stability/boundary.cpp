@@ -134,9 +134,10 @@ void BoundaryOptions::validate() const {
     bad("lambda_start", fmt::format("must be finite and > 0 (got {})", lambda_start));
   if (!(growth_factor > 1 && std::isfinite(growth_factor)))
     bad("growth_factor", fmt::format("must be finite and > 1 (got {})", growth_factor));
-  if (!(lambda_limit > lambda_start))
+  // Finite: a Mach number without an onset is tracked up to the limit (TrackOptions' rule).
+  if (!(std::isfinite(lambda_limit) && lambda_limit > lambda_start))
     bad("lambda_limit",
-        fmt::format("must be > lambda_start = {} (got {})", lambda_start, lambda_limit));
+        fmt::format("must be finite and > lambda_start = {} (got {})", lambda_start, lambda_limit));
   if (!(rel_tolerance > 0 && rel_tolerance < 1))
     bad("rel_tolerance", fmt::format("must lie in (0, 1) (got {})", rel_tolerance));
   if (!(max_factor > 1 && std::isfinite(max_factor)))
