@@ -22,6 +22,7 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "aero/potential/admittance.hpp"
 #include "core/log.hpp"
@@ -199,6 +200,18 @@ static void BM_PMethod_AppendixD(benchmark::State& state) {
 }
 BENCHMARK(BM_PMethod_AppendixD)->Unit(benchmark::kMillisecond);
 
+// The same with the transform from a warm TransformCache (the time of the tracking alone, as
+// in BM_TimeMarchingSearch_AppendixD's search_over_pmethod): for profiling the per-p work.
+static void BM_PMethod_AppendixD_Warm(benchmark::State& state) {
+  const input::Case c = load(kAppD);
+  stability::TransformCache cache;
+  stability::BoundaryPoint b = stability::flutter_point(c, 1.35, {}, &cache);
+  for (auto _ : state) b = stability::flutter_point(c, 1.35, {}, &cache);
+  state.counters["lambda_crit"] = b.lambda_crit;
+  state.counters["branch"] = b.branch + 1;
+}
+BENCHMARK(BM_PMethod_AppendixD_Warm)->Unit(benchmark::kMillisecond);
+
 static void BM_PMethod_Dip(benchmark::State& state) {
   const input::Case c = load(kDip, {"Compute trajectory = .false."});
   stability::BoundaryPoint b;
@@ -230,6 +243,31 @@ static void BM_PMethodBeforeIssue11_2DClamped8_M12(benchmark::State& state) {
   state.counters["lambda_crit"] = lc;
 }
 BENCHMARK(BM_PMethodBeforeIssue11_2DClamped8_M12)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Not a timing: every result of the p-method benchmarks to 17 digits with its evaluation
+// counts, to check that a speed-up leaves the iterates bit-identical
+// (--benchmark_filter=Digest, compare the output before and after).
+static void BM_Digest(benchmark::State& state) {
+  for (auto _ : state) {
+    auto show = [](const char* name, const input::Case& c, double mach) {
+      const stability::BoundaryPoint b = stability::flutter_boundary(c, {mach}).front();
+      std::fprintf(stderr, "%s M=%.2f lambda=%.17g freq=%.17g branch=%d failures=%d\n", name, mach,
+                   b.lambda_crit, b.frequency, b.branch, b.root_failures);
+    };
+    for (double m : {1.05, 1.1, 1.2, 1.6, 2.0, 3.0})
+      show("pinned8", make_case(potential_2d("pinned", 8)), m);
+    show("appD", load(kAppD), 1.35);
+    show("dip", load(kDip, {"Compute trajectory = .false."}), 1.3);
+    show("clamped8", make_case(potential_2d("clamped", 8)), 1.2);
+    for (bool exact : {false, true}) {
+      const stability::FlutterResult r = pmethod(load(kAppD), exact);
+      std::fprintf(stderr, "appD exact=%d lambda=%.17g evaluations=%ld scouts=%ld newton=%ld\n",
+                   exact, r.lambda_crit, static_cast<long>(r.evaluations),
+                   static_cast<long>(r.scout_evaluations), static_cast<long>(r.newton_iterations));
+    }
+  }
+}
+BENCHMARK(BM_Digest)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The time-domain search of the same boundary (docs/integration.md, "The thesis example").
 static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {

@@ -29,6 +29,72 @@ struct Point {
   std::vector<Root> r;
 };
 
+// Eigen's PartialPivLU (3.4: the unblocked LU for n <= 16, then its two triangular solves),
+// step by step the same operations on the same expression types, so the factors and the
+// solution are bit-identical (the exact-coalescence map test, StabilityBoundaryMap, is
+// sensitive to the last bit; a differently ordered LU lost a branch there), with two costs
+// removed: Eigen picks each pivot by std::abs (hypot) of every candidate and computes the
+// matrix's L1 norm (for rcond, not used here) by |.| of every entry, 260 hypot calls per 13 x 13
+// factorization, about 12 % of the appendix D p-method. Here the pivot is found by |.|^2 and
+// only candidates within 1e-12 (relative) of the largest |.|^2 are ranked by std::abs, in
+// Eigen's order (the first largest wins): hypot's error is below 1 ulp, so no entry outside
+// that band can have the largest |.|, and the pivot is Eigen's.
+class SmallLU {
+ public:
+  void compute(const Eigen::MatrixXcd& A) {
+    lu_ = A;
+    const Eigen::Index rows = lu_.rows(), cols = lu_.cols(), size = std::min(rows, cols);
+    tr_.resize(size);
+    Eigen::Ref<Eigen::MatrixXcd> lu(lu_);
+    for (Eigen::Index k = 0; k < size; ++k) {
+      const int rrows = static_cast<int>(rows - k - 1), rcols = static_cast<int>(cols - k - 1);
+      const Eigen::Index piv = pivot(lu, k);
+      tr_[k] = piv;
+      if (lu.coeff(piv, k) != std::complex<double>(0.0)) {
+        if (k != piv) lu.row(k).swap(lu.row(piv));
+        lu.col(k).tail(Eigen::fix<Eigen::Dynamic>(rrows)) /= lu.coeff(k, k);
+      }
+      if (k < rows - 1)
+        lu.bottomRightCorner(Eigen::fix<Eigen::Dynamic>(rrows), Eigen::fix<Eigen::Dynamic>(rcols))
+            .noalias() -= lu.col(k).tail(Eigen::fix<Eigen::Dynamic>(rrows)) *
+                          lu.row(k).tail(Eigen::fix<Eigen::Dynamic>(rcols));
+    }
+  }
+  // dst = A^{-1} rhs (Eigen's _solve_impl: P rhs, then L, then U).
+  void solve(const Eigen::VectorXcd& rhs, Eigen::VectorXcd& dst) const {
+    dst = rhs;
+    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(tr_.size()); ++k)
+      if (tr_[k] != k) std::swap(dst(k), dst(tr_[k]));
+    lu_.triangularView<Eigen::UnitLower>().solveInPlace(dst);
+    lu_.triangularView<Eigen::Upper>().solveInPlace(dst);
+  }
+
+ private:
+  static Eigen::Index pivot(const Eigen::Ref<Eigen::MatrixXcd>& lu, Eigen::Index k) {
+    const Eigen::Index rows = lu.rows();
+    double big2 = -1;
+    bool finite = true;
+    for (Eigen::Index i = k; i < rows; ++i) {
+      const double a2 = std::norm(lu.coeff(i, k));
+      finite = finite && std::isfinite(a2);
+      big2 = std::max(big2, a2);
+    }
+    // Eigen's rule: the first entry whose std::abs is the largest (strict >), over all
+    // candidates where an |.|^2 is not finite (overflow or NaN), else over the band.
+    const double band = finite ? (1.0 - 1e-12) * big2 : -1.0;
+    Eigen::Index best = -1;
+    double res = 0;
+    for (Eigen::Index i = k; i < rows; ++i) {
+      if (finite && !(std::norm(lu.coeff(i, k)) >= band)) continue;
+      const double a = std::abs(lu.coeff(i, k));
+      if (best < 0 || a > res) res = a, best = i;
+    }
+    return best;
+  }
+  Eigen::MatrixXcd lu_;
+  std::vector<Eigen::Index> tr_;
+};
+
 // Newton's method on [T(p) x; v^H x - 1] = 0 from r (v = the starting vector, scaled so that
 // v^H x0 = 1). Returns the iterations used, or -1 when it did not converge in max_it, or -2
 // when `abandon` (if given) says so after an iteration.
@@ -38,7 +104,7 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
   const Eigen::VectorXcd v = r.x / r.x.squaredNorm();
   Eigen::MatrixXcd A, dA, J(n + 1, n + 1);
   Eigen::VectorXcd rhs(n + 1), d(n + 1);
-  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(n + 1);  // reused: no allocation per iteration
+  SmallLU lu;  // reused: no allocation per iteration
   for (int it = 1; it <= max_it; ++it) {
     T(lambda, r.p, A, dA);
     J.topLeftCorner(n, n) = A;
@@ -48,7 +114,7 @@ int newton(const Characteristic& T, double lambda, Root& r, int max_it,
     rhs.head(n) = -A * r.x;
     rhs(n) = 1.0 - v.dot(r.x);
     lu.compute(J);
-    d = lu.solve(rhs);
+    lu.solve(rhs, d);
     r.x += d.head(n);
     r.p += d(n);
     if (!std::isfinite(std::abs(r.p)) || !r.x.allFinite()) return -1;

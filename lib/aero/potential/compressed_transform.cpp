@@ -3,6 +3,9 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
@@ -116,6 +119,64 @@ void products(const CompressedTransform::RowMatrix& W, const CompressedTransform
   for (Eigen::Index e = 0; e < R; ++e)
     Eigen::Map<Row>(Y + e * C) = row_times<C>(US.data() + e * r, T, r);
 }
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// products<4> with 256-bit AVX registers where the CPU has them (the build targets SSE2): a row
+// of 4 columns is one register instead of two. The same multiplications and additions in the
+// same order (no FMA: target "avx" alone, so nothing is contracted), so Q^ is bit-identical to
+// products<4>; two output rows at a time, each with its own four sums, for more independent
+// additions in flight. About 45 % of the compressed transform's time was these products.
+#define TAIFUN_HAVE_AVX_PRODUCTS 1
+__attribute__((target("avx"))) inline void rows2_avx(const double* a0, const double* a1,
+                                                     const double* B, Eigen::Index len,
+                                                     double* out0, double* out1) {
+  __m256d s0 = _mm256_setzero_pd(), s1 = s0, s2 = s0, s3 = s0;
+  __m256d t0 = s0, t1 = s0, t2 = s0, t3 = s0;
+  Eigen::Index j = 0;
+  for (; j + 4 <= len; j += 4) {
+    const __m256d b0 = _mm256_loadu_pd(B + j * 4), b1 = _mm256_loadu_pd(B + (j + 1) * 4);
+    const __m256d b2 = _mm256_loadu_pd(B + (j + 2) * 4), b3 = _mm256_loadu_pd(B + (j + 3) * 4);
+    s0 = _mm256_add_pd(s0, _mm256_mul_pd(_mm256_set1_pd(a0[j]), b0));
+    s1 = _mm256_add_pd(s1, _mm256_mul_pd(_mm256_set1_pd(a0[j + 1]), b1));
+    s2 = _mm256_add_pd(s2, _mm256_mul_pd(_mm256_set1_pd(a0[j + 2]), b2));
+    s3 = _mm256_add_pd(s3, _mm256_mul_pd(_mm256_set1_pd(a0[j + 3]), b3));
+    t0 = _mm256_add_pd(t0, _mm256_mul_pd(_mm256_set1_pd(a1[j]), b0));
+    t1 = _mm256_add_pd(t1, _mm256_mul_pd(_mm256_set1_pd(a1[j + 1]), b1));
+    t2 = _mm256_add_pd(t2, _mm256_mul_pd(_mm256_set1_pd(a1[j + 2]), b2));
+    t3 = _mm256_add_pd(t3, _mm256_mul_pd(_mm256_set1_pd(a1[j + 3]), b3));
+  }
+  for (; j < len; ++j) {
+    const __m256d b = _mm256_loadu_pd(B + j * 4);
+    s0 = _mm256_add_pd(s0, _mm256_mul_pd(_mm256_set1_pd(a0[j]), b));
+    t0 = _mm256_add_pd(t0, _mm256_mul_pd(_mm256_set1_pd(a1[j]), b));
+  }
+  _mm256_storeu_pd(out0, _mm256_add_pd(_mm256_add_pd(s0, s1), _mm256_add_pd(s2, s3)));
+  _mm256_storeu_pd(out1, _mm256_add_pd(_mm256_add_pd(t0, t1), _mm256_add_pd(t2, t3)));
+}
+
+__attribute__((target("avx"))) void products4_avx(const CompressedTransform::RowMatrix& W,
+                                                  const CompressedTransform::RowMatrix& US,
+                                                  const double* N, double* T, double* Y) {
+  const Eigen::Index r = W.rows(), M = W.cols(), R = US.rows();
+  auto pass = [](const double* A, Eigen::Index rows, Eigen::Index len, const double* B,
+                 double* out) {
+    Eigen::Index k = 0;
+    for (; k + 2 <= rows; k += 2)
+      rows2_avx(A + k * len, A + (k + 1) * len, B, len, out + k * 4, out + (k + 1) * 4);
+    if (k < rows) {  // the last row alone: computed twice, the same sums
+      double scratch[4];
+      rows2_avx(A + k * len, A + k * len, B, len, out + k * 4, scratch);
+    }
+  };
+  pass(W.data(), r, M, N, T);
+  pass(US.data(), R, r, T, Y);
+}
+
+bool have_avx() {
+  static const bool yes = __builtin_cpu_supports("avx");
+  return yes;
+}
+#endif
 
 }  // namespace
 
@@ -286,7 +347,12 @@ void CompressedTransform::evaluate(cd p, Eigen::MatrixXcd& Q, Eigen::MatrixXcd* 
   T.resize(static_cast<std::size_t>(W_.rows()) * cols);
   Y.resize(static_cast<std::size_t>(US_.rows()) * cols);
   if (dQ) {
-    products<4>(W_, US_, N.data(), T.data(), Y.data());
+#ifdef TAIFUN_HAVE_AVX_PRODUCTS
+    if (have_avx())
+      products4_avx(W_, US_, N.data(), T.data(), Y.data());
+    else
+#endif
+      products<4>(W_, US_, N.data(), T.data(), Y.data());
   } else {
     products<2>(W_, US_, N.data(), T.data(), Y.data());
   }
