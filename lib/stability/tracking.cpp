@@ -47,17 +47,27 @@ class SmallLU {
     tr_.resize(size);
     Eigen::Ref<Eigen::MatrixXcd> lu(lu_);
     for (Eigen::Index k = 0; k < size; ++k) {
-      const int rrows = static_cast<int>(rows - k - 1), rcols = static_cast<int>(cols - k - 1);
+      const int rrows = static_cast<int>(rows - k - 1);
       const Eigen::Index piv = pivot(lu, k);
       tr_[k] = piv;
       if (lu.coeff(piv, k) != std::complex<double>(0.0)) {
         if (k != piv) lu.row(k).swap(lu.row(piv));
         lu.col(k).tail(Eigen::fix<Eigen::Dynamic>(rrows)) /= lu.coeff(k, k);
       }
-      if (k < rows - 1)
-        lu.bottomRightCorner(Eigen::fix<Eigen::Dynamic>(rrows), Eigen::fix<Eigen::Dynamic>(rcols))
-            .noalias() -= lu.col(k).tail(Eigen::fix<Eigen::Dynamic>(rrows)) *
-                          lu.row(k).tail(Eigen::fix<Eigen::Dynamic>(rcols));
+      // The rank-1 update of the trailing block, column by column as Eigen's outer product
+      // does it (d -= r_j l_i with (a + ib)(c + id) = (ac - bd) + i(ad + bc), no FMA in this
+      // build: the same roundings), written out: Eigen's expression machinery per column was
+      // 8 % of the p-method.
+      std::complex<double>* a = lu_.data();
+      for (Eigen::Index j = k + 1; j < cols; ++j) {
+        const double rr = a[k + j * rows].real(), ri = a[k + j * rows].imag();
+        for (Eigen::Index i = k + 1; i < rows; ++i) {
+          const double lr = a[i + k * rows].real(), li = a[i + k * rows].imag();
+          const double pr = rr * lr - ri * li, pi = rr * li + ri * lr;
+          a[i + j * rows] =
+              std::complex<double>(a[i + j * rows].real() - pr, a[i + j * rows].imag() - pi);
+        }
+      }
     }
   }
   // dst = A^{-1} rhs (Eigen's _solve_impl: P rhs, then L, then U).
