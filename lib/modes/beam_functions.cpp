@@ -1,8 +1,11 @@
 #include "modes/beam_functions.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/error.hpp"
 
@@ -129,9 +132,20 @@ double max_abs(Family family, int m) {
     case Family::Unit:
       return 1.0;
     case Family::Clamped: {
-      // 2 sin(pi x) sin(m pi x): sample finely (cheap, called once per mode).
+      // 2 sin(pi x) sin(m pi x): sample finely. Remembered per m: every PlateModel asks for
+      // each of its modes, and stability::flutter_point builds one per boundary point (appendix
+      // D: 24 calls, 8000 cosines each, 1.7 ms of the 15 ms p-method).
+      static std::mutex mutex;
+      static std::unordered_map<int, double> known;
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        const auto it = known.find(m);
+        if (it != known.end()) return it->second;
+      }
       double best = 0.0;
       for (int i = 0; i <= 4000; ++i) best = std::max(best, std::abs(eval(family, m, i / 4000.0)));
+      const std::lock_guard<std::mutex> lock(mutex);
+      known.emplace(m, best);
       return best;
     }
   }
