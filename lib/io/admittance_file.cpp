@@ -86,6 +86,12 @@ std::string cache_key(const aero::AdmittanceSpec& spec, const aero::AccuracyOpti
   return fnv1a64_hex(cache_key_text(spec, acc));
 }
 
+void write_admittance_file(const Group& root, const aero::AdmittanceTable& t,
+                           const aero::AccuracyOptions& acc, const std::string& input_file) {
+  if (!input_file.empty()) root.set_string_attr("input_file", input_file);
+  write_admittance(root, t, acc);
+}
+
 void write_admittance(const Group& root, const aero::AdmittanceTable& t,
                       const aero::AccuracyOptions& acc) {
   const aero::AdmittanceSpec& sp = t.spec;

@@ -54,6 +54,11 @@ std::string values_checksum(std::span<const double> values);
 // inconsistent table.
 void write_admittance(const Group& root, const aero::AdmittanceTable& t,
                       const aero::AccuracyOptions& acc);
+// The admittance file of taifun-admittance: write_admittance, with the input file the
+// parameters came from as the attribute input_file (not written when empty: parameters from
+// the command line).
+void write_admittance_file(const Group& root, const aero::AdmittanceTable& t,
+                           const aero::AccuracyOptions& acc, const std::string& input_file);
 
 struct AdmittanceFileInfo {
   aero::AccuracyOptions accuracy;  // as stored (threads: the default)

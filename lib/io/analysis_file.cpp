@@ -81,6 +81,48 @@ std::string analysis_json(const analysis::Result& r, int point, double xi) {
       json_quote(r.reason));
 }
 
+namespace {
+// The motion attributes of the analysis file, only those that apply.
+void write_motion(const Group& g, const analysis::MotionResult& m) {
+  g.set_string_attr("motion", analysis::to_string(m.motion));
+  g.set_string_attr("motion_reason", m.reason);
+  auto put = [&](const char* name, double v) {
+    if (std::isfinite(v)) g.set_double_attr(name, v);
+  };
+  put("motion_from_tau", m.from_tau);
+  put("static_deflection", m.static_deflection);
+  put("lco_amplitude", m.amplitude);
+  put("lco_max_deflection", m.max_deflection);
+  put("lco_frequency", m.frequency);
+  if (m.peaks_per_period > 0) g.set_int_attr("peaks_per_period", m.peaks_per_period);
+  put("chaos_k", m.k01);
+}
+}  // namespace
+
+void write_analysis_file(const Group& root, const std::string& analysed_history,
+                         const analysis::Result& r, int point, double xi,
+                         const analysis::MotionResult& m) {
+  root.set_string_attr("taifun_file_kind", "analysis");
+  root.set_int_attr("taifun_schema_version", kAnalysisSchemaVersion);
+  root.set_string_attr("analysed_history", analysed_history);
+  write_analysis(root, r, point, xi, true);
+  write_motion(root, m);
+}
+
+std::string analysis_json(const analysis::Result& r, int point, double xi,
+                          const analysis::MotionResult& m) {
+  std::string j = analysis_json(r, point, xi);
+  j.pop_back();  // the closing brace: the motion fields follow
+  return j + fmt::format(
+                 ", \"motion\": {}, \"static_deflection\": {}, \"lco_amplitude\": {}, "
+                 "\"lco_max_deflection\": {}, \"lco_frequency\": {}, \"peaks_per_period\": {}, "
+                 "\"chaos_k\": {}, \"motion_from_tau\": {}, \"motion_reason\": {}}}",
+                 json_quote(analysis::to_string(m.motion)), json_number(m.static_deflection),
+                 json_number(m.amplitude), json_number(m.max_deflection), json_number(m.frequency),
+                 m.peaks_per_period > 0 ? std::to_string(m.peaks_per_period) : "null",
+                 json_number(m.k01), json_number(m.from_tau), json_quote(m.reason));
+}
+
 void write_history_analysis(const Group& root, const analysis::Result& r, int point, double xi,
                             bool tables, const AnalysisEnd& end) {
   const Group g = root.require_group("analysis");

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "analysis/analysis.hpp"
+#include "analysis/motion.hpp"
 #include "io/hdf5.hpp"
 
 namespace taifun::io {
@@ -29,7 +30,19 @@ struct AnalysisEnd {
 void write_history_analysis(const Group& root, const analysis::Result& r, int point, double xi,
                             bool tables, const AnalysisEnd& end);
 
+// The analysis file of taifun-analyze (schemas/analysis.json): at the root the file kind and
+// schema version, analysed_history (the history analysed, as given), the summary and tables
+// of write_analysis and the motion after the skip time (motion, motion_reason and, where they
+// apply, motion_from_tau, static_deflection, lco_amplitude, lco_max_deflection, lco_frequency,
+// peaks_per_period, chaos_k). The provenance attributes are the caller's (write_provenance).
+void write_analysis_file(const Group& root, const std::string& analysed_history,
+                         const analysis::Result& r, int point, double xi,
+                         const analysis::MotionResult& m);
+
 // One-object JSON summary: classification, attempt, log_decrement, amplitude, frequency, ...
 std::string analysis_json(const analysis::Result& r, int point, double xi);
+// The same with the motion fields of write_analysis_file (null where they do not apply).
+std::string analysis_json(const analysis::Result& r, int point, double xi,
+                          const analysis::MotionResult& m);
 
 }  // namespace taifun::io

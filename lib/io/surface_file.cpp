@@ -6,6 +6,10 @@
 
 namespace taifun::io {
 
+void write_surface_source(const Group& root, const std::string& history_file) {
+  root.set_string_attr("history_file", history_file == "-" ? "<stdin>" : history_file);
+}
+
 SurfaceWriter::SurfaceWriter(const Group& root, const SurfaceLayout& layout) {
   const std::uint64_t nx = layout.x.size(), ny = layout.y.size();
   if (nx == 0 || ny == 0)

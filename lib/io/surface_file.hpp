@@ -35,6 +35,10 @@ struct SurfaceLayout {
   bool flush_file = true;                  // H5Fflush after each written block
 };
 
+// The history a surface file was computed from (taifun-surface), as the root attribute
+// history_file: the path as given, "<stdin>" for "-".
+void write_surface_source(const Group& root, const std::string& history_file);
+
 class SurfaceWriter {
  public:
   SurfaceWriter(const Group& root, const SurfaceLayout& layout);

@@ -254,8 +254,7 @@ int run_admittance(const AdmittanceRequest& r, Log& log) {
     io::AtomicOutput out(r.output);
     io::write_provenance(out.file(), "taifun-admittance", r.argc, r.argv,
                          "TAIFUN admittance functions");
-    if (!r.case_file.empty()) out.file().set_string_attr("input_file", r.case_file);
-    io::write_admittance(out.file(), table, acc);
+    io::write_admittance_file(out.file(), table, acc, r.case_file);
     out.commit();
     if (r.output != "-") log.info(fmt::format("written to {}", r.output));
   }

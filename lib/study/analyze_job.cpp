@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "analysis/analysis.hpp"
 #include "analysis/motion.hpp"
 #include "core/error.hpp"
@@ -14,40 +12,6 @@
 #include "io/output.hpp"
 
 namespace taifun::study {
-
-namespace {
-
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-
-// The motion fields appended to the --json object (null where they do not apply).
-std::string motion_json(const analysis::MotionResult& m) {
-  return fmt::format(
-      ", \"motion\": {}, \"static_deflection\": {}, \"lco_amplitude\": {}, "
-      "\"lco_max_deflection\": {}, \"lco_frequency\": {}, \"peaks_per_period\": {}, "
-      "\"chaos_k\": {}, \"motion_from_tau\": {}, \"motion_reason\": {}}}",
-      io::json_quote(analysis::to_string(m.motion)), num(m.static_deflection), num(m.amplitude),
-      num(m.max_deflection), num(m.frequency),
-      m.peaks_per_period > 0 ? std::to_string(m.peaks_per_period) : "null", num(m.k01),
-      num(m.from_tau), io::json_quote(m.reason));
-}
-
-// The same as attributes of the analysis file (schemas/analysis.json), only those that apply.
-void write_motion(const io::Group& g, const analysis::MotionResult& m) {
-  g.set_string_attr("motion", analysis::to_string(m.motion));
-  g.set_string_attr("motion_reason", m.reason);
-  auto put = [&](const char* name, double v) {
-    if (std::isfinite(v)) g.set_double_attr(name, v);
-  };
-  put("motion_from_tau", m.from_tau);
-  put("static_deflection", m.static_deflection);
-  put("lco_amplitude", m.amplitude);
-  put("lco_max_deflection", m.max_deflection);
-  put("lco_frequency", m.frequency);
-  if (m.peaks_per_period > 0) g.set_int_attr("peaks_per_period", m.peaks_per_period);
-  put("chaos_k", m.k01);
-}
-
-}  // namespace
 
 void check_analyze_request(const AnalyzeRequest& q) {
   if (q.json && q.output == "-")
@@ -99,17 +63,11 @@ int run_analyze(const AnalyzeRequest& q, const io::HistoryData& h, Log& log) {
     io::AtomicOutput out(q.output);
     io::write_provenance(out.file(), "taifun-analyze", q.argc, q.argv,
                          "TAIFUN oscillation analysis");
-    out.file().set_string_attr("taifun_file_kind", "analysis");
-    out.file().set_int_attr("taifun_schema_version", io::kAnalysisSchemaVersion);
-    out.file().set_string_attr("analysed_history", q.input);
-    io::write_analysis(out.file(), r, p, xi, true);
-    write_motion(out.file(), m);
+    io::write_analysis_file(out.file(), q.input, r, p, xi, m);
     out.commit();
   }
   if (q.json) {
-    std::string j = io::analysis_json(r, p, xi);
-    j.pop_back();  // the closing brace: the motion fields follow
-    io::write_text_output("-", j + motion_json(m) + "\n");  // checked: exit 2 on loss
+    io::write_text_output("-", io::analysis_json(r, p, xi, m) + "\n");  // checked: exit 2 on loss
   }
   return kExitOk;
 }

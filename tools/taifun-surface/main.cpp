@@ -13,6 +13,7 @@
 #include "io/hdf5.hpp"
 #include "io/history_reader.hpp"
 #include "io/output.hpp"
+#include "io/surface_file.hpp"
 #include "surface/surface.hpp"
 
 namespace {
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
     taifun::io::AtomicOutput out(output);
     taifun::io::write_provenance(out.file(), "taifun-surface", argc, argv,
                                  "TAIFUN panel surface deflection");
-    out.file().set_string_attr("history_file", input == "-" ? "<stdin>" : input);
+    taifun::io::write_surface_source(out.file(), input);
     std::uint64_t frames = 0;
     {
       taifun::surface::SurfaceRecorder rec(out.file(), spec);
