@@ -116,3 +116,21 @@ TEST(StudyGrid, RefusesEveryBrokenRuleByName) {
     EXPECT_EQ(std::string(e.what()).rfind("--grid 'Lambda=0:600:0'", 0), 0u) << e.what();
   }
 }
+
+// A rule broken by a point's own axis value is located by the point, not by the "--set" its
+// line was loaded under; a value of the input file or of the user's --set keeps its location.
+TEST(StudyGrid, PointErrorsNameThePointBeforeTheRule) {
+  const std::vector<Axis> axes = study::parse_axes({"Mach number=0.5,2"}, "--grid");
+  const std::string where = "--grid point 'Mach number = 0.5'";
+  const Error own(ErrorKind::Input, "Mach number", "must be >= 1 (got 0.5)", {"--set"});
+  const Error e = study::point_error(own, axes, where);
+  EXPECT_STREQ(e.what(), "--grid point 'Mach number = 0.5': Mach number: must be >= 1 (got 0.5)");
+  EXPECT_EQ(e.kind(), ErrorKind::Input);
+  EXPECT_TRUE(e.location().empty());
+  const Error other(ErrorKind::Input, "Aerodynamic model", "rule", {"--set"});
+  EXPECT_STREQ(study::point_error(other, axes, where).what(),
+               "--set: --grid point 'Mach number = 0.5': Aerodynamic model: rule");
+  const Error in_file(ErrorKind::Input, "Mach number", "rule", {"case.inp", 3});
+  EXPECT_STREQ(study::point_error(in_file, axes, where).what(),
+               "case.inp:3: --grid point 'Mach number = 0.5': Mach number: rule");
+}

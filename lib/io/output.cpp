@@ -395,11 +395,6 @@ void AtomicTextOutput::commit() {
   committed_ = true;
 }
 
-std::string filesystem_error_text(const std::filesystem::filesystem_error& e) {
-  const std::string p = e.path1().string();
-  return (p.empty() ? std::string("file system") : p) + ": " + e.code().message();
-}
-
 void write_text_output(const std::string& path, std::string_view text) {
   AtomicTextOutput out(path);
   out.stream().write(text.data(), static_cast<std::streamsize>(text.size()));

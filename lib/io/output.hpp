@@ -96,9 +96,6 @@ class AtomicTextOutput {
   std::unique_ptr<std::ostream> os_;
 };
 
-// "<path>: <why>" of a std::filesystem error (for the tools' one-line messages).
-std::string filesystem_error_text(const std::filesystem::filesystem_error& e);
-
 // Writes `text` to `path` ("-" = stdout) through AtomicTextOutput.
 void write_text_output(const std::string& path, std::string_view text);
 

@@ -146,7 +146,7 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
           input::load_case_text(loaded.raw, q.case_file, with_point_lines(q.load, lines), silent)
               .c);
     } catch (const Error& e) {
-      throw e.within(fmt::format("--grid point '{}'", text));
+      throw point_error(e, pts.axes, fmt::format("--grid point '{}'", text));
     }
     pts.mach.push_back(pts.cases.back().mach);
     pts.text.push_back(text);

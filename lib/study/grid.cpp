@@ -190,6 +190,16 @@ std::vector<std::string> split_axes(std::string_view list) {
   return out;
 }
 
+Error point_error(const Error& e, const std::vector<Axis>& axes, const std::string& where) {
+  // The point's lines are applied after the user's --set lines, so a "--set" value of an axis
+  // identifier is the point's own (structured fields, no message parsing).
+  const bool from_point = e.location().file == input::to_string(input::Source::Override) &&
+                          e.location().line == 0 &&
+                          std::any_of(axes.begin(), axes.end(),
+                                      [&](const Axis& a) { return a.identifier == e.subject(); });
+  return (from_point ? Error(e.kind(), e.subject(), e.reason()) : e).within(where);
+}
+
 input::LoadOptions with_point_lines(input::LoadOptions base,
                                     const std::vector<std::string>& point_lines) {
   base.sets.insert(base.sets.end(), point_lines.begin(), point_lines.end());

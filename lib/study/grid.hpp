@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/error.hpp"
 #include "input/load_case.hpp"
 #include "input/registry.hpp"
 
@@ -63,6 +64,14 @@ std::vector<std::string> point_set_lines(const std::vector<Axis>& axes, std::siz
 // value (every input rule applies) and its axis value wins over a --set of the same identifier.
 input::LoadOptions with_point_lines(input::LoadOptions base,
                                     const std::vector<std::string>& point_lines);
+
+// An error of loading the grid point named `where` ("--grid point 'Mach number = 0.5'",
+// "point 0 (Mach number=0.5)") as the same error about that point. A rule broken by the value
+// of one of the point's axes names the point as its location: the "--set" location its line
+// was loaded under (with_point_lines) is dropped, so that the message reads
+// "--grid point 'Mach number = 0.5': Mach number: must be >= 1 (got 0.5)". Any other location
+// (a line of the input file, a --set of the user) is kept.
+Error point_error(const Error& e, const std::vector<Axis>& axes, const std::string& where);
 
 // "Pre-stress Rx" -> "pre_stress_rx": lower case, every run of other characters than [a-z0-9]
 // one '_', none at the ends (a netCDF/xarray dimension name).

@@ -68,7 +68,7 @@ MapPoint load_point(const MapSpec& spec, std::size_t flat, Log& log) {
   try {
     p.loaded = input::load_case_text(spec.raw, spec.case_file, lo, log);
   } catch (const Error& e) {
-    throw e.within(where);
+    throw point_error(e, spec.axes, where);
   }
   const input::Case& c = p.loaded.c;
   if (c.iteration.enabled || c.adjustment.enabled)

@@ -159,11 +159,11 @@ expect_rc "unknown grid identifier" 1 $?
 expect_grep "nearest identifier" "did you mean 'Mach number'" err.txt
 "$BND" pist.inp --grid "Mach number=0.5,2" -q -o bad.h5 2>err.txt
 expect_rc "a point breaking an input rule" 1 $?
-expect_grep "names the point and the rule" "--grid point 'Mach number = 0.5': .*Mach number: must be >= 1" err.txt
+expect_grep "names the point and the rule" "^taifun-boundary: --grid point 'Mach number = 0.5': Mach number: must be >= 1" err.txt
 expect_no_file "no file for a bad point" bad.h5
 "$BND" pot.inp --grid "Mach number=1,2" -q -o bad.h5 2>err.txt
 expect_rc "potential flow at M = 1 on a grid" 1 $?
-expect_grep "the case builder's rule for the point" "--grid point 'Mach number = 1': .*must be > 1 with Aerodynamic model = 'potential'" err.txt
+expect_grep "the case builder's rule for the point" "^taifun-boundary: --grid point 'Mach number = 1': Mach number: must be > 1 with Aerodynamic model = 'potential'" err.txt
 "$BND" pist.inp --set "Aerodynamic model = 'none'" --grid "Density ratio=0.01,0.1" -q -o bad.h5 2>err.txt
 expect_rc "a point that cannot be computed" 1 $?
 expect_grep "the computation's error names the point" "Density ratio = 0.01: Aerodynamic model: 'none' has no flutter boundary" err.txt

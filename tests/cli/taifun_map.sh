@@ -156,7 +156,7 @@ expect_rc "unknown identifier" 1 $?
 expect_grep "nearest identifier suggested" "Lambda" err.txt
 "$MAP" run p.inp --axis "Mach number=2,0.5" -o bad.h5 2>err.txt
 expect_rc "bad point value" 1 $?
-expect_grep "bad point named" "point 1 \(Mach number=0.5\).*Mach number" err.txt
+expect_grep "bad point named" "^taifun-map: point 1 \(Mach number=0.5\): Mach number: must be >= 1 \(got 0.5\)" err.txt
 expect_no_file "no map after bad axes" bad.h5
 expect_no_file "no points folder after bad axes" bad.points
 "$MAP" plan p.inp --axis "Lambda=1,2" --set "Iteration status = .true." 2>err.txt
