@@ -440,14 +440,13 @@ Case build_case(const ParameterSet& p) {
   return c;
 }
 
-std::string value_location(const ParameterSet& p, std::string_view identifier,
-                           const std::string& file) {
-  const Entry* entry = p.find(identifier);
-  if (entry && entry->source == Source::File && entry->line > 0)
-    return fmt::format("{}:{}", entry->file, entry->line);
-  if (entry && entry->source == Source::Override) return "--set";
-  if (entry && entry->source == Source::Default) return file + " (default value)";
-  return file;
+SourceLocation value_location(const ParameterSet& p, std::string_view identifier,
+                              const std::string& file) {
+  const Entry* entry = identifier.empty() ? nullptr : p.find(identifier);
+  if (entry && entry->source == Source::File && entry->line > 0) return {entry->file, entry->line};
+  if (entry && entry->source == Source::Override) return {"--set"};
+  if (entry && entry->source == Source::Default) return {file + " (default value)"};
+  return {file};
 }
 
 Case build_case_located(const ParameterSet& p, const std::string& file) {
@@ -457,10 +456,7 @@ Case build_case_located(const ParameterSet& p, const std::string& file) {
     if (e.kind() != ErrorKind::Input) throw;
     // The rule names its identifier as the subject: the location is where that value came from
     // (its file and line; else "--set" or "<file> (default value)").
-    const Entry* entry = e.subject().empty() ? nullptr : p.find(e.subject());
-    if (entry && entry->source == Source::File && entry->line > 0)
-      throw e.located({entry->file, entry->line});
-    throw e.located({entry ? value_location(p, e.subject(), file) : file});
+    throw e.located(value_location(p, e.subject(), file));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "input/parameters.hpp"
 #include "modes/edge.hpp"
 
@@ -220,10 +221,10 @@ Case build_case(const ParameterSet& parameters);
 // "<file>:<line>: <identifier>: <rule>", "--set: ...", or "<file> (default value): ...".
 Case build_case_located(const ParameterSet& parameters, const std::string& file);
 
-// Where the value of an identifier came from, for error messages: "case.inp:12", "--set",
-// "case.inp (default value)", or `file` when the identifier is not known.
-std::string value_location(const ParameterSet& parameters, std::string_view identifier,
-                           const std::string& file);
+// Where the value of an identifier came from, for error messages: {case.inp, 12}, "--set",
+// "case.inp (default value)", or `file` when the identifier is not known (or empty).
+SourceLocation value_location(const ParameterSet& parameters, std::string_view identifier,
+                              const std::string& file);
 
 // Largest "No. of plot periods" (surface windows): each is two look-ups and a window.
 inline constexpr int kMaxPlotPeriods = 10000;

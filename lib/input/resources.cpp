@@ -55,7 +55,7 @@ struct Located {
   const std::string& file;
   [[noreturn]] void fail(std::string_view identifier, const std::string& rule) const {
     throw Error(ErrorKind::Input, std::string(identifier), rule,
-                SourceLocation{value_location(p, identifier, file)});
+                value_location(p, identifier, file));
   }
 };
 

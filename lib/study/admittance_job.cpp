@@ -9,6 +9,7 @@
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
 #include "core/ticker.hpp"
+#include "input/case.hpp"
 #include "integrate/admittance_tables.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
@@ -41,31 +42,13 @@ struct Param {
   }
 };
 
-// Where the value of `identifier` came from: "case.inp:12", "case.inp (default value)" or the
-// file (a --set line).
+// The value of `identifier` with where it came from (input::value_location: "case.inp:12",
+// "case.inp (default value)", ...), named as the registry spells it.
 template <class T>
 void assign_from(Param<T>& p, const T& v, const input::ParameterSet& params,
                  const std::string& file, const std::string& identifier) {
   const input::Entry* e = params.find(identifier);
-  if (e && e->source == input::Source::File && e->line > 0)
-    p.assign(v, e->identifier, {e->file, e->line});
-  else if (e && e->source == input::Source::Default)
-    p.assign(v, e->identifier, {file + " (default value)"});
-  else
-    p.assign(v, identifier, {file});
-}
-
-void check_accuracy(const aero::AccuracyOptions& acc) {
-  const auto require = [](bool ok, const char* option, const std::string& why) {
-    if (!ok) throw Error(ErrorKind::Usage, option, why);
-  };
-  require(acc.min_points >= 1, "--min-points",
-          fmt::format("must be >= 1 (got {})", acc.min_points));
-  require(std::isfinite(acc.points_per_radian) && acc.points_per_radian >= 0, "--points-per-radian",
-          fmt::format("must be >= 0 (got {})", acc.points_per_radian));
-  require(acc.max_points >= acc.min_points, "--max-points",
-          fmt::format("must be >= --min-points ({}) (got {})", acc.min_points, acc.max_points));
-  require(acc.threads >= 0, "--threads", fmt::format("must be >= 0 (got {})", acc.threads));
+  p.assign(v, e ? e->identifier : identifier, input::value_location(params, identifier, file));
 }
 
 // The output options, checked before the input file is read.
@@ -200,7 +183,7 @@ AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
   if (r.points_per_radian) acc.points_per_radian = *r.points_per_radian;
   if (r.max_points) acc.max_points = *r.max_points;
   if (r.threads) acc.threads = *r.threads;
-  check_accuracy(acc);
+  acc.validate();
 
   aero::AdmittanceSpec& spec = job.spec;
   spec.mach = v.mach.value;
