@@ -86,8 +86,21 @@ rm -f m2/map.h5 $(ls m2/points/*.h5 | head -1)
 stamps m2 >before.txt
 snakemake -s "$SMK" --cores 1 --config case=p2d.inp bin="$BUILD" axes="$AXES3" set="$LONG" out=m2 >kill.log 2>&1 &
 pid=$!
+# Snakemake writes the "incomplete" marker before it starts the job's shell: kill it only once
+# the point job runs in this directory (killed earlier, no job survives to finish the point and
+# the rerun computes it, which is not what this step checks). /proc, not pgrep: procps may be
+# missing, and other tests' taifun-map jobs run elsewhere.
+point_job_running() {
+  local p
+  for p in /proc/[0-9]*; do
+    [[ $(readlink "$p/cwd" 2>/dev/null) == "$PWD" ]] || continue
+    tr '\0' ' ' <"$p/cmdline" 2>/dev/null | grep -q "taifun-map point" && return 0
+  done
+  return 1
+}
 for _ in $(seq 600); do
-  [[ -d .snakemake/incomplete ]] && [[ -n $(find .snakemake/incomplete -type f) ]] && break
+  [[ -d .snakemake/incomplete ]] && [[ -n $(find .snakemake/incomplete -type f) ]] &&
+    point_job_running && break
   sleep 0.05
 done
 kill -KILL $pid
