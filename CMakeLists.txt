@@ -140,6 +140,14 @@ if(TAIFUN_BUILD_TESTS)
     add_executable(${target} ${sources})
     target_link_libraries(${target} PRIVATE taifun GTest::gtest GTest::gtest_main)
     target_compile_options(${target} PRIVATE ${TAIFUN_WARNINGS})
+    # GoogleTest and Eigen parsed once per program, not in each of its ~60 files: about half
+    # of the tests' compile time, which is the largest part of CI's two builds.
+    # With a precompiled header GCC 12 no longer keeps libstdc++'s own false -Warray-bounds and
+    # -Wstringop-overflow (std::string's inlined memcpy) inside the system headers: off in the
+    # tests (the library's own code keeps every warning).
+    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <complex>
+      <string> <vector>)
+    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
     target_compile_definitions(${target} PRIVATE
       TAIFUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       TAIFUN_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -11,8 +11,10 @@
 //     p-method with the exact transform as it was before the compressed one (node sums,
 //     TrackOptions::confirm_convergence), and the p-method as taifun-boundary runs it, with the
 //     transform built in the call (cold) and taken from a warm TransformCache (like the
-//     search's table cache). Counters: times (wall and process CPU, ms) and the ratios;
-//     search_over_pmethod is the search over the warm p-method.
+//     search's table cache), and as a new process of taifun-boundary runs it with its
+//     transform cache warm (the forms read from disk, no kernel evaluated: *_stored).
+//     Counters: times (wall and process CPU, ms) and the ratios; search_over_pmethod is the
+//     search over the warm p-method, search_over_pmethod_stored over the stored one.
 // Where the time goes: docs/boundary.md, "Time per boundary point".
 // Run: build/stability_bench (the time-marching search takes ~20 s; filter with
 // --benchmark_filter=PMethod to leave it out).
@@ -23,13 +25,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
 
 #include "aero/potential/admittance.hpp"
+#include "aero/potential/compressed_transform.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/load_case.hpp"
+#include "input/model_specs.hpp"
 #include "input/parameters.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "integrate/simulation.hpp"
+#include "io/admittance_cache.hpp"
 #include "stability/boundary.hpp"
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
@@ -163,6 +172,13 @@ stability::FlutterResult pmethod(const input::Case& c, bool exact) {
       exact ? stability::TransformForm::Exact : stability::TransformForm::Compressed);
 }
 
+// A private temporary directory for a transform cache (removed by the caller).
+std::string scratch_cache_dir() {
+  std::string t = (std::filesystem::temp_directory_path() / "taifun-bench-XXXXXX").string();
+  if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
+  return t;
+}
+
 input::Case load(const std::string& file, const std::vector<std::string>& sets = {}) {
   Log log("bench", false);
   input::LoadOptions lo;
@@ -211,6 +227,57 @@ static void BM_PMethod_AppendixD_Warm(benchmark::State& state) {
   state.counters["branch"] = b.branch + 1;
 }
 BENCHMARK(BM_PMethod_AppendixD_Warm)->Unit(benchmark::kMillisecond);
+
+// A new process's call with the transform cache warm: the forms from disk into an empty
+// TransformCache at every iteration (what a cold taifun-boundary run costs after the first).
+static void BM_PMethod_AppendixD_Stored(benchmark::State& state) {
+  const input::Case c = load(kAppD);
+  const std::string dir = scratch_cache_dir();
+  io::CacheOptions co;
+  co.dir = dir;
+  const std::shared_ptr<stability::TransformStore> store = integrate::transform_store(co);
+  stability::BoundaryPoint b;
+  {
+    stability::TransformCache fill(store);
+    b = stability::flutter_point(c, 1.35, {}, &fill);
+  }
+  int rules = 0;
+  for (auto _ : state) {
+    stability::TransformCache fresh(store);
+    b = stability::flutter_point(c, 1.35, {}, &fresh);
+    rules = fresh.rules_built();
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["lambda_crit"] = b.lambda_crit;
+  state.counters["rules_built"] = rules;
+}
+BENCHMARK(BM_PMethod_AppendixD_Stored)->Unit(benchmark::kMillisecond);
+
+// One evaluation of the compressed transform on the appendix D panel (the kernels as
+// stability/boundary.cpp builds them: rank 26, 181 Legendre coefficients), Q^ and dQ^/dp
+// (range(0) = 1) or Q^ alone (0), at p cycling over the p-method's range: the tracking's inner
+// work per p (lib/aero/potential/compressed_transform.cpp; TAIFUN_SIMD=portable|avx2|avx512
+// forces an implementation of its products).
+static void BM_CompressedEvaluate_AppendixD(benchmark::State& state) {
+  input::Case c = load(kAppD);
+  c.mach = 1.35;
+  aero::AdmittanceSpec s = input::admittance_spec(c);
+  s.ds = 0.01;
+  s.nsteps = 0;
+  const aero::AdmittanceKernels k(s);
+  const aero::KernelTransform q(k);
+  const aero::CompressedTransform& t = q.compressed();
+  const cd ps[] = {cd(0.0, 5.0), cd(-0.05, 20.0), cd(0.01, 60.0), cd(-0.3, 110.0), cd(0.2, 2.0)};
+  Eigen::MatrixXcd Q, dQ;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    t.evaluate(ps[i++ % std::size(ps)], Q, state.range(0) ? &dQ : nullptr);
+    benchmark::DoNotOptimize(Q.data());
+  }
+  state.counters["rank"] = t.rank();
+  state.counters["coefficients"] = t.coefficients();
+}
+BENCHMARK(BM_CompressedEvaluate_AppendixD)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 static void BM_PMethod_Dip(benchmark::State& state) {
   const input::Case c = load(kDip, {"Compute trajectory = .false."});
@@ -306,6 +373,24 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   stability::flutter_point(lc.c, lc.c.mach, {}, &cache);  // builds the transform, compressed
   const auto t_warm =
       best_of(10, [&] { warm = stability::flutter_point(lc.c, lc.c.mach, {}, &cache); });
+  // As taifun-boundary runs it in a new process with its transform cache warm (like the
+  // search's admittance table cache): an empty in-memory cache, the forms read from disk.
+  const std::string dir = scratch_cache_dir();
+  io::CacheOptions co;
+  co.dir = dir;
+  const std::shared_ptr<stability::TransformStore> store = integrate::transform_store(co);
+  stability::BoundaryPoint stored;
+  {
+    stability::TransformCache fill(store);  // builds and stores the forms
+    stability::flutter_point(lc.c, lc.c.mach, {}, &fill);
+  }
+  int rules = 0;
+  const auto t_stored = best_of(10, [&] {
+    stability::TransformCache fresh(store);
+    stored = stability::flutter_point(lc.c, lc.c.mach, {}, &fresh);
+    rules = fresh.rules_built();
+  });
+  std::filesystem::remove_all(dir);
   state.counters["search_ms"] = 1e3 * search_s;
   state.counters["search_cpu_ms"] = 1e3 * search_cpu;
   state.counters["exact_pmethod_ms"] = 1e3 * t_old.first;
@@ -314,6 +399,11 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   state.counters["exact_pmethod_evaluations"] = static_cast<double>(old.evaluations);
   state.counters["pmethod_cold_ms"] = 1e3 * t_cold.first;
   state.counters["pmethod_cold_cpu_ms"] = 1e3 * t_cold.second;
+  state.counters["pmethod_stored_ms"] = 1e3 * t_stored.first;
+  state.counters["pmethod_stored_cpu_ms"] = 1e3 * t_stored.second;
+  state.counters["pmethod_stored_rules_built"] = rules;
+  state.counters["pmethod_stored_lambda_crit"] = stored.lambda_crit;
+  state.counters["search_over_pmethod_stored"] = search_s / t_stored.first;
   state.counters["pmethod_ms"] = 1e3 * t_warm.first;
   state.counters["pmethod_cpu_ms"] = 1e3 * t_warm.second;
   state.counters["pmethod_lambda_crit"] = warm.lambda_crit;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <numbers>
 #include <thread>
 
@@ -75,6 +76,78 @@ TEST(CompressedTransform, LegendreMomentsMatchQuadrature) {
     for (int m = 0; m <= D; ++m)
       EXPECT_LE(std::abs(J[m] - ref[m]), 1e-11 * scale) << "z " << z << " m " << m;
   }
+}
+
+namespace {
+
+// legendre_exp_moments as it was written with std::complex arithmetic (the same algorithm):
+// the real-arithmetic form and its cheaper |z| decisions must give the same bits.
+void moments_std_complex(cd z, int D, cd* J) {
+  const double az = std::abs(z);
+  if (az < 1e-300) {
+    J[0] = 2.0;
+    for (int m = 1; m <= D; ++m) J[m] = 0.0;
+    return;
+  }
+  cd j0, j1;
+  if (az < 0.1) {
+    const cd z2 = z * z;
+    j0 = 2.0 * (1.0 + z2 / 6.0 * (1.0 + z2 / 20.0 * (1.0 + z2 / 42.0 * (1.0 + z2 / 72.0))));
+    j1 = -2.0 * z / 3.0 * (1.0 + z2 / 10.0 * (1.0 + z2 / 28.0 * (1.0 + z2 / 54.0)));
+  } else {
+    const cd sh = std::sinh(z), ch = std::cosh(z);
+    j0 = 2.0 * sh / z;
+    j1 = -2.0 * (z * ch - sh) / (z * z);
+  }
+  J[0] = j0;
+  if (D == 0) return;
+  J[1] = j1;
+  if (D <= 0.5 * az) {
+    const cd iz = 1.0 / z;
+    for (int m = 1; m < D; ++m) J[m + 1] = J[m - 1] + ((2.0 * m + 1.0) * iz) * J[m];
+    return;
+  }
+  const int start = D + 20 + static_cast<int>(std::ceil(az));
+  const cd iz = 1.0 / z;
+  cd f1 = 0.0, f0 = 1e-250;
+  for (int m = start; m >= 1; --m) {
+    const cd fm1 = f1 - ((2.0 * m + 1.0) * iz) * f0;
+    if (m <= D) J[m] = f0;
+    f1 = f0;
+    f0 = fm1;
+    if (std::abs(f0.real()) + std::abs(f0.imag()) > 1e250) {
+      f0 *= 1e-250;
+      f1 *= 1e-250;
+      for (int k = m; k <= D; ++k) J[k] *= 1e-250;
+    }
+  }
+  J[0] = f0;
+  const cd scale = std::abs(J[0]) >= std::abs(J[1]) ? j0 / J[0] : j1 / J[1];
+  for (int m = 0; m <= D; ++m) J[m] *= scale;
+}
+
+}  // namespace
+
+// Bit for bit the std::complex form, on both sides of every decision (|z| = 0.1, |z| = 2 D, the
+// integers that ceil(|z|) picks, z = 0), small and large |z|, growth and decay.
+TEST(CompressedTransform, LegendreMomentsBitIdenticalToTheComplexForm) {
+  std::vector<cd> zs;
+  for (double r :
+       {0.0, 1e-310, 1e-5, 0.05, 0.1, 0.3, 1.0, 2.5, 7.0, 20.0, 43.0, 64.0, 86.0, 150.0, 600.0})
+    for (double t = 0.0; t < 6.28; t += 0.41)
+      for (double rel : {1.0, 1.0 - 1e-15, 1.0 + 1e-15, 1.0 + 1e-9})
+        zs.push_back(std::polar(r * rel, t));
+  zs.push_back(cd(3.0, 4.0));    // |z| = 5 exactly
+  zs.push_back(cd(0.06, 0.08));  // |z| = 0.1
+  zs.push_back(cd(0.0, std::numbers::pi));
+  for (int D : {0, 1, 2, 10, 32, 43, 73})
+    for (cd z : zs) {
+      std::vector<cd> a(D + 1), b(D + 1);
+      aero::legendre_exp_moments(z, D, a.data());
+      moments_std_complex(z, D, b.data());
+      EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(cd) * a.size()), 0)
+          << "z " << z << " D " << D;
+    }
 }
 
 // With the default tolerance: within the bound of converged references (two p), and of the
@@ -164,4 +237,75 @@ TEST(CompressedTransform, BuiltOnceAndShared) {
   aero::CompressionOptions bad;
   bad.tolerance = 0;
   EXPECT_THROW(aero::CompressedTransform(exact, bad), Error);
+}
+
+namespace taifun::aero {
+// The evaluation with a given implementation of its products (CompressedTransform::Simd).
+struct CompressedTransformTesting {
+  using Simd = CompressedTransform::Simd;
+  static bool available(Simd s) { return CompressedTransform::simd_available(s); }
+  static void evaluate(const CompressedTransform& c, cd p, Eigen::MatrixXcd& Q,
+                       Eigen::MatrixXcd* dQ, Simd s) {
+    c.evaluate(p, Q, dQ, s);
+  }
+};
+}  // namespace taifun::aero
+
+// Q^ and dQ^/dp do not depend on the CPU: every implementation of the products this CPU has
+// (portable std::fma, AVX2 + FMA, AVX-512F) gives the same bits, with and without dQ^/dp, at
+// many p, for ranks and sizes that leave every kind of remainder (rows not a multiple of 8,
+// register blocks not filled), and a transform built back from its stored form gives them too.
+// On a CPU without AVX2 or AVX-512 only what it has is compared (the portable path is always).
+TEST(CompressedTransform, EveryImplementationGivesTheSameBits) {
+  using T = aero::CompressedTransformTesting;
+  using Simd = T::Simd;
+  ASSERT_TRUE(T::available(Simd::Portable));
+  ASSERT_TRUE(T::available(Simd::Auto));
+  std::vector<Simd> paths{Simd::Auto, Simd::Portable};
+  for (Simd s : {Simd::Avx2, Simd::Avx512})
+    if (T::available(s)) paths.push_back(s);
+  std::vector<cd> points(std::begin(kPoints), std::end(kPoints));
+  for (int i = 0; i < 40; ++i)  // -2 <= Re p <= 2, |Im p| up to 285
+    points.push_back(cd(-2.0 + 0.1 * i, (i % 2 ? 1.0 : -1.0) * 7.3 * i));
+  struct Case {
+    aero::AdmittanceSpec s;
+    int max_rank;
+  };
+  for (const Case& k :
+       {Case{spec(1.35, 12, modes::Edge::Clamped, 1.0), 0},
+        Case{spec(1.05, 8, modes::Edge::Pinned), 0}, Case{spec(2.0, 3, modes::Edge::Pinned), 0},
+        Case{spec(1.35, 12, modes::Edge::Clamped, 1.0), 5},
+        Case{spec(1.6, 6, modes::Edge::Pinned), 17}}) {
+    const aero::AdmittanceKernels kernels(k.s);
+    const aero::KernelTransform exact(kernels);
+    aero::CompressionOptions o;
+    o.max_rank = k.max_rank;
+    const aero::CompressedTransform c(exact, o);
+    const aero::CompressedTransform back(c.form());
+    for (cd p : points) {
+      Eigen::MatrixXcd q0, dq0;
+      T::evaluate(c, p, q0, &dq0, Simd::Portable);
+      ASSERT_TRUE(q0.allFinite() && dq0.allFinite()) << "p " << p;
+      for (Simd s : paths) {
+        for (const aero::CompressedTransform* t : {&c, &back}) {
+          Eigen::MatrixXcd q, dq, qa;
+          T::evaluate(*t, p, q, &dq, s);
+          T::evaluate(*t, p, qa, nullptr, s);
+          const auto same = [](const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b) {
+            return a.rows() == b.rows() && a.cols() == b.cols() &&
+                   std::memcmp(a.data(), b.data(), sizeof(cd) * a.size()) == 0;
+          };
+          EXPECT_TRUE(same(q, q0))
+              << "M " << k.s.mach << " rank " << c.rank() << " path " << static_cast<int>(s)
+              << " p " << p << ": Q^ differs by " << (q - q0).norm();
+          EXPECT_TRUE(same(dq, dq0))
+              << "M " << k.s.mach << " rank " << c.rank() << " path " << static_cast<int>(s)
+              << " p " << p << ": dQ^ differs by " << (dq - dq0).norm();
+          EXPECT_TRUE(same(qa, q0))
+              << "M " << k.s.mach << " rank " << c.rank() << " path " << static_cast<int>(s)
+              << " p " << p << ": Q^ alone differs by " << (qa - q0).norm();
+        }
+      }
+    }
+  }
 }

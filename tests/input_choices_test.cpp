@@ -163,7 +163,8 @@ TEST(InputChoices, OneGaussLegendreRuleExactToItsDegree) {
 // "enum" of every "edges" attribute: the same words as modes::kEdges, in every schema.
 TEST(InputChoices, SchemasListEveryEdgeWord) {
   const std::set<std::string> expected = enum_words(modes::kEdges);
-  for (const char* name : {"admittance.json", "history.json", "surface.json"}) {
+  for (const char* name :
+       {"admittance.json", "history.json", "surface.json", "kernel-transform.json"}) {
     const std::string path = std::string(TAIFUN_SOURCE_DIR) + "/schemas/" + name;
     std::ifstream in(path);
     ASSERT_TRUE(in) << path;

@@ -280,9 +280,8 @@ TEST(StabilityPmethod, PistonTrackerMatchesEigenvalues) {
 
 // The compressed transform (the default) gives the boundaries of the exact one with the tracker
 // as it was (TrackOptions::confirm_convergence): the onset, its frequency and branch, to 1e-9
-// (measured: 5e-12 and below). M = 1.05 is the fragile case: its onset is a root of the
-// aerodynamic memory (branch 11, 20.094) that the scouts find only when the branches' roots
-// are converged to their last digits (an early Newton stop gave 271.6 on branch 10 instead).
+// (measured: 5e-12 and below). M = 1.05's onset is a root of the aerodynamic memory (20.094,
+// frequency 4.18, below omega_1: a branch the scouts added, index >= 8 in the order found).
 TEST(StabilityPmethod, CompressedTransformGivesTheExactBoundaries) {
   struct Point {
     std::string text;
@@ -312,7 +311,41 @@ TEST(StabilityPmethod, CompressedTransformGivesTheExactBoundaries) {
     EXPECT_LE(r.evaluations, e.evaluations) << pt.mach;
     if (pt.mach == 1.05) {
       EXPECT_TRUE(near_rel(r.lambda_crit, 20.0942045, 1e-7)) << r.lambda_crit;
-      EXPECT_EQ(r.branch, 10);
+      EXPECT_GE(r.branch, 8) << "a memory root, not a structural branch";
+      EXPECT_TRUE(near_rel(r.frequency, 4.1847213, 1e-6)) << r.frequency;
+    }
+  }
+}
+
+// The first crossing must not depend on where the tracking starts. 2-D pinned, mu = 0.1: the
+// transonic dip's onset is a root of the aerodynamic memory far below omega_1 = 9.87 (M = 1.05,
+// 8 modes: 20.094 at frequency 4.18; M = 1.03, 6 modes: 16.569 at 2.45; time marching, linear,
+// brackets both: tests/cli/taifun_boundary.sh). With scouts only from omega_k and 0.7 omega_k
+// the starts 0.5, 0.8, 2 and 3 gave 271.6 at M = 1.05 and every start 195.5 at M = 1.03:
+// silent non-conservative answers. The memory's own scout start (potential.cpp) finds it.
+TEST(StabilityPmethod, OnsetDoesNotDependOnTheStart) {
+  struct Dip {
+    int modes;
+    double mach, lambda, frequency;
+    std::vector<double> starts;
+  };
+  // Starts that all missed the onset before (the default start 1 at M = 1.05 is in
+  // CompressedTransformGivesTheExactBoundaries; cli.taifun_boundary runs five per Mach number).
+  for (const Dip& d : {Dip{8, 1.05, 20.0942045, 4.1847213, {0.5, 2.0}},
+                       Dip{6, 1.03, 16.569266, 2.4517996, {1.0, 2.0}}}) {
+    const input::Case c = make_case(potential_2d("pinned", d.modes));
+    stability::TransformCache cache;
+    for (double start : d.starts) {
+      stability::BoundaryOptions o;
+      o.lambda_start = start;
+      const auto b = stability::flutter_point(c, d.mach, o, &cache);
+      ASSERT_TRUE(b.found) << start;
+      EXPECT_TRUE(near_rel(b.lambda_crit, d.lambda, 1e-6))
+          << "M " << d.mach << ", lambda_start " << start << ": lambda_crit " << b.lambda_crit
+          << ", expected " << d.lambda;
+      EXPECT_TRUE(near_rel(b.frequency, d.frequency, 1e-6)) << start << ": " << b.frequency;
+      EXPECT_GE(b.branch, d.modes) << "a memory root, not a structural branch (" << start << ")";
+      EXPECT_EQ(b.root_failures, 0) << start;
     }
   }
 }

@@ -5,6 +5,10 @@
 #include <mutex>
 #include <optional>
 
+#include "aero/potential/compressed_transform.hpp"
+#include "core/error.hpp"
+#include "io/transform_file.hpp"
+
 namespace taifun::integrate {
 
 namespace {
@@ -29,7 +33,46 @@ aero::AdmittanceTable computed(const aero::AdmittanceSpec& spec, const aero::Acc
   return t;
 }
 
+class DiskTransformStore final : public stability::TransformStore {
+ public:
+  explicit DiskTransformStore(const io::CacheOptions& o) : o_(o) {}
+  bool load(const aero::AdmittanceSpec& spec, const aero::KernelTransform& q) override {
+    const io::CacheEntry e = entry(spec, q);
+    if (!e.usable) return false;
+    std::optional<io::TransformForms> forms = io::transform_cache_load(e, o_);
+    if (!forms) return false;
+    std::string why;
+    try {
+      why = q.adopt(std::make_unique<const aero::CompressedTransform>(forms->coarse),
+                    std::make_unique<const aero::CompressedTransform>(forms->fine));
+    } catch (const Error& err) {
+      why = err.what();
+    }
+    if (why.empty()) return true;
+    io::cache_warning(o_, "transform cache: " + e.path + " does not match the transform (" + why +
+                              "); rebuilding it");
+    return false;
+  }
+  void store(const aero::AdmittanceSpec& spec, const aero::KernelTransform& q) override {
+    const io::CacheEntry e = entry(spec, q);
+    if (!e.usable) return;
+    const io::TransformForms forms{q.compressed().form(), q.compressed_fine().form()};
+    io::transform_cache_store(e, spec, q.accuracy(), q.points_per_piece(), forms, o_);
+  }
+
+ private:
+  io::CacheEntry entry(const aero::AdmittanceSpec& spec, const aero::KernelTransform& q) const {
+    return io::transform_cache_entry(spec, q.accuracy(), q.points_per_piece(), o_);
+  }
+  io::CacheOptions o_;
+};
+
 }  // namespace
+
+std::shared_ptr<stability::TransformStore> transform_store(const io::CacheOptions& o) {
+  if (!o.enabled) return nullptr;
+  return std::make_shared<DiskTransformStore>(o);
+}
 
 aero::AdmittanceTable load_or_compute(const aero::AdmittanceSpec& spec,
                                       const aero::AccuracyOptions& acc, const io::CacheOptions& o,

@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "io/admittance_file.hpp"
+#include "io/cache_rules.hpp"
 #include "io/output.hpp"
 
 namespace taifun::io {
@@ -42,15 +43,6 @@ std::vector<std::string> own_command_line() {
     }
   if (args.empty()) args.push_back("taifun");
   return args;
-}
-
-void warn(const CacheOptions& o, const std::string& msg) {
-  if (o.log) {
-    o.log->warning(msg);
-    return;
-  }
-  const std::vector<std::string> args = own_command_line();
-  std::cerr << fs::path(args.front()).filename().string() << ": warning: " << msg << "\n";
 }
 
 // Creates the cache directory (0700, parents as usual) and checks that nobody else can plant
@@ -89,28 +81,84 @@ std::string check_cache_dir(const std::string& dir) {
   return "";
 }
 
+// The names of the admittance cache (its messages are what they always were).
+constexpr cache_detail::CacheNames kAdmittanceNames{"admittance-", "admittance cache", "the table",
+                                                    "recomputing it",
+                                                    "TAIFUN admittance functions"};
+
 }  // namespace
 
-bool cache_store(const CacheEntry& entry, const aero::AdmittanceTable& t,
-                 const aero::AccuracyOptions& acc, const CacheOptions& o) {
-  const std::string& path = entry.path;
+namespace cache_detail {
+
+void warn(const CacheOptions& o, const std::string& msg) {
+  if (o.log) {
+    o.log->warning(msg);
+    return;
+  }
+  const std::vector<std::string> args = own_command_line();
+  std::cerr << fs::path(args.front()).filename().string() << ": warning: " << msg << "\n";
+}
+
+std::string entry_path(const CacheOptions& o, const CacheNames& n, const std::string& key) {
+  return (fs::path(cache_dir(o)) / (std::string(n.prefix) + key + ".h5")).string();
+}
+
+CacheEntry make_entry(std::string text, std::string key, const CacheOptions& o,
+                      const CacheNames& n) {
+  CacheEntry e;
+  e.text = std::move(text);
+  e.key = std::move(key);
+  e.path = entry_path(o, n, e.key);
+  if (const std::string why = check_cache_dir(cache_dir(o)); !why.empty()) {
+    warn(o, fmt::format("{}: {}; {} is used without being cached", n.noun, why, n.thing));
+    return e;
+  }
+  e.usable = true;
+  return e;
+}
+
+bool regular_entry_present(const CacheEntry& e, const CacheOptions& o, const CacheNames& n) {
+  struct stat st {};
+  if (::lstat(e.path.c_str(), &st) != 0) return false;
+  if (S_ISREG(st.st_mode)) return true;
+  // Never followed: a link could point at an entry the user did not compute. The entry is
+  // recomputed and the link replaced by a regular entry (rename does not follow it).
+  warn(o, fmt::format("{}: {} is {}, not a regular file; not used, {}", n.noun, e.path,
+                      S_ISLNK(st.st_mode) ? "a symbolic link" : "special", n.redo));
+  return false;
+}
+
+void warn_unusable(const CacheOptions& o, const CacheNames& n, const std::exception& why) {
+  warn(o, fmt::format("{}: unusable entry: {}; {}", n.noun, why.what(), n.redo));
+}
+
+bool store_entry(const CacheEntry& e, const CacheOptions& o, const CacheNames& n,
+                 const std::function<void(const Group& root)>& write) {
   try {
     OutputOptions oo;
     oo.private_file = true;
-    AtomicOutput out(path, oo);
+    AtomicOutput out(e.path, oo);
     const std::vector<std::string> args = own_command_line();
     std::vector<const char*> argv;
     for (const std::string& a : args) argv.push_back(a.c_str());
     argv.push_back(nullptr);
     write_provenance(out.file(), fs::path(args.front()).filename().string(),
-                     static_cast<int>(args.size()), argv.data(), "TAIFUN admittance functions");
-    write_admittance(out.file(), t, acc);
+                     static_cast<int>(args.size()), argv.data(), n.title);
+    write(out.file());
     out.commit();
     return true;
-  } catch (const Error& e) {
-    warn(o, fmt::format("admittance cache: {}; the table is used without being cached", e.what()));
+  } catch (const Error& err) {
+    warn(o, fmt::format("{}: {}; {} is used without being cached", n.noun, err.what(), n.thing));
     return false;
   }
+}
+
+}  // namespace cache_detail
+
+bool cache_store(const CacheEntry& entry, const aero::AdmittanceTable& t,
+                 const aero::AccuracyOptions& acc, const CacheOptions& o) {
+  return cache_detail::store_entry(entry, o, kAdmittanceNames,
+                                   [&](const Group& root) { write_admittance(root, t, acc); });
 }
 
 std::string cache_dir(const CacheOptions& o) {
@@ -125,58 +173,41 @@ std::string cache_dir(const CacheOptions& o) {
 
 std::string cache_path(const aero::AdmittanceSpec& spec, const aero::AccuracyOptions& acc,
                        const CacheOptions& o) {
-  return (fs::path(cache_dir(o)) / ("admittance-" + cache_key(spec, acc) + ".h5")).string();
+  return cache_detail::entry_path(o, kAdmittanceNames, cache_key(spec, acc));
 }
 
-void cache_warning(const CacheOptions& o, const std::string& message) { warn(o, message); }
+void cache_warning(const CacheOptions& o, const std::string& message) {
+  cache_detail::warn(o, message);
+}
 
 CacheEntry cache_entry(const aero::AdmittanceSpec& spec, const aero::AccuracyOptions& acc,
                        const CacheOptions& o) {
-  CacheEntry e;
-  e.text = cache_key_text(spec, acc);  // validates the spec
-  e.key = fnv1a64_hex(e.text);
-  e.path = cache_path(spec, acc, o);
-  if (const std::string why = check_cache_dir(cache_dir(o)); !why.empty()) {
-    warn(o, fmt::format("admittance cache: {}; the table is used without being cached", why));
-    return e;
-  }
-  e.usable = true;
-  return e;
+  std::string text = cache_key_text(spec, acc);  // validates the spec
+  std::string key = fnv1a64_hex(text);
+  return cache_detail::make_entry(std::move(text), std::move(key), o, kAdmittanceNames);
 }
 
 std::optional<aero::AdmittanceTable> cache_load(const CacheEntry& entry, const CacheOptions& o) {
-  if (!entry.usable) return std::nullopt;
-  const std::string& path = entry.path;
-  struct stat st {};
-  const bool present = ::lstat(path.c_str(), &st) == 0;
-  if (present && !S_ISREG(st.st_mode)) {
-    // Never followed: a link could point at a table the user did not compute. The entry is
-    // recomputed and the link replaced by a regular entry (rename does not follow it).
-    warn(o, fmt::format("admittance cache: {} is {}, not a regular file; not used, recomputing it",
-                        path, S_ISLNK(st.st_mode) ? "a symbolic link" : "special"));
-  } else if (present) {
-    try {
-      AdmittanceFileInfo info;
-      aero::AdmittanceTable t;
-      {
-        File f = File::open_read(path);
-        t = read_admittance(f, &info);
-      }
-      // An entry written before checksums (admittance schema version 1) cannot be verified:
-      // recomputed (and replaced by a checksummed one) like a damaged entry.
-      if (!info.checksummed)
-        throw Error(ErrorKind::Io, path, "written without checksums (admittance schema version 1)");
-      if (info.cache_key != entry.key || info.algorithm_version != kAdmittanceAlgorithmVersion ||
-          cache_key_text(t.spec, info.accuracy) != entry.text)
-        throw Error(ErrorKind::Io, path,
-                    fmt::format("holds the table of other parameters (key {}, wanted {})",
-                                info.cache_key, entry.key));
-      return t;
-    } catch (const std::exception& e) {
-      warn(o, fmt::format("admittance cache: unusable entry: {}; recomputing it", e.what()));
-    }
-  }
-  return std::nullopt;
+  return cache_detail::load_entry<aero::AdmittanceTable>(
+      entry, o, kAdmittanceNames, [&](const std::string& path) {
+        AdmittanceFileInfo info;
+        aero::AdmittanceTable t;
+        {
+          File f = File::open_read(path);
+          t = read_admittance(f, &info);
+        }
+        // An entry written before checksums (admittance schema version 1) cannot be verified:
+        // recomputed (and replaced by a checksummed one) like a damaged entry.
+        if (!info.checksummed)
+          throw Error(ErrorKind::Io, path,
+                      "written without checksums (admittance schema version 1)");
+        if (info.cache_key != entry.key || info.algorithm_version != kAdmittanceAlgorithmVersion ||
+            cache_key_text(t.spec, info.accuracy) != entry.text)
+          throw Error(ErrorKind::Io, path,
+                      fmt::format("holds the table of other parameters (key {}, wanted {})",
+                                  info.cache_key, entry.key));
+        return t;
+      });
 }
 
 }  // namespace taifun::io

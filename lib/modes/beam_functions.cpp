@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -152,8 +153,25 @@ double max_abs(Family family, int m) {
   return 1.0;
 }
 
+namespace {
+GaussRule compute_gauss_legendre(int n);
+}  // namespace
+
 GaussRule gauss_legendre(int n) {
   if (n < 1) throw Error(ErrorKind::Internal, "gauss_legendre", "n must be >= 1");
+  // Remembered per n (the same rule every time): a plate model, the piston matrices and every
+  // flutter point ask for the same few rules, whose Newton iterations were 1 % of a p-method
+  // point served from the transform cache.
+  static std::mutex m;
+  static std::map<int, GaussRule> rules;
+  std::lock_guard<std::mutex> lock(m);
+  auto it = rules.find(n);
+  if (it == rules.end()) it = rules.emplace(n, compute_gauss_legendre(n)).first;
+  return it->second;
+}
+
+namespace {
+GaussRule compute_gauss_legendre(int n) {
   GaussRule r;
   r.x.resize(n);
   r.w.resize(n);
@@ -189,6 +207,7 @@ GaussRule gauss_legendre(int n) {
   }
   return r;
 }
+}  // namespace
 
 Quadrature Quadrature::gauss_legendre(int order, int panels, double a, double b) {
   if (order < 1 || panels < 1)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <functional>
@@ -45,6 +46,7 @@ BoundaryPoint track(const std::function<FlutterResult(const TrackOptions&)>& run
       t.lambda_start /= o.growth_factor;  // unstable at the start: go down
       if (t.lambda_start < 1e-6 * o.lambda_start) {
         b.found = true;
+        b.unstable_without_flow = true;
         return b;
       }
       continue;
@@ -69,14 +71,28 @@ struct TransformCache::Impl {
   using Key = std::tuple<double, double, int, int, int>;  // M, r, edges, nx, ny
   mutable std::mutex m;
   std::map<Key, std::shared_future<std::shared_ptr<const aero::KernelTransform>>> entries;
+  std::shared_ptr<TransformStore> store;
 };
 
-TransformCache::TransformCache() : impl_(new Impl) {}
+TransformCache::TransformCache(std::shared_ptr<TransformStore> store) : impl_(new Impl) {
+  impl_->store = std::move(store);
+}
 TransformCache::~TransformCache() = default;
 
 std::size_t TransformCache::built() const {
   std::lock_guard<std::mutex> lock(impl_->m);
   return impl_->entries.size();
+}
+
+int TransformCache::rules_built() const {
+  std::lock_guard<std::mutex> lock(impl_->m);
+  int n = 0;
+  for (const auto& [key, f] : impl_->entries)
+    if (f.valid() && f.wait_for(std::chrono::seconds(0)) == std::future_status::ready) try {
+        n += f.get()->rules_built();
+      } catch (...) {  // a failed build: no transform, no rule
+      }
+  return n;
 }
 
 namespace {
@@ -94,14 +110,23 @@ structure::PlateModel linear_plate(const input::Case& c) {
   return structure::PlateModel(ps);
 }
 
-std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m) {
+std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m,
+                                                            TransformStore* store = nullptr) {
   input::Case cm = c;
   cm.mach = m;
   aero::AdmittanceSpec s = input::admittance_spec(cm);
   s.ds = 0.01;  // the p-method uses the exact kernels; ds only sets the breakpoints' table
   s.nsteps = 0;
-  const aero::AdmittanceKernels k(s);
-  return std::make_shared<const aero::KernelTransform>(k);  // kernels evaluated once
+  // The kernels are made, and evaluated once at the Gauss nodes, on the first need.
+  auto q = std::make_shared<const aero::KernelTransform>(s);
+  if (store && !store->load(s, *q)) {
+    // Both forms now (without a store the fine one is built on first need: the same values),
+    // so that the entry serves every later run whole.
+    q->compressed();
+    q->compressed_fine();
+    store->store(s, *q);
+  }
+  return q;
 }
 
 BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate, double m,
@@ -181,7 +206,7 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
     }
     if (build) {  // outside the lock: other keys are built at the same time
       try {
-        mine.set_value(make_transform(c, m));
+        mine.set_value(make_transform(c, m, cache->impl_->store.get()));
       } catch (...) {
         mine.set_exception(std::current_exception());
       }
@@ -194,12 +219,13 @@ std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
                                        const std::vector<double>& machs,
                                        const BoundaryOptions& options, int threads,
                                        const std::function<void(std::size_t)>& done,
-                                       const std::function<std::string(std::size_t)>& where) {
+                                       const std::function<std::string(std::size_t)>& where,
+                                       std::shared_ptr<TransformStore> store) {
   if (cases.size() != machs.size())
     throw Error(ErrorKind::Internal, "flutter_map", "one Mach number per case");
   const std::size_t n = cases.size();
   std::vector<BoundaryPoint> out(n);
-  TransformCache cache;
+  TransformCache cache(std::move(store));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex m;

@@ -16,6 +16,11 @@
 #include "input/case.hpp"
 #include "stability/tracking.hpp"
 
+namespace taifun::aero {
+struct AdmittanceSpec;
+class KernelTransform;
+}  // namespace taifun::aero
+
 namespace taifun::stability {
 
 struct BoundaryPoint {
@@ -38,6 +43,11 @@ struct BoundaryPoint {
   // points up to the onset). growth = Re p, frequency = Im p (per unit tau).
   RootLocus locus;
   int steps = 0;  // accepted continuation steps
+  // lambda_crit = 0 because a root grows already without flow (down to 1e-6 x lambda_start):
+  // the flat panel is statically unstable (pre-stress beyond buckling, Rx < -pi^2 for the 2-D
+  // pinned panel) or dynamically unstable by itself. The linear analysis about the flat state
+  // says nothing about the flutter of the buckled panel (a map by time marching does).
+  bool unstable_without_flow = false;
 };
 
 struct BoundaryOptions {
@@ -64,13 +74,32 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vec
 // those shares one transform per (M, r, edges, modes) between its points (and threads; the
 // transform is thread-safe). Built on first need, once per key, also when two threads ask for
 // the same key at once.
+//
+// A TransformStore keeps the compressed forms between processes (integrate::transform_store:
+// the disk cache of io/transform_file.hpp, next to the admittance tables): with one, a
+// transform's forms are loaded instead of built (no kernel evaluated unless the exact node sum
+// is needed), or built and stored. A stored form is the built one bit for bit, so results do
+// not depend on the store.
+class TransformStore {
+ public:
+  virtual ~TransformStore() = default;
+  // Gives `q` (the transform of `spec`) its stored compressed forms (KernelTransform::adopt);
+  // false when there are none or they cannot be used (the store warns and the caller builds).
+  virtual bool load(const aero::AdmittanceSpec& spec, const aero::KernelTransform& q) = 0;
+  // Stores q's compressed forms (both built by the caller); a failure is the store's warning.
+  virtual void store(const aero::AdmittanceSpec& spec, const aero::KernelTransform& q) = 0;
+};
+
 class TransformCache {
  public:
-  TransformCache();
+  explicit TransformCache(std::shared_ptr<TransformStore> store = nullptr);
   ~TransformCache();
   TransformCache(const TransformCache&) = delete;
   TransformCache& operator=(const TransformCache&) = delete;
   std::size_t built() const;  // transforms built so far (for tests)
+  // Gauss rules built over every transform so far: each evaluated the kernels at its nodes
+  // (0 when every transform came from the store and needed no exact node sum).
+  int rules_built() const;
 
  private:
   friend BoundaryPoint flutter_point(const input::Case&, double, const BoundaryOptions&,
@@ -90,11 +119,13 @@ BoundaryPoint flutter_point(const input::Case& c, double mach, const BoundaryOpt
 // point is computed alone from the same inputs). `done(k)` is called (under a lock, from a
 // worker) after each finished point with the count finished so far. The first error of any
 // point stops the others and is rethrown, prefixed by `where(i)` of its point when given.
+// `store` (optional) serves and keeps the transforms between processes.
 std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
                                        const std::vector<double>& machs,
                                        const BoundaryOptions& options, int threads,
                                        const std::function<void(std::size_t)>& done = {},
-                                       const std::function<std::string(std::size_t)>& where = {});
+                                       const std::function<std::string(std::size_t)>& where = {},
+                                       std::shared_ptr<TransformStore> store = nullptr);
 
 // The flutter mode's deflection on a grid: surface::flutter_mode_shape (lib/surface).
 

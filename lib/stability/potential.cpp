@@ -34,11 +34,21 @@ Characteristic potential_characteristic(const structure::PlateModel& plate,
     thread_local Eigen::MatrixXcd q, dq;
     Qc.evaluate(p * c, q, &dq);
     // Error control: the compressed form only where its bound is below kExactAccuracy of
-    // |Q^| (the exact form's own accuracy); elsewhere the exact node sum. The bound grows like
-    // e^{|Re p| s_max}: strongly damped roots at low supersonic Mach numbers (s_max = 21 at
-    // M = 1.05, where the 2-D kernels' s_max singularity also makes the bound loose) get the
-    // exact form, most evaluations of the other cases the compressed one.
-    if (Qc.error_bound(p * c) > kExactAccuracy * q.norm()) Q.evaluate(p * c, q, &dq);
+    // |Q^| (the exact form's own accuracy); elsewhere the fine compressed form (100 x tighter
+    // tolerance, built on first need) where its bound is, and the exact node sum where neither
+    // is. The bound grows like e^{|Re p| s_max}: strongly damped roots at low supersonic Mach
+    // numbers (s_max = 21 at M = 1.05, where the 2-D kernels' s_max singularity also makes the
+    // bound loose) get the exact form, most evaluations of the other cases the coarse one. The
+    // fine form keeps the rest off the exact form, whose rule for a new |Im p| costs 40 ms of
+    // kernel evaluations (appendix D: one scout iterate at p_s = -1.55 + 111 i).
+    const double limit = kExactAccuracy * q.norm();
+    if (Qc.error_bound(p * c) > limit) {
+      const aero::CompressedTransform& Qf = Q.compressed_fine();
+      if (Qf.error_bound(p * c) <= limit)
+        Qf.evaluate(p * c, q, &dq);
+      else
+        Q.evaluate(p * c, q, &dq);
+    }
     T = p * p * M + p * C + K + lambda * q;
     dT = 2.0 * p * M + C + (lambda * c) * dq;
   };
@@ -49,7 +59,22 @@ FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::
   Eigen::VectorXd w;
   Eigen::MatrixXd phi;
   natural_modes(plate, w, phi);
-  return track_roots(potential_characteristic(plate, Q, mu, form), w, phi, options);
+  // Scouts also from the memory's own roots: a finite memory of length s_max has roots near
+  // p_s = 2 pi k i / s_max (one oscillation per memory length), p_tau = p_s / sqrt(mu/lambda).
+  // The transonic dip's flutter is the first of them (2-D pinned, mu = 0.1: p_s s_max = 6.2,
+  // 6.5, 6.7 at M = 1.05, 1.03, 1.02, frequencies 4.18, 2.45, 1.52 in tau, far below omega_1 =
+  // 9.87); from the natural modes alone the scouts found it only along some continuation paths
+  // (M = 1.05: from 1 of 5 lambda_start values; M = 1.03: from none, the onset 195.5 instead of
+  // 16.57; StabilityPmethod.OnsetDoesNotDependOnTheStart, docs/boundary.md).
+  TrackOptions o = options;
+  const double s_max = Q.memory_length(), wmax = w.maxCoeff();
+  o.scout_frequencies = [s_max, mu, wmax](double lambda) {
+    constexpr double kTwoPi = 6.283185307179586;
+    std::vector<double> f;
+    if (const double om = kTwoPi / (s_max * std::sqrt(mu / lambda)); om < wmax) f.push_back(om);
+    return f;
+  };
+  return track_roots(potential_characteristic(plate, Q, mu, form), w, phi, o);
 }
 
 std::vector<cd> potential_roots(const structure::PlateModel& plate,

@@ -18,6 +18,9 @@ namespace {
 // abandoned: it halves the scouts' Newton iterations; the held test after convergence is 1e-6,
 // and the boundaries of tests/stability_pmethod_test.cpp are unchanged to 10 digits.
 constexpr double kScoutAbandon = 1e-5;
+// Damping ratio -Re p / |p| above which a root found from an extra scout start
+// (TrackOptions::scout_frequencies) is not made a branch.
+constexpr double kScoutDamping = 0.3;
 
 struct Root {
   cd p;
@@ -344,16 +347,33 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
       continue;
     }
     if (!ok) {
-      // At the smallest step: accept what converged, count the failure; a branch whose
-      // Newton iteration did not converge even there cannot be followed.
+      // At the smallest step: accept what converged, count the failure; a structural branch
+      // whose Newton iteration did not converge even there cannot be followed. A root the
+      // scouts added is dropped instead (the appendix C panel at M = 1.10: a memory root
+      // found at lambda 3.2, where the memory's roots crowd near p = 0): the scouts find it
+      // again where it can be followed, and its growth is checked from there.
       if (static_cast<int>(nxt.r.size()) < n) {
         nxt.r.resize(n);
+        std::vector<int> lost;
         for (int k = 0; k < n; ++k) {
           Root r = pred[k];
-          if (newton(T, target, r, 50) < 0)
-            throw Error(ErrorKind::Numeric, "p-method",
-                        fmt::format("branch {} lost at lambda = {}", k + 1, target));
+          if (newton(T, target, r, 50) < 0) {
+            if (k < nstruct)
+              throw Error(ErrorKind::Numeric, "p-method",
+                          fmt::format("branch {} lost at lambda = {}", k + 1, target));
+            lost.push_back(k);
+            continue;
+          }
           nxt.r[k] = r;
+        }
+        for (auto it = lost.rbegin(); it != lost.rend(); ++it) {
+          const auto k = static_cast<std::size_t>(*it);
+          nxt.r.erase(nxt.r.begin() + *it);
+          cur.r.erase(cur.r.begin() + *it);
+          if (prev.r.size() > k) prev.r.erase(prev.r.begin() + *it);
+          res.found_by_scout.erase(res.found_by_scout.begin() + (*it - nstruct));
+          --n;
+          ++res.dropped;
         }
       }
       ++res.failures;
@@ -367,8 +387,15 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
     // continued back to the previous lambda so that its growth rate is known on the step.
     const long before_scouts = res.evaluations;
     for (int k = 0; k < nstruct && o.scouts; ++k) {
-      for (double f : {1.0, 0.7}) {
-        Root sc{cd(0.0, f * omega(k)), phi.col(k).cast<cd>()};
+      // From each natural frequency and 0.7 of it, and (with mode 1's shape) from the
+      // frequencies TrackOptions::scout_frequencies gives at this lambda.
+      std::vector<double> starts{omega(k), 0.7 * omega(k)};
+      if (k == 0 && o.scout_frequencies)
+        for (double w : o.scout_frequencies(nxt.lambda)) starts.push_back(w);
+      for (std::size_t si = 0; si < starts.size(); ++si) {
+        const double w0 = starts[si];
+        const bool extra = si >= 2;
+        Root sc{cd(0.0, w0), phi.col(k).cast<cd>()};
         // Most scouts run into a root a branch already holds: once an iterate is that close
         // to a held root (and its mode), Newton's quadratic convergence would only confirm it.
         // The same one iteration earlier when the iterates approach that root quadratically
@@ -392,6 +419,11 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
           return j >= 0 && (d <= kScoutAbandon || (quadratic && !o.confirm_convergence));
         };
         if (newton(T, nxt.lambda, sc, 30, onto_held) < 0 || !(sc.p.imag() > 0)) continue;
+        // From the extra starts near p = 0 Newton also reaches the memory's strongly damped
+        // roots, which crowd there and cannot be followed (the appendix C panel at M = 1.10:
+        // 37 steps accepted at the smallest step): only a lightly damped root (damping ratio
+        // below kScoutDamping) becomes a branch; one that nears the axis is found then.
+        if (extra && -sc.p.real() > kScoutDamping * std::abs(sc.p)) continue;
         bool held = false;
         for (const Root& r : nxt.r)
           if (std::abs(sc.p - r.p) <= 1e-6 * std::abs(sc.p)) held = true;

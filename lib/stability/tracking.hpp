@@ -40,6 +40,10 @@ struct TrackOptions {
   // Scouts for roots no structural branch holds (the aerodynamic memory's, tracking.cpp);
   // off for piston theory, whose quadratic eigenproblem has exactly the n structural ones.
   bool scouts = true;
+  // More scout starts (i omega, phi_1) at lambda, besides the natural modes': the p-method of
+  // potential flow starts from the frequencies of the memory's own roots (potential.cpp). A
+  // root found from them becomes a branch only when lightly damped (-Re p < 0.3 |p|).
+  std::function<std::vector<double>(double lambda)> scout_frequencies;
   // true: a scout is abandoned only within 1e-5 of a held root, not one iteration earlier on
   // the quadratic model (tracking.cpp): the tracker as it was before the compressed transform
   // (appendix D: 1501 instead of 1353 evaluations, the same roots), for the benchmark.
@@ -68,6 +72,7 @@ struct FlutterResult {
   // whose start (i omega_k, phi_k) led Newton's method to it. Branch index n + j.
   std::vector<int> found_by_scout;
   int failures = 0;  // steps accepted at the smallest step without passing the checks
+  int dropped = 0;   // roots the scouts added that could not be followed (tracking.cpp)
   int steps = 0, rejected = 0, newton_iterations = 0;
   // Calls of the characteristic function (each one Q^ and dQ^/dp), and those of the scouts.
   long evaluations = 0, scout_evaluations = 0;

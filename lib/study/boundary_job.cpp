@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "input/case.hpp"
+#include "integrate/admittance_tables.hpp"
 #include "integrate/simulation.hpp"
 #include "io/boundary_file.hpp"
 #include "io/history.hpp"
@@ -163,6 +164,12 @@ void log_points(const Points& pts, const std::vector<st::BoundaryPoint>& curve,
           "{}: {} continuation steps were accepted without passing the branch-safety checks; "
           "treat lambda_crit there with care",
           pts.text[i], b.root_failures));
+    if (b.unstable_without_flow)
+      log.warning(fmt::format(
+          "{}: lambda_crit = 0: the flat panel is unstable without flow (a root grows down to "
+          "lambda = {:.3g}; pre-stress beyond buckling?); this linear analysis about the flat "
+          "state does not describe the buckled panel (map it by time marching: taifun-map)",
+          pts.text[i], 1e-6 * bo.lambda_start));
     log.info(fmt::format("{}: lambda_crit = {}", pts.text[i],
                          b.found ? fmt::format("{:.6g}", b.lambda_crit)
                                  : fmt::format("none below {}", bo.lambda_limit)));
@@ -312,10 +319,13 @@ int run_boundary(const BoundaryRequest& q, Log& log) {
   bo.locus = locus_grid(q, h5);
   const Points pts = build_points(q, loaded, machs);
 
+  // The compressed kernel transforms (potential flow) from the cache, else built and stored.
+  io::CacheOptions cache = q.cache;
+  cache.log = &log;
   Progress progress("taifun-boundary", static_cast<double>(pts.size()), q.progress);
   const std::vector<st::BoundaryPoint> curve = st::flutter_map(
       pts.cases, pts.mach, bo, q.jobs, [&](std::size_t done) { progress.update(double(done)); },
-      [&](std::size_t i) { return pts.text[i]; });
+      [&](std::size_t i) { return pts.text[i]; }, integrate::transform_store(cache));
   progress.finish();
   log_points(pts, curve, bo, log);
 

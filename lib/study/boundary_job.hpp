@@ -10,6 +10,7 @@
 
 #include "core/log.hpp"
 #include "input/load_case.hpp"
+#include "io/admittance_cache.hpp"
 #include "stability/boundary.hpp"
 
 namespace taifun::study {
@@ -31,6 +32,7 @@ struct BoundaryRequest {
   int jobs = 0;                        // -j
   std::string mode_grid;               // --mode-grid NX[,NY]
   stability::BoundaryOptions options;  // --lambda-start, --lambda-limit
+  io::CacheOptions cache;              // --no-cache, --cache-dir: the transform cache
   bool progress = true;                // a progress bar on a terminal
   int argc = 0;                        // the command line, for the provenance
   const char* const* argv = nullptr;

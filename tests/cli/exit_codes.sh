@@ -4,6 +4,7 @@
 # "internal error": the input is valid, the numerics could not do their job).
 source "$(dirname "$0")/lib.sh"
 cd "$WORK"
+export TAIFUN_CACHE_DIR="$WORK/cache"  # taifun-boundary stores its transforms there
 
 for tool in taifun-run taifun-boundary taifun-admittance taifun-analyze taifun-surface \
   taifun-export taifun-map; do

@@ -70,6 +70,84 @@ expect_rc "boundary along the trajectory" 0 $?
 rows=$(grep -c '^1\.' along.csv)
 if [[ "$rows" == 3 ]]; then pass "three Mach numbers from 1.07 to M(14)"; else fail "rows: $rows"; fi
 
+# The transonic dip near M = 1 (2-D pinned, 8 modes, mu = 0.1): the onset is a root of the
+# aerodynamic memory far below omega_1 (frequency 4.18 at M = 1.05, 2.45 at M = 1.03), the
+# same from every --lambda-start. Before the memory's own scout starts the tool said 271.6 at
+# M = 1.05 from four of these five starts and 195.5 at M = 1.03 from all of them. Time
+# marching (linear) decays below and grows above each onset.
+sed 's/Number of modes = 6/Number of modes = 8/' p6.inp > p8.inp
+for m in 1.05 1.03; do
+  for ls in 0.5 0.8 1 2 3; do
+    "$BND" p8.inp --mach $m --lambda-start $ls -q -o - 2>/dev/null | grep "^$m," | cut -d, -f2
+  done | sort -u > "dip$m.txt"
+  if [[ $(wc -l < "dip$m.txt") == 1 ]]; then pass "M = $m: one onset for five starts"
+  else fail "M = $m onsets: $(tr '\n' ' ' < "dip$m.txt")"; fi
+done
+expect_grep "M = 1.05 onset 20.094" "^20\.0942" dip1.05.txt
+expect_grep "M = 1.03 onset 16.570" "^16\.569[67]" dip1.03.txt
+march() {  # Mach number, lambda: the motion's classification after tau = 20
+  "$RUN" p8.inp --set "Mach number = $1" --set "Lambda = $2" --set "Max tau = 60" \
+    --set "Initial velocity (1) = 0.01" -q -o "d$1-$2.h5" 2>/dev/null
+  "$AN" "d$1-$2.h5" --json -q --start-at 20 --skip-until 20 > "d$1-$2.json"
+}
+march 1.05 18 && march 1.05 23 && march 1.03 15 && march 1.03 19
+expect_grep "M = 1.05, lambda 18 (below 20.094) decays" '"classification": "damped"' d1.05-18.json
+expect_grep "M = 1.05, lambda 23 (above 20.094) grows" '"classification": "excited"' d1.05-23.json
+expect_grep "M = 1.03, lambda 15 (below 16.570) decays" '"classification": "damped"' d1.03-15.json
+expect_grep "M = 1.03, lambda 19 (above 16.570) grows" '"classification": "excited"' d1.03-19.json
+
+# The transform cache (docs/boundary.md): the first potential-flow run stores the compressed
+# kernel transforms of (M, panel, modes), a second run reads them and gives the same digits;
+# --no-cache and piston theory write none; a truncated entry is a warning, rebuilt and replaced.
+tc="$WORK/tcache"
+"$BND" p6.inp --mach 1.6,2 --cache-dir "$tc" -q -o tc1.csv 2>err.txt
+expect_rc "boundary with a transform cache" 0 $?
+n=$(ls "$tc"/transform-*.h5 2>/dev/null | wc -l)
+if [[ "$n" == 2 ]]; then pass "one entry per Mach number"; else fail "entries: $n"; fi
+stat -c %a "$tc"/transform-*.h5 | sort -u > modes.txt
+expect_grep "entries are private (0600)" "^600$" modes.txt
+schema_check "a cache entry passes its schema" "$(ls "$tc"/transform-*.h5 | head -1)"
+before=$(stat -c %Y "$tc"/transform-*.h5 | sort | tr '\n' ' ')
+"$BND" p6.inp --mach 1.6,2 --cache-dir "$tc" -q -o tc2.csv 2>err2.txt
+expect_rc "boundary served from the cache" 0 $?
+if diff <(grep -v '^#' tc1.csv) <(grep -v '^#' tc2.csv) >/dev/null; then pass "same digits from the cache"
+else fail "cached run differs"; diff tc1.csv tc2.csv >&2; fi
+after=$(stat -c %Y "$tc"/transform-*.h5 | sort | tr '\n' ' ')
+if [[ "$before" == "$after" ]]; then pass "a hit rewrites nothing"; else fail "entries rewritten"; fi
+expect_no_grep "no warning on a hit" "warning" err2.txt
+"$BND" p6.inp --mach 1.6 --no-cache -q -o tc3.csv 2>err.txt
+expect_rc "--no-cache" 0 $?
+if diff <(grep -v '^#' tc3.csv) <(grep -v '^#' tc1.csv | head -2) >/dev/null; then
+  pass "--no-cache gives the same digits"; else fail "--no-cache differs"; fi
+"$BND" p6.inp --mach 1.6 --no-cache --cache-dir "$tc" -o x.csv 2>err.txt
+expect_rc "--no-cache with --cache-dir" 1 $?
+expect_grep "the two cache options contradict: an error, not one dropped" "--no-cache excludes --cache-dir" err.txt
+expect_no_file "no output on that error" x.csv
+env TAIFUN_CACHE_DIR="$WORK/pistcache" "$BND" pist.inp --mach 2 -q -o x.csv
+expect_no_file "piston theory stores no transform" "$WORK/pistcache"
+rm -f x.csv
+one=$(ls "$tc"/transform-*.h5 | head -1)
+truncate -s 2000 "$one"  # a run killed while copying the cache, a full disk
+"$BND" p6.inp --mach 1.6,2 --cache-dir "$tc" -o tc4.csv 2>err.txt
+expect_rc "truncated entry" 0 $?
+expect_grep "truncated entry is a warning" "warning: transform cache: " err.txt
+if diff <(grep -v '^#' tc4.csv) <(grep -v '^#' tc1.csv) >/dev/null; then
+  pass "truncated entry rebuilt: same digits"; else fail "rebuilt run differs"; fi
+"$BND" p6.inp --mach 1.6,2 --cache-dir "$tc" -q -o tc5.csv 2>err.txt
+expect_no_grep "the replaced entry is whole" "warning" err.txt
+
+# Beyond buckling (2-D pinned: Rx < -pi^2) the flat panel is unstable without flow: lambda_crit
+# is 0 and the tool says why (docs/map-classic: the buckled panel needs time marching); just
+# above it the onset is positive and no warning is given.
+"$BND" pist.inp --mach 2 --set "Pre-stress Rx = -12" -o buck.csv 2>err.txt
+expect_rc "beyond buckling" 0 $?
+expect_grep "lambda_crit = 0 beyond buckling" "^2,0," buck.csv
+expect_grep "warns that the flat panel is unstable without flow" \
+  "warning: M = 2: lambda_crit = 0: the flat panel is unstable without flow" err.txt
+"$BND" pist.inp --mach 2 --set "Pre-stress Rx = -9" -o buck2.csv 2>err.txt
+expect_grep "below buckling: an onset" "^2,[1-9][0-9]*\.[0-9]*," buck2.csv
+expect_no_grep "below buckling: no such warning" "unstable without flow" err.txt
+
 # Errors.
 "$BND" pist.inp --set "Aerodynamic model = 'none'" -o x.csv 2>err.txt
 expect_rc "no aerodynamics" 1 $?

@@ -50,6 +50,15 @@ int main(int argc, char** argv) {
   app.add_option("--mode-grid", r.mode_grid,
                  "NX[,NY]: also |w| and phase of the flutter mode on NX x NY plate points "
                  "(edges included; a 2-D panel: NX points along x); HDF5 output only");
+  bool no_cache = false;
+  CLI::Option* no_cache_flag =
+      app.add_flag("--no-cache", no_cache,
+                   "do not read or store the compressed kernel transforms (potential flow) in the "
+                   "cache");
+  app.add_option("--cache-dir", r.cache.dir,
+                 "transform cache, shared with the admittance tables (default "
+                 "${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})")
+      ->excludes(no_cache_flag);
   tool.add_quiet_flag();
   taifun::input::add_input_policy_flags(app, r.load);
   app.footer(
@@ -59,6 +68,7 @@ int main(int argc, char** argv) {
       "signal N (SIGINT, SIGTERM, SIGHUP).");
   return tool.run(argc, argv, [&](taifun::Log& log) {
     r.progress = !tool.quiet();
+    r.cache.enabled = !no_cache;
     r.argc = argc;
     r.argv = argv;
     return taifun::study::run_boundary(r, log);

@@ -31,10 +31,12 @@ int main(int argc, char** argv) {
   bool no_cache = false;
   app.add_option("--admittance", r.admittance,
                  "admittance table (HDF5 from taifun-admittance) for potential flow; '-' = stdin");
-  app.add_flag("--no-cache", no_cache, "do not read or store admittance tables in the cache");
+  CLI::Option* no_cache_flag =
+      app.add_flag("--no-cache", no_cache, "do not read or store admittance tables in the cache");
   app.add_option(
-      "--cache-dir", opt.cache.dir,
-      "admittance cache (default ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})");
+         "--cache-dir", opt.cache.dir,
+         "admittance cache (default ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})")
+      ->excludes(no_cache_flag);
   app.add_flag("--json", r.json,
                "print a one-object JSON summary on stdout (critical value, analysis)");
   app.add_option("--threads", r.driver.threads, "parallel runs of a study (default: all cores)")

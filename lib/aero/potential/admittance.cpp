@@ -74,11 +74,13 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
     // <= 2(n+1) pi: a 4n+40 point Gauss rule is exact to round-off.
     const GaussRule g = modes::gauss_legendre(4 * n + 40);
     Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+    std::vector<double> fj(static_cast<std::size_t>(n));  // X_j(xi), each mode once per node
     for (std::size_t q = 0; q < g.x.size(); ++q) {
       const double xi = 0.5 * (g.x[q] + 1.0), w = 0.5 * g.w[q];
+      for (int j = 0; j < n; ++j) fj[static_cast<std::size_t>(j)] = modes::eval(f, j + 1, xi);
       for (int i = 0; i < n; ++i) {
         const double fi = modes::eval(f, i + 1, xi, slope ? 1 : 0);
-        for (int j = 0; j < n; ++j) G(i, j) += w * fi * modes::eval(f, j + 1, xi);
+        for (int j = 0; j < n; ++j) G(i, j) += w * fi * fj[static_cast<std::size_t>(j)];
       }
     }
     return G;
@@ -116,17 +118,27 @@ void AccuracyOptions::validate() const {
   if (threads < 0) bad("--threads", fmt::format("must be >= 0 (got {})", threads));
 }
 
+namespace {
+// The checks of a kernels' spec (nsteps 0: resolved from ds as the table would be) and its
+// accuracy options, shared by AdmittanceKernels and a KernelTransform that makes its kernels
+// later. Returns s_max.
+double check_kernel_spec(const AdmittanceSpec& sp, const AccuracyOptions& acc) {
+  const double s_max = admittance_memory_length(sp.mach);
+  AdmittanceSpec v = sp;
+  if (v.nsteps == 0) v.nsteps = 1 + static_cast<int>(std::ceil(s_max / v.ds));
+  validate(v);
+  acc.validate();
+  return s_max;
+}
+}  // namespace
+
 AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOptions& acc)
     : mach_(sp.mach),
       r_(sp.aspect_ratio),
       nx_(sp.nx),
       ny_(sp.ny),
-      s_max_(admittance_memory_length(sp.mach)),
+      s_max_(check_kernel_spec(sp, acc)),
       acc_(acc) {
-  AdmittanceSpec v = sp;
-  if (v.nsteps == 0) v.nsteps = 1 + static_cast<int>(std::ceil(s_max_ / v.ds));
-  validate(v);
-  acc_.validate();
   cx_ = FamilyCorrelation(sp.edges, nx_);
   if (r_ > 0.0) cy_ = FamilyCorrelation(sp.edges, ny_);
   piston_matrices(sp, S_, D_);
@@ -262,17 +274,19 @@ void AdmittanceKernels::evaluate(double s, Eigen::MatrixXd& H, Eigen::MatrixXd& 
     }
 }
 
-std::vector<double> AdmittanceKernels::breakpoints() const {
-  const double M = mach_;
+namespace {
+// s values in (0, s_max) where the kernels of a panel of aspect ratio r at Mach number M are not
+// analytic (AdmittanceKernels::breakpoints).
+std::vector<double> kernel_breakpoints(double M, double r, double s_max) {
   std::vector<double> b;
   auto add = [&](double x) {
-    if (x > 0.0 && x < s_max_) b.push_back(x);
+    if (x > 0.0 && x < s_max) b.push_back(x);
   };
   add(M / (M + 1.0));  // s + c = 1: the rear of the ring reaches the trailing edge
-  if (r_ > 0.0) {
-    add(M / r_);  // r c = 1: the ring reaches the side edges
+  if (r > 0.0) {
+    add(M / r);  // r c = 1: the ring reaches the side edges
     // the ring passes through the corner (v, w) = (1, 1): (s-1)^2 + 1/r^2 = s^2/M^2
-    const double A = 1.0 - 1.0 / (M * M), B = -2.0, C = 1.0 + 1.0 / (r_ * r_);
+    const double A = 1.0 - 1.0 / (M * M), B = -2.0, C = 1.0 + 1.0 / (r * r);
     const double disc = B * B - 4.0 * A * C;
     if (disc >= 0.0) {
       add((-B - std::sqrt(disc)) / (2.0 * A));
@@ -281,6 +295,11 @@ std::vector<double> AdmittanceKernels::breakpoints() const {
   }
   std::sort(b.begin(), b.end());
   return b;
+}
+}  // namespace
+
+std::vector<double> AdmittanceKernels::breakpoints() const {
+  return kernel_breakpoints(mach_, r_, s_max_);
 }
 
 Eigen::MatrixXcd AdmittanceKernels::laplace(std::complex<double> p, int npp) const {
@@ -312,8 +331,8 @@ struct KernelTransform::Cache {
   std::mutex m;
   std::vector<std::unique_ptr<Rule>> rules;  // ascending w; never removed (stable references)
   std::atomic<long> unresolved{0};
-  std::once_flag compressed_once;
-  std::unique_ptr<const CompressedTransform> compressed;
+  // The compressed forms (coarse, fine): built or adopted once, under `m`, never replaced.
+  std::unique_ptr<const CompressedTransform> compressed[2];
 };
 
 namespace {
@@ -321,19 +340,30 @@ constexpr int kMaxPointsPerPiece = 4096;
 }
 
 KernelTransform::KernelTransform(const AdmittanceKernels& k, int npp)
-    : n_(k.n_modes()),
-      npp_(npp),
-      S_(k.S_),
-      D_(k.D_),
-      kernels_(std::make_shared<const AdmittanceKernels>(k)),
-      cache_(new Cache) {
+    : n_(k.n_modes()), npp_(npp), acc_(k.acc_), S_(k.S_), D_(k.D_), cache_(new Cache) {
   if (npp < 2) throw Error(ErrorKind::Input, "KernelTransform", "points_per_piece must be >= 2");
   pieces_.push_back(0.0);
   for (double x : k.breakpoints()) pieces_.push_back(x);
   pieces_.push_back(k.s_max_);
-  const int ky = k.r_ > 0.0 ? k.cy_.kmax : 0;
-  kernel_rate_ = kPi * (k.cx_.kmax * (1.0 + 1.0 / k.mach_) + ky * k.r_ / k.mach_);
-  rule_for(0.0);  // the base rule now: its cost belongs to the construction
+  set_kernels(std::make_shared<const AdmittanceKernels>(k));
+  // No rule yet: a transform whose compressed forms come from a store may never need one.
+}
+
+KernelTransform::KernelTransform(const AdmittanceSpec& spec, const AccuracyOptions& acc, int npp)
+    : n_(spec.nx * spec.ny), npp_(npp), acc_(acc), spec_(spec), cache_(new Cache) {
+  if (npp < 2) throw Error(ErrorKind::Input, "KernelTransform", "points_per_piece must be >= 2");
+  // The checks of AdmittanceKernels' constructor, which runs on the first rule.
+  const double s_max = check_kernel_spec(spec, acc_);
+  piston_matrices(spec, S_, D_);  // what AdmittanceKernels computes
+  pieces_.push_back(0.0);
+  for (double x : kernel_breakpoints(spec.mach, spec.aspect_ratio, s_max)) pieces_.push_back(x);
+  pieces_.push_back(s_max);
+}
+
+void KernelTransform::set_kernels(std::shared_ptr<const AdmittanceKernels> k) const {
+  const int ky = k->r_ > 0.0 ? k->cy_.kmax : 0;
+  kernel_rate_ = kPi * (k->cx_.kmax * (1.0 + 1.0 / k->mach_) + ky * k->r_ / k->mach_);
+  kernels_ = std::move(k);
 }
 
 KernelTransform::~KernelTransform() = default;
@@ -343,8 +373,19 @@ long KernelTransform::unresolved() const { return cache_->unresolved.load(); }
 const KernelTransform::Rule& KernelTransform::rule_for(double w) const {
   std::lock_guard<std::mutex> lock(cache_->m);
   auto& rules = cache_->rules;
+  // The base rule first, whatever w: the rules are then the same whichever |Im p| is asked
+  // first (the base one serves every p it resolves, as when it was built at construction).
+  if (rules.empty() && w > 0.0) rule_locked(0.0);
+  return rule_locked(w);
+}
+
+const KernelTransform::Rule& KernelTransform::rule_locked(double w) const {
+  auto& rules = cache_->rules;
   for (const auto& r : rules)
     if (r->w >= w) return *r;
+  // The kernels themselves on the first rule (0.6 ms for appendix D's correlations and piston
+  // matrices: a transform served from a store may never need them).
+  if (!kernels_) set_kernels(std::make_shared<const AdmittanceKernels>(spec_, acc_));
   auto points = [&](double W, std::size_t b) {
     const double L = pieces_[b + 1] - pieces_[b];
     const double n = std::ceil(0.35 * (W + kernel_rate_) * L + 20.0);
@@ -391,10 +432,63 @@ const KernelTransform::Rule& KernelTransform::rule_for(double w) const {
   return *rules.back();
 }
 
-const CompressedTransform& KernelTransform::compressed() const {
-  std::call_once(cache_->compressed_once,
-                 [&] { cache_->compressed = std::make_unique<const CompressedTransform>(*this); });
-  return *cache_->compressed;
+namespace {
+// One tolerance per level of KernelTransform's compressed forms.
+constexpr double kLevelTolerance[2] = {kCoarseTolerance, kFineTolerance};
+}  // namespace
+
+const CompressedTransform& KernelTransform::compressed_level(int level) const {
+  {
+    std::lock_guard<std::mutex> lock(cache_->m);
+    if (cache_->compressed[level]) return *cache_->compressed[level];
+  }
+  // Built outside the lock (the build asks rule_for, which takes it); two threads may both
+  // build, the first stored wins: the builds are deterministic, so they are the same.
+  CompressionOptions o;
+  o.tolerance = kLevelTolerance[level];
+  auto c = std::make_unique<const CompressedTransform>(*this, o);
+  std::lock_guard<std::mutex> lock(cache_->m);
+  if (!cache_->compressed[level]) cache_->compressed[level] = std::move(c);
+  return *cache_->compressed[level];
+}
+
+const CompressedTransform& KernelTransform::compressed() const { return compressed_level(0); }
+const CompressedTransform& KernelTransform::compressed_fine() const { return compressed_level(1); }
+
+std::string KernelTransform::adopt(std::unique_ptr<const CompressedTransform> coarse,
+                                   std::unique_ptr<const CompressedTransform> fine) const {
+  std::unique_ptr<const CompressedTransform> forms[2] = {std::move(coarse), std::move(fine)};
+  // Checked first, adopted only when both match: a store holds the two as one entry.
+  for (int level = 0; level < 2; ++level) {
+    if (!forms[level]) continue;
+    const CompressedForm f = forms[level]->form();
+    const char* name = level == 0 ? "coarse" : "fine";
+    if (f.n_modes != n_) return fmt::format("{} form: {} modes, wanted {}", name, f.n_modes, n_);
+    if (f.tolerance != kLevelTolerance[level] || f.max_rank != 0)
+      return fmt::format("{} form: tolerance {} (max_rank {}), wanted {} (0)", name, f.tolerance,
+                         f.max_rank, kLevelTolerance[level]);
+    if (f.s_max != pieces_.back()) return fmt::format("{} form: another memory length", name);
+    if (f.piece_mid.size() + 1 != pieces_.size())
+      return fmt::format("{} form: {} pieces, wanted {}", name, f.piece_mid.size(),
+                         pieces_.size() - 1);
+    for (std::size_t b = 0; b + 1 < pieces_.size(); ++b)
+      if (f.piece_mid[b] != 0.5 * (pieces_[b + 1] + pieces_[b]) ||
+          f.piece_half[b] != 0.5 * (pieces_[b + 1] - pieces_[b]))
+        return fmt::format("{} form: piece {} differs", name, b);
+    if (f.S != S_ || f.D != D_) return fmt::format("{} form: other S or D", name);
+  }
+  std::lock_guard<std::mutex> lock(cache_->m);
+  for (int level = 0; level < 2; ++level)
+    if (forms[level] && !cache_->compressed[level])
+      cache_->compressed[level] = std::move(forms[level]);
+  return "";
+}
+
+const AccuracyOptions& KernelTransform::accuracy() const { return acc_; }
+
+int KernelTransform::rules_built() const {
+  std::lock_guard<std::mutex> lock(cache_->m);
+  return static_cast<int>(cache_->rules.size());
 }
 
 int KernelTransform::nodes_at(std::complex<double> p) const {

@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 #include <complex>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "aero/potential/correlation.hpp"
@@ -143,10 +144,18 @@ class AdmittanceKernels {
 class KernelTransform {
  public:
   explicit KernelTransform(const AdmittanceKernels& kernels, int points_per_piece = 96);
+  // The transform of the kernels of `spec`, which are made on the first Gauss rule (a
+  // transform whose compressed forms come from a store, and that needs no exact node sum,
+  // never makes them). Error(Input) for a spec that AdmittanceKernels refuses.
+  explicit KernelTransform(const AdmittanceSpec& spec, const AccuracyOptions& acc = {},
+                           int points_per_piece = 96);
   ~KernelTransform();
   KernelTransform(const KernelTransform&) = delete;
   KernelTransform& operator=(const KernelTransform&) = delete;
   int n_modes() const { return n_; }
+  int points_per_piece() const { return npp_; }
+  double memory_length() const { return pieces_.back(); }  // s_max
+  const AccuracyOptions& accuracy() const;  // the kernels' (part of a stored form's key)
   Eigen::MatrixXcd operator()(std::complex<double> p) const;
   // Q^(p), and dQ^/dp when dQ is not null. Thread-safe.
   void evaluate(std::complex<double> p, Eigen::MatrixXcd& Q, Eigen::MatrixXcd* dQ) const;
@@ -154,10 +163,21 @@ class KernelTransform {
   long unresolved() const;
   // Nodes of the rule used at p (for tests and the documentation of the cost).
   int nodes_at(std::complex<double> p) const;
-  // The compressed form of this transform (Legendre form of the kernels in s, truncated SVD,
+  // The compressed forms of this transform (Legendre form of the kernels in s, truncated SVD,
   // exact moments in p: a few microseconds per p, error bound stated there), built on the
-  // first call from the rules' kernel values and kept with them. Thread-safe.
+  // first call from the rules' kernel values and kept with them, or adopted from a store.
+  // compressed(): tolerance kCoarseTolerance; compressed_fine(): kFineTolerance. Thread-safe.
   const CompressedTransform& compressed() const;
+  const CompressedTransform& compressed_fine() const;
+  // Takes stored compressed forms (io/transform_file.hpp) instead of building them: each is
+  // checked against this transform (modes, memory length, pieces, S and D bit for bit, its
+  // tolerance) and adopted when it matches and that form was not built yet; returns what is
+  // wrong with the first that does not match ("" when both were adopted or already present).
+  std::string adopt(std::unique_ptr<const CompressedTransform> coarse,
+                    std::unique_ptr<const CompressedTransform> fine) const;
+  // Gauss rules built so far (each evaluates the kernels at its nodes: the costly part of a
+  // cold start; none before the first exact evaluation or compression).
+  int rules_built() const;
 
  private:
   friend class CompressedTransform;
@@ -169,12 +189,18 @@ class KernelTransform {
     Eigen::MatrixXd HI;      // column q: H(s_q) row-major (n*n rows); then the I columns
   };
   const Rule& rule_for(double w) const;
+  const Rule& rule_locked(double w) const;                       // rule_for's work, under cache_->m
+  const CompressedTransform& compressed_level(int level) const;  // 0 coarse, 1 fine
+  void set_kernels(std::shared_ptr<const AdmittanceKernels> k) const;  // and kernel_rate_
   int n_ = 0;
   int npp_ = 96;
-  double kernel_rate_ = 0;  // K above
+  AccuracyOptions acc_;
+  AdmittanceSpec spec_;  // for the kernels made on the first rule
   Eigen::MatrixXd S_, D_;
-  std::vector<double> pieces_;                        // 0, breakpoints, s_max
-  std::shared_ptr<const AdmittanceKernels> kernels_;  // a copy: for the rules built later
+  std::vector<double> pieces_;  // 0, breakpoints, s_max
+  // The kernels (a copy, or made on the first rule) and K above: set once, under cache_->m.
+  mutable std::shared_ptr<const AdmittanceKernels> kernels_;
+  mutable double kernel_rate_ = 0;
   struct Cache;
   std::unique_ptr<Cache> cache_;
 };

@@ -50,17 +50,55 @@ namespace taifun::aero {
 
 class KernelTransform;
 
+using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Version of the compression algorithm (this file's .cpp): part of the key of a stored
+// compressed form (io/transform_file.hpp); bump it whenever a change can alter a stored form,
+// so that forms of the old algorithm are never served again.
+inline constexpr int kCompressionAlgorithmVersion = 1;
+
+// The two tolerances of KernelTransform's compressed forms: the coarse form serves every p
+// where its bound allows; where it does not (strongly damped roots, Re p < 0, where the bound
+// grows like e^{|Re p| s_max}), the fine form, 100 x tighter, before the exact node sum.
+inline constexpr double kCoarseTolerance = 1e-11;
+inline constexpr double kFineTolerance = 1e-13;
+
+// Everything a CompressedTransform holds, for storing it (io/transform_file.hpp) and building
+// it back bit for bit.
+struct CompressedForm {
+  int n_modes = 0;
+  double tolerance = 0;  // the CompressionOptions it was built with
+  int max_rank = 0;
+  double s_max = 0;        // memory length
+  double kernel_norm = 0;  // ||(H, I)||_L2
+  double eps_h = 0, eps_i = 0;
+  Eigen::MatrixXd S, D;  // n x n piston-theory matrices
+  // The pieces [mid - half, mid + half] between the kernels' non-analytic points, in order,
+  // and the Legendre degree D_b kept on each (coefficients m = 0 .. D_b - 1).
+  std::vector<double> piece_mid, piece_half;
+  std::vector<int> piece_degree;
+  RowMatrixXd US;  // 2 n^2 x r: U_r Sigma_r
+  RowMatrixXd W;   // r x sum_b D_b: V_r^T
+};
+
 struct CompressionOptions {
   // Discarded part relative to the kernels' norm ||(H, I)||_L2 (all entries), for each of the
   // two truncations (Legendre degree, rank).
-  double tolerance = 1e-11;
-  int max_rank = 0;  // > 0: at most this rank whatever the tolerance (tests of the bound)
+  double tolerance = kCoarseTolerance;
+  int max_rank = 0;       // > 0: at most this rank whatever the tolerance (tests of the bound)
+  void validate() const;  // Error(Input) naming the field: tolerance > 0, max_rank >= 0
 };
 
 class CompressedTransform {
  public:
-  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using RowMatrix = RowMatrixXd;
   explicit CompressedTransform(const KernelTransform& exact, const CompressionOptions& o = {});
+  // From a stored form, checked for consistency (sizes, degrees, finite values; Error(Input,
+  // "compressed transform", what is wrong)): evaluates bit-identically to the transform whose
+  // form() it was.
+  explicit CompressedTransform(const CompressedForm& form);
+  CompressedForm form() const;
+  double tolerance() const { return tolerance_; }
   int n_modes() const { return n_; }
   int rank() const { return static_cast<int>(US_.cols()); }
   int coefficients() const { return static_cast<int>(W_.cols()); }  // sum_b D_b
@@ -82,12 +120,34 @@ class CompressedTransform {
     std::vector<double> norm;  // c_m = sqrt((2m+1)/(2h))
   };
   double exp_norm(std::complex<double> p) const;  // ||e^{-ps}||_L2(0, s_max)
+  // The evaluation's two products (T = W N, Y = US T: compressed_transform.cpp, `Product`)
+  // have one arithmetic, every output entry one chain of fused multiply-adds in a fixed order,
+  // and several implementations giving the same bits: Portable (std::fma), Avx2 (AVX2 + FMA),
+  // Avx512 (AVX-512F; also the fill of N, 8 moments at a time, the same bits). Auto: the fastest
+  // the CPU has, or the one the environment variable TAIFUN_SIMD = portable | avx2 | avx512 names
+  // (read once; Error(Input) for another value or one the CPU lacks).
+  enum class Simd { Auto = 0, Portable = 1, Avx2 = 2, Avx512 = 3 };
+  static bool simd_available(Simd s);
+  void evaluate(std::complex<double> p, Eigen::MatrixXcd& Q, Eigen::MatrixXcd* dQ, Simd s) const;
+  // Tests force each implementation (tests/aero_compressed_transform_test.cpp).
+  friend struct CompressedTransformTesting;
+  void pack();  // W_, US_ -> Wc_, USc_ (both constructors)
   int n_ = 0;
+  double tolerance_ = 0;
+  int max_rank_ = 0;
   double s_max_ = 0, norm_ = 0, eps_h_ = 0, eps_i_ = 0;
   Eigen::MatrixXd S_, D_;
   std::vector<Piece> pieces_;
   RowMatrix US_;  // 2 n^2 x r: U_r Sigma_r, rows = H entries (row-major), then I entries
   RowMatrix W_;   // r x sum_b D_b: V_r^T
+  // Column-major copies of W_ and US_ for the products, every column padded with zeros to a
+  // multiple of 8 rows (rows_w_, rows_us_) and 64-byte aligned: one column is whole SIMD
+  // registers.
+  struct alignas(64) Pack {
+    double v[8];
+  };
+  std::vector<Pack> Wc_, USc_;
+  Eigen::Index rows_w_ = 0, rows_us_ = 0;
 };
 
 // J_m(z) = int_{-1}^{1} P_m(x) e^{-zx} dx for m = 0..D (D + 1 values into J).
