@@ -86,6 +86,13 @@ taifun_layer(study      DEPS integrate io analysis input core)
 taifun_layers_done()
 
 target_sources(taifun_core PRIVATE ${TAIFUN_GIT_COMMIT_CPP})
+if(TAIFUN_SANITIZE OR TAIFUN_FUZZ)
+  # Eigen's decompositions (lib/core/linalg.hpp) uninstrumented: under ASan + UBSan their
+  # templates took minutes per file, the largest part of the checked build, and they are
+  # Eigen's code, not TAIFUN's; what the callers do with the results stays instrumented.
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/core/linalg_svd.cpp
+    ${PROJECT_SOURCE_DIR}/lib/core/linalg_eigen.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all")
+endif()
 add_dependencies(taifun_core taifun_git_commit)
 target_include_directories(taifun_core PUBLIC ${PROJECT_SOURCE_DIR}/lib
                                               ${PROJECT_BINARY_DIR}/generated)
@@ -101,7 +108,9 @@ add_library(taifun INTERFACE)
 target_link_libraries(taifun INTERFACE ${TAIFUN_LAYERS})
 
 # Tools: tools/<name>/*.cpp becomes the executable <name>; main only parses options.
+# CLI11 (header-only, ~12 s per file) is precompiled once and the header reused by every tool.
 file(GLOB TAIFUN_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*)
+set(TAIFUN_PCH_TOOL "")
 foreach(dir ${TAIFUN_TOOL_DIRS})
   if(IS_DIRECTORY ${dir})
     get_filename_component(tool ${dir} NAME)
@@ -110,6 +119,12 @@ foreach(dir ${TAIFUN_TOOL_DIRS})
       add_executable(${tool} ${tool_sources})
       target_link_libraries(${tool} PRIVATE taifun CLI11::CLI11)
       target_compile_options(${tool} PRIVATE ${TAIFUN_WARNINGS})
+      if(TAIFUN_PCH_TOOL)
+        target_precompile_headers(${tool} REUSE_FROM ${TAIFUN_PCH_TOOL})
+      else()
+        target_precompile_headers(${tool} PRIVATE <CLI/CLI.hpp> <Eigen/Core> <string> <vector>)
+        set(TAIFUN_PCH_TOOL ${tool})
+      endif()
       install(TARGETS ${tool} RUNTIME DESTINATION bin)
     endif()
   endif()
@@ -145,8 +160,8 @@ if(TAIFUN_BUILD_TESTS)
     # With a precompiled header GCC 12 no longer keeps libstdc++'s own false -Warray-bounds and
     # -Wstringop-overflow (std::string's inlined memcpy) inside the system headers: off in the
     # tests (the library's own code keeps every warning).
-    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <complex>
-      <string> <vector>)
+    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <CLI/CLI.hpp>
+      <complex> <string> <vector>)
     target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
     target_compile_definitions(${target} PRIVATE
       TAIFUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -21,7 +21,6 @@
 #include <benchmark/benchmark.h>
 #include <time.h>
 
-#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +30,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential/compressed_transform.hpp"
+#include "core/linalg.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/load_case.hpp"
@@ -73,12 +73,12 @@ std::vector<cd> old_roots(const structure::PlateModel& plate, const aero::Admitt
     cd p(0.0, w(j0));
     for (int it = 0; it < 300; ++it) {
       const Eigen::MatrixXcd A = Minv * (K + p * C + lambda * k.laplace(p * c));
-      Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(A, false);
+      const Eigen::VectorXcd ev = linalg::complex_eigen(A, false).values;
       cd best = p;
       double bd = 1e300;
       for (int j = 0; j < n; ++j)
         for (double sg : {1.0, -1.0}) {
-          const cd r = cd(0, sg) * std::sqrt(es.eigenvalues()(j));
+          const cd r = cd(0, sg) * std::sqrt(ev(j));
           if (std::abs(r - p) < bd) bd = std::abs(r - p), best = r;
         }
       const bool done = std::abs(best - p) < 1e-12 * std::abs(p);

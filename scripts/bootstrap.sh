@@ -14,8 +14,8 @@ case "${1:-}" in
 esac
 build="${1:-$here/build}"
 
-packages=(build-essential cmake pkg-config git libeigen3-dev libhdf5-dev libcli11-dev libfmt-dev
-          libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py
+packages=(build-essential cmake ninja-build pkg-config git libeigen3-dev libhdf5-dev libcli11-dev
+          libfmt-dev libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py
           python3-matplotlib python3-xarray python3-netcdf4 python3-h5netcdf python3-vtk9 netcdf-bin
           snakemake slurmctld slurmd slurm-client munge)
 # libFuzzer is in Debian's compiler-rt package of clang 14; only the fuzz build needs it.
@@ -41,5 +41,6 @@ if ((${#missing[@]})); then
 fi
 
 ((build_it)) || exit 0
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+. "$here/scripts/generator.sh"
+cmake -S "$here" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j"$(nproc)"

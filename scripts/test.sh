@@ -10,14 +10,16 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 werror=OFF
 [[ ${CI:-} == true ]] && werror=ON
 jobs="$(nproc)"
+. "$here/scripts/generator.sh"
 
 if [[ ${1:-} == --sanitize ]]; then
   "$here/scripts/bootstrap.sh" --no-build
   build="$here/build-asan"
   # No -Werror here: GCC 12 gives false -Wmaybe-uninitialized in libstdc++ (std::regex) under
-  # -fsanitize=address; the warnings are checked by the normal build.
-  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  # -fsanitize=address; the warnings are checked by the normal build. -g1: the line tables that
+  # the sanitizers' stack traces need, without the variable info that made this build slower.
+  cmake -S "$here" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DTAIFUN_SANITIZE=ON -DTAIFUN_BUILD_BENCH=OFF -DTAIFUN_WERROR=OFF >/dev/null
   cmake --build "$build" -j"$jobs" --target taifun_tests fuzz_input_replay \
     fuzz_trajectory_replay fuzz_hdf5_replay
@@ -34,7 +36,8 @@ fi
 
 "$here/scripts/bootstrap.sh" --no-build
 build="$here/build"
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTAIFUN_WERROR="$werror" >/dev/null
+cmake -S "$here" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=Release \
+  -DTAIFUN_WERROR="$werror" >/dev/null
 cmake --build "$build" -j"$jobs"
 cd "$build"
 ctest --output-on-failure -j"$jobs"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "input/case.hpp"
 #include "integrate/simulation.hpp"
 #include "structure/plate.hpp"
@@ -327,8 +328,7 @@ namespace {
 // thermal load included): negative = statically unstable (buckled).
 double lowest_stiffness_eigenvalue(const Case& c) {
   const taifun::structure::PlateModel p(taifun::integrate::plate_spec(c));
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(p.stiffness(), p.mass());
-  return es.eigenvalues().minCoeff();
+  return taifun::linalg::generalized_symmetric_eigen(p.stiffness(), p.mass()).values.minCoeff();
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -244,8 +245,7 @@ TEST(PotentialAdmittance, PistonFlutterOfPinned2DPanel) {
   for (int m = 1; m <= N; ++m) K(m - 1, m - 1) = std::pow(kPi * m, 4) / 2.0;
   auto lowest_pair_complex = [&](double lam) {
     const Eigen::MatrixXd Mi = 2.0 * Eigen::MatrixXd::Identity(N, N);
-    Eigen::EigenSolver<Eigen::MatrixXd> es(Mi * (K + lam * A));
-    const Eigen::VectorXcd ev = es.eigenvalues();
+    const Eigen::VectorXcd ev = taifun::linalg::eigenvalues(Mi * (K + lam * A));
     double minre = 1e300, im_of_min = 0;
     for (int i = 0; i < N; ++i)
       if (ev[i].real() < minre) {

@@ -20,13 +20,13 @@ namespace {
 using namespace taifun;
 constexpr double kPi = std::numbers::pi;
 
-// Classical RK4 steps of dx/dt = f(x) over [t, t + T].
-template <class F>
-void rk4(Eigen::VectorXd& x, double T, double h, F f) {
+// Classical RK4 steps of dx/dt = f(x) over [t, t + T]; V a fixed-size vector where the
+// system allows (no heap allocation per stage: millions of stages, slow under ASan otherwise).
+template <class V, class F>
+void rk4(V& x, double T, double h, F f) {
   const int n = static_cast<int>(std::lround(T / h));
   for (int i = 0; i < n; ++i) {
-    const Eigen::VectorXd k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2),
-                          k4 = f(x + h * k3);
+    const V k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2), k4 = f(x + h * k3);
     x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
 }
@@ -34,16 +34,17 @@ void rk4(Eigen::VectorXd& x, double T, double h, F f) {
 TEST(MapLyapunov, LorenzLargestExponentIs0906) {
   // sigma = 10, rho = 28, beta = 8/3: lambda_max = 0.9056 (Sprott, "Chaos and Time-Series
   // Analysis", 2003, table A.1).
-  auto lorenz = [](const Eigen::VectorXd& x) {
-    Eigen::VectorXd d(3);
-    d << 10 * (x(1) - x(0)), x(0) * (28 - x(2)) - x(1), x(0) * x(1) - 8.0 / 3.0 * x(2);
-    return d;
+  auto lorenz = [](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d(10 * (x(1) - x(0)), x(0) * (28 - x(2)) - x(1),
+                           x(0) * x(1) - 8.0 / 3.0 * x(2));
   };
-  Eigen::VectorXd x0(3);
-  x0 << 1, 1, 20;
-  rk4(x0, 20, 0.002, lorenz);  // onto the attractor
+  Eigen::Vector3d y0(1, 1, 20);
+  rk4(y0, 20, 0.002, lorenz);  // onto the attractor
+  const Eigen::VectorXd x0 = y0;
   analysis::Advance adv = [&](Eigen::VectorXd& x, double, double T, bool) {
-    rk4(x, T, 0.002, lorenz);
+    Eigen::Vector3d y = x;
+    rk4(y, T, 0.002, lorenz);
+    x = y;
     return true;
   };
   analysis::LyapunovOptions o;
@@ -57,13 +58,13 @@ TEST(MapLyapunov, LorenzLargestExponentIs0906) {
 TEST(MapLyapunov, DampedOscillatorExponentIsMinusZetaOmega) {
   // x'' + 2 zeta omega x' + omega^2 x = 0: both exponents are -zeta omega (underdamped).
   const double zeta = 0.05, omega = 3;
-  auto f = [&](const Eigen::VectorXd& x) {
-    Eigen::VectorXd d(2);
-    d << x(1), -2 * zeta * omega * x(1) - omega * omega * x(0);
-    return d;
+  auto f = [&](const Eigen::Vector2d& x) {
+    return Eigen::Vector2d(x(1), -2 * zeta * omega * x(1) - omega * omega * x(0));
   };
   analysis::Advance adv = [&](Eigen::VectorXd& x, double, double T, bool) {
-    rk4(x, T, 0.001, f);
+    Eigen::Vector2d y = x;
+    rk4(y, T, 0.001, f);
+    x = y;
     return true;
   };
   Eigen::VectorXd x0(2);

@@ -6,6 +6,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::integrate {
@@ -92,9 +93,8 @@ RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroM
   const Eigen::VectorXd aF = Minv * plate.load();
   // Floors of the flow-drift measure: aerodynamic operators small against the lowest
   // structural stiffness and frequency do not ask for a new linear part.
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modal(plate.bending_stiffness(),
-                                                                        plate.mass());
-  const double w1 = std::sqrt(std::max(0.0, modal.eigenvalues()(0)));
+  const double w1 = std::sqrt(std::max(
+      0.0, linalg::generalized_symmetric_eigen(plate.bending_stiffness(), plate.mass()).values(0)));
   const double floor_k = w1 * w1 * plate.mass().norm(), floor_c = w1 * plate.mass().norm();
 
   // The linear part and its operators (rebuilt when the flow moves, trajectories only).

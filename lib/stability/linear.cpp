@@ -2,27 +2,28 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <memory>
 #include <string>
 
 #include "aero/aero_model.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::stability {
 
 Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate) {
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(plate.stiffness(), plate.mass());
-  return es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return linalg::generalized_symmetric_eigen(plate.stiffness(), plate.mass())
+      .values.cwiseMax(0.0)
+      .cwiseSqrt();
 }
 
 void natural_modes(const structure::PlateModel& plate, Eigen::VectorXd& omega,
                    Eigen::MatrixXd& phi) {
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(plate.stiffness(), plate.mass());
-  omega = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  phi = es.eigenvectors();
+  linalg::SymmetricEigen es = linalg::generalized_symmetric_eigen(plate.stiffness(), plate.mass());
+  omega = es.values.cwiseMax(0.0).cwiseSqrt();
+  phi = std::move(es.vectors);
 }
 
 Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
@@ -33,8 +34,7 @@ Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::Ma
   A.topRightCorner(N, N).setIdentity();
   A.bottomLeftCorner(N, N) = -llt.solve(plate.stiffness() + Ka);
   A.bottomRightCorner(N, N) = -llt.solve(plate.damping() + Ca);
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
-  return es.eigenvalues();
+  return linalg::eigenvalues(A);
 }
 
 double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,

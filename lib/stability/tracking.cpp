@@ -2,11 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 
 namespace taifun::stability {
 
@@ -319,14 +320,13 @@ FlutterResult track_roots(const Characteristic& T_in, const Eigen::VectorXd& ome
         // eigenvalue of the local pencil T(p0) + mu T'(p0).
         Eigen::MatrixXcd A, dA;
         T(target, pred[k].p, A, dA);
-        Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(-dA.partialPivLu().solve(A));
+        const linalg::ComplexEigen es = linalg::complex_eigen(-dA.partialPivLu().solve(A));
         std::vector<int> order(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i) order[i] = i;
-        std::sort(order.begin(), order.end(), [&](int a, int b) {
-          return std::abs(es.eigenvalues()(a)) < std::abs(es.eigenvalues()(b));
-        });
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return std::abs(es.values(a)) < std::abs(es.values(b)); });
         for (int c = 0; c < std::min(n, 4); ++c) {
-          Root alt{pred[k].p + es.eigenvalues()(order[c]), es.eigenvectors().col(order[c])};
+          Root alt{pred[k].p + es.values(order[c]), es.vectors.col(order[c])};
           if (newton(T, target, alt, 20) >= 0 && !taken(alt, k) &&
               std::abs(alt.p - pred[k].p) <= 0.1 * std::abs(pred[k].p)) {
             r = alt;

@@ -1,6 +1,5 @@
 #include "aero/potential/compressed_transform.hpp"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
+#include "core/linalg.hpp"
 
 namespace taifun::aero {
 
@@ -614,8 +614,8 @@ CompressedTransform::CompressedTransform(const KernelTransform& k, const Compres
   for (std::size_t b = 0; b < nb; ++b)
     C.middleCols(pieces_[b].offset, pieces_[b].degree) = A[b].leftCols(pieces_[b].degree);
   // Rank: the smallest r whose discarded singular values have a norm below tau.
-  const Eigen::BDCSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& sv = svd.singularValues();
+  const linalg::ThinSvd svd = linalg::thin_svd(C);
+  const Eigen::VectorXd& sv = svd.singular_values;
   Eigen::Index r = sv.size();
   double t2 = 0;
   while (r > 1 && t2 + sv(r - 1) * sv(r - 1) <= tau * tau) {
@@ -623,8 +623,8 @@ CompressedTransform::CompressedTransform(const KernelTransform& k, const Compres
     --r;
   }
   if (o.max_rank > 0) r = std::min<Eigen::Index>(r, o.max_rank);
-  US_ = svd.matrixU().leftCols(r) * sv.head(r).asDiagonal();
-  W_ = svd.matrixV().leftCols(r).transpose();
+  US_ = svd.U.leftCols(r) * sv.head(r).asDiagonal();
+  W_ = svd.V.leftCols(r).transpose();
   const Eigen::MatrixXd E = C - US_ * W_;  // the discarded part, exactly
   eps_h_ = std::sqrt(dh2) + E.topRows(nn).norm();
   eps_i_ = std::sqrt(di2) + E.bottomRows(nn).norm();
