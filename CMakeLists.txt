@@ -108,9 +108,7 @@ add_library(taifun INTERFACE)
 target_link_libraries(taifun INTERFACE ${TAIFUN_LAYERS})
 
 # Tools: tools/<name>/*.cpp becomes the executable <name>; main only parses options.
-# CLI11 (header-only, ~12 s per file) is precompiled once and the header reused by every tool.
 file(GLOB TAIFUN_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*)
-set(TAIFUN_PCH_TOOL "")
 foreach(dir ${TAIFUN_TOOL_DIRS})
   if(IS_DIRECTORY ${dir})
     get_filename_component(tool ${dir} NAME)
@@ -119,12 +117,6 @@ foreach(dir ${TAIFUN_TOOL_DIRS})
       add_executable(${tool} ${tool_sources})
       target_link_libraries(${tool} PRIVATE taifun CLI11::CLI11)
       target_compile_options(${tool} PRIVATE ${TAIFUN_WARNINGS})
-      if(TAIFUN_PCH_TOOL)
-        target_precompile_headers(${tool} REUSE_FROM ${TAIFUN_PCH_TOOL})
-      else()
-        target_precompile_headers(${tool} PRIVATE <CLI/CLI.hpp> <Eigen/Core> <string> <vector>)
-        set(TAIFUN_PCH_TOOL ${tool})
-      endif()
       install(TARGETS ${tool} RUNTIME DESTINATION bin)
     endif()
   endif()
@@ -156,12 +148,14 @@ if(TAIFUN_BUILD_TESTS)
     target_link_libraries(${target} PRIVATE taifun GTest::gtest GTest::gtest_main)
     target_compile_options(${target} PRIVATE ${TAIFUN_WARNINGS})
     # GoogleTest and Eigen parsed once per program, not in each of its ~60 files: about half
-    # of the tests' compile time, which is the largest part of CI's two builds.
+    # of the tests' compile time, which is the largest part of CI's two builds. Not CLI11: in
+    # the header it made every test file ~2 s slower (its code is compiled, not just parsed),
+    # and precompiled for the tools it saved nothing measurable.
     # With a precompiled header GCC 12 no longer keeps libstdc++'s own false -Warray-bounds and
     # -Wstringop-overflow (std::string's inlined memcpy) inside the system headers: off in the
     # tests (the library's own code keeps every warning).
-    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <CLI/CLI.hpp>
-      <complex> <string> <vector>)
+    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <Eigen/Dense> <complex>
+      <string> <vector>)
     target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
     target_compile_definitions(${target} PRIVATE
       TAIFUN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -20,6 +20,7 @@
 #include "input/load_case.hpp"
 #include "integrate/adams_bashforth.hpp"
 #include "integrate/case_run.hpp"
+#include "io/hdf5.hpp"
 #include "io/text_export.hpp"
 #include "stability/boundary.hpp"
 #include "stability/linear.hpp"
@@ -166,6 +167,15 @@ TEST(OptionsValidate, ExportOptionsNameTheBadField) {
   expect_validate_names_each_field<O>({
       {"--digits", [](O& o) { o.digits = 0; }},
       {"--digits", [](O& o) { o.digits = 18; }},
+  });
+}
+
+TEST(OptionsValidate, AppendOptionsNameTheBadField) {
+  using O = taifun::io::AppendOptions;
+  expect_validate_names_each_field<O>({
+      {"flush_rows", [](O& o) { o.flush_rows = 0; }},
+      {"deflate", [](O& o) { o.deflate = -1; }},
+      {"deflate", [](O& o) { o.deflate = 10; }},
   });
 }
 

@@ -176,6 +176,22 @@ TEST(MapPlan, BadPointValueAndStudiesAreRefusedNamingThePoint) {
   }
 }
 
+TEST(MapRun, NegativeThreadCountIsRefusedBeforeAnyPoint) {
+  // A negative count once meant "all cores", silently; the CLI refuses it too (-j).
+  Log log("test", false);
+  const auto p = study::load_point(spec({"Poisson ratio=0.3"}), 0, log);
+  int done = 0;
+  try {
+    study::run_points({&p}, {}, -1, log,
+                      [&](const study::MapPoint&, const study::PointResult&) { ++done; });
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_EQ(e.subject(), "threads") << e.what();
+  }
+  EXPECT_EQ(done, 0);
+}
+
 study::PointResult compute(const std::vector<std::string>& sets, bool lyapunov = true) {
   Log log("test", false);
   // The axis is a no-op (nu is 0.3 already): the point is the case with `sets`.

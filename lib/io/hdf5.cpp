@@ -920,9 +920,17 @@ Dataset Group::create_index_scale(std::string_view name, std::uint64_t n,
   return ds;
 }
 
+void AppendOptions::validate() const {
+  if (flush_rows < 1)
+    throw Error(ErrorKind::Input, "flush_rows", fmt::format("must be >= 1 (got {})", flush_rows));
+  if (deflate < 0 || deflate > 9)
+    throw Error(ErrorKind::Input, "deflate", fmt::format("must be 0..9 (got {})", deflate));
+}
+
 AppendableDataset Group::create_appendable(std::string_view name, const Dims& row_shape,
                                            std::string_view units, std::string_view long_name,
                                            const AppendOptions& options) const {
+  options.validate();
   const Hdf5Lock lock;
   std::string p = child_path(name);
   for (auto d : row_shape)
@@ -955,8 +963,6 @@ AppendableDataset Group::create_appendable(std::string_view name, const Dims& ro
     if (H5Pset_shuffle(dcpl.id()) < 0) throw_hdf5(file_name(), p, "cannot set shuffle filter");
   }
   if (options.deflate > 0) {
-    if (options.deflate > 9)
-      throw_plain(ErrorKind::Internal, file_name(), p, "deflate level must be 0..9");
     if (!filter_ok(H5Z_FILTER_DEFLATE))
       throw_plain(ErrorKind::Io, file_name(), p, "deflate (gzip) filter not available");
     if (H5Pset_deflate(dcpl.id(), static_cast<unsigned>(options.deflate)) < 0)
@@ -968,7 +974,7 @@ AppendableDataset Group::create_appendable(std::string_view name, const Dims& ro
   a.ds_.set_string_attr("long_name", long_name);
   a.row_shape_ = row_shape;
   a.row_size_ = row_size;
-  a.flush_rows_ = std::max<std::uint64_t>(1, options.flush_rows);
+  a.flush_rows_ = options.flush_rows;
   a.flush_file_ = options.flush_file;
   a.buffer_.reserve(a.flush_rows_ * row_size);
   return a;

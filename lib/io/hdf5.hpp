@@ -200,6 +200,9 @@ struct AppendOptions {
   int deflate = 0;                // 0 = none, 1..9 = gzip level (Error if the filter is missing)
   bool shuffle = false;           // byte-shuffle filter before deflate
   bool flush_file = true;  // H5Fflush after each block so a killed run leaves a readable file
+  // Input error naming the field: flush_rows >= 1, deflate 0..9 (create_appendable calls it
+  // first; a 0 was once made 1 and a negative level meant "none", silently).
+  void validate() const;
 };
 
 enum class MemberKind { Group, Dataset, Other };

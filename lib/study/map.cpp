@@ -284,6 +284,8 @@ void run_points(const std::vector<const MapPoint*>& points, const PointOptions& 
                 int threads, Log& log,
                 const std::function<void(const MapPoint&, const PointResult&)>& done) {
   options.validate();
+  if (threads < 0)
+    throw Error(ErrorKind::Input, "threads", fmt::format("must be >= 0 (got {})", threads));
   int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   n = std::max(1, std::min<int>(n, static_cast<int>(points.size())));
   std::atomic<std::size_t> next{0};

@@ -90,10 +90,11 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
 // The axes of a map as the map file describes them (identifier, dimension name, unit, values).
 std::vector<io::MapAxis> map_axes(const std::vector<Axis>& axes);
 
-// Runs `points` on `threads` workers (0: all cores); `done` is called (under a lock) after each
-// point with the count finished so far. Returns the results in the order of `points`. The first
-// error stops the pool (the points finished are passed to `done` before) and is rethrown; a
-// signal stops it after the points running (their results are still delivered).
+// Runs `points` on `threads` workers (0: all cores; negative: an Input error naming "threads");
+// `done` is called (under a lock) after each point with the count finished so far. Returns the
+// results in the order of `points`. The first error stops the pool (the points finished are passed
+// to `done` before) and is rethrown; a signal stops it after the points running (their results are
+// still delivered).
 void run_points(const std::vector<const MapPoint*>& points, const PointOptions& options,
                 int threads, Log& log,
                 const std::function<void(const MapPoint&, const PointResult&)>& done);
