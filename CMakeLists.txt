@@ -37,6 +37,11 @@ if(TAIFUN_SANITIZE OR TAIFUN_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen picks its allocator by __SANITIZE_ADDRESS__ (Memory.h: plain malloc when not under
+  # ASan, its offset "handmade" aligned malloc under it). lib/core/linalg_*.cpp are compiled
+  # uninstrumented (below), so without one choice for all files a matrix allocated there and
+  # freed in an instrumented file is a bad free. The handmade allocator everywhere.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
 endif()
 if(TAIFUN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
