@@ -92,13 +92,7 @@ AdmittanceTable read_file(const std::string& path, io::AdmittanceFileInfo* info 
 
 // The message of the Error(Io) that reading `path` throws ("" if none).
 std::string read_error(const std::string& path) {
-  try {
-    read_file(path);
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
-    return e.what();
-  }
-  return "";
+  return test::io_error_of([&] { read_file(path); });
 }
 
 void expect_same(const AdmittanceTable& a, const AdmittanceTable& b) {

@@ -71,13 +71,7 @@ io::TransformForms read_file(const std::string& path, std::string* text = nullpt
 
 // The Error(Io) of reading `path` ("" when it reads).
 std::string read_error(const std::string& path) {
-  try {
-    read_file(path);
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
-    return e.what();
-  }
-  return "";
+  return test::io_error_of([&] { read_file(path); });
 }
 
 // The p where the p-method evaluates (growth, decay, high frequencies, both half-planes).

@@ -72,6 +72,19 @@ void expect_validate_names_each_field(const std::vector<Spoiled<Options>>& cases
   }
 }
 
+// The message of the Error that `read` throws, which must be an Io error ("" if it throws
+// none): the readers' refusals of a damaged or foreign file.
+template <class Read>
+std::string io_error_of(Read&& read) {
+  try {
+    read();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
 inline std::string source_dir() { return TAIFUN_SOURCE_DIR; }
 inline std::string binary_dir() { return TAIFUN_BINARY_DIR; }
 
