@@ -81,13 +81,17 @@ taifun_layer(modes      DEPS core)
 taifun_layer(structure  DEPS modes core)
 taifun_layer(aero       DEPS structure modes core)
 taifun_layer(analysis   DEPS core)
+taifun_layer(h5         DEPS core)
+taifun_layer(integrate  DEPS aero structure core)
 taifun_layer(input      DEPS aero structure modes core)
 taifun_layer(trajectory DEPS input core)
 taifun_layer(stability  DEPS aero structure input core)
-taifun_layer(io         DEPS stability analysis input aero modes core)
-taifun_layer(surface    DEPS io input modes core)
-taifun_layer(integrate  DEPS surface io stability trajectory analysis input aero structure core)
-taifun_layer(study      DEPS integrate io analysis input core)
+taifun_layer(io         DEPS h5 stability analysis input aero modes core)
+taifun_layer(surface    DEPS io h5 input modes core)
+taifun_layer(cache      DEPS io h5 stability aero core)
+taifun_layer(run        DEPS cache surface io h5 stability trajectory integrate analysis input aero structure core)
+taifun_layer(study      DEPS run integrate io h5 analysis input core)
+taifun_layer(jobs       DEPS study run cache surface io h5 stability trajectory integrate analysis input aero modes core)
 taifun_layers_done()
 
 target_sources(taifun_core PRIVATE ${TAIFUN_GIT_COMMIT_CPP})
@@ -102,11 +106,11 @@ add_dependencies(taifun_core taifun_git_commit)
 target_include_directories(taifun_core PUBLIC ${PROJECT_SOURCE_DIR}/lib
                                               ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(taifun_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads)
-# HDF5 is an implementation detail of io (only lib/io/hdf5.cpp includes hdf5.h; no io header
-# shows an HDF5 type): PRIVATE, so no other folder can use it.
-target_include_directories(taifun_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(taifun_io PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(taifun_io PRIVATE ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+# HDF5 is an implementation detail of h5, the generic HDF5 layer (only lib/h5/hdf5.cpp includes
+# hdf5.h; no h5 header shows an HDF5 type): PRIVATE, so no other folder can use it.
+target_include_directories(taifun_h5 SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(taifun_h5 PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(taifun_h5 PRIVATE ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 
 # What the tools, tests, benches and fuzz harnesses link: every folder.
 add_library(taifun INTERFACE)

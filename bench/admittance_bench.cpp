@@ -8,10 +8,10 @@
 #include <string>
 
 #include "aero/potential/admittance.hpp"
-#include "integrate/admittance_tables.hpp"
+#include "cache/policy.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 
 using namespace taifun;
 namespace fs = std::filesystem;

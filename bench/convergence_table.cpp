@@ -27,7 +27,7 @@
 #include "../tests/potential_growth.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"

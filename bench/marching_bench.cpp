@@ -18,10 +18,10 @@
 #include <memory>
 #include <vector>
 
-#include "aero/convolution.hpp"
+#include "aero/detail/convolution.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 
 using namespace taifun;

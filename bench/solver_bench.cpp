@@ -8,7 +8,7 @@
 #include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 
 using namespace taifun;

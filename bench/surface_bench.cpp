@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <string>
 
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/surface_file.hpp"
 #include "surface/surface.hpp"
 

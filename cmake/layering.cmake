@@ -4,8 +4,9 @@
 #    bottom up), so a dependency cycle cannot be declared: it is a configure error;
 #  * at build time (target taifun_layering, a dependency of every layer): cmake/check_includes.cmake
 #    fails the build when a file of lib/<folder> includes a header of a folder that <folder> does
-#    not depend on (directly or through its dependencies), or when a file other than
-#    lib/io/hdf5.cpp includes an HDF5 header.
+#    not depend on (directly or through its dependencies), includes a header under another
+#    folder's detail/ (its internals; the tools may include none either), or when a file other
+#    than lib/h5/hdf5.cpp includes an HDF5 header.
 # So an undeclared use or a use against the layering stops the build instead of linking anyway.
 
 set(TAIFUN_LAYERS "")
@@ -53,7 +54,7 @@ function(taifun_layers_done)
   endforeach()
   file(WRITE ${PROJECT_BINARY_DIR}/layering_table.cmake "${table}")
   file(GLOB_RECURSE all CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/*.cpp
-       ${PROJECT_SOURCE_DIR}/lib/*.hpp)
+       ${PROJECT_SOURCE_DIR}/lib/*.hpp ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/tools/*.hpp)
   add_custom_command(
     OUTPUT ${PROJECT_BINARY_DIR}/layering.stamp
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

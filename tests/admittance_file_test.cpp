@@ -19,10 +19,10 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
-#include "integrate/admittance_tables.hpp"
+#include "cache/policy.hpp"
 #include "io/admittance_cache.hpp"
-#include "io/hdf5.hpp"
-#include "io/output.hpp"
+#include "h5/hdf5.hpp"
+#include "h5/output.hpp"
 #include "test_util.hpp"
 
 namespace {

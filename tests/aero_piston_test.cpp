@@ -14,7 +14,7 @@
 #include "core/error.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
-#include "integrate/exponential.hpp"
+#include "integrate/detail/exponential.hpp"
 #include "panel_util.hpp"
 #include "stability/boundary.hpp"
 #include "stability/linear.hpp"

@@ -11,7 +11,7 @@
 #include "aero/aero_model.hpp"
 #include "analysis/motion.hpp"
 #include "core/error.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 #include "test_util.hpp"
 

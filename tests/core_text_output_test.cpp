@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "io/text_export.hpp"
 #include "test_util.hpp"
 

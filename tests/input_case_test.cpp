@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "core/linalg.hpp"
 #include "input/case.hpp"
-#include "integrate/simulation.hpp"
+#include "run/simulation.hpp"
 #include "structure/plate.hpp"
 
 namespace {

@@ -12,13 +12,13 @@
 #include <string>
 
 #include "aero/potential/admittance.hpp"
-#include "aero/potential/correlation.hpp"
+#include "aero/potential/detail/correlation.hpp"
 #include "core/error.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "input/registry.hpp"
 #include "io/admittance_file.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "modes/beam_functions.hpp"
 #include "modes/edge.hpp"
 #include "structure/plate.hpp"

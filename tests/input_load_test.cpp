@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/cli_error.hpp"
+#include "core/detail/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "input/load_case.hpp"

@@ -1,4 +1,4 @@
-// Exponential Adams–Bashforth (ETD-AB, lib/integrate/exponential.*): the linear part exact,
+// Exponential Adams–Bashforth (ETD-AB, lib/integrate/detail/exponential.*): the linear part exact,
 // observed orders 1..4 with membrane forces, stability independent of the stiffest mode, the
 // limit cycle and the potential-flow growth rate at steps the explicit scheme cannot take.
 #include <gtest/gtest.h>
@@ -15,9 +15,9 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
 #include "input/case.hpp"
-#include "integrate/adams_bashforth.hpp"
-#include "integrate/exponential.hpp"
-#include "integrate/simulation.hpp"
+#include "integrate/integrate.hpp"
+#include "integrate/detail/exponential.hpp"
+#include "run/simulation.hpp"
 #include "panel_util.hpp"
 #include "potential_growth.hpp"
 #include "stability/linear.hpp"

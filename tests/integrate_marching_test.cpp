@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "aero/aero_model.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "panel_util.hpp"
 #include "stability/linear.hpp"
 #include "structure/plate.hpp"

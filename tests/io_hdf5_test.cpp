@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "test_util.hpp"
 
 namespace {

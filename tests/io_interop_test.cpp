@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "io/hdf5.hpp"
-#include "io/output.hpp"
+#include "h5/hdf5.hpp"
+#include "h5/output.hpp"
 #include "test_util.hpp"
 
 namespace {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "io/hdf5.hpp"
-#include "io/output.hpp"
+#include "h5/hdf5.hpp"
+#include "h5/output.hpp"
 #include "taifun/version.hpp"
 #include "test_util.hpp"
 

@@ -19,13 +19,13 @@
 #include "aero/potential/admittance.hpp"
 #include "analysis/analysis.hpp"
 #include "core/error.hpp"
-#include "integrate/admittance_tables.hpp"
+#include "cache/policy.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/history_reader.hpp"
-#include "io/layout_check.hpp"
-#include "io/output.hpp"
+#include "io/detail/layout_check.hpp"
+#include "h5/output.hpp"
 #include "test_util.hpp"
 
 using namespace taifun;

@@ -21,7 +21,7 @@
 #include "core/error.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/transform_file.hpp"
 #include "test_util.hpp"
 

@@ -1,4 +1,4 @@
-// The memory convolution of potential flow (lib/aero/potential_flow.cpp, lib/aero/convolution.*):
+// The memory convolution of potential flow (lib/aero/potential_flow.cpp, lib/aero/detail/convolution.*):
 // the partitioned FFT sum equals the direct one, the quadrature with its Euler-Maclaurin end
 // correction converges at the observed order against the exact-kernel Laplace transform, and
 // the growth rates of table 5.4 cases at dtau = 1e-3 agree with the p-method within 0.5 %.
@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "aero/convolution.hpp"
+#include "aero/detail/convolution.hpp"
 #include "potential_growth.hpp"
 #include "test_util.hpp"
 

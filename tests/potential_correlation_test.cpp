@@ -1,11 +1,11 @@
-// Closed-form mode cross-correlations (lib/aero/potential/correlation.hpp) against brute-force
+// Closed-form mode cross-correlations (lib/aero/potential/detail/correlation.hpp) against brute-force
 // Gauss quadrature of their definitions.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "aero/potential/correlation.hpp"
+#include "aero/potential/detail/correlation.hpp"
 #include "test_util.hpp"
 
 namespace {

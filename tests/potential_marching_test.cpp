@@ -9,7 +9,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "potential_growth.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"

@@ -10,7 +10,7 @@
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "io/boundary_file.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "modes/beam_functions.hpp"
 #include "stability/boundary.hpp"
 #include "surface/surface.hpp"

@@ -10,7 +10,7 @@
 
 #include "analysis/lyapunov.hpp"
 #include "core/error.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/map_file.hpp"
 #include "study/map.hpp"
 #include "test_util.hpp"

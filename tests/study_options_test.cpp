@@ -13,10 +13,10 @@
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
-#include "integrate/case_run.hpp"
-#include "integrate/simulation.hpp"
+#include "run/case_run.hpp"
+#include "run/simulation.hpp"
 #include "io/admittance_cache.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "study/study.hpp"
 #include "test_util.hpp"
 

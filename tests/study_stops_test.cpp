@@ -13,7 +13,7 @@
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 #include "input/resources.hpp"
-#include "integrate/case_run.hpp"
+#include "run/case_run.hpp"
 #include "study/study.hpp"
 #include "test_util.hpp"
 

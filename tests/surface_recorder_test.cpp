@@ -7,9 +7,9 @@
 #include "core/error.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
-#include "integrate/adams_bashforth.hpp"
-#include "integrate/simulation.hpp"
-#include "io/hdf5.hpp"
+#include "integrate/integrate.hpp"
+#include "run/simulation.hpp"
+#include "h5/hdf5.hpp"
 #include "structure/plate.hpp"
 #include "surface/surface.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "aero/aero_model.hpp"
 #include "core/error.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "stability/linear.hpp"
 #include "structure/plate.hpp"
 #include "test_util.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "aero/convolution.hpp"
+#include "aero/detail/convolution.hpp"
 #include "core/error.hpp"
 
 namespace taifun::aero {

@@ -11,7 +11,7 @@
 // with zero slope at s_max), which is instantaneous and linear, so it is part of Ks, Cs
 // (linearization) and integrated exactly by the exponential scheme. Error O(ds^2.5) (the
 // kernels' breakpoints), docs/integration.md. The sum over the past states is direct or by
-// partitioned FFT (aero/convolution.hpp), no allocation in the step.
+// partitioned FFT (aero/detail/convolution.hpp), no allocation in the step.
 #include <memory>
 
 #include "aero/aero_model.hpp"

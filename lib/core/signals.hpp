@@ -4,7 +4,7 @@
 // interrupted() and stop cleanly: temporaries are removed, a single run's history is closed with
 // status "interrupted", and the tool exits 128 + signal. The handler is installed with
 // SA_RESETHAND, so a second signal of the same kind terminates the process at once (a later run
-// removes the temporary it leaves, see io/output.hpp).
+// removes the temporary it leaves, see h5/output.hpp).
 // SIGPIPE is ignored by install_signal_handlers(), so a closed pipe is a write error (EPIPE)
 // that the writers report, never a silent death.
 #include <stdexcept>

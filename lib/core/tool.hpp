@@ -21,7 +21,7 @@
 #include <string>
 #include <utility>
 
-#include "core/cli_error.hpp"
+#include "core/detail/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"

@@ -1,4 +1,4 @@
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "integrate/exponential.hpp"
+#include "integrate/detail/exponential.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::integrate {

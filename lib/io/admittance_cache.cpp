@@ -16,8 +16,8 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "io/admittance_file.hpp"
-#include "io/cache_rules.hpp"
-#include "io/output.hpp"
+#include "io/detail/cache_rules.hpp"
+#include "h5/output.hpp"
 
 namespace taifun::io {
 

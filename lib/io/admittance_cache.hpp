@@ -3,7 +3,7 @@
 // and storing them. A table is stored once per set of defining parameters as
 // <dir>/admittance-<cache_key>.h5 (io/admittance_file.hpp) and served to every later run with
 // the same parameters. The policy (load, else compute and store) is integrate::load_or_compute
-// (integrate/admittance_tables.hpp): io only reads and writes tables, it computes none.
+// (cache/policy.hpp): io only reads and writes tables, it computes none.
 //  * A hit is read and verified (read_admittance, and the stored parameters must equal the
 //    wanted ones); a corrupt, truncated or mismatching entry is reported as a warning and
 //    recomputed (and replaced), never used.

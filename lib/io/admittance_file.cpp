@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "io/layout_check.hpp"
+#include "io/detail/layout_check.hpp"
 #include "modes/limits.hpp"
 
 namespace taifun::io {

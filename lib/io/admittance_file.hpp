@@ -20,7 +20,7 @@
 #include <string>
 
 #include "aero/potential/admittance.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

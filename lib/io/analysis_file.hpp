@@ -5,7 +5,7 @@
 
 #include "analysis/analysis.hpp"
 #include "analysis/motion.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

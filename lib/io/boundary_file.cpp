@@ -7,7 +7,7 @@
 #include <span>
 
 #include "core/error.hpp"
-#include "io/layout_check.hpp"
+#include "io/detail/layout_check.hpp"
 
 namespace taifun::io {
 
@@ -237,7 +237,7 @@ BoundaryMapData read_boundary_map(const File& f) {
     }
   }
   if (names.empty()) throw Error(ErrorKind::Io, file, "map_dimensions is empty");
-  // The shape of every variable against its dimensions (io/layout_check.hpp) before reading.
+  // The shape of every variable against its dimensions (io/detail/layout_check.hpp) before reading.
   std::vector<std::string> keep;  // storage of the names VariableDims points into
   std::vector<VariableDims> layout;
   auto with = [&](std::vector<const char*> tail) {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "stability/boundary.hpp"
 
 namespace taifun::io {

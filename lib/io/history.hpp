@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "aero/potential/admittance.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::input {
 class ParameterSet;

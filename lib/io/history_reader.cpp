@@ -4,8 +4,8 @@
 
 #include "core/error.hpp"
 #include "input/registry.hpp"
-#include "io/layout_check.hpp"
-#include "io/output.hpp"
+#include "io/detail/layout_check.hpp"
+#include "h5/output.hpp"
 
 namespace taifun::io {
 

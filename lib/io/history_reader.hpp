@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "input/parameters.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 
@@ -20,7 +20,7 @@ struct HistoryData {
 
 // Reads time, x and w (and the parameters and status). Throws Error(Io) naming the file and
 // the missing object when the file is not a TAIFUN history, and naming the dataset when a
-// dataset does not match its dimensions (io/layout_check.hpp: w of [time, x], ...). /input is
+// dataset does not match its dimensions (io/detail/layout_check.hpp: w of [time, x], ...). /input is
 // required (schemas/history.json): a history without it is refused, never read with defaults.
 HistoryData read_history(const File& f);
 // The same from a path ("-": stdin, named <stdin>), the file closed before returning.

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 
 namespace taifun::io {
 

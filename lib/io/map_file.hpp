@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/motion.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

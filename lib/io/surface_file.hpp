@@ -3,12 +3,12 @@
 // panel at selected times, w[time, y, x], one time step per chunk, deflate-compressed, with the
 // time/y/x dimension scales and CF attributes that ParaView's netCDF CF reader needs to show it as
 // an animated image. Written by taifun-surface and (Plot surface solution) by taifun-run through
-// surface::SurfaceRecorder; only the public API of io/hdf5.hpp is used here.
+// surface::SurfaceRecorder; only the public API of h5/hdf5.hpp is used here.
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

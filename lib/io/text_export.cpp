@@ -7,8 +7,8 @@
 
 #include "core/error.hpp"
 #include "core/signals.hpp"
-#include "io/layout_check.hpp"
-#include "io/output.hpp"
+#include "io/detail/layout_check.hpp"
+#include "h5/output.hpp"
 
 namespace taifun::io {
 

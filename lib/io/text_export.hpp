@@ -12,7 +12,7 @@
 #include <ostream>
 #include <string>
 
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

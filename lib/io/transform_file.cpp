@@ -11,8 +11,8 @@
 
 #include "core/error.hpp"
 #include "io/admittance_file.hpp"
-#include "io/cache_rules.hpp"
-#include "io/layout_check.hpp"
+#include "io/detail/cache_rules.hpp"
+#include "io/detail/layout_check.hpp"
 #include "modes/limits.hpp"
 
 namespace taifun::io {
@@ -25,7 +25,7 @@ std::string num17(double x) { return fmt::format("{:.17g}", x == 0.0 ? 0.0 : x);
 constexpr const char* kKind = "kernel-transform";
 constexpr const char* kFormGroups[2] = {"coarse", "fine"};
 
-// The names of the transform cache (io/cache_rules.hpp).
+// The names of the transform cache (io/detail/cache_rules.hpp).
 constexpr cache_detail::CacheNames kTransformNames{"transform-", "transform cache", "the transform",
                                                    "rebuilding it",
                                                    "TAIFUN kernel transform (compressed forms)"};

@@ -23,7 +23,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential/compressed_transform.hpp"
 #include "io/admittance_cache.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

@@ -36,7 +36,7 @@ int max_wavenumber(Family family, int m);
 // A function of the family as a finite sum of complex exponentials on [0, 1],
 //   X(xi) = sum_t coef_t exp(i pi q_t xi)   (integer q_t),
 // the form in which the potential-flow kernels correlate modes in closed form
-// (aero/potential/correlation.hpp): pinned sin(m pi xi) = (e^{i m pi xi} - e^{-i m pi xi})/2i,
+// (aero/potential/detail/correlation.hpp): pinned sin(m pi xi) = (e^{i m pi xi} - e^{-i m pi xi})/2i,
 // clamped cos((m-1) pi xi) - cos((m+1) pi xi), unit 1.
 struct ExpSum {
   std::vector<std::pair<int, std::complex<double>>> terms;

@@ -13,8 +13,8 @@
 #include "analysis/lyapunov.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
-#include "integrate/case_run.hpp"
-#include "integrate/simulation.hpp"
+#include "run/case_run.hpp"
+#include "run/simulation.hpp"
 
 namespace taifun::study {
 

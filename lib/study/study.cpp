@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "core/error.hpp"
-#include "integrate/case_run.hpp"
+#include "run/case_run.hpp"
 
 namespace taifun::study {
 

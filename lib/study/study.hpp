@@ -11,8 +11,8 @@
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
-#include "integrate/adams_bashforth.hpp"
-#include "integrate/case_run.hpp"
+#include "integrate/integrate.hpp"
+#include "run/case_run.hpp"
 
 namespace taifun::study {
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/surface_file.hpp"
 #include "modes/beam_functions.hpp"
 

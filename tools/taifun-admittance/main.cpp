@@ -1,10 +1,10 @@
 // taifun-admittance: compute the potential-flow admittance table (S, D and the memory kernels
 // H(s), I(s), thesis eq. 3.36-3.41) of one panel and write it (HDF5, schemas/admittance.json)
 // or store it in the admittance cache. main only declares options; the work is
-// study::run_admittance (lib/study/admittance_job.hpp).
+// study::run_admittance (lib/jobs/admittance_job.hpp).
 #include "core/tool.hpp"
 #include "input/cli_options.hpp"
-#include "study/admittance_job.hpp"
+#include "jobs/admittance_job.hpp"
 
 int main(int argc, char** argv) {
   taifun::Tool tool("taifun-admittance",

@@ -2,11 +2,11 @@
 // logarithmic decrements, classification damped | sustained | excited | undetermined; and the
 // motion after the transient: flat | buckled | lco | quasi-periodic | chaotic | diverged |
 // undetermined (analysis/motion.hpp). main only declares options; the work is
-// study::run_analyze (lib/study/analyze_job.hpp).
+// study::run_analyze (lib/jobs/analyze_job.hpp).
 #include "core/tool.hpp"
 #include "io/history_reader.hpp"
-#include "io/output.hpp"
-#include "study/analyze_job.hpp"
+#include "h5/output.hpp"
+#include "jobs/analyze_job.hpp"
 
 int main(int argc, char** argv) {
   taifun::Tool tool("taifun-analyze",

@@ -3,10 +3,10 @@
 // case's trajectory, or on a grid of input parameters (a boundary map, --grid); CSV for
 // scripts/taifun_plot.py trajectory --critical and boundary, or an HDF5 boundary file
 // (schemas/boundary.json) with the flutter mode, its shape and the root locus. main only
-// declares options; the work is study::run_boundary (lib/study/boundary_job.hpp).
+// declares options; the work is study::run_boundary (lib/jobs/boundary_job.hpp).
 #include "core/tool.hpp"
 #include "input/cli_options.hpp"
-#include "study/boundary_job.hpp"
+#include "jobs/boundary_job.hpp"
 
 int main(int argc, char** argv) {
   taifun::Tool tool(

@@ -4,7 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/tool.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "io/text_export.hpp"
 
 int main(int argc, char** argv) {

@@ -6,11 +6,11 @@
 //   point   compute one point (by key) into its point file
 //   gather  the point files into the map
 //   run     compute the missing points on N cores, then gather
-// main only declares options; the work is study::run_map (lib/study/map_job.hpp).
+// main only declares options; the work is study::run_map (lib/jobs/map_job.hpp).
 #include "core/tool.hpp"
 #include "input/cli_options.hpp"
 #include "input/load_case.hpp"
-#include "study/map_job.hpp"
+#include "jobs/map_job.hpp"
 
 using namespace taifun;
 

@@ -1,11 +1,11 @@
 // taifun-run: march one panel-flutter case from a legacy input file and write its time
 // history (HDF5). main only declares options; the work is study::run_from_file
-// (lib/study/run_job.hpp).
+// (lib/jobs/run_job.hpp).
 #include <malloc.h>
 
 #include "core/tool.hpp"
 #include "input/cli_options.hpp"
-#include "study/run_job.hpp"
+#include "jobs/run_job.hpp"
 
 int main(int argc, char** argv) {
   // Compression allocates per chunk; keep glibc from returning memory to the system each time

@@ -10,9 +10,9 @@
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "core/tool.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/history_reader.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "io/surface_file.hpp"
 #include "surface/surface.hpp"
 

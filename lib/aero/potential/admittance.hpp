@@ -13,14 +13,14 @@
 // Kernels are evaluated in physical space through the ring representation
 //   J0(kappa c) = (1/2pi) int_0^2pi exp(i c (alpha cos th + r gamma sin th)) dth,
 // which turns the wavenumber integrals of eq. (3.39)/(3.40) into one integral over the
-// angle th of closed-form mode cross-correlations (lib/aero/potential/correlation.hpp).
+// angle th of closed-form mode cross-correlations (lib/aero/potential/detail/correlation.hpp).
 #include <Eigen/Dense>
 #include <complex>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "aero/potential/correlation.hpp"
+#include "aero/potential/detail/correlation.hpp"
 
 namespace taifun::aero {
 

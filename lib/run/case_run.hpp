@@ -11,7 +11,7 @@
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "io/admittance_cache.hpp"
 #include "trajectory/trajectory.hpp"
 

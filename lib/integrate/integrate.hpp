@@ -6,7 +6,7 @@
 // needs without lowering its global order (tested: observed order k on free vibration).
 // Linear stability: AB3 and AB4 are stable on the imaginary axis for |omega dtau| below
 // about 0.72 and 0.43; `stability_limit` reports the bound so a tool can warn before a run.
-// Method::Exponential (integrate/exponential.hpp) integrates the linear part exactly instead
+// Method::Exponential (integrate/detail/exponential.hpp) integrates the linear part exactly instead
 // and has no such bound.
 #include <Eigen/Dense>
 #include <cstddef>

@@ -12,7 +12,7 @@
 #include "aero/potential_trajectory.hpp"
 #include "input/case.hpp"
 #include "input/model_specs.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 #include "trajectory/trajectory.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io {
 

@@ -1,4 +1,4 @@
-#include "integrate/simulation.hpp"
+#include "run/simulation.hpp"
 
 #include <fmt/format.h>
 

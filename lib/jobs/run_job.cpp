@@ -1,11 +1,11 @@
-#include "study/run_job.hpp"
+#include "jobs/run_job.hpp"
 
 #include <filesystem>
 #include <memory>
 
 #include "core/error.hpp"
 #include "io/admittance_file.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 
 namespace taifun::study {
 

@@ -1,4 +1,4 @@
-#include "io/output.hpp"
+#include "h5/output.hpp"
 
 #include <dirent.h>
 #include <fcntl.h>

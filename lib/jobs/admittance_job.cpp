@@ -1,4 +1,4 @@
-#include "study/admittance_job.hpp"
+#include "jobs/admittance_job.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -10,10 +10,10 @@
 #include "core/error.hpp"
 #include "core/ticker.hpp"
 #include "input/case.hpp"
-#include "integrate/admittance_tables.hpp"
+#include "cache/policy.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "modes/limits.hpp"
 
 namespace taifun::study {

@@ -1,4 +1,4 @@
-#include "study/boundary_job.hpp"
+#include "jobs/boundary_job.hpp"
 
 #include <fmt/format.h>
 
@@ -10,11 +10,11 @@
 
 #include "core/error.hpp"
 #include "input/case.hpp"
-#include "integrate/admittance_tables.hpp"
-#include "integrate/simulation.hpp"
+#include "cache/policy.hpp"
+#include "run/simulation.hpp"
 #include "io/boundary_file.hpp"
 #include "io/history.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "study/grid.hpp"
 #include "surface/surface.hpp"
 #include "taifun/version.hpp"

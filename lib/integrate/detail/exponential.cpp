@@ -1,4 +1,4 @@
-#include "integrate/exponential.hpp"
+#include "integrate/detail/exponential.hpp"
 
 #include <algorithm>
 #include <array>

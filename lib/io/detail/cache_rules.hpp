@@ -12,7 +12,7 @@
 #include <string_view>
 
 #include "io/admittance_cache.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::io::cache_detail {
 

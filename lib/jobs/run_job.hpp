@@ -7,7 +7,7 @@
 
 #include "core/log.hpp"
 #include "input/load_case.hpp"
-#include "study/driver.hpp"
+#include "jobs/driver.hpp"
 
 namespace taifun::study {
 

@@ -1,4 +1,4 @@
-#include "aero/convolution.hpp"
+#include "aero/detail/convolution.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -32,7 +32,7 @@
 // that a closed file is always complete. Destructors never throw.
 //
 // Thread safety: every function here that calls HDF5 (closing and destructors included) holds
-// one process-wide lock inside io/hdf5.cpp, so that several threads may use HDF5 at once with
+// one process-wide lock inside h5/hdf5.cpp, so that several threads may use HDF5 at once with
 // the non-thread-safe libhdf5 of Debian; callers never lock. One handle (and the objects of one
 // file) is still used by one thread at a time.
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-#include "study/driver.hpp"
+#include "jobs/driver.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include "core/error.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "io/study_file.hpp"
 #include "study/study.hpp"
 

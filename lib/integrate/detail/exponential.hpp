@@ -13,7 +13,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 
 namespace taifun::integrate {
 

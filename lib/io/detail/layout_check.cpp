@@ -1,4 +1,4 @@
-#include "io/layout_check.hpp"
+#include "io/detail/layout_check.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "integrate/admittance_tables.hpp"
+#include "cache/policy.hpp"
 
 #include <map>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "aero/potential/correlation.hpp"
+#include "aero/potential/detail/correlation.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "study/map_job.hpp"
+#include "jobs/map_job.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 #include "io/map_file.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "study/grid.hpp"
 
 namespace taifun::study {

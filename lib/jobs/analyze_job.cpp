@@ -1,4 +1,4 @@
-#include "study/analyze_job.hpp"
+#include "jobs/analyze_job.hpp"
 
 #include <fmt/format.h>
 
@@ -6,10 +6,10 @@
 #include "analysis/motion.hpp"
 #include "core/error.hpp"
 #include "input/load_case.hpp"
-#include "integrate/case_run.hpp"
+#include "run/case_run.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 
 namespace taifun::study {
 

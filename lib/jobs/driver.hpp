@@ -6,7 +6,7 @@
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
-#include "integrate/case_run.hpp"
+#include "run/case_run.hpp"
 
 namespace taifun::study {
 

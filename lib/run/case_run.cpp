@@ -1,4 +1,4 @@
-#include "integrate/case_run.hpp"
+#include "run/case_run.hpp"
 
 #include <fmt/format.h>
 
@@ -9,12 +9,12 @@
 
 #include "core/error.hpp"
 #include "core/signals.hpp"
-#include "integrate/admittance_tables.hpp"
-#include "integrate/simulation.hpp"
+#include "cache/policy.hpp"
+#include "run/simulation.hpp"
 #include "io/admittance_file.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
-#include "io/output.hpp"
+#include "h5/output.hpp"
 #include "stability/linear.hpp"
 #include "surface/surface.hpp"
 
