@@ -55,6 +55,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
+# JSON documents (--json summaries, JSON attributes) are written by nlohmann-json (Debian
+# nlohmann-json3-dev, header only), never by hand.
+find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Provenance: every output file records the version and the commit it was built from. The
@@ -106,7 +109,7 @@ endif()
 add_dependencies(taifun_core taifun_git_commit)
 target_include_directories(taifun_core PUBLIC ${PROJECT_SOURCE_DIR}/lib
                                               ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(taifun_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads)
+target_link_libraries(taifun_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 # HDF5 is an implementation detail of h5, the generic HDF5 layer (only lib/h5/hdf5.cpp includes
 # hdf5.h; no h5 header shows an HDF5 type): PRIVATE, so no other folder can use it.
 target_include_directories(taifun_h5 SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

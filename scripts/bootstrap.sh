@@ -15,7 +15,7 @@ esac
 build="${1:-$here/build}"
 
 packages=(build-essential cmake ninja-build pkg-config git libeigen3-dev libhdf5-dev libcli11-dev
-          libfmt-dev libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py
+          libfmt-dev nlohmann-json3-dev libgtest-dev googletest libbenchmark-dev hdf5-tools python3-numpy python3-h5py
           python3-matplotlib python3-xarray python3-netcdf4 python3-h5netcdf python3-vtk9 netcdf-bin
           snakemake slurmctld slurmd slurm-client munge)
 # libFuzzer is in Debian's compiler-rt package of clang 14; only the fuzz build needs it.

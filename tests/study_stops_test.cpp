@@ -193,6 +193,9 @@ TEST(StudyStops, ClippedEndThatIsInvalidIsNotRun) {
   study::StudyOptions so;
   so.run.progress = false;
   so.run.cache.dir = dir / "cache";
+  // The search's stop is the subject, not the accuracy: its coarse step (ds = 0.77, two memory
+  // states) is refused by the memory check otherwise.
+  so.run.memory_check = false;
   const study::AdjustmentResult r = study::run_adjustment(p, c, text, log, so);
   EXPECT_EQ(r.status, study::SearchStatus::LowerLimit) << r.message;
   EXPECT_EQ(r.runs.size(), 2u);

@@ -153,7 +153,13 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
       r.analysed ? io::analysis_json(r.analysis, c.analysis.point,
                                      static_cast<double>(c.analysis.point) / (c.plot_points + 1))
                  : "null");
-  if (r.summary.status == integrate::Status::Diverged) {
+  if (r.summary.status == integrate::Status::Diverged && r.numerical_divergence) {
+    // Not flutter: the step broke down (exit 6, numerical failure; the history is kept).
+    log.error(fmt::format("numerical failure, not a physical divergence: {}: {}; try a smaller "
+                          "Delta tau (or Delta tau = 'auto')",
+                          r.summary.message, r.divergence_reason));
+    outcome.exit_code = kExitNumeric;
+  } else if (r.summary.status == integrate::Status::Diverged) {
     log.error(fmt::format("diverged: {}", r.summary.message));
     outcome.exit_code = kExitDiverged;
   }

@@ -10,10 +10,12 @@
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "cache/policy.hpp"
+#include "run/memory_check.hpp"
 #include "run/simulation.hpp"
 #include "io/admittance_file.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
+#include "io/run_checks.hpp"
 #include "h5/output.hpp"
 #include "stability/linear.hpp"
 #include "surface/surface.hpp"
@@ -136,6 +138,9 @@ class CaseRun {
   void load_resources();
   // The models of the run, with the run's divergence bound and end rule.
   void assemble_models();
+  // Potential flow: the memory quadrature against every natural mode (run/memory_check.hpp);
+  // a step that could mislead is refused with the step that would do.
+  void check_memory_quadrature();
   // The model, flow and warnings lines of the log.
   void log_setup() const;
   // The history file (Plot solution): opened, with provenance, case, /model and /admittance.
@@ -147,6 +152,9 @@ class CaseRun {
   // Close the history and the surface file (both kept when interrupted).
   void close_history();
   void close_surface();
+  // The convergence checks of the motion (spurious high modes, truncation, amplitude) and
+  // whether a divergence was numerical.
+  void check_motion();
   // The closing log lines; rethrows a signal as Interrupted.
   void report();
 
@@ -174,6 +182,9 @@ class CaseRun {
 
   // Marching state: the in-run analysis, what was written, the last state seen.
   std::optional<analysis::Analyzer> analyzer_;
+  std::optional<analysis::ModalContentMonitor> content_;
+  std::size_t content_every_ = 1;
+  bool memory_refused_ = false;  // the memory check failed and --no-memory-check ran it anyway
   int apoint_ = 0;
   std::size_t check_every_ = 1, every_ = 1, nsteps_ = 0;
   Eigen::VectorXd w_, wd_, part_;
@@ -236,6 +247,69 @@ void CaseRun::assemble_models() {
   const Eigen::VectorXd omega = stability::natural_frequencies(*sim.plate);
   const double w1 = omega.size() > 0 ? omega.minCoeff() : 0.0;
   result_.lowest_period = w1 > 0 && std::isfinite(w1) ? 2.0 * 3.14159265358979323846 / w1 : 0.0;
+}
+
+void CaseRun::check_memory_quadrature() {
+  if (c_.aero != input::AeroModelKind::Potential) return;
+  const Simulation& sim = *sim_;
+  const aero::AdmittanceSpec spec = admittance_spec(c_);
+  const aero::KernelInterpolation kind = c_.admittance.interpolation == input::Interpolation::Linear
+                                             ? aero::KernelInterpolation::Linear
+                                             : aero::KernelInterpolation::Lagrange;
+  // The flow states to check with their memory grid and tables: the constant flow with the
+  // run's ds; along a trajectory each Mach node with the largest lambda/mu met near it, on the
+  // run's s-grid h (the trajectory model's memory spacing).
+  struct Point {
+    aero::FlowState flow;
+    double ds;
+    std::shared_ptr<const aero::AdmittanceTable> table;
+  };
+  std::vector<Point> points;
+  if (!sim.schedule) {
+    points.push_back({sim.flow, aero::aerodynamic_step(c_.dtau, sim.flow), res_.table});
+  } else {
+    const std::vector<double>& nodes = res_.mach_nodes.mach;
+    std::vector<std::optional<aero::FlowState>> worst(nodes.size());
+    const std::size_t n = step_count(sim.options);
+    const std::size_t every = std::max<std::size_t>(1, n / 2000);
+    for (std::size_t k = 0; k <= n; k += every) {
+      const aero::FlowState f = sim.schedule(static_cast<double>(k) * c_.dtau);
+      std::size_t j = 0;
+      for (std::size_t i = 1; i < nodes.size(); ++i)
+        if (std::abs(nodes[i] - f.mach) < std::abs(nodes[j] - f.mach)) j = i;
+      if (!worst[j] || f.lambda / f.mu > worst[j]->lambda / worst[j]->mu) worst[j] = f;
+    }
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+      if (worst[j])
+        points.push_back({{nodes[j], worst[j]->lambda, worst[j]->mu}, sim.trajectory_grid_ds,
+                          res_.mach_nodes.tables[j]});
+  }
+  for (const Point& pt : points) {
+    aero::AdmittanceSpec s = spec;
+    s.mach = pt.flow.mach;
+    const double dtau = pt.ds / std::sqrt(pt.flow.lambda / pt.flow.mu);
+    const MemoryCheck mc = check_memory(*sim.plate, s, pt.flow, dtau,
+                                        samples_from_table(*pt.table, pt.ds, kind,
+                                                           c_.admittance.interpolation_degree));
+    if (mc.acceptable()) continue;
+    // The step that would do: the largest meeting the accuracy of Delta tau = 'auto', scaled
+    // from this flow state's ds to the run's (a trajectory's grid follows its largest lambda/mu).
+    const double ok = memory_step(*sim.plate, s, pt.flow) * (c_.dtau / dtau);
+    const std::string where =
+        sim.schedule ? fmt::format(" at M = {:.4g}, lambda = {:.4g}, mu = {:.4g} (trajectory)",
+                                   pt.flow.mach, pt.flow.lambda, pt.flow.mu)
+                     : std::string();
+    const std::string what = fmt::format(
+        "the memory quadrature of potential flow could mislead{}: {}; use Delta tau <= {:.3g}",
+        where, mc.describe(), ok);
+    if (!options_.memory_check) {
+      log_.warning(what + " (--no-memory-check: running as given)");
+      result_.warnings.push_back(what);
+      memory_refused_ = true;
+      continue;
+    }
+    throw Error(ErrorKind::Input, "Delta tau", fmt::format("{} (got {})", what, c_.dtau));
+  }
 }
 
 void CaseRun::log_setup() const {
@@ -351,12 +425,26 @@ void CaseRun::march() {
   w_.resize(static_cast<Eigen::Index>(sim.xi.size()));
   wd_.resize(static_cast<Eigen::Index>(sim.xi.size()));
   part_.resize(static_cast<Eigen::Index>(sim.plate->size()));
+  {
+    // The convergence checks watch the natural modes' energy in windows of two periods of the
+    // lowest mode, and |w/h| on a grid of the panel (7 x 3 points, 7 for the 2-D panel).
+    Eigen::MatrixXd grid(c_.aspect_ratio == 0.0 ? 7 : 21, sim.plate->size());
+    for (int i = 0; i < 7; ++i)
+      for (int j = 0; j < (c_.aspect_ratio == 0.0 ? 1 : 3); ++j)
+        grid.row(i * (c_.aspect_ratio == 0.0 ? 1 : 3) + j) =
+            sim.plate->shape_row((i + 1) / 8.0, c_.aspect_ratio == 0.0 ? 0.5 : (j + 1) / 4.0);
+    const double window =
+        result_.lowest_period > 0 ? 2.0 * result_.lowest_period : std::max(c_.max_tau, c_.dtau) / 20;
+    content_.emplace(sim.plate->stiffness(), sim.plate->mass(), std::move(grid), window);
+    content_every_ = static_cast<std::size_t>(std::max(1, sim.plate->size() / 16));
+  }
   Progress progress("taifun-run", static_cast<double>(nsteps_), options_.progress);
   // The last state is always written, also when the run ends early (divergence).
   auto observer = [&](std::size_t n, double tau, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& v) {
     if (!observe(n, tau, q, v)) return false;
     if ((n & 255) == 0) progress.update(static_cast<double>(n));
+    if (n % content_every_ == 0) content_->push(tau, q, v);
     if (analyzer_) {
       if (!std::isfinite(q(0))) return true;  // divergence is reported by the integrator
       analyzer_->push(tau, sim.shapes.row(apoint_).dot(q));
@@ -399,7 +487,14 @@ void CaseRun::close_history() {
   }
   io::write_run_status(out_->file(),
                        stopped_by_signal_ ? "interrupted" : to_string(result_.summary.status),
-                       result_.summary.message, result_.summary.steps, result_.summary.tau_end);
+                       result_.summary.message +
+                           (result_.numerical_divergence
+                                ? "; numerical, not flutter: " + result_.divergence_reason
+                                : std::string()),
+                       result_.summary.steps, result_.summary.tau_end);
+  io::write_run_checks(out_->file(), {result_.content.max_deflection,
+                                      result_.content.high_share_max,
+                                      result_.numerical_divergence, result_.warnings});
   out_->commit(io::Commit::EvenIfInterrupted);
 }
 
@@ -409,6 +504,40 @@ void CaseRun::close_surface() {
   srec_.reset();
   sout_->commit(io::Commit::EvenIfInterrupted);
   log_.info("surface: " + result_.surface_path);
+}
+
+void CaseRun::check_motion() {
+  if (!content_) return;
+  result_.content = content_->result();
+  for (const std::string& w : result_.content.warnings) {
+    log_.warning(w);
+    result_.warnings.push_back(w);
+  }
+  if (options_.verbose)
+    log_.info(fmt::format(
+        "convergence checks: max |w/h| = {:.4g} (bound {:g}), the highest {} of the {} natural "
+        "modes carry up to {:.3g}% of the energy (bound {:g}%)",
+        result_.content.max_deflection, analysis::kDeflectionBound, result_.content.high_modes,
+        sim_->plate->size(),
+        100 * result_.content.high_share_max, 100 * analysis::kHighShareWarn));
+  if (result_.summary.status != Status::Diverged) return;
+  // A divergence faster than the physics of the linearized system allows is numerical: before
+  // one period of the lowest mode and faster than max Re s (study::Evaluation::diverged_early's
+  // rule), or led by a spurious high-frequency component.
+  const double tau = result_.summary.tau_end;
+  const bool early = result_.lowest_period > 0 && tau < result_.lowest_period &&
+                     !(result_.linear_growth * tau >= 1.0);
+  if (early)
+    result_.divergence_reason = fmt::format(
+        "it diverged at tau = {:.4g}, before one period of the lowest mode ({:.4g}) and faster "
+        "than the linearized system can grow (max Re s = {:.4g})",
+        tau, result_.lowest_period, result_.linear_growth);
+  else if (result_.content.spurious)
+    result_.divergence_reason = "a spurious high-frequency component led the divergence";
+  else if (memory_refused_)
+    result_.divergence_reason =
+        "the memory check refused this step (--no-memory-check ran it anyway)";
+  result_.numerical_divergence = early || result_.content.spurious || memory_refused_;
 }
 
 void CaseRun::report() {
@@ -461,10 +590,12 @@ CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case&
   CaseRun run(parameters, c, raw_input, log, options);
   run.load_resources();
   run.assemble_models();
+  run.check_memory_quadrature();
   run.log_setup();
   run.open_history();
   run.open_surface();
   run.march();
+  run.check_motion();
   run.close_history();
   run.close_surface();
   run.report();

@@ -8,6 +8,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_trajectory.hpp"
 #include "analysis/analysis.hpp"
+#include "analysis/modal_content.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
@@ -29,6 +30,9 @@ struct CaseRunOptions {
   std::shared_ptr<const aero::AdmittanceTable> admittance;
   io::CacheOptions cache;
   bool verbose = true;  // model/flow lines in the log (off inside studies)
+  // Potential flow: refuse a step whose memory quadrature could mislead (run/memory_check.hpp);
+  // false (--no-memory-check) runs it with a warning.
+  bool memory_check = true;
   // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
   void validate() const;
 };
@@ -43,6 +47,13 @@ struct CaseRunResult {
   double lowest_period = 0;   // 2 pi / the lowest natural frequency of the panel (0: none > 0)
   double linear_growth = 0;   // Simulation::linear_growth (max Re s, linearized)
   bool analysed = false;      // Analyse solution was on
+  // The convergence checks of the run (analysis/modal_content.hpp): spurious high-frequency
+  // component, modal truncation, amplitude beyond the model's validity.
+  analysis::ModalContentResult content;
+  // The run diverged faster than its linearized physics allows (before one period of the lowest
+  // mode, or with a spurious high-frequency component): a numerical failure, not flutter.
+  bool numerical_divergence = false;
+  std::string divergence_reason;
   analysis::Result analysis;  // its result (the run stops once the motion is identified)
 };
 

@@ -23,7 +23,11 @@ expect_rc "appendix D example, excited, Delta tau = 0.001, default integrator" 0
 expect_no_grep "no step-size warning for the excited default run" "stability bound" exc.log
 h5check "excited default run is bounded" exc.h5 "f.attrs['status'] == b'completed' and f['time'][-1] > 1.99 and __import__('numpy').isfinite(f['w'][:]).all() and 1e-4 < abs(f['w'][:]).max() < 1"
 "$RUN" "$EX" --set "Aerodynamic model = 'piston'" --set "Initial velocity (1) = 0.01" --set "Max tau = 2" --set "Integration method = 'adams-bashforth'" -o excab.h5 2>excab.log
-expect_rc "the same with Adams-Bashforth diverges" 3 $?
+# A numerical breakdown, not flutter: exit 6 (exit 3 is for physical divergence only), the
+# history kept with the reason.
+expect_rc "the same with Adams-Bashforth breaks down numerically" 6 $?
+expect_grep "says it is numerical, with what to do" "numerical failure, not a physical divergence: .*before one period of the lowest mode.*try a smaller Delta tau" excab.log
+h5check "the broken-down history is kept, marked numerical" excab.h5 "f.attrs['status'] == b'diverged' and f.attrs['numerical_divergence'] == 1 and b'numerical, not flutter' in f.attrs['status_message']"
 # The example with the analysis on: Max tau = 0.2 is before Start analyse at tau = 15, so the
 # run goes on until the analysis has identified the motion; said in one alert line (even
 # with -q), recorded in the file.

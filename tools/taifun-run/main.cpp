@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
          "--cache-dir", opt.cache.dir,
          "admittance cache (default ${TAIFUN_CACHE_DIR:-${XDG_CACHE_HOME:-~/.cache}/taifun})")
       ->excludes(no_cache_flag);
+  bool no_memory_check = false;
+  app.add_flag("--no-memory-check", no_memory_check,
+               "run a potential-flow step whose memory quadrature could mislead (refused "
+               "otherwise, with the step to use; docs/integration.md), with a warning");
   app.add_flag("--json", r.json,
                "print a one-object JSON summary on stdout (critical value, analysis)");
   app.add_option("--threads", r.driver.threads, "parallel runs of a study (default: all cores)")
@@ -61,13 +65,15 @@ int main(int argc, char** argv) {
   app.footer(
       "Studies: with 'Iteration status' or 'Automatic adjustment' the output (-o) is the study "
       "file; interim histories go to <study>_runs/ when 'Keep interim solutions'.\n"
-      "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged (the history up "
-      "to the divergence is kept), 4 internal error, 5 critical-value search not converged, 6 "
-      "numerical failure, "
+      "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged: physical "
+      "divergence (the history up to the divergence is kept), 4 internal error, 5 critical-value search not converged, 6 "
+      "numerical failure (also a run that diverged faster than its physics allows: try a "
+      "smaller Delta tau; the history is kept), "
       "128+N interrupted by signal N (SIGINT, SIGTERM, SIGHUP; a single run's history is kept "
       "with status 'interrupted').");
   return tool.run(argc, argv, [&](taifun::Log& log) {
     r.use_cache = !no_cache;
+    opt.memory_check = !no_memory_check;
     r.quiet = tool.quiet();
     r.argc = argc;
     r.argv = argv;

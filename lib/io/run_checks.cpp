@@ -1,0 +1,14 @@
+#include "io/run_checks.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace taifun::io {
+
+void write_run_checks(const Group& root, const RunChecks& c) {
+  root.set_double_attr("max_abs_w", c.max_abs_w);
+  root.set_double_attr("high_mode_energy_share", c.high_mode_energy_share);
+  root.set_int_attr("numerical_divergence", c.numerical_divergence ? 1 : 0);
+  root.set_string_attr("warnings", nlohmann::json(c.warnings).dump());
+}
+
+}  // namespace taifun::io
