@@ -7,7 +7,7 @@
       /analysis group (or of --analysis FILE) when stored, else detected from slope changes.
   taifun_plot.py surface SURFACE.h5 [--times T1,T2,...] [-o PNG]
       snapshots of w/h(xi, eta) at the frames nearest to the given times (default: 4 frames).
-  taifun_plot.py sweep STUDY.h5 [--quantity amplitude|frequency|log_decrement] [-o PNG]
+  taifun_plot.py sweep STUDY.h5 [--quantity amplitude|omega|log_decrement] [-o PNG]
       LCO amplitude (or another quantity) over the swept parameter, coloured by classification.
   taifun_plot.py boundary STUDY.h5|CURVE.csv ... [-o PNG]
       critical lambda over Mach from several study files (schemas/study.json, one per Mach
@@ -219,11 +219,11 @@ CLASS_NAMES = ["damped", "sustained", "excited", "undetermined"]  # schemas/stud
 def read_study(path):
     """A study file (schemas/study.json): parameter_value[run], classification[run] (int flags
     0 damped, 1 sustained, 2 excited, 3 undetermined, or strings), log_decrement, amplitude,
-    frequency [run]; attributes parameter, critical_value / critical_lower / critical_upper
+    omega [run] (rad per unit tau); attributes parameter, critical_value / critical_lower / critical_upper
     (adjustment); the Mach number in /derived (or a root attribute mach)."""
     with open_h5(path) as f:
         d = {}
-        for k in ("parameter_value", "classification", "log_decrement", "amplitude", "frequency"):
+        for k in ("parameter_value", "classification", "log_decrement", "amplitude", "omega"):
             if k in f:
                 ds = f[k]
                 v = ds[:]
@@ -271,7 +271,7 @@ def cmd_sweep(a):
     if d["critical_value"] is not None:
         ax.axvline(d["critical_value"], ls="--", color="k", lw=0.8, label="critical value")
     ax.set_xlabel(d["parameter"])
-    ax.set_ylabel({"amplitude": "LCO amplitude a/h", "frequency": "frequency (per unit tau)",
+    ax.set_ylabel({"amplitude": "LCO amplitude a/h", "omega": "omega [rad per unit tau]",
                    "log_decrement": "log. decrement"}.get(q, q))
     ax.set_title(f"sweep of {d['parameter']}: {os.path.basename(a.file)}")
     ax.grid(alpha=0.3)
@@ -664,7 +664,7 @@ def main(argv):
     w = sub.add_parser("sweep", help="quantity over the swept parameter of a study")
     w.add_argument("file")
     w.add_argument("--quantity", default="amplitude",
-                   choices=["amplitude", "frequency", "log_decrement"])
+                   choices=["amplitude", "omega", "log_decrement"])
     b = sub.add_parser("boundary", help="critical lambda over Mach")
     b.add_argument("files", nargs="+")
     b.add_argument("--at", action="append", help="boundary file: NAME=VALUE fixes an axis")

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "io/history.hpp"
@@ -10,10 +11,17 @@
 namespace taifun::io {
 
 namespace {
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+// The analysis measures frequencies in cycles per unit tau; the files give omega in rad per
+// unit tau (the name every tool uses), and frequency_hz in Hz.
+double omega(double cycles_per_tau) { return 2.0 * std::numbers::pi * cycles_per_tau; }
+// JSON null for a non-finite value.
+Json number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
 }  // namespace
 
-void write_analysis(const Group& g, const analysis::Result& r, int point, double xi, bool tables) {
+void write_analysis(const Group& g, const analysis::Result& r, int point, double xi, bool tables,
+                    const input::PhysicalScales& si) {
   g.set_string_attr("classification", analysis::to_string(r.classification));
   g.set_int_attr("attempt", r.attempt);
   g.set_int_attr("final", r.final ? 1 : 0);
@@ -21,8 +29,12 @@ void write_analysis(const Group& g, const analysis::Result& r, int point, double
   g.set_double_attr("log_decrement_se", r.log_decrement_se);
   g.set_double_attr("growth_decrement", r.growth_decrement);
   g.set_double_attr("amplitude", r.amplitude);
-  g.set_double_attr("frequency", r.frequency);
-  g.set_double_attr("frequency_crossings", r.frequency_crossings);
+  g.set_double_attr("omega", omega(r.frequency));
+  g.set_double_attr("omega_crossings", omega(r.frequency_crossings));
+  if (si.available) {
+    g.set_double_attr("amplitude_m", si.meters(r.amplitude));
+    g.set_double_attr("frequency_hz", si.hertz(omega(r.frequency)));
+  }
   g.set_int_attr("n_stable", static_cast<std::int64_t>(r.n_stable));
   g.set_int_attr("n_rejected", static_cast<std::int64_t>(r.n_rejected));
   g.set_int_attr("n_extrema", static_cast<std::int64_t>(r.extrema.size()));
@@ -68,22 +80,34 @@ void write_analysis(const Group& g, const analysis::Result& r, int point, double
          da);
 }
 
-std::string analysis_json(const analysis::Result& r, int point, double xi) {
-  return fmt::format(
-      "{{\"classification\": {}, \"attempt\": {}, \"final\": {}, \"log_decrement\": {}, "
-      "\"amplitude\": {}, \"frequency\": {}, \"frequency_crossings\": {}, \"n_extrema\": {}, "
-      "\"n_amplitudes\": {}, \"point\": {}, \"xi\": {}, \"diverged\": {}, "
-      "\"diverged_at_tau\": {}, \"reason\": {}}}",
-      json_quote(analysis::to_string(r.classification)), r.attempt, r.final ? "true" : "false",
-      json_number(r.log_decrement), json_number(r.amplitude), json_number(r.frequency),
-      json_number(r.frequency_crossings), r.extrema.size(), r.amplitudes.size(), point,
-      json_number(xi), r.diverged ? "true" : "false", json_number(r.diverged_at_tau),
-      json_quote(r.reason));
+Json analysis_json(const analysis::Result& r, int point, double xi,
+                                     const input::PhysicalScales& si) {
+  Json j;
+  j["classification"] = analysis::to_string(r.classification);
+  j["attempt"] = r.attempt;
+  j["final"] = r.final;
+  j["log_decrement"] = number(r.log_decrement);
+  j["amplitude"] = number(r.amplitude);
+  j["omega"] = number(omega(r.frequency));
+  j["omega_crossings"] = number(omega(r.frequency_crossings));
+  if (si.available) {
+    j["amplitude_m"] = number(si.meters(r.amplitude));
+    j["frequency_hz"] = number(si.hertz(omega(r.frequency)));
+  }
+  j["n_extrema"] = r.extrema.size();
+  j["n_amplitudes"] = r.amplitudes.size();
+  j["point"] = point;
+  j["xi"] = number(xi);
+  j["diverged"] = r.diverged;
+  j["diverged_at_tau"] = number(r.diverged_at_tau);
+  j["reason"] = r.reason;
+  return j;
 }
 
 namespace {
 // The motion attributes of the analysis file, only those that apply.
-void write_motion(const Group& g, const analysis::MotionResult& m) {
+void write_motion(const Group& g, const analysis::MotionResult& m,
+                  const input::PhysicalScales& si) {
   g.set_string_attr("motion", analysis::to_string(m.motion));
   g.set_string_attr("motion_reason", m.reason);
   auto put = [&](const char* name, double v) {
@@ -93,40 +117,54 @@ void write_motion(const Group& g, const analysis::MotionResult& m) {
   put("static_deflection", m.static_deflection);
   put("lco_amplitude", m.amplitude);
   put("lco_max_deflection", m.max_deflection);
-  put("lco_frequency", m.frequency);
+  put("lco_omega", omega(m.frequency));
   if (m.peaks_per_period > 0) g.set_int_attr("peaks_per_period", m.peaks_per_period);
   put("chaos_k", m.k01);
+  if (!si.available) return;
+  put("static_deflection_m", si.meters(m.static_deflection));
+  put("lco_amplitude_m", si.meters(m.amplitude));
+  put("lco_max_deflection_m", si.meters(m.max_deflection));
+  put("lco_frequency_hz", si.hertz(omega(m.frequency)));
 }
 }  // namespace
 
 void write_analysis_file(const Group& root, const std::string& analysed_history,
                          const analysis::Result& r, int point, double xi,
-                         const analysis::MotionResult& m) {
+                         const analysis::MotionResult& m, const input::PhysicalScales& si) {
   root.set_string_attr("taifun_file_kind", "analysis");
   root.set_int_attr("taifun_schema_version", kAnalysisSchemaVersion);
   root.set_string_attr("analysed_history", analysed_history);
-  write_analysis(root, r, point, xi, true);
-  write_motion(root, m);
+  write_analysis(root, r, point, xi, true, si);
+  write_motion(root, m, si);
 }
 
-std::string analysis_json(const analysis::Result& r, int point, double xi,
-                          const analysis::MotionResult& m) {
-  std::string j = analysis_json(r, point, xi);
-  j.pop_back();  // the closing brace: the motion fields follow
-  return j + fmt::format(
-                 ", \"motion\": {}, \"static_deflection\": {}, \"lco_amplitude\": {}, "
-                 "\"lco_max_deflection\": {}, \"lco_frequency\": {}, \"peaks_per_period\": {}, "
-                 "\"chaos_k\": {}, \"motion_from_tau\": {}, \"motion_reason\": {}}}",
-                 json_quote(analysis::to_string(m.motion)), json_number(m.static_deflection),
-                 json_number(m.amplitude), json_number(m.max_deflection), json_number(m.frequency),
-                 m.peaks_per_period > 0 ? std::to_string(m.peaks_per_period) : "null",
-                 json_number(m.k01), json_number(m.from_tau), json_quote(m.reason));
+Json analysis_json(const analysis::Result& r, int point, double xi,
+                                     const analysis::MotionResult& m,
+                                     const input::PhysicalScales& si) {
+  Json j = analysis_json(r, point, xi, si);
+  j["motion"] = analysis::to_string(m.motion);
+  j["static_deflection"] = number(m.static_deflection);
+  j["lco_amplitude"] = number(m.amplitude);
+  j["lco_max_deflection"] = number(m.max_deflection);
+  j["lco_omega"] = number(omega(m.frequency));
+  if (si.available) {
+    j["static_deflection_m"] = number(si.meters(m.static_deflection));
+    j["lco_amplitude_m"] = number(si.meters(m.amplitude));
+    j["lco_max_deflection_m"] = number(si.meters(m.max_deflection));
+    j["lco_frequency_hz"] = number(si.hertz(omega(m.frequency)));
+  }
+  j["peaks_per_period"] =
+      m.peaks_per_period > 0 ? Json(m.peaks_per_period) : nullptr;
+  j["chaos_k"] = number(m.k01);
+  j["motion_from_tau"] = number(m.from_tau);
+  j["motion_reason"] = m.reason;
+  return j;
 }
 
 void write_history_analysis(const Group& root, const analysis::Result& r, int point, double xi,
-                            bool tables, const AnalysisEnd& end) {
+                            bool tables, const AnalysisEnd& end, const input::PhysicalScales& si) {
   const Group g = root.require_group("analysis");
-  write_analysis(g, r, point, xi, tables);
+  write_analysis(g, r, point, xi, tables, si);
   g.set_double_attr("max_tau", end.max_tau);
   g.set_double_attr("tau_limit", end.tau_limit);
   g.set_string_attr("end_rule", end.end_rule);

@@ -4,18 +4,23 @@
 #include <string>
 
 #include "analysis/analysis.hpp"
+#include "core/json.hpp"
 #include "analysis/motion.hpp"
 #include "h5/hdf5.hpp"
+#include "input/physical_scales.hpp"
 
 namespace taifun::io {
 
-inline constexpr int kAnalysisSchemaVersion = 1;
+// 2: omega [rad per unit tau] replaces frequency [cycles per unit tau] (one name per quantity
+// across the tools), SI values beside the non-dimensional ones for a dimensioned case.
+inline constexpr int kAnalysisSchemaVersion = 2;
 
 // Writes the summary as attributes of `g` (classification, attempt, final, log_decrement,
-// log_decrement_se, growth_decrement, amplitude, frequency, frequency_crossings, n_stable,
-// n_rejected, reason, point, xi) and, with `tables`, the extrema and amplitude tables with
-// their own index dimensions `extremum` and `amplitude`.
-void write_analysis(const Group& g, const analysis::Result& r, int point, double xi, bool tables);
+// log_decrement_se, growth_decrement, amplitude, omega, omega_crossings, n_stable, n_rejected,
+// reason, point, xi; with SI scales also amplitude_m and frequency_hz) and, with `tables`, the
+// extrema and amplitude tables with their own index dimensions `extremum` and `amplitude`.
+void write_analysis(const Group& g, const analysis::Result& r, int point, double xi, bool tables,
+                    const input::PhysicalScales& si = {});
 
 // When an analysed run ended (integrate::analysed_end_rule): Max tau, the limit the run had
 // and the rule applied ("Max tau" when the analysis did not extend the run).
@@ -28,21 +33,26 @@ struct AnalysisEnd {
 // The in-run analysis of a history: the group /analysis (write_analysis) with the end rule
 // as its attributes max_tau, tau_limit, end_rule.
 void write_history_analysis(const Group& root, const analysis::Result& r, int point, double xi,
-                            bool tables, const AnalysisEnd& end);
+                            bool tables, const AnalysisEnd& end,
+                            const input::PhysicalScales& si = {});
 
 // The analysis file of taifun-analyze (schemas/analysis.json): at the root the file kind and
 // schema version, analysed_history (the history analysed, as given), the summary and tables
 // of write_analysis and the motion after the skip time (motion, motion_reason and, where they
-// apply, motion_from_tau, static_deflection, lco_amplitude, lco_max_deflection, lco_frequency,
-// peaks_per_period, chaos_k). The provenance attributes are the caller's (write_provenance).
+// apply, motion_from_tau, static_deflection, lco_amplitude, lco_max_deflection, lco_omega,
+// peaks_per_period, chaos_k, and with SI scales static_deflection_m, lco_amplitude_m,
+// lco_max_deflection_m, lco_frequency_hz). The provenance attributes are the caller's.
 void write_analysis_file(const Group& root, const std::string& analysed_history,
                          const analysis::Result& r, int point, double xi,
-                         const analysis::MotionResult& m);
+                         const analysis::MotionResult& m, const input::PhysicalScales& si = {});
 
-// One-object JSON summary: classification, attempt, log_decrement, amplitude, frequency, ...
-std::string analysis_json(const analysis::Result& r, int point, double xi);
+// One-object JSON summary: classification, attempt, log_decrement, amplitude, omega, ... (and
+// amplitude_m, frequency_hz with SI scales); non-finite numbers are null.
+Json analysis_json(const analysis::Result& r, int point, double xi,
+                                     const input::PhysicalScales& si = {});
 // The same with the motion fields of write_analysis_file (null where they do not apply).
-std::string analysis_json(const analysis::Result& r, int point, double xi,
-                          const analysis::MotionResult& m);
+Json analysis_json(const analysis::Result& r, int point, double xi,
+                                     const analysis::MotionResult& m,
+                                     const input::PhysicalScales& si = {});
 
 }  // namespace taifun::io

@@ -1,6 +1,9 @@
 #include "io/history.hpp"
 
+#include "core/json.hpp"
+
 #include <fmt/format.h>
+
 
 #include <variant>
 
@@ -24,34 +27,6 @@ AppendOptions series_options(int deflate) {
 }
 }  // namespace
 
-std::string json_quote(std::string_view s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20)
-          out += fmt::format("\\u{:04x}", static_cast<int>(ch));
-        else
-          out += ch;
-    }
-  }
-  return out + "\"";
-}
 
 HistoryWriter::HistoryWriter(const Group& root, const HistoryLayout& layout) : layout_(layout) {
   const std::uint64_t N = layout.mode_m.size(), P = layout.x.size();
@@ -181,13 +156,12 @@ void write_case_metadata(const Group& root, const input::ParameterSet& parameter
                      "input parameters: every identifier of the input file with "
                      "the value used (file, default, --set or study)");
   in.set_string_attr("input_file", parameters.file());
-  std::string json = "[\n";
-  bool first = true;
+  Json json = Json::array();
   for (const input::Entry* e : parameters.entries()) {
-    json += fmt::format("{}  {{\"identifier\": {}, \"value\": {}, \"source\": {}, \"line\": {}}}",
-                        first ? "" : ",\n", json_quote(e->identifier), json_quote(e->value_text()),
-                        json_quote(input::to_string(e->source)), e->line);
-    first = false;
+    json.push_back({{"identifier", e->identifier},
+                    {"value", e->value_text()},
+                    {"source", std::string(input::to_string(e->source))},
+                    {"line", e->line}});
     // Typed attribute per identifier, named as printed in the input file.
     std::visit(
         [&](const auto& v) {
@@ -203,8 +177,8 @@ void write_case_metadata(const Group& root, const input::ParameterSet& parameter
         },
         e->value);
   }
-  json += "\n]\n";
-  in.write_text("parameters", json, "input parameters as JSON (identifier, value, source, line)");
+  in.write_text("parameters", taifun::json_text(json, 2) + "\n",
+                "input parameters as JSON (identifier, value, source, line)");
   in.write_text("text", raw_input, "raw text of the input file");
 
   Group d = root.require_group("derived");

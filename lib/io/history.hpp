@@ -81,7 +81,4 @@ void write_case_metadata(const Group& root, const input::ParameterSet& parameter
 void write_run_status(const Group& root, std::string_view status, std::string_view message,
                       std::uint64_t steps, double tau_end);
 
-// JSON string literal of `s` (quotes included).
-std::string json_quote(std::string_view s);
-
 }  // namespace taifun::io

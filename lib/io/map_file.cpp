@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <numbers>
+
 #include "core/error.hpp"
 #include "h5/output.hpp"
 
@@ -85,7 +87,7 @@ void write_point_file(const std::string& path, const PointResult& r, std::string
   f.set_int_attr("motion_code", motion_code(r.motion));
   f.set_string_attr("motion_reason", r.motion_reason);
   put(f, "amplitude", r.amplitude);
-  put(f, "frequency", r.frequency);
+  put(f, "omega", 2.0 * std::numbers::pi * r.frequency);
   f.set_int_attr("peaks_per_period", r.peaks_per_period);
   put(f, "static_deflection", r.static_deflection);
   put(f, "max_deflection", r.max_deflection);
@@ -127,7 +129,7 @@ PointResult read_point_file(const File& f) {
     r.motion = motion_from_code(static_cast<int>(f.int_attr("motion_code")));
     r.motion_reason = f.string_attr("motion_reason");
     r.amplitude = f.double_attr("amplitude");
-    r.frequency = f.double_attr("frequency");
+    r.frequency = f.double_attr("omega") / (2.0 * std::numbers::pi);
     r.peaks_per_period = static_cast<int>(f.int_attr("peaks_per_period"));
     r.static_deflection = f.double_attr("static_deflection");
     r.max_deflection = f.double_attr("max_deflection");
@@ -213,8 +215,8 @@ void write_map_file(const std::string& path, const std::vector<MapAxis>& axes,
       "amplitude", [](const R& r) { return r.amplitude; }, "1",
       "lco: half peak-to-peak of w/h at the analysis point over the window");
   real(
-      "frequency", [](const R& r) { return r.frequency; }, "1",
-      "lco: 1/period of the motion (cycles per unit tau)");
+      "omega", [](const R& r) { return 2.0 * std::numbers::pi * r.frequency; }, "1",
+      "lco: 2 pi / period of the motion (rad per unit tau)");
   integer(
       "peaks_per_period", [](const R& r) { return r.peaks_per_period; },
       "lco: maxima per period (0 where not periodic)");

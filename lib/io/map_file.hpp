@@ -17,7 +17,8 @@ inline constexpr int kMapPointSchemaVersion = 1;
 
 // Version of what a point computes (classification, Lyapunov estimate, stored fields): part of
 // every key (study::point_key), so a program whose results differ never reuses older point files.
-inline constexpr int kMapResultVersion = 1;
+// 2: omega [rad per unit tau] replaces frequency [cycles per unit tau].
+inline constexpr int kMapResultVersion = 2;
 
 // The result of one point of a map (study::compute_point), as a point file stores it.
 struct PointResult {

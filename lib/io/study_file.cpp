@@ -1,15 +1,22 @@
 #include "io/study_file.hpp"
 
+#include "core/json.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "io/history.hpp"
 
 namespace taifun::io {
 
 namespace {
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+Json num(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+// The analysis's cycles per unit tau as omega, rad per unit tau (the name every tool uses).
+double omega(double cycles_per_tau) { return 2.0 * std::numbers::pi * cycles_per_tau; }
 
 std::int64_t code(analysis::Classification c) {
   switch (c) {
@@ -26,28 +33,38 @@ std::int64_t code(analysis::Classification c) {
 }
 }  // namespace
 
-std::string runs_json(const std::vector<StudyRun>& runs) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const StudyRun& e = runs[i];
-    s += fmt::format(
-        "{}{{\"value\": {}, \"classification\": {}, \"diverged\": {}, \"attempt\": {}, "
-        "\"log_decrement\": {}, \"amplitude\": {}, \"frequency\": {}, \"tau_end\": {}, "
-        "\"steps\": {}, \"wall_seconds\": {}, \"history\": {}, \"reason\": {}}}",
-        i ? ", " : "", num(e.value), json_quote(analysis::to_string(e.classification)),
-        e.diverged ? "true" : "false", e.attempt, num(e.log_decrement), num(e.amplitude),
-        num(e.frequency), num(e.tau_end), e.steps, num(e.wall_seconds), json_quote(e.history),
-        json_quote(e.reason));
+Json runs_json(const std::vector<StudyRun>& runs) {
+  Json list = Json::array();
+  for (const StudyRun& e : runs) {
+    Json j;
+    j["value"] = num(e.value);
+    j["classification"] = analysis::to_string(e.classification);
+    j["diverged"] = e.diverged;
+    j["attempt"] = e.attempt;
+    j["log_decrement"] = num(e.log_decrement);
+    j["amplitude"] = num(e.amplitude);
+    j["omega"] = num(omega(e.frequency));
+    j["tau_end"] = num(e.tau_end);
+    j["steps"] = e.steps;
+    j["wall_seconds"] = num(e.wall_seconds);
+    j["history"] = e.history;
+    j["reason"] = e.reason;
+    list.push_back(std::move(j));
   }
-  return s + "]";
+  return list;
 }
 
-std::string adjustment_json(const StudySearch& r) {
-  return fmt::format(
-      "{{\"critical\": {{\"parameter\": {}, \"value\": {}, \"lower\": {}, \"upper\": {}, "
-      "\"status\": {}, \"runs\": {}, \"message\": {}}}, \"evaluations\": {}}}",
-      json_quote(r.parameter), num(r.critical), num(r.lower), num(r.upper), json_quote(r.status),
-      r.runs.size(), json_quote(r.message), runs_json(r.runs));
+Json adjustment_json(const StudySearch& r) {
+  Json j;
+  j["critical"]["parameter"] = r.parameter;
+  j["critical"]["value"] = num(r.critical);
+  j["critical"]["lower"] = num(r.lower);
+  j["critical"]["upper"] = num(r.upper);
+  j["critical"]["status"] = r.status;
+  j["critical"]["runs"] = r.runs.size();
+  j["critical"]["message"] = r.message;
+  j["evaluations"] = runs_json(r.runs);
+  return j;
 }
 
 void write_study_runs(const Group& root, const std::string& study_kind,
@@ -65,7 +82,7 @@ void write_study_runs(const Group& root, const std::string& study_kind,
     value[i] = e.value;
     dec[i] = e.log_decrement;
     amp[i] = e.amplitude;
-    freq[i] = e.frequency;
+    freq[i] = omega(e.frequency);
     tau[i] = e.tau_end;
     wall[i] = e.wall_seconds;
     cls[i] = code(e.classification);
@@ -73,8 +90,9 @@ void write_study_runs(const Group& root, const std::string& study_kind,
     div[i] = e.diverged ? 1 : 0;
     steps[i] = static_cast<std::int64_t>(e.steps);
   }
-  auto d = [&](const char* name, const std::vector<double>& v, const char* ln) {
-    root.write_vector(name, std::span<const double>(v), "1", ln).attach_scale(run, 0);
+  auto d = [&](const char* name, const std::vector<double>& v, const char* ln,
+               const char* units = "1") {
+    root.write_vector(name, std::span<const double>(v), units, ln).attach_scale(run, 0);
   };
   auto di = [&](const char* name, const std::vector<std::int64_t>& v, const char* ln) {
     Dataset ds = root.write_vector(name, std::span<const std::int64_t>(v), "1", ln);
@@ -91,10 +109,11 @@ void write_study_runs(const Group& root, const std::string& study_kind,
   di("steps", steps, "time steps taken");
   d("log_decrement", dec, "logarithmic decrement per cycle (positive = damped), eq. 4.4");
   d("amplitude", amp, "amplitude of w/h at the analysis point at the end of the run");
-  d("frequency", freq, "dominant frequency (cycles per unit tau)");
+  d("omega", freq, "dominant angular frequency (rad per unit tau)");
   d("tau_end", tau, "time at which the run ended (stopped once identified)");
-  d("wall_seconds", wall, "wall time of the run");
-  root.write_text("runs", runs_json(runs), "every run as JSON, with interim history paths");
+  d("wall_seconds", wall, "wall time of the run", "s");
+  root.write_text("runs", taifun::json_text(runs_json(runs), 2),
+                  "every run as JSON, with interim history paths");
 }
 
 void write_adjustment(const Group& root, const StudySearch& r) {

@@ -6,11 +6,13 @@
 #include <vector>
 
 #include "analysis/analysis.hpp"
+#include "core/json.hpp"
 #include "h5/hdf5.hpp"
 
 namespace taifun::io {
 
-inline constexpr int kStudySchemaVersion = 1;
+// 2: omega [rad per unit tau] replaces frequency [cycles per unit tau]; wall_seconds in s.
+inline constexpr int kStudySchemaVersion = 2;
 
 // Classification codes of the `classification` variable (CF flag_values / flag_meanings).
 inline constexpr const char* kClassificationMeanings = "damped sustained excited undetermined";
@@ -22,7 +24,8 @@ struct StudyRun {
   analysis::Classification classification = analysis::Classification::Undetermined;
   bool diverged = false;
   int attempt = 0;
-  double log_decrement = 0, amplitude = 0, frequency = 0, tau_end = 0;
+  double log_decrement = 0, amplitude = 0, tau_end = 0;
+  double frequency = 0;  // cycles per unit tau (the analysis's); the file has omega = 2 pi f
   std::uint64_t steps = 0;
   double wall_seconds = 0;
   std::string history;  // interim history file ("" when not kept)
@@ -42,8 +45,8 @@ void write_study_runs(const Group& root, const std::string& study_kind,
                       const std::string& parameter, const std::vector<StudyRun>& runs);
 void write_adjustment(const Group& root, const StudySearch& r);
 
-// JSON summaries printed by taifun-run --json.
-std::string runs_json(const std::vector<StudyRun>& runs);
-std::string adjustment_json(const StudySearch& r);
+// JSON summaries printed by taifun-run --json (non-finite numbers are null).
+Json runs_json(const std::vector<StudyRun>& runs);
+Json adjustment_json(const StudySearch& r);
 
 }  // namespace taifun::io

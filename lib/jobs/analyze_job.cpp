@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "analysis/analysis.hpp"
 #include "analysis/motion.hpp"
 #include "core/error.hpp"
+#include "core/json.hpp"
+#include "input/physical_scales.hpp"
 #include "input/load_case.hpp"
 #include "run/case_run.hpp"
 #include "io/analysis_file.hpp"
@@ -20,6 +24,8 @@ void check_analyze_request(const AnalyzeRequest& q) {
 
 int run_analyze(const AnalyzeRequest& q, const io::HistoryData& h, Log& log) {
   const input::Case c = input::build_stored_case(h.parameters, h.input_where);
+  // SI values beside the non-dimensional ones for a dimensioned case (--units).
+  const input::PhysicalScales si = input::scales_for_units(c, q.units);
   analysis::Options o = integrate::analysis_options(c);
   o.outlier_fraction = q.outlier_fraction;
   if (q.compare_slopes) o.compare_slopes = *q.compare_slopes;
@@ -57,17 +63,23 @@ int run_analyze(const AnalyzeRequest& q, const io::HistoryData& h, Log& log) {
   }
   const double xi = h.x[static_cast<std::size_t>(p - 1)];
   log.info(fmt::format("{} at xi = {}: {}; {}", q.input, xi, analysis::brief(r), r.reason));
+  if (si.available && std::isfinite(m.amplitude))
+    log.info(fmt::format("motion in SI units: amplitude {:.4g} mm, frequency {:.4g} Hz (h = {} m, "
+                         "t0 = {:.6g} s per unit tau)",
+                         1e3 * si.meters(m.amplitude),
+                         si.hertz(2 * 3.14159265358979323846 * m.frequency), si.thickness,
+                         si.time_scale));
   log.info(fmt::format("motion from tau = {:g}: {}; {}", mo.skip_until_tau,
                        analysis::to_string(m.motion), m.reason));
   if (!q.output.empty()) {
     io::AtomicOutput out(q.output);
     io::write_provenance(out.file(), "taifun-analyze", q.argc, q.argv,
                          "TAIFUN oscillation analysis");
-    io::write_analysis_file(out.file(), q.input, r, p, xi, m);
+    io::write_analysis_file(out.file(), q.input, r, p, xi, m, si);
     out.commit();
   }
   if (q.json) {
-    io::write_text_output("-", io::analysis_json(r, p, xi, m) + "\n");  // checked: exit 2 on loss
+    io::write_text_output("-", json_text(io::analysis_json(r, p, xi, m, si)) + "\n");  // checked
   }
   return kExitOk;
 }

@@ -18,6 +18,7 @@ struct AnalyzeRequest {
   std::string input = "-";   // the history file (named in messages and attributes)
   std::string output;        // -o: analysis file (HDF5), '-' = stdout; empty: none
   bool json = false;         // --json: one object on stdout
+  std::string units = "auto";  // --units auto|si|nondimensional (input::scales_for_units)
   std::optional<int> point;  // --point (1-based); unset: the run's Analyse sol. at point
   std::optional<bool> compare_slopes;
   std::optional<int> slopes, min_stable;

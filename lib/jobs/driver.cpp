@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/json.hpp"
+#include "input/physical_scales.hpp"
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
 #include "h5/output.hpp"
@@ -108,9 +110,11 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
       io::write_study_runs(root, "iteration", r.parameter, study_runs(r.runs));
     });
     log.info(fmt::format("iteration: {} runs, study file {}", r.runs.size(), path));
-    outcome.json =
-        fmt::format("{{\"iteration\": {{\"parameter\": {}, \"runs\": {}}}, \"evaluations\": {}}}",
-                    io::json_quote(r.parameter), r.runs.size(), io::runs_json(study_runs(r.runs)));
+    Json j;
+    j["iteration"]["parameter"] = r.parameter;
+    j["iteration"]["runs"] = r.runs.size();
+    j["evaluations"] = io::runs_json(study_runs(r.runs));
+    outcome.json = json_text(j);
     return outcome;
   }
   // The critical-value search classifies its runs by the oscillation analysis; the thesis
@@ -137,7 +141,7 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
     else
       log.warning(fmt::format("critical-value search ended without convergence ({}): {}",
                               to_string(r.status), r.message));
-    outcome.json = io::adjustment_json(study_search(r));
+    outcome.json = json_text(io::adjustment_json(study_search(r)));
     // Unstable: the step of the input cannot run this case (all runs diverged at once):
     // an input problem, exit 1, with the study file of those runs kept.
     outcome.exit_code = r.status == SearchStatus::Converged  ? kExitOk
@@ -146,13 +150,23 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
     return outcome;
   }
   const integrate::CaseRunResult r = integrate::run_case(parameters, c, raw_input, log, o.run);
-  outcome.json = fmt::format(
-      "{{\"status\": {}, \"steps\": {}, \"tau_end\": {}, \"history\": {}, \"analysis\": {}}}",
-      io::json_quote(integrate::to_string(r.summary.status)), r.summary.steps, r.summary.tau_end,
-      io::json_quote(r.output_path),
-      r.analysed ? io::analysis_json(r.analysis, c.analysis.point,
-                                     static_cast<double>(c.analysis.point) / (c.plot_points + 1))
-                 : "null");
+  const input::PhysicalScales si = input::physical_scales(c);
+  Json j;
+  j["status"] = integrate::to_string(r.summary.status);
+  j["steps"] = r.summary.steps;
+  j["tau_end"] = r.summary.tau_end;
+  if (si.available) j["t_end_s"] = si.seconds(r.summary.tau_end);
+  j["history"] = r.output_path;
+  j["analysis"] = r.analysed
+                      ? io::analysis_json(r.analysis, c.analysis.point,
+                                          static_cast<double>(c.analysis.point) / (c.plot_points + 1),
+                                          si)
+                      : Json(nullptr);
+  j["max_abs_w"] = r.content.max_deflection;
+  if (si.available) j["max_abs_w_m"] = si.meters(r.content.max_deflection);
+  j["numerical_divergence"] = r.numerical_divergence;
+  j["warnings"] = r.warnings;
+  outcome.json = json_text(j);
   if (r.summary.status == integrate::Status::Diverged && r.numerical_divergence) {
     // Not flutter: the step broke down (exit 6, numerical failure; the history is kept).
     log.error(fmt::format("numerical failure, not a physical divergence: {}: {}; try a smaller "

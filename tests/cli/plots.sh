@@ -64,7 +64,7 @@ expect_rc "plot surface" 0 $?
 png_ok "surface.png is a real plot" surface.png
 
 # Synthetic study files following schemas/study.json (parameter_value, classification as int
-# flags 0 damped / 1 sustained / 2 excited / 3 undetermined, log_decrement, amplitude, frequency
+# flags 0 damped / 1 sustained / 2 excited / 3 undetermined, log_decrement, amplitude, omega
 # [run]; /derived mach; critical_value only for an adjustment), a CSV and a trajectory history.
 $PY - <<'PYEOF'
 import h5py, numpy as np
@@ -85,7 +85,7 @@ for i, (mach, crit) in enumerate([(1.2, 420.0), (1.5, 380.0), (2.0, 500.0), (3.0
         c.attrs["flag_values"] = np.arange(4, dtype=np.int64)
         c.attrs["flag_meanings"] = np.bytes_("damped sustained excited undetermined")
         f["log_decrement"] = (crit - lam) / crit; f["amplitude"] = amp
-        f["frequency"] = 20 + 0.01 * lam
+        f["omega"] = 20 + 0.01 * lam
 # The real history with an /analysis group (schemas/history.json, Plot amplitudes).
 import shutil
 shutil.copy("hist.h5", "hist_an.h5")

@@ -104,7 +104,7 @@ with xr.open_dataset(path, engine=eng) as ds:
     m = ds["motion"].attrs["flag_meanings"].split()
     assert m == "flat buckled lco quasi-periodic chaotic diverged undetermined".split(), m
     assert m[int(ds["motion"].sel(pre_stress_rx=0, **{"lambda": 1000}))] == "lco"
-    for v in ("amplitude", "frequency", "peaks_per_period", "static_deflection",
+    for v in ("amplitude", "omega", "peaks_per_period", "static_deflection",
               "max_deflection", "chaos_k", "lyapunov", "status"):
         assert ds[v].dims == ("pre_stress_rx", "lambda"), v
 print("OK")

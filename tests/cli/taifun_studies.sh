@@ -46,7 +46,7 @@ expect_grep "--json of a single run carries the analysis" '"analysis": \{"classi
 "$RUN" p2d.inp --set "Analyse solution = .false." --set "Lambda = 640" --set "Max tau = 30" -q -o free.h5
 "$AN" free.h5 --json -o an.h5 > an.json 2>err.txt
 expect_rc "taifun-analyze" 0 $?
-for key in classification log_decrement amplitude frequency; do
+for key in classification log_decrement amplitude omega; do
   expect_grep "analysis JSON has $key" "\"$key\": " an.json
 done
 expect_grep "damped below the boundary" '"classification": "damped"' an.json

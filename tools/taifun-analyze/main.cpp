@@ -16,6 +16,10 @@ int main(int argc, char** argv) {
   app.add_option("history", r.input, "history file (HDF5) from taifun-run, '-' for stdin");
   app.add_option("-o,--output", r.output, "analysis file (HDF5), '-' for stdout");
   app.add_flag("--json", r.json, "print a one-object JSON summary on stdout");
+  app.add_option("--units", r.units,
+                 "auto: SI values (m, Hz) beside the non-dimensional ones when the case is "
+                 "dimensioned (default); si: required; nondimensional: none")
+      ->check(CLI::IsMember({"auto", "si", "nondimensional"}));
   app.add_option("--point", r.point, "plot point (1-based; default: Analyse sol. at point)");
   // Options default to the run's own "Solution analysis" parameters; these override them.
   app.add_option("--compare-slopes", r.compare_slopes,

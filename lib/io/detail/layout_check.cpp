@@ -32,7 +32,7 @@ const std::vector<VariableDims> kAnalysis = {
 const std::vector<VariableDims> kStudy = {
     {"run", {"run"}},           {"parameter_value", {"run"}}, {"classification", {"run"}},
     {"attempt", {"run"}},       {"diverged", {"run"}},        {"steps", {"run"}},
-    {"log_decrement", {"run"}}, {"amplitude", {"run"}},       {"frequency", {"run"}},
+    {"log_decrement", {"run"}}, {"amplitude", {"run"}},       {"omega", {"run"}},
     {"tau_end", {"run"}},       {"wall_seconds", {"run"}}};
 const std::vector<VariableDims> kAdmittance = {{"s", {"s"}},
                                                {"mode", {"mode"}},
