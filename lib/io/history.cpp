@@ -82,6 +82,13 @@ HistoryWriter::HistoryWriter(const Group& root, const HistoryLayout& layout) : l
     mu_ = root.create_appendable("mu", {}, "1", "density ratio mu(tau) = rho a / m", opt);
     mu_.dataset().attach_scale(time_.dataset(), 0);
   }
+  if (layout.time_scale > 0) {
+    time_s_ = root.create_appendable("time_s", {}, "s",
+                                     "time t = t_start + tau sqrt(m a^4 / D) (SI, beside tau)", opt);
+    time_s_.dataset().attach_scale(time_.dataset(), 0);
+  }
+  if (layout.thickness > 0)
+    w_m_ = series("w_m", x, P, "m", "panel deflection w = (w/h) h at the plot points (SI)");
 }
 
 void HistoryWriter::append(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
@@ -100,10 +107,16 @@ void HistoryWriter::append(double tau, const Eigen::VectorXd& q, const Eigen::Ve
     lambda_.append(lambda);
   }
   if (layout_.flow_mu) mu_.append(mu);
+  if (layout_.time_scale > 0) time_s_.append(layout_.time_offset + tau * layout_.time_scale);
+  if (layout_.thickness > 0) {
+    wm_ = layout_.thickness * w;
+    w_m_.append_row(wm_.data(), static_cast<std::size_t>(wm_.size()));
+  }
 }
 
 void HistoryWriter::close() {
-  for (AppendableDataset* a : {&q_, &qdot_, &w_, &wdot_, &part_, &mach_, &lambda_, &mu_})
+  for (AppendableDataset* a :
+       {&q_, &qdot_, &w_, &wdot_, &part_, &mach_, &lambda_, &mu_, &time_s_, &w_m_})
     if (a->valid()) a->close();
   if (time_.valid()) time_.close();
 }
@@ -125,6 +138,10 @@ void write_model(const Group& root, const ModelRecord& m) {
     g.set_doubles_attr("trajectory_mach_nodes", m.trajectory_mach_nodes);
     g.set_double_attr("trajectory_grid_ds", m.trajectory_grid_ds);
     g.set_int_attr("trajectory_moment_order", m.trajectory_moment_order);
+  }
+  if (m.has_trajectory_start) {
+    g.set_double_attr("trajectory_start", m.trajectory_start);
+    g.set_string_attr("trajectory_start_units", m.trajectory_start_in_seconds ? "s" : "1");
   }
   Dataset mode = root.open_dataset("mode");
   Dataset nf = g.write_vector("natural_frequency", std::span<const double>(m.natural_frequency),

@@ -26,6 +26,12 @@ struct HistoryLayout {
   bool flow = false;                // mach[time], lambda[time] (time-variable flow)
   bool flow_mu = false;             // and mu[time] (trajectories with densities)
   int deflate = 4;                  // gzip level of the series (0 = none)
+  // SI series beside the non-dimensional ones (input/physical_scales.hpp): time_s[time] =
+  // time_offset + tau time_scale when time_scale > 0 (a dimensioned case, or a dimensional
+  // trajectory: the offset is its first row's t), w_m[time, x] = w/h thickness when
+  // thickness > 0 (a dimensioned case).
+  double time_scale = 0, time_offset = 0;  // [s per unit tau], [s]
+  double thickness = 0;                    // h [m]
 };
 
 class HistoryWriter {
@@ -42,7 +48,8 @@ class HistoryWriter {
 
  private:
   HistoryLayout layout_;
-  AppendableDataset time_, q_, qdot_, w_, wdot_, part_, mach_, lambda_, mu_;
+  AppendableDataset time_, q_, qdot_, w_, wdot_, part_, mach_, lambda_, mu_, time_s_, w_m_;
+  Eigen::VectorXd wm_;
 };
 
 // The Galerkin model of a run, as /model records it (integrate::run_case fills it in).
@@ -58,6 +65,11 @@ struct ModelRecord {
   double trajectory_grid_ds = 0;
   int trajectory_moment_order = 0;
   std::vector<double> natural_frequency;  // omega per unit tau, ascending (over `mode`)
+  // A trajectory's first time as written (t [s] or tau; Trajectory::start) when it is not 0:
+  // the run's tau = 0 (attribute trajectory_start, units trajectory_start_units).
+  bool has_trajectory_start = false;
+  double trajectory_start = 0;
+  bool trajectory_start_in_seconds = false;  // a dimensional table (else tau)
   // "Plot B": the cubic membrane tensor f_j = sum_{m, pair} T[j*N+m, pair] q_m q_k q_l and its
   // mode pairs (k <= l, 1-based); 0 rows: not written.
   RowMatrix membrane_tensor;

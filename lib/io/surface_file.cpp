@@ -51,6 +51,34 @@ SurfaceWriter::SurfaceWriter(const Group& root, const SurfaceLayout& layout) {
   w_.dataset().attach_scale(time_.dataset(), 0);
   w_.dataset().attach_scale(y, 1);
   w_.dataset().attach_scale(x, 2);
+  thickness_ = layout.thickness;
+  time_scale_ = layout.time_scale;
+  if (layout.edge_a > 0) {
+    std::vector<double> xm(layout.x), ym(layout.y);
+    for (double& v : xm) v *= layout.edge_a;
+    root.write_vector("x_m", std::span<const double>(xm), "m", "streamwise position x = xi a")
+        .attach_scale(x, 0);
+    if (layout.edge_b > 0) {
+      for (double& v : ym) v *= layout.edge_b;
+      root.write_vector("y_m", std::span<const double>(ym), "m", "spanwise position y = eta b")
+          .attach_scale(y, 0);
+    }
+  }
+  if (time_scale_ > 0) {
+    time_s_ = root.create_appendable("time_s", {}, "s", "time t = tau sqrt(m a^4 / D)", topt);
+    time_s_.dataset().attach_scale(time_.dataset(), 0);
+  }
+  if (thickness_ > 0) {
+    w_m_ = root.create_appendable(
+        "w_m", {ny, nx}, "m",
+        layout.scaling == 1.0 ? std::string("panel deflection w = (w/h) h")
+                              : fmt::format("panel deflection w = (w/h) h scaled by {} (Scaling)",
+                                            layout.scaling),
+        wopt);
+    w_m_.dataset().attach_scale(time_.dataset(), 0);
+    w_m_.dataset().attach_scale(y, 1);
+    w_m_.dataset().attach_scale(x, 2);
+  }
 
   Group in = root.require_group("input");
   in.set_string_attr("long_name", "surface output settings used (thesis appendix D identifiers)");
@@ -71,10 +99,21 @@ void SurfaceWriter::append(const double* tau, const double* frames, std::size_t 
   if (n == 0) return;
   time_.append_rows(tau, n);
   w_.append_rows(frames, n);
+  if (time_scale_ > 0) {
+    buf_.assign(tau, tau + n);
+    for (double& v : buf_) v *= time_scale_;
+    time_s_.append_rows(buf_.data(), n);
+  }
+  if (thickness_ > 0) {
+    buf_.assign(frames, frames + n * w_.row_size());
+    for (double& v : buf_) v *= thickness_;
+    w_m_.append_rows(buf_.data(), n);
+  }
 }
 
 void SurfaceWriter::close() {
-  if (w_.valid()) w_.close();
+  for (AppendableDataset* a : {&w_m_, &time_s_, &w_})
+    if (a->valid()) a->close();
   if (time_.valid()) time_.close();
 }
 

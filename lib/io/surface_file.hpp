@@ -33,6 +33,9 @@ struct SurfaceLayout {
   int deflate = 1;                         // gzip level of w (0 = none)
   std::uint64_t flush_frames = 32;         // frames buffered before a write
   bool flush_file = true;                  // H5Fflush after each written block
+  // SI: x_m [x] = xi a, y_m [y] = eta b (when edge_a > 0; y_m only with edge_b > 0),
+  // w_m [time, y, x] = w h (thickness > 0), time_s [time] = tau t0 (time_scale > 0).
+  double edge_a = 0, edge_b = 0, thickness = 0, time_scale = 0;
 };
 
 // The history a surface file was computed from (taifun-surface), as the root attribute
@@ -49,7 +52,9 @@ class SurfaceWriter {
   void close();
 
  private:
-  AppendableDataset time_, w_;
+  AppendableDataset time_, w_, time_s_, w_m_;
+  double thickness_ = 0, time_scale_ = 0;
+  std::vector<double> buf_;
 };
 
 }  // namespace taifun::io

@@ -16,6 +16,7 @@
 #include "io/analysis_file.hpp"
 #include "io/history.hpp"
 #include "io/run_checks.hpp"
+#include "input/physical_scales.hpp"
 #include "h5/output.hpp"
 #include "stability/linear.hpp"
 #include "surface/surface.hpp"
@@ -41,6 +42,11 @@ io::ModelRecord model_record(const Simulation& sim) {
   m.trajectory_mach_nodes = sim.mach_nodes;
   m.trajectory_grid_ds = sim.trajectory_grid_ds;
   m.trajectory_moment_order = sim.trajectory_moment_order;
+  if (sim.trajectory && sim.trajectory->start != 0) {
+    m.has_trajectory_start = true;
+    m.trajectory_start = sim.trajectory->start;
+    m.trajectory_start_in_seconds = sim.trajectory->seconds_per_tau > 0;
+  }
   const Eigen::VectorXd w = stability::natural_frequencies(p);
   m.natural_frequency.assign(w.data(), w.data() + w.size());
   if (sim.config.plot_b && p.has_nonlinear()) {
@@ -203,6 +209,12 @@ void CaseRun::load_resources() {
                           t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
                           t.mach.back(), t.lambda.front(), t.lambda.back(),
                           c_.trajectory.polynomial_interpolation ? "Lagrange, 4 nodes" : "linear"));
+    if (t.start != 0)
+      log_.alert(fmt::format(
+          "trajectory {}: the table starts at {} = {}, not 0: the run starts there (tau = 0 is "
+          "its first row; the table is shifted by {} {})",
+          t.file, t.seconds_per_tau > 0 ? "t" : "tau", t.start, -t.start,
+          t.seconds_per_tau > 0 ? "s" : "in tau"));
     if (t.seconds_per_tau > 0)
       log_.info(
           fmt::format("trajectory converted from SI rows (eq. 5.2/5.3): {:.6g} s per unit "
@@ -354,6 +366,14 @@ void CaseRun::open_history() {
   layout.participation = c_.plot_modal_participation;
   layout.flow = static_cast<bool>(sim.schedule);
   layout.flow_mu = sim.trajectory && !sim.trajectory->mu.empty();
+  // SI series: a dimensioned case's scales, or a dimensional trajectory's time (from its own t).
+  const input::PhysicalScales si = input::physical_scales(c_);
+  layout.thickness = si.available ? si.thickness : 0.0;
+  layout.time_scale = si.available ? si.time_scale : 0.0;
+  if (sim.trajectory && sim.trajectory->seconds_per_tau > 0) {
+    layout.time_scale = sim.trajectory->seconds_per_tau;
+    layout.time_offset = sim.trajectory->start;
+  }
   writer_.emplace(f, layout);
   io::write_case_metadata(f, parameters_, c_, raw_input_);
   io::write_model(f, model_record(sim));

@@ -1,5 +1,7 @@
 #include "surface/surface.hpp"
 
+#include "input/physical_scales.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -114,6 +116,10 @@ io::SurfaceLayout layout_of(const SurfaceSpec& spec, const SurfaceGrid& g) {
   l.deflate = spec.deflate;
   l.flush_frames = spec.block;
   l.flush_file = spec.flush_file;
+  l.edge_a = spec.edge_a;
+  l.edge_b = spec.edge_b;
+  l.thickness = spec.thickness;
+  l.time_scale = spec.time_scale;
   return l;
 }
 }  // namespace
@@ -215,6 +221,13 @@ SurfaceSpec spec_from_case(const input::Case& c) {
   s.start_tau = c.surface.start_tau;
   for (const auto& w : c.surface.windows) s.windows.push_back({w.start, w.end});
   s.tecplot_header = c.write_tecplot_header;
+  const input::PhysicalScales si = input::physical_scales(c);
+  if (si.available) {
+    s.edge_a = si.edge_a;
+    s.edge_b = si.edge_b;
+    s.thickness = si.thickness;
+    s.time_scale = si.time_scale;
+  }
   return s;
 }
 

@@ -49,6 +49,11 @@ struct SurfaceSpec {
   int deflate = 1;             // gzip level of w (1: about as small as 4..9 here, fastest)
   std::uint64_t block = 64;    // frames evaluated (and written) per block
   bool flush_file = true;      // H5Fflush after each written block (a killed run keeps it)
+  // SI coordinates and deflection beside the non-dimensional ones (a dimensioned case;
+  // input/physical_scales.hpp): 0 = none.
+  double edge_a = 0, edge_b = 0;  // a, b [m] (x_m = xi a, y_m = eta b)
+  double thickness = 0;           // h [m] (w_m = w h)
+  double time_scale = 0;          // t0 [s per unit tau] (time_s = tau t0)
 
   int modes() const { return static_cast<int>(mode_m.size()); }
   void validate() const;  // throws Error(Input, ...) on nx/ny < 1, every < 1, bad windows, ...

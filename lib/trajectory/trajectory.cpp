@@ -88,6 +88,9 @@ void apply(Trajectory& t, const Scaling& s) {
   if (!(s.a3_over_d_factor > 0))
     throw Error(ErrorKind::Input, "Trajectory a3/D factor", "must be > 0");
   const double f = s.a3_over_d_factor;
+  // The run's tau = 0 is the first row (a table from t = 60 s starts there, not at a hold).
+  t.start = t.tau.front();
+  for (double& x : t.tau) x -= t.start;
   if (!s.dimensional) {
     if (f == 1.0) return;
     for (double& x : t.tau) x /= std::sqrt(f);
@@ -100,9 +103,10 @@ void apply(Trajectory& t, const Scaling& s) {
   const double D = s.bending_stiffness / f, a = s.edge_a;
   t.seconds_per_tau = std::sqrt(s.mass_per_area * a * a * a * a / D);  // eq. (5.3)
   t.time_s = t.tau;
+  for (double& x : t.time_s) x += t.start;  // as written
   t.pressure_pa = t.lambda;
   for (std::size_t i = 0; i < t.tau.size(); ++i) {
-    t.tau[i] = t.time_s[i] / t.seconds_per_tau;
+    t.tau[i] = (t.time_s[i] - t.start) / t.seconds_per_tau;
     const double p = t.pressure_pa[i];
     if (!(p >= 0))
       throw Error(ErrorKind::Input, "", fmt::format("pressure = {} Pa: must be >= 0", p),

@@ -17,6 +17,9 @@ struct Trajectory {
   std::vector<double> density;  // rho [kg/m^3] of 4-column files (t, M, rho, p)
   std::vector<double> mu;       // rho a / m per row when the density is given (else empty)
   double seconds_per_tau = 0;   // t0 = sqrt(m a^4 / D) when converted
+  // The table's first time as written (s for dimensional tables, tau otherwise): the run's
+  // tau = 0 is this row (apply shifts a table that starts elsewhere; docs/trajectories.md).
+  double start = 0;
 };
 
 // Conversion of a trajectory table before the run (thesis 5.4.1, eq. 5.2, 5.3):
@@ -26,7 +29,11 @@ struct Trajectory {
 //  * 4-column rows (t [s], M, rho [kg/m^3], p [Pa]), the atmosphere at the altitude:
 //      lambda = kappa M^2 p a^3 / D (eq. 5.2) and mu = rho a / m at every row;
 //  * the shift of 5.4.1: a^3/D times `a3_over_d_factor` f, through D -> D/f at fixed a and
-//    mass per area, so lambda -> f lambda and tau -> tau / sqrt(f) (for either kind of table).
+//    mass per area, so lambda -> f lambda and tau -> tau / sqrt(f) (for either kind of table);
+//  * the start: a run starts at its table's first row, so a table whose first time t_1 is not 0
+//    (a flight segment from t = 60 s) is shifted to start at tau = 0: tau_i = (t_i - t_1) / t0
+//    (non-dimensional: tau_i - tau_1); `start` keeps t_1 and time_s the times as written. The
+//    callers say so in one line (never a silent hold at the first row).
 struct Scaling {
   bool dimensional = false;
   bool static_pressure = false;
