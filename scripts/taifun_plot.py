@@ -27,6 +27,11 @@
       like thesis Fig. 5.18: deflection over M (left), lambda_actual and lambda_crit over M (right)
       from a history with mach[time] and lambda[time].
 
+  taifun_plot.py margin MARGIN.csv [--factor F] [-o PNG]
+      the flutter margin along a trajectory (taifun-boundary --along-trajectory): q_crit and
+      q_flight over the flight time, the margin q_crit/q_flight and the speed margin with 1 and
+      the design factor F (default 1.5) marked, the minimum annotated with its branch.
+
   taifun_plot.py map MAP.h5 [--overlay CSV] [--secondary-x|-y SCALE:LABEL] [-o PNG]
       the regions of a taifun-map file (schemas/map.json): one colour per motion (flat, buckled,
       lco, quasi-periodic, chaotic, diverged, undetermined) over its two axes (the first along
@@ -78,6 +83,39 @@ def need(f, name):
     if name not in f:
         raise PlotError(f"{f.filename}:/{name}: missing in the file")
     return f[name]
+
+
+def si_scales(f):
+    """The SI scales of a dimensioned case (Dimensioned values = .true.) from a file's /input and
+    /derived groups (history, boundary file): thickness h [m], edges a, b [m], t0 [s per unit
+    tau], D [N m], rho [kg/m^3]; None for a non-dimensional case (docs/units.md)."""
+    g = f.get("input")
+    if g is None or text(g.attrs.get("Dimensioned values", b".false.")).lower() not in (".true.", "true", "t"):
+        return None
+    d = f.get("derived")
+    try:
+        return {"h": float(g.attrs["Thickness"]), "a": float(g.attrs["Edge a"]),
+                "b": float(g.attrs["Edge b"]), "t0": float(d.attrs["si_time_scale"]),
+                "D": float(d.attrs["si_bending_stiffness"]), "rho": float(g.attrs["Fluid density"]),
+                "r": float(d.attrs.get("aspect_ratio", 0.0))}
+    except (KeyError, TypeError, AttributeError):
+        return None
+
+
+def aspect_ratio_of(f):
+    """a/b of the case of a file (0: the 2-D panel), from /derived or the root attribute."""
+    for g in (f.get("derived"), f):
+        if g is not None and "aspect_ratio" in g.attrs:
+            return float(g.attrs["aspect_ratio"])
+    return None
+
+
+# Distinct colours for root-locus branches: a qualitative palette without red, which is kept for
+# the critical branch alone (drawn thick, on top).
+BRANCH_PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+                  "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#7b4173", "#3182bd",
+                  "#31a354", "#756bb1", "#636363", "#e6550d", "#969696", "#9c9ede"]
+CRITICAL_COLOUR = "#d62728"
 
 
 def extrema(t, w):
@@ -136,6 +174,12 @@ def cmd_history(a):
         if not 1 <= p <= len(x):
             raise PlotError(f"--point {p}: the file has plot points 1..{len(x)}")
         wp = w[:, p - 1]
+        si = si_scales(f)
+        if si is not None and "time_s" in f and not a.nondimensional:
+            t_axis, t_label = f["time_s"][:], "time t [s]"
+            w_scale, w_label = si["h"] * 1e3, "w [mm]"
+        else:
+            t_axis, t_label, w_scale, w_label = t, "tau", 1.0, "w/h"
         title = text(f.attrs.get("title", "TAIFUN history"))
         # The run's lambda and the analysis verdict, when the file has them.
         notes = []
@@ -151,17 +195,27 @@ def cmd_history(a):
             found = analysis_extrema(af)
         if found is None:
             raise PlotError(f"{a.analysis}:/analysis/extremum_tau: missing (no extrema stored)")
+    # SI axes for a dimensioned case (time in s, deflection in mm), w/h on the right.
+    ts = (t_axis - t) if t_axis is not t else None  # offset of the flight time (trajectories)
+    to_t = (lambda v: t_axis[0] + (v - t[0]) * (t_axis[-1] - t_axis[0]) / (t[-1] - t[0])) \
+        if ts is not None and len(t) > 1 and t[-1] > t[0] else (lambda v: v)
     fig, ax = plt.subplots(figsize=(8, 4.5))
+    def twin_h(ax):
+        if w_scale != 1.0:
+            sec = ax.secondary_yaxis("right", functions=(lambda v: v / w_scale, lambda v: v * w_scale))
+            sec.set_ylabel("w/h")
     if a.log:  # |w/h| on a log axis: growth and decay are straight lines
-        ax.semilogy(t, abs(wp), lw=0.6, color="0.2", label=f"|w/h| at xi = {x[p - 1]:.3g}")
-        ax.set_xlabel("tau")
-        ax.set_ylabel("|w/h|")
+        ax.semilogy(to_t(t), abs(wp) * w_scale, lw=0.6, color="0.2",
+                    label=f"|{w_label.split()[0]}| at xi = {x[p - 1]:.3g}")
+        ax.set_xlabel(t_label)
+        ax.set_ylabel(f"|{w_label.split()[0]}|" + (" [mm]" if w_scale != 1.0 else ""))
         ax.set_title(f"{title}: {os.path.basename(a.file)}", fontsize=9)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8, loc="best")
+        twin_h(ax)
         save(fig, a.output or "history.png")
         return
-    ax.plot(t, wp, lw=0.8, color="0.2", label=f"w/h at xi = {x[p - 1]:.3g}")
+    ax.plot(to_t(t), wp * w_scale, lw=0.8, color="0.2", label=f"{w_label.split()[0]} at xi = {x[p - 1]:.3g}")
     if found is not None:
         tmax, vmax, tmin, vmin = found
         src = "analysis"
@@ -169,14 +223,17 @@ def cmd_history(a):
         imax, imin = extrema(t, wp)
         tmax, vmax, tmin, vmin = t[imax], wp[imax], t[imin], wp[imin]
         src = "detected"
+    tmax, tmin = to_t(np.asarray(tmax)), to_t(np.asarray(tmin))
+    vmax, vmin = np.asarray(vmax) * w_scale, np.asarray(vmin) * w_scale
     ax.plot(tmax, vmax, "v", ms=4, color="tab:red", label=f"maxima ({len(tmax)}, {src})")
     ax.plot(tmin, vmin, "^", ms=4, color="tab:blue", label=f"minima ({len(tmin)}, {src})")
     if len(tmax) > 1:
         ax.plot(tmax, vmax, "--", lw=0.8, color="tab:red", label="envelope")
     if len(tmin) > 1:
         ax.plot(tmin, vmin, "--", lw=0.8, color="tab:blue")
-    ax.set_xlabel("tau")
-    ax.set_ylabel("w/h")
+    ax.set_xlabel(t_label)
+    ax.set_ylabel(w_label)
+    twin_h(ax)
     ax.set_title(f"{title}: {os.path.basename(a.file)}")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="best")
@@ -194,22 +251,39 @@ def cmd_surface(a):
             frames = [int(np.argmin(np.abs(t - v))) for v in want]
         else:
             frames = sorted(set(np.linspace(0, len(t) - 1, min(4, len(t))).round().astype(int)))
-        snaps = [wds[k] for k in frames]
+        si = "x_m" in f and "w_m" in f and not a.nondimensional
+        snaps = [(f["w_m"][k] * 1e3 if si else wds[k]) for k in frames]
+        r = float(f.attrs.get("aspect_ratio", 0.0))
+        if si:  # the panel in metres (a 2-D panel: a strip of height a/4)
+            X = f["x_m"][:]
+            Y = f["y_m"][:] if "y_m" in f else None
+            ts = f["time_s"][:] if "time_s" in f else None
+        else:
+            X, Y, ts = x, None, None
+    # Physical proportions: y in units of a is eta b / a = eta / r.
+    if Y is None:
+        Y = y / r if r > 0 else y * (X[-1] - X[0]) / 4
+    xl, yl = ("x [m]", "y [m]") if si else ("x/a", "y/a" if r > 0 else "(2-D panel: no width)")
     vmax = max(float(np.abs(s).max()) for s in snaps) or 1.0
     n = len(frames)
     cols = min(n, 2)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.6 * rows), squeeze=False)
+    width = float(X[-1] - X[0]) or 1.0
+    height = float(Y[-1] - Y[0]) or width / 4
+    cell = 4.6
+    fig, axes = plt.subplots(rows, cols, figsize=(cell * cols, max(2.2, min(cell * height / width, 7.0) + 1.2) * rows),
+                             squeeze=False)
     for ax in axes.ravel()[n:]:
         ax.axis("off")
-    for ax, k, s in zip(axes.ravel(), frames, snaps):
-        m = ax.pcolormesh(x, y, s, shading="gouraud" if len(x) > 1 and len(y) > 1 else "auto",
+    for ax, k, snap in zip(axes.ravel(), frames, snaps):
+        m = ax.pcolormesh(X, Y, snap, shading="gouraud" if len(x) > 1 and len(y) > 1 else "auto",
                           cmap="RdBu_r", vmin=-vmax, vmax=vmax)
-        ax.set_title(f"tau = {t[k]:.5g}")
-        ax.set_xlabel("xi = x/a")
-        ax.set_ylabel("eta = y/b")
-        ax.set_aspect("auto")
-        fig.colorbar(m, ax=ax, label="w/h")
+        ax.set_title(f"t = {ts[k]:.5g} s (tau = {t[k]:.5g})" if ts is not None else f"tau = {t[k]:.5g}",
+                     fontsize=9)
+        ax.set_xlabel(xl + "   (flow ->)")
+        ax.set_ylabel(yl)
+        ax.set_aspect("equal")
+        fig.colorbar(m, ax=ax, label="w [mm]" if si else "w/h", shrink=0.6)
     save(fig, a.output or "surface.png")
 
 
@@ -361,14 +435,19 @@ def read_boundary(path):
         d = {"path": path, "dims": dims,
              "axes": [(n, text(need(f, n).attrs.get("taifun_identifier", n)), need(f, n)[:])
                       for n in dims]}
-        for v in ("lambda_crit", "frequency", "branch", "found", "mode_real", "mode_imag",
-                  "mode_m", "mode_n"):
+        for v in ("lambda_crit", "branch", "found", "mode_real", "mode_imag", "mode_m", "mode_n"):
             d[v] = need(f, v)[()]
-        for v in ("lambda", "growth", "branch_frequency", "locus_branch", "x", "y",
-                  "mode_shape_abs", "mode_shape_phase"):
+        # omega (rad per unit tau); files of schema version 1 call it frequency.
+        d["omega"] = need(f, "omega" if "omega" in f else "frequency")[()]
+        for v in ("lambda", "growth", "locus_branch", "x", "y", "mode_shape_abs", "mode_shape_phase",
+                  "q_crit", "velocity_crit", "frequency_hz"):
             d[v] = f[v][()] if v in f else None
+        bo = "branch_omega" if "branch_omega" in f else "branch_frequency"
+        d["branch_omega"] = f[bo][()] if bo in f else None
         d["aerodynamics"] = text(f.attrs.get("aerodynamics", b""))
         d["edges"] = text(f.attrs.get("edges", b""))
+        d["si"] = si_scales(f)
+        d["aspect_ratio"] = aspect_ratio_of(f)
     return d
 
 
@@ -416,6 +495,11 @@ def cmd_boundary_file(d, a):
                     "x", color="tab:red", label="not found")
         ax.set_xlabel(d["axes"][k][1])
         ax.set_ylabel("critical lambda")
+        si = d.get("si")
+        if si is not None:  # q_crit = lambda D / (2 a^3), in kPa
+            kq = si["D"] / (2 * si["a"] ** 3) / 1e3
+            sec = ax.secondary_yaxis("right", functions=(lambda v: v * kq, lambda v: v / kq))
+            sec.set_ylabel("critical dynamic pressure q_crit [kPa]")
         ax.legend(fontsize=8)
     else:
         k0, k1 = free
@@ -450,11 +534,11 @@ def cmd_rootlocus(a):
     if d["growth"] is None:
         raise PlotError(f"{a.file}: no root locus (run taifun-boundary with --locus FROM:TO:N)")
     idx = select_point(d, a.at)
-    lam, g, fq = d["lambda"], d["growth"][idx], d["branch_frequency"][idx]
+    lam, g, fq = d["lambda"], d["growth"][idx], d["branch_omega"][idx]
     crit = int(d["branch"][idx])
     lc = float(d["lambda_crit"][idx])
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    cmap = plt.get_cmap("tab10")
+    others = 0
     for b in range(g.shape[1]):
         ok = np.isfinite(g[:, b])
         if not ok.any():
@@ -462,20 +546,24 @@ def cmd_rootlocus(a):
         num = b + 1
         is_crit = num == crit
         label = f"branch {num}" + (" (critical)" if is_crit else "")
-        style = dict(color="tab:red" if is_crit else cmap(b % 10), lw=2.2 if is_crit else 1.0,
-                     zorder=3 if is_crit else 2)
+        if is_crit:
+            style = dict(color=CRITICAL_COLOUR, lw=2.6, zorder=4)
+        else:
+            style = dict(color=BRANCH_PALETTE[others % len(BRANCH_PALETTE)], lw=0.9, zorder=2,
+                         alpha=0.85)
+            others += 1
         ax1.plot(lam[ok], g[ok, b], "-o", ms=2.5, label=label, **style)
         ax2.plot(lam[ok], fq[ok, b], "-o", ms=2.5, **style)
     ax1.axhline(0, color="k", lw=0.8)
     if np.isfinite(lc):
         for ax in (ax1, ax2):
-            ax.axvline(lc, color="tab:red", ls="--", lw=1)
-        ax1.plot([lc], [0], "D", color="tab:red", ms=7, zorder=4)
+            ax.axvline(lc, color=CRITICAL_COLOUR, ls="--", lw=1)
+        ax1.plot([lc], [0], "D", color=CRITICAL_COLOUR, ms=7, zorder=5)
         ax1.annotate(f"onset lambda_crit = {lc:.5g}\n(branch {crit})", (lc, 0),
-                     textcoords="offset points", xytext=(8, 12), fontsize=9, color="tab:red")
-        ax2.plot([lc], [float(d["frequency"][idx])], "D", color="tab:red", ms=7, zorder=4)
-    ax1.set_ylabel("growth rate Re p")
-    ax2.set_ylabel("frequency Im p")
+                     textcoords="offset points", xytext=(8, 12), fontsize=9, color=CRITICAL_COLOUR)
+        ax2.plot([lc], [float(d["omega"][idx])], "D", color=CRITICAL_COLOUR, ms=7, zorder=5)
+    ax1.set_ylabel("growth rate Re p [1/tau]")
+    ax2.set_ylabel("omega = Im p [rad/tau]")
     ax2.set_xlabel("lambda")
     ax1.set_title(f"root locus: {point_label(d, idx)}")
     ax1.grid(alpha=0.3)
@@ -512,27 +600,36 @@ def cmd_flutter_mode(a):
     ax.axhline(0, color="k", lw=0.6)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, axis="y")
+    hz = d.get("frequency_hz")
     ax.set_title(f"flutter mode, branch {int(d['branch'][idx])}, lambda = "
-                 f"{float(d['lambda_crit'][idx]):.5g}", fontsize=10)
+                 f"{float(d['lambda_crit'][idx]):.5g}"
+                 + (f", {float(hz[idx]):.4g} Hz" if hz is not None else ""), fontsize=10)
     if shape is not None:
         w, ph = shape[idx], d["mode_shape_phase"][idx]
         if plate:
+            # Physical proportions: x/a and y/a = eta / r (metres for a dimensioned case).
+            r = d.get("aspect_ratio") or 1.0
+            si = d.get("si")
+            X, Y = (d["x"] * si["a"], d["y"] * si["b"]) if si else (d["x"], d["y"] / r)
+            xl, yl = ("x [m] (flow ->)", "y [m]") if si else ("x/a (flow ->)", "y/a")
             for axx, z, lab, cm in ((axs[1], w, "|w|", "viridis"), (axs[2], ph, "phase [rad]",
                                                                     "twilight")):
                 lim = dict(vmin=-np.pi, vmax=np.pi) if cm == "twilight" else {}
-                im = axx.pcolormesh(d["x"], d["y"], z, shading="gouraud", cmap=cm, **lim)
-                fig.colorbar(im, ax=axx, label=lab)
-                axx.set_xlabel("xi = x/a (flow ->)")
-                axx.set_ylabel("eta = y/b")
-                axx.set_aspect("auto")
+                im = axx.pcolormesh(X, Y, z, shading="gouraud", cmap=cm, **lim)
+                fig.colorbar(im, ax=axx, label=lab, shrink=0.8)
+                axx.set_xlabel(xl)
+                axx.set_ylabel(yl)
+                axx.set_aspect("equal")
                 axx.set_title(lab + " of the flutter mode", fontsize=10)
         else:
             axx = axs[1]
-            axx.plot(d["x"], w, "-", color="k", label="|w|")
-            axx.set_xlabel("xi = x/a (flow ->)")
+            si = d.get("si")
+            X = d["x"] * si["a"] if si else d["x"]
+            axx.plot(X, w, "-", color="k", label="|w|")
+            axx.set_xlabel("x [m] (flow ->)" if si else "x/a (flow ->)")
             axx.set_ylabel("|w| (largest modal amplitude 1)")
             ax2 = axx.twinx()
-            ax2.plot(d["x"], ph, "--", color="tab:purple", label="phase")
+            ax2.plot(X, ph, "--", color="tab:purple", label="phase")
             ax2.set_ylabel("phase [rad]", color="tab:purple")
             axx.grid(alpha=0.3)
             axx.set_title("flutter mode shape (2-D panel)", fontsize=10)
@@ -546,6 +643,7 @@ def cmd_trajectory(a):
         w, x = need(f, "w")[:], need(f, "x")[:]
         p = a.point or default_point(f, len(x))
         wp = w[:, p - 1]
+        si = si_scales(f)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
     ax1.plot(mach, wp, lw=0.6, color="0.3", label=f"w/h at xi = {x[p - 1]:.3g}")
     imax, imin = extrema(np.arange(len(wp)), wp)
@@ -564,10 +662,93 @@ def cmd_trajectory(a):
         ax2.plot(m, lc, "--", color="tab:red", label="lambda_crit*")
     ax2.set_xlabel("Mach number M")
     ax2.set_ylabel("lambda")
+    if si is not None:  # q = lambda D / (2 a^3), in kPa
+        kq = si["D"] / (2 * si["a"] ** 3) / 1e3
+        sec = ax2.secondary_yaxis("right", functions=(lambda v: v * kq, lambda v: v / kq))
+        sec.set_ylabel("q [kPa]")
+        hsec = ax1.secondary_yaxis("right", functions=(lambda v: v * si["h"] * 1e3,
+                                                       lambda v: v / (si["h"] * 1e3)))
+        hsec.set_ylabel("w [mm]")
     ax2.set_title("dynamic pressure")
     ax2.grid(alpha=0.3)
     ax2.legend(fontsize=8)
     save(fig, a.output or "trajectory.png")
+
+def read_table(path):
+    """A CSV with a header row (comment lines '#' skipped): {column: numpy array} (NaN for
+    'nan' and empty cells; text columns kept as strings)."""
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    if len(rows) < 2:
+        raise PlotError(f"{path}: no data rows")
+    head = [h.strip() for h in rows[0]]
+    cols = {}
+    for i, h in enumerate(head):
+        vals = [r[i].strip() if i < len(r) else "" for r in rows[1:]]
+        try:
+            cols[h] = np.array([float(v) if v not in ("", "nan") else np.nan for v in vals])
+        except ValueError:
+            cols[h] = np.array(vals)
+    return cols
+
+
+def cmd_margin(a):
+    """Flutter margin along a trajectory (taifun-boundary --along-trajectory): q_crit and q_flight
+    over the flight time (top), the margin q_crit / q_flight and the speed margin (bottom) with the
+    design margins marked: 1 (flutter) and --factor; the minimum annotated with its branch."""
+    d = read_table(a.file)
+    for k in ("margin_q", "mach"):
+        if k not in d:
+            raise PlotError(f"{a.file}: no column {k!r} (write it with taifun-boundary "
+                            "--along-trajectory)")
+    if "t_s" in d and np.isfinite(d["t_s"]).any():
+        x, xl = d["t_s"], "flight time t [s]"
+    else:
+        x, xl = d["tau"], "tau"
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8.5, 7), sharex=True)
+    si = "q_crit_pa" in d and np.isfinite(d["q_crit_pa"]).any()
+    if si:
+        ax1.plot(x, d["q_flight_pa"] / 1e3, "-", color="k", lw=1.5, label="q flight")
+        ax1.plot(x, d["q_crit_pa"] / 1e3, "-o", ms=3, color=CRITICAL_COLOUR, lw=1.5,
+                 label="q_crit (flutter boundary at the row's M and mu)")
+        ax1.set_ylabel("dynamic pressure [kPa]")
+    else:
+        ax1.plot(x, d["lambda_flight"], "-", color="k", lw=1.5, label="lambda flight")
+        ax1.plot(x, d["lambda_crit"], "-o", ms=3, color=CRITICAL_COLOUR, lw=1.5, label="lambda_crit")
+        ax1.set_ylabel("lambda")
+    ax1.set_yscale("log")
+    ax1.grid(alpha=0.3, which="both")
+    ax1.legend(fontsize=8)
+    mq = d["margin_q"]
+    ax2.plot(x, mq, "-o", ms=3, color="k", lw=1.5, label="margin q_crit / q_flight")
+    if "margin_speed" in d:
+        ax2.plot(x, d["margin_speed"], "--", color="tab:blue", lw=1.2,
+                 label="speed margin U_crit / U_flight")
+    ax2.axhline(1.0, color=CRITICAL_COLOUR, lw=1.5, label="1: flutter")
+    ax2.axhline(a.factor, color="tab:orange", lw=1.2, ls="-.", label=f"design factor {a.factor:g}")
+    ok = np.isfinite(mq)
+    if ok.any():
+        i = int(np.nanargmin(np.where(ok, mq, np.nan)))
+        br = ""
+        if "branch" in d and np.isfinite(d["branch"][i]):
+            br = f", branch {int(d['branch'][i])}"
+        ax2.plot([x[i]], [mq[i]], "D", color=CRITICAL_COLOUR if mq[i] < a.factor else "k", ms=8, zorder=5)
+        ax2.annotate(f"minimum {mq[i]:.3g} at {xl.split()[0] if 'tau' in xl else 't'} = {x[i]:.4g}"
+                     f"{' s' if 't_s' in d else ''}, M = {d['mach'][i]:.3g}{br}", (x[i], mq[i]),
+                     textcoords="offset points", xytext=(10, 10), fontsize=9)
+    if (~ok).any():
+        top = np.nanmax(mq) if ok.any() else 1.0
+        ax2.plot(x[~ok], np.full((~ok).sum(), top), "^", color="0.5",
+                 label="no boundary below --lambda-limit (margin above)")
+    ax2.set_yscale("log")
+    ax2.set_ylabel("margin [-]")
+    ax2.set_xlabel(xl)
+    ax2.grid(alpha=0.3, which="both")
+    ax2.legend(fontsize=8, loc="best")
+    ax1.set_title(a.title or f"flutter margin along the trajectory: {os.path.basename(a.file)}",
+                  fontsize=10)
+    save(fig, a.output or "margin.png")
+
 
 MOTION_COLOURS = {"flat": "#d9d9d9", "buckled": "#4daf4a", "lco": "#377eb8",
                   "quasi-periodic": "#984ea3", "chaotic": "#e41a1c", "diverged": "#000000",
@@ -656,11 +837,15 @@ def main(argv):
     h.add_argument("file")
     h.add_argument("--point", type=int)
     h.add_argument("--log", action="store_true", help="|w/h| on a logarithmic axis")
+    h.add_argument("--nondimensional", action="store_true",
+                   help="tau and w/h axes also for a dimensioned case (default: t [s], w [mm])")
     h.add_argument("--analysis", help="file with /analysis/extremum_tau, extremum_value "
                    "(default: the history's own /analysis group when present)")
     s = sub.add_parser("surface", help="snapshots of the surface deflection")
     s.add_argument("file")
     s.add_argument("--times", help="comma-separated tau values (nearest frames)")
+    s.add_argument("--nondimensional", action="store_true",
+                   help="x/a, y/a and w/h also for a dimensioned case (default: m and mm)")
     w = sub.add_parser("sweep", help="quantity over the swept parameter of a study")
     w.add_argument("file")
     w.add_argument("--quantity", default="amplitude",
@@ -678,7 +863,12 @@ def main(argv):
     t.add_argument("file")
     t.add_argument("--critical", help="CSV mach, lambda_crit")
     t.add_argument("--point", type=int)
-    for p in (h, s, w, b, t, rl, fm):
+    mg = sub.add_parser("margin", help="flutter margin q_crit/q_flight along a trajectory")
+    mg.add_argument("file", help="CSV of taifun-boundary --along-trajectory")
+    mg.add_argument("--factor", type=float, default=1.5,
+                    help="design factor on the dynamic pressure marked beside 1 (default 1.5)")
+    mg.add_argument("--title")
+    for p in (h, s, w, b, t, rl, fm, mg):
         p.add_argument("-o", "--output", help="PNG file (default: <subcommand>.png)")
     mp = sub.add_parser("map", help="regions of a taifun-map file (motion per point)")
     mp.add_argument("file")
@@ -694,7 +884,8 @@ def main(argv):
     try:
         {"history": cmd_history, "surface": cmd_surface, "sweep": cmd_sweep,
          "boundary": cmd_boundary, "trajectory": cmd_trajectory,
-         "rootlocus": cmd_rootlocus, "flutter-mode": cmd_flutter_mode}[a.cmd](a)
+         "rootlocus": cmd_rootlocus, "flutter-mode": cmd_flutter_mode,
+         "margin": cmd_margin}[a.cmd](a)
     except PlotError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 1
