@@ -1,5 +1,7 @@
 #include "structure/plate.hpp"
 
+#include "structure/modal_damping.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -109,7 +111,7 @@ void PlateModel::build_linear() {
   }
   // Uniform pre-stress: -[R_x W_xixi + r^2 R_y W_etaeta] projected = R_x Gx + r^2 R_y Gy.
   K_ = Kb_ + spec_.prestress_x * Gx_ + r2 * spec_.prestress_y * Gy_;
-  C_ = spec_.damping * M_;
+  C_ = spec_.damping * M_ + modal_damping_matrix(K_, M_, spec_.modal_damping);
 }
 
 void PlateModel::build_nonlinear() {

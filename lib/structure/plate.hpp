@@ -28,6 +28,9 @@ struct PlateSpec {
   double prestress_y = 0.0;                 // R_y = N_y0 a^2 / D [-], tension positive
   double pressure = 0.0;                    // P = dp a^4/(D h) [-], positive pushes +w
   double damping = 0.0;                     // g: viscous term g W_tau, i.e. C = g M [-]
+  // Modal damping ratio zeta_k of natural mode k + 1 (structure/modal_damping.hpp), added to the
+  // viscous g M; empty: none.
+  std::vector<double> modal_damping;
   int stress_terms_x = 0;                   // Airy basis size in xi (0 = automatic)
   int stress_terms_y = 0;                   // Airy basis size in eta (0 = automatic)
 };
