@@ -149,3 +149,27 @@ TEST(MemoryCheck, FlagsTheSpuriousHighFrequencyComponent) {
   EXPECT_LT(fine.r.content.high_share_max, analysis::kHighShareWarn);
   EXPECT_LT(fine.r.content.max_deflection, analysis::kDeflectionBound);
 }
+
+// Exit 3 is physical divergence only. The 2-D pinned piston limit cycle of the validation
+// (lambda/M = 500, mu/M = 0.01, 8 modes, immovable edges) is converged at Delta tau = 1.6e-3 and
+// breaks down at 3.2e-3 (omega_8 dtau = 2: the explicit membrane force's step): a panel with
+// membrane stiffening cannot grow without bound, so that is numerical; the same panel without
+// membrane forces above its flutter onset diverges physically.
+TEST(MemoryCheck, DivergenceIsPhysicalOnlyWhenTheModelCanDiverge) {
+  test::TempDir dir;
+  const std::string lco =
+      "Aerodynamic model = 'piston'\nBoundary constraints = 'pinned'\nAspect ratio = 0\n"
+      "Mach number = 2\nLambda = 1000\nDensity ratio = 0.02\nPoisson ratio = 0.3\n"
+      "Number of modes = 8\nZero edge displacement = .true.\nMax tau = 20\n"
+      "Initial velocity (1) = 0.01\nOutput to file = .false.\n";
+  const Marched ok = run(lco + "Delta tau = 1.6e-3\n", dir, "ok");
+  EXPECT_EQ(ok.r.summary.status, integrate::Status::Completed);
+  EXPECT_TRUE(test::near_rel(ok.lco, 0.756485, 1e-6)) << "the validated limit cycle";
+  const Marched broken = run(lco + "Delta tau = 3.2e-3\n", dir, "broken");
+  EXPECT_EQ(broken.r.summary.status, integrate::Status::Diverged);
+  EXPECT_TRUE(broken.r.numerical_divergence) << broken.r.divergence_reason;
+  EXPECT_NE(broken.r.divergence_reason.find("membrane stiffening"), std::string::npos);
+  const Marched linear = run(lco + "Delta tau = 1e-3\nNonlinear = .false.\nMax tau = 30\n", dir, "linear");
+  EXPECT_EQ(linear.r.summary.status, integrate::Status::Diverged);
+  EXPECT_FALSE(linear.r.numerical_divergence) << linear.r.divergence_reason;
+}

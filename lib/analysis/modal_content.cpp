@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 #include "core/linalg.hpp"
@@ -57,6 +58,13 @@ ModalContentResult ModalContentMonitor::result() const {
   r.high_modes = static_cast<int>(high_.size());
   r.max_deflection = max_w_;
   r.max_deflection_tau = max_w_tau_;
+  r.end_growth = std::numeric_limits<double>::quiet_NaN();
+  if (windows_.size() >= 2) {
+    const Window& a = windows_[windows_.size() - 2];
+    const Window& b = windows_.back();
+    if (a.low + a.high > 0 && b.low + b.high > 0)
+      r.end_growth = 0.5 * std::log((b.low + b.high) / (a.low + a.high)) / window_;
+  }
   // Complete windows only (the last one may hold a few steps).
   std::vector<Window> ws = windows_;
   if (ws.size() > 1) ws.pop_back();

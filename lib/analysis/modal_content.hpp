@@ -31,6 +31,10 @@ struct ModalContentResult {
   double high_share_max = 0;     // its largest window value
   double high_growth = 0;        // energy of the highest modes: last window / smallest before
   bool spurious = false;         // the rule above
+  // Growth rate of the amplitude (1/tau) over the last two windows, the last one possibly
+  // incomplete: (1/2) ln(E_last / E_before) / window, E the largest energy of each window;
+  // NaN with fewer than two windows.
+  double end_growth = 0;
   bool truncation = false;       // high_share_max > kHighShareWarn
   bool beyond_validity = false;  // max_deflection > kDeflectionBound
   // The warnings, one sentence each (empty when none applies).

@@ -541,12 +541,26 @@ void CaseRun::check_motion() {
         sim_->plate->size(),
         100 * result_.content.high_share_max, 100 * analysis::kHighShareWarn));
   if (result_.summary.status != Status::Diverged) return;
-  // A divergence faster than the physics of the linearized system allows is numerical: before
-  // one period of the lowest mode and faster than max Re s (study::Evaluation::diverged_early's
-  // rule), or led by a spurious high-frequency component.
+  // A divergence is physics only when the model can diverge and as fast as its linearized
+  // physics allows; otherwise it is the time step's (docs/analysis.md, "Convergence checks").
+  const Simulation& sim = *sim_;
   const double tau = result_.summary.tau_end;
+  const double w1 = result_.lowest_period > 0 ? 2.0 * 3.14159265358979323846 / result_.lowest_period
+                                              : 0.0;
+  // Membrane stiffening bounds the motion of a von Karman panel (the cubic membrane force):
+  // all but the 2-D panel with sliding edges, whose model is linear.
+  // (A bound set below that range, --divergence-bound 0.3, can be crossed by a physical limit
+  // cycle: then the crossing counts.)
+  const bool stiffened = sim.plate->has_nonlinear() &&
+                         !(c_.aspect_ratio == 0.0 && !c_.zero_edge_displacement) &&
+                         !(sim.options.divergence_bound <= analysis::kDeflectionBound);
+  // Piston theory and 'none': the linearized system is the model's linear part exactly.
+  const bool exact_linear = c_.aero != input::AeroModelKind::Potential;
+  const double g = result_.content.end_growth;
   const bool early = result_.lowest_period > 0 && tau < result_.lowest_period &&
                      !(result_.linear_growth * tau >= 1.0);
+  const bool too_fast = exact_linear && std::isfinite(g) &&
+                        g > 2.0 * std::max(result_.linear_growth, 0.0) + 0.05 * w1;
   if (early)
     result_.divergence_reason = fmt::format(
         "it diverged at tau = {:.4g}, before one period of the lowest mode ({:.4g}) and faster "
@@ -557,7 +571,17 @@ void CaseRun::check_motion() {
   else if (memory_refused_)
     result_.divergence_reason =
         "the memory check refused this step (--no-memory-check ran it anyway)";
-  result_.numerical_divergence = early || result_.content.spurious || memory_refused_;
+  else if (stiffened)
+    result_.divergence_reason =
+        "the membrane stiffening of the von Karman panel bounds its motion, so it cannot grow "
+        "without bound: the time step broke down";
+  else if (too_fast)
+    result_.divergence_reason = fmt::format(
+        "it grew at {:.4g} per unit tau before the divergence, faster than the linearized "
+        "system can (max Re s = {:.4g})",
+        g, result_.linear_growth);
+  result_.numerical_divergence =
+      early || result_.content.spurious || memory_refused_ || stiffened || too_fast;
 }
 
 void CaseRun::report() {
