@@ -39,7 +39,7 @@ namespace taifun::integrate {
 inline constexpr double kMemoryRefuseGrowthError = 1e-3;
 inline constexpr double kMemoryRefuseAnyError = 5e-2;
 // |g_k| / w_k the step of Delta tau = 'auto' meets (and the refusal's suggested step).
-inline constexpr double kMemoryAutoError = 1e-5;
+inline constexpr double kMemoryAutoError = 3e-6;
 
 struct MemoryModeError {
   int mode = 0;          // natural mode, 1-based, ascending frequency

@@ -1,0 +1,106 @@
+#include "run/auto_step.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "aero/potential/admittance.hpp"
+#include "core/error.hpp"
+#include "input/model_specs.hpp"
+#include "integrate/integrate.hpp"
+#include "run/memory_check.hpp"
+#include "stability/linear.hpp"
+#include "structure/plate.hpp"
+
+namespace taifun::integrate {
+
+namespace {
+
+// max |s| of the linearized system at `flow`: structure plus the instantaneous aerodynamic
+// operators (piston theory's exactly; potential flow's piston-like S and D).
+double fastest(const input::Case& c, const structure::PlateModel& p, const aero::FlowState& f) {
+  Eigen::MatrixXd Ks = Eigen::MatrixXd::Zero(p.size(), p.size()), Cs = Ks;
+  if (c.aero == input::AeroModelKind::Piston) {
+    double ks = 0, cs = 0;
+    aero::piston_coefficients(input::piston_options(c), f, ks, cs);
+    Ks = ks * p.slope();
+    Cs = cs * p.mass();
+  } else if (c.aero == input::AeroModelKind::Potential) {
+    input::Case cm = c;
+    cm.mach = f.mach;
+    Eigen::MatrixXd S, D;
+    aero::piston_matrices(input::admittance_spec(cm), S, D);
+    Ks = f.lambda * S;
+    Cs = std::sqrt(f.lambda * f.mu) * D;
+  }
+  return stability::eigenvalues(p, Ks, Cs).cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+std::string AutoStep::describe() const {
+  const bool memory_decides = memory > 0 && memory < integrator;
+  return fmt::format(
+      "Delta tau = 'auto': {:.4g} ({}, at M = {:.4g}, lambda = {:.4g}, mu = {:.4g}; the {} "
+      "allows {:.4g})",
+      dtau,
+      memory_decides ? "the memory quadrature, every mode's growth rate within 1e-5 of its "
+                       "frequency"
+                     : fmt::format("the integrator, omega_max dtau = {:g}", kAutoOmegaStep),
+      flow.mach, flow.lambda, flow.mu, memory_decides ? "integrator" : "memory quadrature",
+      memory_decides ? integrator : memory);
+}
+
+AutoStep auto_time_step(const input::Case& c,
+                        const std::shared_ptr<const trajectory::Trajectory>& t) {
+  const bool ab = c.integration_method == input::IntegrationMethod::AdamsBashforth;
+  if (ab && stability_limit(c.integration_order) <= 0)
+    throw Error(ErrorKind::Input, "Delta tau",
+                fmt::format("'auto' with Adams-Bashforth order {} (no stability region on the "
+                            "imaginary axis): use order 3 or 4, or the exponential method",
+                            c.integration_order));
+  const structure::PlateModel p(input::plate_spec(c));
+  // The flow states: the case's, or samples of the trajectory (its rows inside the run and 64
+  // points evenly in tau, with the case's interpolation).
+  std::vector<aero::FlowState> states;
+  if (t && c.trajectory.enabled) {
+    const auto kind = c.trajectory.polynomial_interpolation ? trajectory::Interpolation::Lagrange
+                                                            : trajectory::Interpolation::Linear;
+    std::vector<double> taus;
+    for (double tau : t->tau)
+      if (tau <= c.max_tau) taus.push_back(tau);
+    for (int i = 0; i <= 64; ++i) taus.push_back(c.max_tau * i / 64.0);
+    for (double tau : taus) {
+      const trajectory::Point pt = trajectory::at(*t, tau, kind);
+      states.push_back({pt.mach, pt.lambda, t->mu.empty() ? c.mu : pt.mu});
+    }
+  } else {
+    states.push_back({c.mach, c.lambda, c.mu});
+  }
+  AutoStep best;
+  best.dtau = std::numeric_limits<double>::infinity();
+  for (const aero::FlowState& f : states) {
+    const double w = fastest(c, p, f);
+    double integ = w > 0 ? kAutoOmegaStep / w : 1e-2;
+    if (ab) integ = std::min(integ, kAutoStabilityShare * stability_limit(c.integration_order) / w);
+    double mem = 0;
+    if (c.aero == input::AeroModelKind::Potential && f.mach > 1 && f.lambda > 0 && f.mu > 0) {
+      input::Case cm = c;
+      cm.mach = f.mach;
+      mem = memory_step(p, input::admittance_spec(cm), f, kMemoryAutoError, integ);
+    }
+    const double step = mem > 0 ? std::min(mem, integ) : integ;
+    if (step < best.dtau) {
+      best.dtau = step;
+      best.memory = mem;
+      best.integrator = integ;
+      best.flow = f;
+    }
+  }
+  return best;
+}
+
+}  // namespace taifun::integrate
