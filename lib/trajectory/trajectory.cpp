@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "atmosphere/standard_atmosphere.hpp"
 #include "input/parameters.hpp"
 
 namespace taifun::trajectory {
@@ -98,9 +99,25 @@ void apply(Trajectory& t, const Scaling& s) {
     return;
   }
   if (!(s.edge_a > 0) || !(s.bending_stiffness > 0) || !(s.mass_per_area > 0) ||
-      ((s.static_pressure || !t.density.empty()) && !(s.isentropic_exponent > 0)))
+      (!s.altitude && (s.static_pressure || !t.density.empty()) && !(s.isentropic_exponent > 0)))
     throw Error(ErrorKind::Internal, "trajectory::apply", "incomplete panel data");
   const double D = s.bending_stiffness / f, a = s.edge_a;
+  if (s.altitude) {  // rows t, M, Z: the atmosphere at each altitude
+    t.altitude = t.lambda;
+    t.density.clear();
+    for (std::size_t i = 0; i < t.tau.size(); ++i) {
+      try {
+        const atmosphere::State st = atmosphere::us_standard_1976(t.altitude[i]);
+        t.density.push_back(st.density);
+        // q = rho U^2 / 2 with U = M c: the third column becomes the dynamic pressure.
+        t.lambda[i] = 0.5 * st.density * std::pow(t.mach[i] * st.speed_of_sound, 2);
+      } catch (const Error& e) {
+        throw Error(ErrorKind::Input, "", "altitude Z = " + std::to_string(t.altitude[i]) +
+                                              " m: " + e.reason(),
+                    SourceLocation{t.file, static_cast<int>(t.line[i])});
+      }
+    }
+  }
   t.seconds_per_tau = std::sqrt(s.mass_per_area * a * a * a * a / D);  // eq. (5.3)
   t.time_s = t.tau;
   for (double& x : t.time_s) x += t.start;  // as written
@@ -111,7 +128,7 @@ void apply(Trajectory& t, const Scaling& s) {
     if (!(p >= 0))
       throw Error(ErrorKind::Input, "", fmt::format("pressure = {} Pa: must be >= 0", p),
                   SourceLocation{t.file, static_cast<int>(t.line[i])});
-    t.lambda[i] = s.static_pressure || !t.density.empty()
+    t.lambda[i] = !s.altitude && (s.static_pressure || !t.density.empty())
                       ? s.isentropic_exponent * t.mach[i] * t.mach[i] * p * a * a * a / D  // (5.2)
                       : 2.0 * p * a * a * a / D;  // rho U^2 a^3 / D with q = rho U^2 / 2
   }

@@ -14,7 +14,8 @@ struct Trajectory {
   std::vector<int> line;  // file line of each row
   // Dimensional input (Scaling::dimensional): the file's time [s] and third column [Pa].
   std::vector<double> time_s, pressure_pa;
-  std::vector<double> density;  // rho [kg/m^3] of 4-column files (t, M, rho, p)
+  std::vector<double> density;  // rho [kg/m^3] of 4-column files (t, M, rho, p) or altitude rows
+  std::vector<double> altitude;  // Z [m] of altitude rows (Scaling::altitude)
   std::vector<double> mu;       // rho a / m per row when the density is given (else empty)
   double seconds_per_tau = 0;   // t0 = sqrt(m a^4 / D) when converted
   // The table's first time as written (s for dimensional tables, tau otherwise): the run's
@@ -37,6 +38,10 @@ struct Trajectory {
 struct Scaling {
   bool dimensional = false;
   bool static_pressure = false;
+  // Rows t [s], M, Z [m] (geometric altitude): rho, p and c from the 1976 U.S. Standard
+  // Atmosphere (lib/atmosphere), lambda = rho (M c)^2 a^3 / D (= gamma M^2 p a^3 / D with the
+  // standard's gamma = 1.4, eq. 5.2) and mu = rho a / m at every row.
+  bool altitude = false;
   double a3_over_d_factor = 1.0;
   double edge_a = 0;               // a [m]
   double bending_stiffness = 0;    // D [N m] (before the factor)
