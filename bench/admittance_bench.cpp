@@ -23,8 +23,8 @@ aero::AdmittanceSpec spec(double r) {
   s.mach = 1.2;
   s.aspect_ratio = r;
   s.edges = modes::Edge::Pinned;
-  s.nx = 12;
-  s.ny = 1;
+  s.modes_x = 12;
+  s.modes_y = 1;
   s.ds = 0.01;
   return s;
 }

@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
       "lambda_crit | vs p-method | TRI growth %% |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     structure::PlateSpec ps;
+    ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
     ps.aspect_ratio = c.r;
     ps.modes_x = 4;
     ps.nonlinear = false;
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
     aero::AdmittanceSpec ks;
     ks.mach = c.mach;
     ks.aspect_ratio = c.r;
-    ks.nx = 4;
+    ks.modes_x = 4;
     ks.ds = 0.01;
     const aero::AdmittanceKernels kernels(ks);
     stability::OnsetOptions oo;

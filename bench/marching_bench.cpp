@@ -40,6 +40,7 @@ constexpr double kNewStep = 4.0e-3;
 
 structure::PlateModel panel(bool nonlinear) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.modes_x = kModes;
   s.nonlinear = nonlinear;
   return structure::PlateModel(s);
@@ -48,7 +49,7 @@ structure::PlateModel panel(bool nonlinear) {
 std::shared_ptr<const aero::AdmittanceTable> table(double dtau) {
   aero::AdmittanceSpec a;
   a.mach = kMach;
-  a.nx = kModes;
+  a.modes_x = kModes;
   a.ds = aero::aerodynamic_step(dtau, {kMach, kLambda, kMu});
   return std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(a));
 }

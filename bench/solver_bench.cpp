@@ -16,6 +16,7 @@ using namespace taifun;
 namespace {
 structure::PlateSpec panel(double r, int nx, int ny) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = modes::Edge::Pinned;
   s.aspect_ratio = r;
   s.modes_x = nx;
@@ -57,7 +58,7 @@ static void potential(benchmark::State& state, double mach, double lambda) {
   const aero::FlowState f{mach, lambda, 0.1};
   aero::AdmittanceSpec as;
   as.mach = mach;
-  as.nx = 12;
+  as.modes_x = 12;
   as.ds = aero::aerodynamic_step(1e-4, f);
   auto table = std::make_shared<const aero::AdmittanceTable>(aero::compute_admittance(as));
   aero::PotentialFlowOptions po;

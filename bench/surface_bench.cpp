@@ -24,12 +24,9 @@ surface::SurfaceSpec spec(int deflate) {
   surface::SurfaceSpec s;
   s.edges = modes::Edge::Pinned;
   s.aspect_ratio = 1.0;
-  for (int n = 1; n <= 2; ++n)
-    for (int m = 1; m <= 6; ++m) {
-      s.mode_m.push_back(m);
-      s.mode_n.push_back(n);
-    }
-  s.nx = s.ny = 50;
+  s.modes_x = 6;
+  s.modes_y = 2;
+  s.points_x = s.points_y = 50;
   s.deflate = deflate;
   s.block = kBlock;
   s.flush_file = false;

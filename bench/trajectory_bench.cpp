@@ -26,6 +26,7 @@ double step(int n) { return 0.3 / (9.8696044 * n * n); }
 
 structure::PlateModel panel(int n) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.modes_x = n;
   s.nonlinear = false;
   return structure::PlateModel(s);
@@ -34,7 +35,7 @@ structure::PlateModel panel(int n) {
 aero::AdmittanceSpec spec(double mach, int n, double ds) {
   aero::AdmittanceSpec a;
   a.mach = mach;
-  a.nx = n;
+  a.modes_x = n;
   a.ds = ds;
   return a;
 }

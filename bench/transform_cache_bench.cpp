@@ -24,8 +24,8 @@ aero::AdmittanceSpec appendix_d() {
   s.mach = 1.35;
   s.aspect_ratio = 1.0;
   s.edges = modes::Edge::Clamped;
-  s.nx = 12;
-  s.ny = 1;
+  s.modes_x = 12;
+  s.modes_y = 1;
   s.ds = 0.01;
   return s;
 }

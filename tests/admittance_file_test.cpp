@@ -61,8 +61,8 @@ AdmittanceSpec small_2d() {
   s.mach = 2.0;
   s.aspect_ratio = 0.0;
   s.edges = Edge::Pinned;
-  s.nx = 3;
-  s.ny = 1;
+  s.modes_x = 3;
+  s.modes_y = 1;
   s.ds = 0.05;
   return s;
 }
@@ -71,8 +71,8 @@ AdmittanceSpec small_3d() {
   s.mach = 1.5;
   s.aspect_ratio = 1.0;
   s.edges = Edge::Clamped;
-  s.nx = 2;
-  s.ny = 2;
+  s.modes_x = 2;
+  s.modes_y = 2;
   s.ds = 0.1;
   return s;
 }
@@ -99,8 +99,8 @@ void expect_same(const AdmittanceTable& a, const AdmittanceTable& b) {
   EXPECT_EQ(a.spec.mach, b.spec.mach);
   EXPECT_EQ(a.spec.aspect_ratio, b.spec.aspect_ratio);
   EXPECT_EQ(a.spec.edges, b.spec.edges);
-  EXPECT_EQ(a.spec.nx, b.spec.nx);
-  EXPECT_EQ(a.spec.ny, b.spec.ny);
+  EXPECT_EQ(a.spec.modes_x, b.spec.modes_x);
+  EXPECT_EQ(a.spec.modes_y, b.spec.modes_y);
   EXPECT_EQ(a.spec.ds, b.spec.ds);
   EXPECT_EQ(a.spec.nsteps, b.spec.nsteps);
   EXPECT_EQ(a.s_max, b.s_max);
@@ -158,8 +158,8 @@ TEST(AdmittanceFile, KeyIsStableAndCoversEveryParameter) {
   sp.mach = 1.2;
   sp.aspect_ratio = 0.0;
   sp.edges = Edge::Pinned;
-  sp.nx = 12;
-  sp.ny = 1;
+  sp.modes_x = 12;
+  sp.modes_y = 1;
   sp.ds = 0.01;
   const AccuracyOptions acc;
   EXPECT_EQ(io::cache_key_text(sp, acc),
@@ -196,10 +196,10 @@ TEST(AdmittanceFile, KeyIsStableAndCoversEveryParameter) {
   vary([](AdmittanceSpec& s, AccuracyOptions&) { s.mach = 1.2000000000000002; });
   vary([](AdmittanceSpec& s, AccuracyOptions&) { s.aspect_ratio = 0.5; });
   vary([](AdmittanceSpec& s, AccuracyOptions&) { s.edges = Edge::Clamped; });
-  vary([](AdmittanceSpec& s, AccuracyOptions&) { s.nx = 11; });
+  vary([](AdmittanceSpec& s, AccuracyOptions&) { s.modes_x = 11; });
   vary([](AdmittanceSpec& s, AccuracyOptions&) {
     s.aspect_ratio = 1;
-    s.ny = 2;
+    s.modes_y = 2;
   });
   vary([](AdmittanceSpec& s, AccuracyOptions&) { s.ds = 0.0100001; });
   vary([](AdmittanceSpec& s, AccuracyOptions&) { s.nsteps = 601; });
@@ -280,8 +280,8 @@ TEST(AdmittanceFile, DescribeMismatch) {
   AdmittanceSpec table;
   table.mach = 1.2;
   table.aspect_ratio = 0;
-  table.nx = 12;
-  table.ny = 1;
+  table.modes_x = 12;
+  table.modes_y = 1;
   table.ds = 0.01;
   AdmittanceSpec run = table;
   run.ds = 0.013;  // ds and nsteps may differ: the run interpolates
@@ -290,17 +290,17 @@ TEST(AdmittanceFile, DescribeMismatch) {
   run.mach = 1.2 * (1 + 1e-13);
   EXPECT_EQ(io::describe_mismatch(run, table), "");
   run.mach = 1.35;
-  run.nx = 6;
+  run.modes_x = 6;
   EXPECT_EQ(io::describe_mismatch(run, table),
-            "Mach number 1.2 in the table, 1.35 in the case; modes 12x1 in the table, 6x1 in the "
+            "Mach number 1.2 in the table, 1.35 in the case; modes in x 12 in the table, 6 in the "
             "case");
   run = table;
   run.aspect_ratio = 1;
-  run.ny = 3;
+  run.modes_y = 3;
   run.edges = Edge::Clamped;
   EXPECT_EQ(io::describe_mismatch(run, table),
-            "aspect ratio a/b 0 in the table, 1 in the case; pinned edges in the table, clamped "
-            "in the case; modes 12x1 in the table, 12x3 in the case");
+            "aspect ratio 0 in the table, 1 in the case; edges pinned in the table, clamped in "
+            "the case; modes in y 1 in the table, 3 in the case");
 }
 
 TEST(AdmittanceCache, DirectoryFromOptionsAndEnvironment) {

@@ -23,7 +23,7 @@ using cd = std::complex<double>;
 aero::AdmittanceSpec spec(double mach, int n, modes::Edge e, double r = 0.0) {
   aero::AdmittanceSpec s;
   s.mach = mach;
-  s.nx = n;
+  s.modes_x = n;
   s.edges = e;
   s.aspect_ratio = r;
   s.ds = 0.01;

@@ -250,6 +250,7 @@ namespace {
 Series panel_run(int nx, double lm, double rx, double dtau, double T, int every = 10,
                  double q0_1 = 1e-4, double g = 0.0) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = modes::Edge::Pinned;
   s.aspect_ratio = 0.0;
   s.modes_x = nx;

@@ -72,7 +72,7 @@ TEST(InputChoices, EveryEdgeConditionThroughEveryConversion) {
     aero::AdmittanceSpec as;
     as.mach = 2.0;
     as.edges = e;
-    as.nx = 1;
+    as.modes_x = 1;
     as.ds = 0.05;
     aero::AccuracyOptions acc;
     const aero::AdmittanceTable t = aero::compute_admittance(as, acc);

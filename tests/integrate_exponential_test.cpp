@@ -219,7 +219,7 @@ TEST(IntegrateExponential, PotentialFlowGrowthRateMatchesPMethod) {
   aero::AdmittanceSpec ks;
   ks.mach = mach;
   ks.aspect_ratio = 0.0;
-  ks.nx = 4;
+  ks.modes_x = 4;
   ks.ds = 0.01;
   const aero::AdmittanceKernels kernels(ks);
   stability::OnsetOptions oo;

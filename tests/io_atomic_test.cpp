@@ -340,8 +340,8 @@ taifun::aero::AdmittanceSpec small_spec() {
   s.mach = 2.0;
   s.aspect_ratio = 0.0;
   s.edges = taifun::modes::Edge::Pinned;
-  s.nx = 3;
-  s.ny = 1;
+  s.modes_x = 3;
+  s.modes_y = 1;
   s.ds = 0.05;
   return s;
 }

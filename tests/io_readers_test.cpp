@@ -156,8 +156,8 @@ aero::AdmittanceSpec small_table() {
   aero::AdmittanceSpec s;
   s.mach = 2.0;
   s.aspect_ratio = 0.0;
-  s.nx = 3;
-  s.ny = 1;
+  s.modes_x = 3;
+  s.modes_y = 1;
   s.ds = 0.05;
   return s;
 }

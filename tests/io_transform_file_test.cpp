@@ -40,8 +40,8 @@ aero::AdmittanceSpec small_spec() {
   s.mach = 1.3;
   s.aspect_ratio = 0.0;
   s.edges = modes::Edge::Pinned;
-  s.nx = 4;
-  s.ny = 1;
+  s.modes_x = 4;
+  s.modes_y = 1;
   s.ds = 0.01;
   return s;
 }
@@ -310,18 +310,18 @@ TEST(TransformFile, KeyFollowsEveryDefiningParameter) {
   spec_with([](aero::AdmittanceSpec& s) { s.mach = std::nextafter(1.3, 2.0); });
   spec_with([](aero::AdmittanceSpec& s) {
     s.aspect_ratio = 1.0;
-    s.ny = 1;
+    s.modes_y = 1;
   });
   spec_with([](aero::AdmittanceSpec& s) {
     s.aspect_ratio = 2.0;
-    s.ny = 1;
+    s.modes_y = 1;
   });
   spec_with([](aero::AdmittanceSpec& s) {
     s.aspect_ratio = 1.0;
-    s.ny = 2;
+    s.modes_y = 2;
   });
   spec_with([](aero::AdmittanceSpec& s) { s.edges = modes::Edge::Clamped; });
-  spec_with([](aero::AdmittanceSpec& s) { s.nx = 3; });
+  spec_with([](aero::AdmittanceSpec& s) { s.modes_x = 3; });
   keys.push_back(io::transform_key(base, acc, 128));
   acc_with([](aero::AccuracyOptions& a) { a.min_points += 1; });
   acc_with([](aero::AccuracyOptions& a) { a.points_per_radian *= 2; });

@@ -6,6 +6,7 @@ namespace taifun::test {
 
 inline structure::PlateSpec panel_spec(modes::Edge edges, double r, int nx, bool nonlinear) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = edges;
   s.aspect_ratio = r;
   s.modes_x = nx;

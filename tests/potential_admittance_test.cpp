@@ -44,8 +44,8 @@ AdmittanceSpec spec(double M, double r, Edge e, int nx, int ny, double ds = 0.01
   s.mach = M;
   s.aspect_ratio = r;
   s.edges = e;
-  s.nx = nx;
-  s.ny = ny;
+  s.modes_x = nx;
+  s.modes_y = ny;
   s.ds = ds;
   return s;
 }

@@ -28,7 +28,7 @@ inline aero::AdmittanceSpec kernel_spec(double mach, double r, int n, double ds)
   aero::AdmittanceSpec a;
   a.mach = mach;
   a.aspect_ratio = r;
-  a.nx = n;
+  a.modes_x = n;
   a.ds = ds;
   return a;
 }

@@ -30,6 +30,7 @@ namespace {
 
 structure::PlateModel panel(int n) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = modes::Edge::Pinned;
   s.modes_x = n;
   s.nonlinear = false;
@@ -39,7 +40,7 @@ structure::PlateModel panel(int n) {
 aero::AdmittanceSpec spec(double mach, int n, double ds) {
   aero::AdmittanceSpec a;
   a.mach = mach;
-  a.nx = n;
+  a.modes_x = n;
   a.ds = ds;
   return a;
 }
@@ -354,6 +355,7 @@ TEST(PotentialTrajectory, AppendixCTransonicDip) {
            (d.tau[k + 2] - d.tau[k - 2]);
   };
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = 4;
   ps.nonlinear = false;
   const structure::PlateModel linear(ps);
@@ -476,6 +478,7 @@ struct RampResult {
 };
 RampResult potential_ramp(double lambda0, double lambda1, double T, double lambda_c, double probe) {
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = 4;
   ps.nonlinear = true;
   ps.immovable_edges = true;
@@ -519,6 +522,7 @@ RampResult potential_ramp(double lambda0, double lambda1, double T, double lambd
 // more so for a fast ramp; a slow ramp follows the steady LCO.
 TEST(PotentialTrajectory, SlowRampFollowsTheLcoFastRampLags) {
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = 4;
   ps.nonlinear = false;
   const aero::AdmittanceKernels k(spec(1.8, 4, 0.01));

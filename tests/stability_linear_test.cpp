@@ -14,6 +14,7 @@ using taifun::test::near_rel;
 namespace {
 double onset(Edge f, double r, int nx, double mu_over_mach = 0.0) {
   PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = f;
   s.aspect_ratio = r;
   s.modes_x = nx;

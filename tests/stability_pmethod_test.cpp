@@ -34,7 +34,7 @@ constexpr double kUnchangedRelTol = 1e-4;      // today's taifun-boundary values
 aero::AdmittanceSpec spec2d(double mach, int n, modes::Edge e = modes::Edge::Pinned) {
   aero::AdmittanceSpec s;
   s.mach = mach;
-  s.nx = n;
+  s.modes_x = n;
   s.edges = e;
   s.ds = 0.01;
   return s;
@@ -46,6 +46,7 @@ double rel_diff(const Eigen::MatrixXcd& a, const Eigen::MatrixXcd& b) {
 
 structure::PlateModel plate2d(int n, modes::Edge f = modes::Edge::Pinned) {
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = n;
   ps.edges = f;
   ps.nonlinear = false;
@@ -292,6 +293,7 @@ TEST(StabilityPmethod, CompressedTransformGivesTheExactBoundaries) {
         Point{potential_2d("pinned", 6), 1.6}, Point{potential_2d("clamped", 8), 1.2}}) {
     const input::Case c = make_case(pt.text);
     structure::PlateSpec ps;
+    ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
     ps.modes_x = c.modes_x;
     ps.edges = c.bc;
     ps.nonlinear = false;

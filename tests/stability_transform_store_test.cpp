@@ -111,7 +111,7 @@ TEST(StabilityTransformStore, MismatchingFormIsRefusedAndRebuilt) {
 TEST(StabilityTransformStore, AdoptRefusesAFormOfTheWrongLevel) {
   aero::AdmittanceSpec s;
   s.mach = 1.4;
-  s.nx = 3;
+  s.modes_x = 3;
   s.ds = 0.01;
   const aero::AdmittanceKernels k(s);
   const aero::KernelTransform built(k);

@@ -20,6 +20,7 @@ constexpr double kPi = std::numbers::pi;
 namespace {
 PlateSpec spec(Edge f, double r, int nx, int ny, bool nonlinear = false) {
   PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = f;
   s.aspect_ratio = r;
   s.modes_x = nx;

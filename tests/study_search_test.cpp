@@ -47,6 +47,7 @@ std::string search_case(const std::string& edges, double r, int modes, double lo
 
 double eigen_onset_lambda(modes::Edge f, double r, int modes, double mach, double mu) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = f;
   s.aspect_ratio = r;
   s.modes_x = modes;

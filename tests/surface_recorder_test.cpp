@@ -22,13 +22,10 @@ SurfaceSpec square_spec(modes::Edge edges, double r, int mx, int my, int nx, int
   SurfaceSpec s;
   s.edges = edges;
   s.aspect_ratio = r;
-  for (int n = 1; n <= my; ++n)
-    for (int m = 1; m <= mx; ++m) {
-      s.mode_m.push_back(m);
-      s.mode_n.push_back(n);
-    }
-  s.nx = nx;
-  s.ny = ny;
+  s.modes_x = mx;
+  s.modes_y = my;
+  s.points_x = nx;
+  s.points_y = ny;
   return s;
 }
 
@@ -44,6 +41,7 @@ TEST(SurfaceGrid, ShapeMatrixEqualsThePlateModel) {
   for (const modes::Edge f : {modes::Edge::Pinned, modes::Edge::Clamped})
     for (const double r : {0.0, 1.0, 1.75}) {
       structure::PlateSpec ps;
+      ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
       ps.edges = f;
       ps.aspect_ratio = r;
       ps.modes_x = 4;
@@ -108,7 +106,7 @@ TEST(SurfaceSpec, ValidationNamesTheIdentifier) {
     EXPECT_EQ(e.kind(), ErrorKind::Input);
     EXPECT_NE(std::string(e.what()).find("No. of elements in x"), std::string::npos);
   }
-  s.nx = 3;
+  s.points_x = 3;
   s.windows = {{1.0, 0.5}};
   EXPECT_THROW(s.validate(), Error);
 }
@@ -168,8 +166,8 @@ TEST(SurfaceRecorder, RoundTripSingleAndBlockFeeding) {
         for (int i = 0; i < 6; ++i) {
           double ref = 0;
           for (int k = 0; k < K; ++k)
-            ref += q(n, k) * modes::eval(modes::Family::Clamped, s.mode_m[k], x[i]) *
-                   modes::eval(modes::Family::Clamped, s.mode_n[k], y[j]);
+            ref += q(n, k) * modes::eval(modes::Family::Clamped, s.m_of(k), x[i]) *
+                   modes::eval(modes::Family::Clamped, s.n_of(k), y[j]);
           EXPECT_NEAR(w[(r * 4 + j) * 6 + i], 10 * ref, 1e-13);
         }
     }
@@ -219,9 +217,10 @@ TEST(SurfaceRecorder, SpecFromHistoryAttributes) {
   const SurfaceSpec s = surface::spec_from_history(f);
   EXPECT_EQ(s.edges, modes::Edge::Clamped);
   EXPECT_EQ(s.aspect_ratio, 0.0);
-  EXPECT_EQ(s.mode_m, (std::vector<int>{1, 2, 3}));
-  EXPECT_EQ(s.nx, 21);
-  EXPECT_EQ(s.ny, 3);
+  EXPECT_EQ(s.modes_x, 3);
+  EXPECT_EQ(s.modes_y, 1);
+  EXPECT_EQ(s.points_x, 21);
+  EXPECT_EQ(s.points_y, 3);
   EXPECT_EQ(s.scale, 5.0);
   EXPECT_EQ(s.every, 1);
   ASSERT_EQ(s.windows.size(), 2u);

@@ -64,6 +64,7 @@ struct Ramp {
 };
 Ramp ramp(double lambda0, double lambda1, double T, double lambda_c) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = modes::Edge::Pinned;
   s.modes_x = 6;
   s.nonlinear = true;
@@ -99,6 +100,7 @@ Ramp ramp(double lambda0, double lambda1, double T, double lambda_c) {
 
 TEST(TrajectoryFlow, DecayAfterCrossingLagsTheSteadyResult) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.modes_x = 6;
   s.nonlinear = false;
   const double lc = 2.0 * stability::piston_flutter_onset(structure::PlateModel(s), 0.01).value;

@@ -60,7 +60,7 @@ void kernel_slopes_at_zero(const AdmittanceSpec& spec, Eigen::MatrixXd& dH, Eige
     if (b > 0) first = std::min(first, b);
   // The step resolves the first breakpoint and the highest mode's wavelength (the kernels vary
   // on 1/(m pi)): truncation (e (nx + r ny) pi)^5 ~ 1e-14, rounding ~1e-10 relative.
-  const double e = 2e-3 * std::min(first, 1.0 / (spec.nx + spec.aspect_ratio * spec.ny));
+  const double e = 2e-3 * std::min(first, 1.0 / (spec.modes_x + spec.aspect_ratio * spec.modes_y));
   // f'(0) = (-137 f0 + 300 f1 - 300 f2 + 200 f3 - 75 f4 + 12 f5) / (60 e) + O(e^5), f0 = 0.
   static constexpr double c[6] = {-137, 300, -300, 200, -75, 12};
   const int n = k.n_modes();

@@ -26,8 +26,8 @@ aero::AdmittanceSpec admittance_spec(const Case& c) {
   s.mach = c.mach;
   s.aspect_ratio = c.aspect_ratio;
   s.edges = c.bc;
-  s.nx = c.modes_x;
-  s.ny = c.modes_y;
+  s.modes_x = c.modes_x;
+  s.modes_y = c.modes_y;
   s.ds = c.admittance.set_ds ? c.admittance.ds
                              : aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu});
   s.nsteps = c.admittance.set_nsteps ? c.admittance.nsteps : 0;

@@ -9,14 +9,12 @@
 
 #include "core/error.hpp"
 #include "io/detail/layout_check.hpp"
+#include "io/detail/spec_attributes.hpp"
 #include "modes/limits.hpp"
 
 namespace taifun::io {
 
 namespace {
-
-// {:.17g} with -0 printed as 0 (the same table).
-std::string num17(double x) { return fmt::format("{:.17g}", x == 0.0 ? 0.0 : x); }
 
 bool same_rel(double a, double b, double rel) {
   return a == b || std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b));
@@ -65,15 +63,8 @@ std::string canonical_text(const aero::AdmittanceSpec& spec, const aero::Accurac
   aero::validate(s);
   std::string t = "taifun admittance table\n";
   t += fmt::format("algorithm_version={}\n", algorithm_version);
-  t += "mach=" + num17(s.mach) + "\n";
-  t += "aspect_ratio=" + num17(s.aspect_ratio) + "\n";
-  t += fmt::format("edges={}\n", modes::to_string(s.edges));
-  t += fmt::format("nx={}\nny={}\n", s.nx, s.ny);
-  t += "ds=" + num17(s.ds) + "\n";
-  t += fmt::format("nsteps={}\n", s.nsteps);
-  t += fmt::format("min_points={}\n", acc.min_points);
-  t += "points_per_radian=" + num17(acc.points_per_radian) + "\n";
-  t += fmt::format("max_points={}\n", acc.max_points);
+  t += modes::fields_text(aero::admittance_fields(), s);
+  t += modes::fields_text(aero::accuracy_fields(), acc);
   return t;
 }
 }  // namespace
@@ -95,12 +86,12 @@ void write_admittance_file(const Group& root, const aero::AdmittanceTable& t,
 void write_admittance(const Group& root, const aero::AdmittanceTable& t,
                       const aero::AccuracyOptions& acc) {
   const aero::AdmittanceSpec& sp = t.spec;
-  const int n = sp.nx * sp.ny, N = sp.nsteps;
+  const int n = sp.modes_x * sp.modes_y, N = sp.nsteps;
   const std::size_t rows = static_cast<std::size_t>(N) + 1, nn = static_cast<std::size_t>(n) * n;
   if (N < 1 || t.s.size() != rows || t.H.size() != rows * nn || t.I.size() != rows * nn ||
       t.S.rows() != n || t.S.cols() != n || t.D.rows() != n || t.D.cols() != n)
     throw Error(ErrorKind::Internal, "write_admittance",
-                fmt::format("inconsistent table ({}x{} modes, {} steps)", sp.nx, sp.ny, N));
+                fmt::format("inconsistent table ({}x{} modes, {} steps)", sp.modes_x, sp.modes_y, N));
 
   const std::string key_text = cache_key_text(sp, acc);
   if (!root.has_attr("Conventions")) root.set_string_attr("Conventions", "CF-1.8");
@@ -110,17 +101,9 @@ void write_admittance(const Group& root, const aero::AdmittanceTable& t,
   root.set_int_attr("algorithm_version", kAdmittanceAlgorithmVersion);
   root.set_string_attr("cache_key", fnv1a64_hex(key_text));
   root.set_string_attr("cache_key_text", key_text);
-  root.set_double_attr("mach", sp.mach);
-  root.set_double_attr("aspect_ratio", sp.aspect_ratio);
-  root.set_string_attr("edges", modes::to_string(sp.edges));
-  root.set_int_attr("nx", sp.nx);
-  root.set_int_attr("ny", sp.ny);
-  root.set_double_attr("ds", sp.ds);
-  root.set_int_attr("nsteps", N);
+  detail::write_spec_attributes(root, aero::admittance_fields(), sp);
   root.set_double_attr("s_max", t.s_max);
-  root.set_int_attr("min_points", acc.min_points);
-  root.set_double_attr("points_per_radian", acc.points_per_radian);
-  root.set_int_attr("max_points", acc.max_points);
+  detail::write_spec_attributes(root, aero::accuracy_fields(), acc);
 
   Dataset s =
       root.write_vector("s", std::span<const double>(t.s), "1", "aerodynamic time s = U t / a");
@@ -129,8 +112,8 @@ void write_admittance(const Group& root, const aero::AdmittanceTable& t,
   std::vector<std::int64_t> idx(static_cast<std::size_t>(n)), mm(idx.size()), nm(idx.size());
   for (int k = 0; k < n; ++k) {
     idx[static_cast<std::size_t>(k)] = k + 1;
-    mm[static_cast<std::size_t>(k)] = k % sp.nx + 1;
-    nm[static_cast<std::size_t>(k)] = k / sp.nx + 1;
+    mm[static_cast<std::size_t>(k)] = k % sp.modes_x + 1;
+    nm[static_cast<std::size_t>(k)] = k / sp.modes_x + 1;
   }
   Dataset mode = root.write_vector("mode", std::span<const std::int64_t>(idx), "1",
                                    "Galerkin mode number k = (n-1) Nx + m of the row (test "
@@ -190,33 +173,18 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   if (version != kAdmittanceSchemaVersion && version != 1)
     bad(f, fmt::format("admittance schema version {} is not supported (this build reads {})",
                        version, kAdmittanceSchemaVersion));
-  for (const char* a :
-       {"algorithm_version", "cache_key", "mach", "aspect_ratio", "edges", "nx", "ny", "ds",
-        "nsteps", "s_max", "min_points", "points_per_radian", "max_points"})
-    need_attr(a);
+  for (const char* a : {"algorithm_version", "cache_key", "s_max"}) need_attr(a);
 
   aero::AdmittanceTable t;
   aero::AdmittanceSpec& sp = t.spec;
-  sp.mach = f.double_attr("mach");
-  sp.aspect_ratio = f.double_attr("aspect_ratio");
-  const std::string edges = f.string_attr("edges");
-  if (const auto e = modes::parse_edge(edges))
-    sp.edges = *e;
-  else
-    bad(f, fmt::format("edges = '{}' (expected {})", edges, modes::edge_words()));
-  const std::int64_t nx = f.int_attr("nx"), ny = f.int_attr("ny"), nsteps = f.int_attr("nsteps");
-  if (nx < 1 || ny < 1 || nx > modes::kMaxStreamwiseModes || ny > modes::kMaxSpanwiseModes ||
-      nsteps < 1 || nsteps > 100000000)
-    bad(f, fmt::format("nx = {}, ny = {}, nsteps = {} out of range", nx, ny, nsteps));
-  sp.nx = static_cast<int>(nx);
-  sp.ny = static_cast<int>(ny);
-  sp.nsteps = static_cast<int>(nsteps);
-  sp.ds = f.double_attr("ds");
+  detail::read_spec_attributes(f, aero::admittance_fields(), sp, f.file_name());
+  if (sp.modes_x < 1 || sp.modes_y < 1 || sp.modes_x > modes::kMaxStreamwiseModes ||
+      sp.modes_y > modes::kMaxSpanwiseModes || sp.nsteps < 1 || sp.nsteps > 100000000)
+    bad(f, fmt::format("nx = {}, ny = {}, nsteps = {} out of range", sp.modes_x, sp.modes_y,
+                       sp.nsteps));
   t.s_max = f.double_attr("s_max");
   aero::AccuracyOptions acc;
-  acc.min_points = static_cast<int>(f.int_attr("min_points"));
-  acc.points_per_radian = f.double_attr("points_per_radian");
-  acc.max_points = static_cast<int>(f.int_attr("max_points"));
+  detail::read_spec_attributes(f, aero::accuracy_fields(), acc, f.file_name());
   const int algorithm = static_cast<int>(f.int_attr("algorithm_version"));
   try {
     aero::validate(sp);
@@ -238,7 +206,7 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   // The datasets against each other (H and I of [s, mode, mode_col], ...), then against the
   // parameters.
   check_dimensions(f, admittance_layout());
-  const int n = sp.nx * sp.ny;
+  const int n = sp.modes_x * sp.modes_y;
   const std::uint64_t rows = static_cast<std::uint64_t>(sp.nsteps) + 1,
                       un = static_cast<std::uint64_t>(n);
   auto open = [&](const char* name, const Dims& dims) {
@@ -252,7 +220,7 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
         return s + "]";
       };
       bad(f, fmt::format("dataset '{}' has dimensions {}, expected {} ({}x{} modes, {} steps)",
-                         name, str(got), str(dims), sp.nx, sp.ny, sp.nsteps));
+                         name, str(got), str(dims), sp.modes_x, sp.modes_y, sp.nsteps));
     }
     return d;
   };
@@ -292,8 +260,8 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   const std::vector<std::int64_t> mn = open("mode_n", {un}).read_ints();
   for (int k = 0; k < n; ++k) {
     const std::size_t u = static_cast<std::size_t>(k);
-    if (mode[u] != k + 1 || mode_col[u] != k + 1 || mm[u] != k % sp.nx + 1 ||
-        mn[u] != k / sp.nx + 1)
+    if (mode[u] != k + 1 || mode_col[u] != k + 1 || mm[u] != k % sp.modes_x + 1 ||
+        mn[u] != k / sp.modes_x + 1)
       bad(f, fmt::format("mode tables do not follow k = (n-1) Nx + m at k = {}", k + 1));
   }
   t.H = open("H", {rows, un, un}).read_doubles();
@@ -322,22 +290,7 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
 
 std::string describe_mismatch(const aero::AdmittanceSpec& wanted,
                               const aero::AdmittanceSpec& table) {
-  std::vector<std::string> diffs;
-  if (!same_rel(wanted.mach, table.mach, 1e-12))
-    diffs.push_back(
-        fmt::format("Mach number {} in the table, {} in the case", table.mach, wanted.mach));
-  if (!same_rel(wanted.aspect_ratio, table.aspect_ratio, 1e-12))
-    diffs.push_back(fmt::format("aspect ratio a/b {} in the table, {} in the case",
-                                table.aspect_ratio, wanted.aspect_ratio));
-  if (wanted.edges != table.edges)
-    diffs.push_back(fmt::format("{} edges in the table, {} in the case",
-                                modes::to_string(table.edges), modes::to_string(wanted.edges)));
-  if (wanted.nx != table.nx || wanted.ny != table.ny)
-    diffs.push_back(fmt::format("modes {}x{} in the table, {}x{} in the case", table.nx, table.ny,
-                                wanted.nx, wanted.ny));
-  std::string out;
-  for (std::size_t i = 0; i < diffs.size(); ++i) out += (i ? "; " : "") + diffs[i];
-  return out;
+  return modes::fields_mismatch(aero::admittance_fields(), table, "the table", wanted, "the case");
 }
 
 }  // namespace taifun::io

@@ -2,10 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/error.hpp"
+#include "h5/output.hpp"
 #include "input/registry.hpp"
 #include "io/detail/layout_check.hpp"
-#include "h5/output.hpp"
+#include "modes/limits.hpp"
 
 namespace taifun::io {
 
@@ -86,13 +89,29 @@ HistoryModel read_history_model(const File& h) {
     if (!h.exists(p)) throw Error(ErrorKind::Input, file + ":/" + p, "missing in the history file");
   check_dimensions(h, history_layout());  // q of [time, mode], mode_m/mode_n of [mode]
   HistoryModel m;
-  m.edges = h.open_group("model").string_attr("edges");
-  m.edges_where = file + ":/model";
-  m.aspect_ratio = h.open_group("derived").double_attr("aspect_ratio");
-  for (std::int64_t v : h.open_dataset("mode_m").read_ints())
-    m.mode_m.push_back(static_cast<int>(v));
-  for (std::int64_t v : h.open_dataset("mode_n").read_ints())
-    m.mode_n.push_back(static_cast<int>(v));
+  const std::string edges = h.open_group("model").string_attr("edges");
+  if (const auto e = modes::parse_edge(edges))
+    m.basis.edges = *e;
+  else
+    throw Error(ErrorKind::Input, file + ":/model",
+                fmt::format("edges '{}' (expected {})", edges, modes::edge_words()));
+  m.basis.aspect_ratio = h.open_group("derived").double_attr("aspect_ratio");
+  const std::vector<std::int64_t> mm = h.open_dataset("mode_m").read_ints();
+  const std::vector<std::int64_t> mn = h.open_dataset("mode_n").read_ints();
+  std::int64_t nx = 0;
+  for (std::int64_t v : mm) nx = std::max(nx, v);
+  const std::int64_t n = static_cast<std::int64_t>(mm.size());
+  if (nx < 1 || nx > n || n % nx != 0 || n / nx > modes::kMaxSpanwiseModes ||
+      nx > modes::kMaxStreamwiseModes)
+    throw Error(ErrorKind::Input, file + ":/mode_m",
+                fmt::format("{} modes with streamwise indices up to {}: not a modal basis", n, nx));
+  m.basis.modes_x = static_cast<int>(nx);
+  m.basis.modes_y = static_cast<int>(n / nx);
+  for (std::int64_t k = 0; k < n; ++k)
+    if (mm[k] != m.basis.m_of(static_cast<int>(k)) || mn[k] != m.basis.n_of(static_cast<int>(k)))
+      throw Error(ErrorKind::Input, file + ":/mode_m",
+                  fmt::format("mode {} has index ({}, {}); the modes must follow k = (n-1) Nx + m",
+                              k + 1, mm[k], mn[k]));
   m.parameters = read_parameters(h.open_group("input"));
   m.input_where = file + ":/input";
   return m;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "input/parameters.hpp"
+#include "modes/basis.hpp"
 #include "h5/hdf5.hpp"
 
 namespace taifun::io {
@@ -28,18 +29,18 @@ HistoryData read_history(const std::string& path);
 
 // What a history says about the model of its run (taifun-surface: surface::spec_from_history).
 struct HistoryModel {
-  std::string edges;                // /model edges, as stored (pinned, clamped)
-  std::string edges_where;          // "<file>:/model", for an error about that value
-  double aspect_ratio = 0;          // /derived aspect_ratio
-  std::vector<int> mode_m, mode_n;  // the modal index (datasets mode_m, mode_n)
-  input::ParameterSet parameters;   // every parameter of the run (/input)
-  std::string input_where;          // "<file>:/input"
+  // The modes of the run: /model edges, /derived aspect_ratio, and modes_x, modes_y from the
+  // modal index (datasets mode_m, mode_n, which must follow k = (n-1) modes_x + m).
+  modes::Basis basis;
+  input::ParameterSet parameters;  // every parameter of the run (/input)
+  std::string input_where;         // "<file>:/input"
 };
 
 // Reads it. Error(Input) naming the file when it is no TAIFUN history (taifun_file_kind), or
 // naming the object that is missing (/model, /derived, /input, mode_m, mode_n, q, time: every
-// one is required by schemas/history.json, so none is replaced by a default), and Error(Io)
-// when a dataset does not match its dimensions.
+// one is required by schemas/history.json, so none is replaced by a default), naming
+// <file>:/model for an edge word it does not know and <file>:/mode_m for a modal index out of
+// that order, and Error(Io) when a dataset does not match its dimensions.
 HistoryModel read_history_model(const File& f);
 
 // The modal states q[time, mode] of a history, read a block of rows at a time.

@@ -13,6 +13,7 @@
 #include "io/admittance_file.hpp"
 #include "io/detail/cache_rules.hpp"
 #include "io/detail/layout_check.hpp"
+#include "io/detail/spec_attributes.hpp"
 #include "modes/limits.hpp"
 
 namespace taifun::io {
@@ -21,6 +22,18 @@ namespace {
 
 // {:.17g} with -0 printed as 0, as in the admittance key (io/admittance_file.cpp).
 std::string num17(double x) { return fmt::format("{:.17g}", x == 0.0 ? 0.0 : x); }
+
+// The fields a transform depends on (the identity fields of the admittance spec: mach and the
+// basis), as root attributes beside the key text.
+const std::vector<modes::SpecField<aero::AdmittanceSpec>>& identity_fields() {
+  static const std::vector<modes::SpecField<aero::AdmittanceSpec>> f = [] {
+    std::vector<modes::SpecField<aero::AdmittanceSpec>> out;
+    for (const auto& x : aero::admittance_fields())
+      if (x.role == modes::FieldRole::Identity) out.push_back(x);
+    return out;
+  }();
+  return f;
+}
 
 constexpr const char* kKind = "kernel-transform";
 constexpr const char* kFormGroups[2] = {"coarse", "fine"};
@@ -300,18 +313,14 @@ void write_transform(const Group& root, const aero::AdmittanceSpec& spec,
   root.set_int_attr("taifun_schema_version", kTransformSchemaVersion);
   root.set_string_attr("cache_key", fnv1a64_hex(key_text));
   root.set_string_attr("cache_key_text", key_text);
-  root.set_double_attr("mach", spec.mach);
-  root.set_double_attr("aspect_ratio", spec.aspect_ratio);
-  root.set_string_attr("edges", modes::to_string(spec.edges));
-  root.set_int_attr("nx", spec.nx);
-  root.set_int_attr("ny", spec.ny);
+  detail::write_spec_attributes(root, identity_fields(), spec);
   root.set_int_attr("points_per_piece", points_per_piece);
   root.set_int_attr("compression_algorithm_version", aero::kCompressionAlgorithmVersion);
-  const int n = spec.nx * spec.ny;
+  const int n = spec.size();
   if (forms.coarse.n_modes != n || forms.fine.n_modes != n)
     throw Error(ErrorKind::Internal, "write_transform",
                 fmt::format("forms of {} and {} modes for {}x{} modes", forms.coarse.n_modes,
-                            forms.fine.n_modes, spec.nx, spec.ny));
+                            forms.fine.n_modes, spec.modes_x, spec.modes_y));
   // The key text names the two tolerances: forms of others would be entries that never read.
   if (forms.coarse.tolerance != aero::kCoarseTolerance ||
       forms.fine.tolerance != aero::kFineTolerance)
@@ -335,9 +344,11 @@ TransformForms read_transform(const File& f, std::string* key_text) {
   if (version != kTransformSchemaVersion)
     bad(f, fmt::format("kernel-transform schema version {} is not supported (this build reads {})",
                        version, kTransformSchemaVersion));
-  for (const char* a : {"cache_key", "cache_key_text", "mach", "aspect_ratio", "edges", "nx", "ny",
-                        "points_per_piece", "compression_algorithm_version"})
+  for (const char* a :
+       {"cache_key", "cache_key_text", "points_per_piece", "compression_algorithm_version"})
     need_attr(a);
+  aero::AdmittanceSpec sp;
+  detail::read_spec_attributes(f, identity_fields(), sp, f.file_name());
 
   // The key text is what the forms were built for; the key its hash.
   const std::string text = f.string_attr("cache_key_text");
@@ -355,23 +366,19 @@ TransformForms read_transform(const File& f, std::string* key_text) {
   if (field("kind") != kKind)
     bad(f, fmt::format("cache_key_text is of kind '{}', not '{}'", field("kind"), kKind));
   // The descriptive root attributes say what the key text says.
-  const std::int64_t nx = f.int_attr("nx"), ny = f.int_attr("ny");
-  const std::pair<const char*, std::string> described[] = {
-      {"mach", num17(f.double_attr("mach"))},
-      {"aspect_ratio", num17(f.double_attr("aspect_ratio"))},
-      {"edges", f.string_attr("edges")},
-      {"nx", std::to_string(nx)},
-      {"ny", std::to_string(ny)},
-      {"points_per_piece", std::to_string(f.int_attr("points_per_piece"))},
-      {"compression_algorithm_version",
-       std::to_string(f.int_attr("compression_algorithm_version"))}};
+  std::vector<std::pair<std::string, std::string>> described;
+  for (const auto& fl : identity_fields()) described.emplace_back(fl.name, modes::field_text(fl, sp));
+  described.emplace_back("points_per_piece", std::to_string(f.int_attr("points_per_piece")));
+  described.emplace_back("compression_algorithm_version",
+                         std::to_string(f.int_attr("compression_algorithm_version")));
   for (const auto& [name, value] : described)
     if (field(name) != value)
       bad(f, fmt::format("attribute {} = {} but cache_key_text has {}={}", name, value, name,
                          field(name)));
-  if (nx < 1 || ny < 1 || nx > modes::kMaxStreamwiseModes || ny > modes::kMaxSpanwiseModes)
-    bad(f, fmt::format("nx = {}, ny = {} out of range", nx, ny));
-  const int n = static_cast<int>(nx * ny);
+  if (sp.modes_x < 1 || sp.modes_y < 1 || sp.modes_x > modes::kMaxStreamwiseModes ||
+      sp.modes_y > modes::kMaxSpanwiseModes)
+    bad(f, fmt::format("nx = {}, ny = {} out of range", sp.modes_x, sp.modes_y));
+  const int n = sp.size();
 
   TransformForms forms;
   forms.coarse = read_form(f, kFormGroups[0], n, field("coarse_tolerance"));

@@ -189,8 +189,8 @@ AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
   spec.mach = v.mach.value;
   spec.aspect_ratio = v.aspect.value;
   spec.edges = v.edges.value;
-  spec.nx = v.nx.value;
-  spec.ny = v.ny.value;
+  spec.modes_x = v.nx.value;
+  spec.modes_y = v.ny.value;
   spec.ds = v.ds.value;
   spec.nsteps = v.steps.value;
   return job;
@@ -214,7 +214,7 @@ int run_admittance(const AdmittanceRequest& r, Log& log) {
   std::string origin = "computed";
   {
     Ticker ticker(
-        fmt::format("taifun-admittance: computing {}x{} {}, M = {}, {} steps", spec.nx, spec.ny,
+        fmt::format("taifun-admittance: computing {}x{} {}, M = {}, {} steps", spec.modes_x, spec.modes_y,
                     modes::to_string(spec.edges), spec.mach, static_cast<long>(job.rows)),
         r.ticker);
     table = use_cache ? integrate::load_or_compute(spec, acc, co, &origin)
@@ -222,8 +222,8 @@ int run_admittance(const AdmittanceRequest& r, Log& log) {
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string what =
-      fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})", spec.nx,
-                  spec.ny, modes::to_string(spec.edges), spec.mach, spec.aspect_ratio, spec.ds,
+      fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})", spec.modes_x,
+                  spec.modes_y, modes::to_string(spec.edges), spec.mach, spec.aspect_ratio, spec.ds,
                   static_cast<long>(table.spec.nsteps), job.s_max);
   if (use_cache) {
     const std::string path = io::cache_path(spec, acc, co);

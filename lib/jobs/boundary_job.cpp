@@ -286,8 +286,10 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
     for (const auto& ci : pts.cases)
       if (ci.modes_x * ci.modes_y > most->modes_x * most->modes_y) most = &ci;
     const surface::SurfaceSpec ss = surface::spec_from_case(*most);
-    d.mode_m = ss.mode_m;
-    d.mode_n = ss.mode_n;
+    for (int k = 0; k < ss.size(); ++k) {
+      d.mode_m.push_back(ss.m_of(k));
+      d.mode_n.push_back(ss.n_of(k));
+    }
   }
   d.locus_lambda = locus;
   d.aerodynamics = input::to_string(c.aero);

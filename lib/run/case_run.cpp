@@ -68,7 +68,7 @@ std::shared_ptr<const aero::AdmittanceTable> admittance_for(
     log.info(fmt::format(
         "admittance table: M = {}, {}x{} modes, ds = {:.6g}, {} steps, s_max = "
         "{:.4g} ({}, {:.2f} s)",
-        want.mach, want.nx, want.ny, table->spec.ds, table->n_steps(), table->s_max, origin,
+        want.mach, want.modes_x, want.modes_y, table->spec.ds, table->n_steps(), table->s_max, origin,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
   return table;
 }

@@ -12,7 +12,6 @@
 #include <map>
 #include <mutex>
 #include <thread>
-#include <tuple>
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
@@ -68,7 +67,9 @@ BoundaryPoint track(const std::function<FlutterResult(const TrackOptions&)>& run
 }  // namespace
 
 struct TransformCache::Impl {
-  using Key = std::tuple<double, double, int, int, int>;  // M, r, edges, nx, ny
+  // aero::admittance_identity of the transform's spec: mach and the basis, from the spec's one
+  // field list (a field added there is part of the key).
+  using Key = std::string;
   mutable std::mutex m;
   std::map<Key, std::shared_future<std::shared_ptr<const aero::KernelTransform>>> entries;
   std::shared_ptr<TransformStore> store;
@@ -110,13 +111,19 @@ structure::PlateModel linear_plate(const input::Case& c) {
   return structure::PlateModel(ps);
 }
 
-std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m,
-                                                            TransformStore* store = nullptr) {
+// The spec of the kernel transform of the case at Mach number m.
+aero::AdmittanceSpec transform_spec(const input::Case& c, double m) {
   input::Case cm = c;
   cm.mach = m;
   aero::AdmittanceSpec s = input::admittance_spec(cm);
   s.ds = 0.01;  // the p-method uses the exact kernels; ds only sets the breakpoints' table
   s.nsteps = 0;
+  return s;
+}
+
+std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m,
+                                                            TransformStore* store = nullptr) {
+  const aero::AdmittanceSpec s = transform_spec(c, m);
   // The kernels are made, and evaluated once at the Gauss nodes, on the first need.
   auto q = std::make_shared<const aero::KernelTransform>(s);
   if (store && !store->load(s, *q)) {
@@ -192,8 +199,7 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
   using Ptr = std::shared_ptr<const aero::KernelTransform>;
   return point_of(c, plate, m, options, [&]() -> Ptr {
     if (!cache) return make_transform(c, m);
-    const TransformCache::Impl::Key key{m, c.aspect_ratio, static_cast<int>(c.bc), c.modes_x,
-                                        c.modes_y};
+    const TransformCache::Impl::Key key = aero::admittance_identity(transform_spec(c, m));
     std::promise<Ptr> mine;
     std::shared_future<Ptr> f;
     bool build = false;

@@ -12,16 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "modes/basis.hpp"
 #include "modes/beam_functions.hpp"
 
 namespace taifun::structure {
 
-struct PlateSpec {
-  modes::Edge edges = modes::Edge::Pinned;  // out-of-plane edge condition
-  double aspect_ratio = 0.0;                // r = a/b; exactly 0: the 2-D panel
-  int modes_x = 6;                          // streamwise functions X_m, m = 1..modes_x
-  int modes_y = 1;                          // spanwise functions Y_n (1 for the 2-D panel)
-  double poisson = 0.3;                     // nu [-]
+// The basis (modes/basis.hpp: edges, r = a/b with exactly 0 the 2-D panel, modes_x, modes_y),
+// by default 6 pinned streamwise modes of the 2-D panel, and the plate's own data.
+struct PlateSpec : modes::Basis {
+  PlateSpec() : modes::Basis{modes::Edge::Pinned, 0.0, 6, 1} {}
+  double poisson = 0.33;                    // nu [-] (thesis appendix D)
   bool nonlinear = true;                    // von Kármán membrane forces
   bool immovable_edges = true;              // in-plane edge displacement zero in the mean
   double prestress_x = 0.0;                 // R_x = N_x0 a^2 / D [-], tension positive
@@ -30,6 +30,10 @@ struct PlateSpec {
   double damping = 0.0;                     // g: viscous term g W_tau, i.e. C = g M [-]
   int stress_terms_x = 0;                   // Airy basis size in xi (0 = automatic)
   int stress_terms_y = 0;                   // Airy basis size in eta (0 = automatic)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") naming the first bad field: the
+  // basis (modes::Basis::validate), poisson in (-1, 0.5), every load and coefficient finite,
+  // stress terms >= 0.
+  void validate() const;
 };
 
 struct ModeIndex {

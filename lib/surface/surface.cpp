@@ -23,16 +23,11 @@ void SurfaceSpec::validate() const {
   auto bad = [](const std::string& what, const std::string& why) {
     throw Error(ErrorKind::Input, what, why);
   };
-  if (nx < 1) bad("No. of elements in x", fmt::format("must be >= 1 (got {})", nx));
-  if (ny < 1) bad("No. of elements in y", fmt::format("must be >= 1 (got {})", ny));
+  if (points_x < 1) bad("No. of elements in x", fmt::format("must be >= 1 (got {})", points_x));
+  if (points_y < 1) bad("No. of elements in y", fmt::format("must be >= 1 (got {})", points_y));
   if (every < 1) bad("Surface plot period", fmt::format("must be >= 1 (got {})", every));
   if (!std::isfinite(scale)) bad("Scaling", "must be finite");
-  if (mode_m.size() != mode_n.size() || mode_m.empty())
-    bad("modes", "mode_m and mode_n must have the same, non-zero length");
-  for (std::size_t k = 0; k < mode_m.size(); ++k)
-    if (mode_m[k] < 1 || mode_n[k] < 1)
-      bad("modes", fmt::format("mode {} has index ({}, {}); indices start at 1", k + 1, mode_m[k],
-                               mode_n[k]));
+  basis().validate();
   for (std::size_t k = 0; k < windows.size(); ++k)
     if (!(windows[k].end >= windows[k].start))
       bad(fmt::format("End surface plot({})", k + 1),
@@ -51,15 +46,15 @@ std::vector<double> grid(int n) {
 }
 
 RowMatrix shape_matrix_t(const SurfaceSpec& spec) {
-  const std::vector<double> x = grid(spec.nx), y = grid(spec.ny);
+  const std::vector<double> x = grid(spec.points_x), y = grid(spec.points_y);
   const modes::Family fx = modes::family(spec.edges);
   const modes::Family fy = spec.aspect_ratio == 0.0 ? modes::Family::Unit : fx;
   const int K = spec.modes();
   RowMatrix phit(K, static_cast<Eigen::Index>(x.size() * y.size()));
   for (int k = 0; k < K; ++k) {
     std::vector<double> X(x.size()), Y(y.size());
-    for (std::size_t i = 0; i < x.size(); ++i) X[i] = modes::eval(fx, spec.mode_m[k], x[i]);
-    for (std::size_t j = 0; j < y.size(); ++j) Y[j] = modes::eval(fy, spec.mode_n[k], y[j]);
+    for (std::size_t i = 0; i < x.size(); ++i) X[i] = modes::eval(fx, spec.m_of(k), x[i]);
+    for (std::size_t j = 0; j < y.size(); ++j) Y[j] = modes::eval(fy, spec.n_of(k), y[j]);
     for (std::size_t j = 0; j < y.size(); ++j)
       for (std::size_t i = 0; i < x.size(); ++i)
         phit(k, static_cast<Eigen::Index>(j * x.size() + i)) = spec.scale * X[i] * Y[j];
@@ -87,7 +82,7 @@ bool FrameSelector::finished(double tau) const {
 }
 
 SurfaceGrid::SurfaceGrid(const SurfaceSpec& spec)
-    : x_(grid(spec.nx)), y_(grid(spec.ny)), phit_(shape_matrix_t(spec)) {}
+    : x_(grid(spec.points_x)), y_(grid(spec.points_y)), phit_(shape_matrix_t(spec)) {}
 
 void SurfaceGrid::evaluate(const Eigen::Ref<const RowMatrix>& q, RowMatrix& w) const {
   if (q.cols() != phit_.rows())
@@ -203,13 +198,10 @@ SurfaceSpec spec_from_case(const input::Case& c) {
   SurfaceSpec s;
   s.edges = c.bc;
   s.aspect_ratio = c.aspect_ratio;
-  for (int n = 1; n <= c.modes_y; ++n)
-    for (int m = 1; m <= c.modes_x; ++m) {
-      s.mode_m.push_back(m);
-      s.mode_n.push_back(n);
-    }
-  s.nx = c.surface.elements_x;
-  s.ny = c.surface.elements_y;
+  s.modes_x = c.modes_x;
+  s.modes_y = c.modes_y;
+  s.points_x = c.surface.elements_x;
+  s.points_y = c.surface.elements_y;
   s.scale = c.surface.scaling;
   s.every = c.surface.period;
   s.start_tau = c.surface.start_tau;
@@ -223,10 +215,7 @@ SurfaceSpec spec_from_history(const io::File& h) {
   // The stored parameters rebuilt into the case as taifun-run validated it (the one input
   // path, input/load_case.hpp): the same defaults and rules as the run that wrote the file.
   SurfaceSpec s = spec_from_case(input::build_stored_case(m.parameters, m.input_where));
-  s.edges = parse_edges(m.edges, m.edges_where);
-  s.aspect_ratio = m.aspect_ratio;
-  s.mode_m = m.mode_m;
-  s.mode_n = m.mode_n;
+  static_cast<modes::Basis&>(s) = m.basis;
   return s;
 }
 
@@ -235,8 +224,8 @@ ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode,
     throw Error(ErrorKind::Usage, "--mode-grid",
                 fmt::format("needs at least one point each way (got {}, {})", nx, ny));
   SurfaceSpec s = spec_from_case(c);
-  s.nx = nx;
-  s.ny = c.aspect_ratio == 0.0 ? 1 : ny;  // the 2-D panel: one line (Y = 1)
+  s.points_x = nx;
+  s.points_y = c.aspect_ratio == 0.0 ? 1 : ny;  // the 2-D panel: one line (Y = 1)
   s.scale = 1.0;
   const SurfaceGrid g(s);
   ModeShape out;

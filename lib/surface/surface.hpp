@@ -19,6 +19,7 @@
 
 #include "h5/hdf5.hpp"
 #include "io/surface_file.hpp"
+#include "modes/basis.hpp"
 #include "modes/beam_functions.hpp"
 
 namespace taifun::input {
@@ -33,11 +34,10 @@ struct Window {
   double start = 0, end = 0;  // closed interval of tau
 };
 
-struct SurfaceSpec {
-  modes::Edge edges = modes::Edge::Pinned;
-  double aspect_ratio = 0;          // 0: 2-D panel, Y = 1
-  std::vector<int> mode_m, mode_n;  // indices of the modes (1-based), q order
-  int nx = 50, ny = 50;             // grid points (No. of elements in x / y)
+// The modes (the basis: edges, a/b with 0 the 2-D panel, Y = 1; modes_x, modes_y, in q order
+// k = (n-1) modes_x + m - 1) and the grid and frames written.
+struct SurfaceSpec : modes::Basis {
+  int points_x = 50, points_y = 50;  // grid points (No. of elements in x / y)
   double scale = 1;                 // Scaling
   // Selection of time samples (sample = index of the (tau, q) pair fed, 0-based):
   // written when sample % every == 0, tau >= start_tau and (windows empty or tau in a window).
@@ -50,7 +50,7 @@ struct SurfaceSpec {
   std::uint64_t block = 64;    // frames evaluated (and written) per block
   bool flush_file = true;      // H5Fflush after each written block (a killed run keeps it)
 
-  int modes() const { return static_cast<int>(mode_m.size()); }
+  int modes() const { return size(); }
   void validate() const;  // throws Error(Input, ...) on nx/ny < 1, every < 1, bad windows, ...
 };
 

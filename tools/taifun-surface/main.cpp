@@ -87,8 +87,8 @@ int main(int argc, char** argv) {
 
     taifun::io::File h = taifun::io::open_input(input);
     taifun::surface::SurfaceSpec spec = taifun::surface::spec_from_history(h);
-    if (nx) spec.nx = *nx;
-    if (ny) spec.ny = *ny;
+    if (nx) spec.points_x = *nx;
+    if (ny) spec.points_y = *ny;
     if (scale) spec.scale = *scale;
     if (every) spec.every = *every;
     if (start) spec.start_tau = *start;
@@ -122,8 +122,8 @@ int main(int argc, char** argv) {
       frames = rec.frames();
     }
     out.commit();
-    log.info(fmt::format("{} frames of {} x {} points from {} steps -> {}", frames, spec.nx,
-                         spec.ny, rows, output));
+    log.info(fmt::format("{} frames of {} x {} points from {} steps -> {}", frames, spec.points_x,
+                         spec.points_y, rows, output));
     // An alert: shown with -q too (an empty surface file is rarely what was meant).
     if (frames == 0) log.alert("no time step falls into the selected windows");
     return taifun::kExitOk;

@@ -49,14 +49,52 @@ double admittance_rows(double mach, double ds, int nsteps) {
   return std::ceil(admittance_memory_length(mach) / ds * (1.0 - 1e-14));
 }
 
+// Every member of the spec is in its field list (a new one must be added there): the basis,
+// mach, ds, nsteps; and of the accuracy options min_points, points_per_radian, max_points
+// (threads changes no value).
+static_assert(modes::field_count<AdmittanceSpec>() == 4, "a field of AdmittanceSpec is missing "
+              "from admittance_fields()");
+static_assert(modes::field_count<modes::Basis>() == 4, "a field of modes::Basis is missing from "
+              "modes::basis_fields()");
+static_assert(modes::field_count<AccuracyOptions>() == 4, "a field of AccuracyOptions is missing "
+              "from accuracy_fields() (or is one, like threads, that changes no value)");
+
+const std::vector<modes::SpecField<AdmittanceSpec>>& admittance_fields() {
+  using modes::FieldRole;
+  static const std::vector<modes::SpecField<AdmittanceSpec>> fields = [] {
+    std::vector<modes::SpecField<AdmittanceSpec>> f = {
+        {"mach", "Mach number", FieldRole::Identity, &AdmittanceSpec::mach}};
+    for (const auto& b : modes::basis_fields<AdmittanceSpec>()) f.push_back(b);
+    f.push_back({"ds", "ds", FieldRole::Resolution, &AdmittanceSpec::ds});
+    f.push_back({"nsteps", "steps", FieldRole::Resolution, &AdmittanceSpec::nsteps});
+    return f;
+  }();
+  return fields;
+}
+
+const std::vector<modes::SpecField<AccuracyOptions>>& accuracy_fields() {
+  using modes::FieldRole;
+  static const std::vector<modes::SpecField<AccuracyOptions>> fields = {
+      {"min_points", "min_points", FieldRole::Resolution, &AccuracyOptions::min_points},
+      {"points_per_radian", "points_per_radian", FieldRole::Resolution,
+       &AccuracyOptions::points_per_radian},
+      {"max_points", "max_points", FieldRole::Resolution, &AccuracyOptions::max_points}};
+  return fields;
+}
+
+std::string admittance_identity(const AdmittanceSpec& spec) {
+  return modes::fields_text(admittance_fields(), spec, {modes::FieldRole::Identity});
+}
+
 void validate(const AdmittanceSpec& sp) {
   const double smax = admittance_memory_length(sp.mach);
   if (!(sp.aspect_ratio >= 0.0) || !std::isfinite(sp.aspect_ratio))
     throw Error(ErrorKind::Input, "admittance", "aspect ratio a/b must be >= 0");
-  if (sp.nx < 1 || sp.ny < 1) throw Error(ErrorKind::Input, "admittance", "nx and ny must be >= 1");
-  if (sp.aspect_ratio == 0.0 && sp.ny != 1)
+  if (sp.modes_x < 1 || sp.modes_y < 1)
+    throw Error(ErrorKind::Input, "admittance", "nx and ny must be >= 1");
+  if (sp.aspect_ratio == 0.0 && sp.modes_y != 1)
     throw Error(ErrorKind::Input, "admittance",
-                "aspect ratio 0 (2-D panel) needs ny == 1, got ny = " + std::to_string(sp.ny));
+                "aspect ratio 0 (2-D panel) needs ny == 1, got ny = " + std::to_string(sp.modes_y));
   if (!(sp.ds > 0.0) || !std::isfinite(sp.ds))
     throw Error(ErrorKind::Input, "admittance", "ds must be > 0");
   if (sp.nsteps < 0) throw Error(ErrorKind::Input, "admittance", "nsteps must be >= 0");
@@ -85,18 +123,18 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
     }
     return G;
   };
-  const Eigen::MatrixXd Ax = gram(sp.nx, true);  // Ax(i, j) = int X_i' X_j
-  const Eigen::MatrixXd Bx = gram(sp.nx, false);
+  const Eigen::MatrixXd Ax = gram(sp.modes_x, true);  // Ax(i, j) = int X_i' X_j
+  const Eigen::MatrixXd Bx = gram(sp.modes_x, false);
   const Eigen::MatrixXd By =
-      sp.aspect_ratio == 0.0 ? Eigen::MatrixXd::Ones(1, 1) : gram(sp.ny, false);
-  const int n = sp.nx * sp.ny;
+      sp.aspect_ratio == 0.0 ? Eigen::MatrixXd::Ones(1, 1) : gram(sp.modes_y, false);
+  const int n = sp.modes_x * sp.modes_y;
   S.setZero(n, n);
   D.setZero(n, n);
-  for (int nj = 0; nj < sp.ny; ++nj)
-    for (int mj = 0; mj < sp.nx; ++mj)
-      for (int ni = 0; ni < sp.ny; ++ni)
-        for (int mi = 0; mi < sp.nx; ++mi) {
-          const int J = nj * sp.nx + mj, I = ni * sp.nx + mi;
+  for (int nj = 0; nj < sp.modes_y; ++nj)
+    for (int mj = 0; mj < sp.modes_x; ++mj)
+      for (int ni = 0; ni < sp.modes_y; ++ni)
+        for (int mi = 0; mi < sp.modes_x; ++mi) {
+          const int J = nj * sp.modes_x + mj, I = ni * sp.modes_x + mi;
           S(J, I) = Ax(mi, mj) * By(ni, nj) / sp.mach;
           D(J, I) = Bx(mi, mj) * By(ni, nj) / sp.mach;
         }
@@ -135,8 +173,8 @@ double check_kernel_spec(const AdmittanceSpec& sp, const AccuracyOptions& acc) {
 AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOptions& acc)
     : mach_(sp.mach),
       r_(sp.aspect_ratio),
-      nx_(sp.nx),
-      ny_(sp.ny),
+      nx_(sp.modes_x),
+      ny_(sp.modes_y),
       s_max_(check_kernel_spec(sp, acc)),
       acc_(acc) {
   cx_ = FamilyCorrelation(sp.edges, nx_);
@@ -350,7 +388,7 @@ KernelTransform::KernelTransform(const AdmittanceKernels& k, int npp)
 }
 
 KernelTransform::KernelTransform(const AdmittanceSpec& spec, const AccuracyOptions& acc, int npp)
-    : n_(spec.nx * spec.ny), npp_(npp), acc_(acc), spec_(spec), cache_(new Cache) {
+    : n_(spec.modes_x * spec.modes_y), npp_(npp), acc_(acc), spec_(spec), cache_(new Cache) {
   if (npp < 2) throw Error(ErrorKind::Input, "KernelTransform", "points_per_piece must be >= 2");
   // The checks of AdmittanceKernels' constructor, which runs on the first rule.
   const double s_max = check_kernel_spec(spec, acc_);

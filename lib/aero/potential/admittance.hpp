@@ -21,17 +21,16 @@
 #include <vector>
 
 #include "aero/potential/detail/correlation.hpp"
+#include "modes/basis.hpp"
 
 namespace taifun::aero {
 
 class CompressedTransform;  // aero/potential/compressed_transform.hpp
 
-struct AdmittanceSpec {
-  double mach = 2.0;          // M > 1
-  double aspect_ratio = 0.0;  // r = a/b; exactly 0 means the 2-D panel (Y == 1)
-  modes::Edge edges = modes::Edge::Pinned;
-  int nx = 1;  // streamwise modes
-  int ny = 1;  // spanwise modes (must be 1 when aspect_ratio == 0)
+// The panel's modes (the basis: edges, r = a/b, modes_x, modes_y; modes_y must be 1 when
+// r == 0) and the flow and time grid of the table.
+struct AdmittanceSpec : modes::Basis {
+  double mach = 2.0;  // M > 1
   double ds = 0.01;
   // number of steps; 0 = automatic, ceil(s_max/ds) (the last row, s >= s_max, is exactly
   // zero).  A positive value must satisfy nsteps*ds >= s_max, otherwise Error(Input).
@@ -58,6 +57,18 @@ struct AccuracyOptions {
   void validate() const;
 };
 
+// The defining fields of a table, listed once (modes/basis.hpp): mach, the basis (aspect_ratio,
+// edges, nx, ny: identity), ds and nsteps (resolution). The admittance cache key text and file
+// attributes (io/admittance_file.hpp), the mismatch message of a given table and the kernel
+// transform's key (its identity fields: io/transform_file.hpp, stability::TransformCache) are
+// generated from it. A field added to AdmittanceSpec but not here fails to compile.
+const std::vector<modes::SpecField<AdmittanceSpec>>& admittance_fields();
+// The accuracy options that change the values (part of the cache key; `threads` does not).
+const std::vector<modes::SpecField<AccuracyOptions>>& accuracy_fields();
+// "mach=...\naspect_ratio=...\nedges=...\nnx=...\nny=...\n": the identity of a spec (what a
+// kernel transform depends on); equal texts are equal physics.
+std::string admittance_identity(const AdmittanceSpec& spec);
+
 struct AdmittanceTable {
   AdmittanceSpec spec;       // with nsteps filled in
   Eigen::MatrixXd S, D;      // n x n, n = nx*ny, S_ji = (1/M) int psi_i,xi psi_j
@@ -65,7 +76,7 @@ struct AdmittanceTable {
   std::vector<double> H, I;  // [i][j][k] row-major: kernel at s_i, row j, column k
   double s_max = 0.0;        // M/(M-1): H = I = 0 for s >= s_max
 
-  int n_modes() const { return spec.nx * spec.ny; }
+  int n_modes() const { return spec.size(); }
   int n_steps() const { return spec.nsteps; }
   double h(int step, int j, int k) const {
     const int n = n_modes();
