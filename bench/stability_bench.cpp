@@ -32,9 +32,9 @@
 #include "aero/potential/compressed_transform.hpp"
 #include "core/linalg.hpp"
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/load_case.hpp"
-#include "input/model_specs.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "cache/policy.hpp"
 #include "run/simulation.hpp"
@@ -56,8 +56,8 @@ std::string potential_2d(const std::string& edges, int modes) {
          "\nNonlinear = .false.\nOutput to file = .false.\n";
 }
 
-input::Case make_case(const std::string& text) {
-  return input::build_case(input::ParameterSet::parse(text, "bench.inp"));
+input::Configuration make_case(const std::string& text) {
+  return input::configure(input::ParameterSet::parse(text, "bench.inp"));
 }
 
 // ---- the p-method as it was before issue 11 (lib/stability/potential.cpp, boundary.cpp) ----
@@ -90,13 +90,13 @@ std::vector<cd> old_roots(const structure::PlateModel& plate, const aero::Admitt
   return roots;
 }
 
-double old_boundary(const input::Case& c, double mach) {
-  structure::PlateSpec ps = integrate::plate_spec(c);
+double old_boundary(const input::Configuration& c, double mach) {
+  structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;
   const structure::PlateModel plate(ps);
-  input::Case cm = c;
-  cm.mach = mach;
+  input::Configuration cm = c;
+  cm.aero.flow.mach = mach;
   aero::AdmittanceSpec s = integrate::admittance_spec(cm);
   s.ds = 0.01;
   s.nsteps = 0;
@@ -104,7 +104,7 @@ double old_boundary(const input::Case& c, double mach) {
   const double wmax = stability::natural_frequencies(plate).maxCoeff();
   auto growth = [&](double lambda, double* freq) {
     double g = -1e300;
-    for (const auto& p : old_roots(plate, k, lambda, c.mu)) {
+    for (const auto& p : old_roots(plate, k, lambda, c.aero.flow.mu)) {
       if (!std::isfinite(std::abs(p)) || std::abs(p) > 10 * wmax) continue;
       if (p.real() > g) g = p.real(), *freq = std::abs(p.imag());
     }
@@ -149,8 +149,8 @@ std::pair<double, double> best_of(int repeats, F&& f) {
 // The p-method with the exact transform as it ran before the compressed one (exact = true: the
 // kernels and their node table built in the call, every Q^ a node sum, Newton's iterations
 // confirmed), or as it runs now (for its counts).
-stability::FlutterResult pmethod(const input::Case& c, bool exact) {
-  structure::PlateSpec ps = integrate::plate_spec(c);
+stability::FlutterResult pmethod(const input::Configuration& c, bool exact) {
+  structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;
   const structure::PlateModel plate(ps);
@@ -168,7 +168,7 @@ stability::FlutterResult pmethod(const input::Case& c, bool exact) {
   t.max_factor = bo.max_factor;
   t.confirm_convergence = exact;
   return stability::potential_flutter(
-      plate, Q, c.mu, t,
+      plate, Q, c.aero.flow.mu, t,
       exact ? stability::TransformForm::Exact : stability::TransformForm::Compressed);
 }
 
@@ -179,18 +179,18 @@ std::string scratch_cache_dir() {
   return t;
 }
 
-input::Case load(const std::string& file, const std::vector<std::string>& sets = {}) {
+input::Configuration load(const std::string& file, const std::vector<std::string>& sets = {}) {
   Log log("bench", false);
   input::LoadOptions lo;
   lo.sets = sets;
-  return input::load_case(file, lo, log).c;
+  return input::load_case(file, lo, log).config;
 }
 
 }  // namespace
 
 // state.range(0) = 100 M.
 static void BM_PMethod_2DPinned8(benchmark::State& state) {
-  const input::Case c = make_case(potential_2d("pinned", 8));
+  const input::Configuration c = make_case(potential_2d("pinned", 8));
   const double mach = static_cast<double>(state.range(0)) / 100.0;
   stability::BoundaryPoint b;
   for (auto _ : state) b = stability::flutter_boundary(c, {mach}).front();
@@ -208,7 +208,7 @@ BENCHMARK(BM_PMethod_2DPinned8)
     ->Unit(benchmark::kMillisecond);
 
 static void BM_PMethod_AppendixD(benchmark::State& state) {
-  const input::Case c = load(kAppD);
+  const input::Configuration c = load(kAppD);
   stability::BoundaryPoint b;
   for (auto _ : state) b = stability::flutter_boundary(c, {1.35}).front();
   state.counters["lambda_crit"] = b.lambda_crit;
@@ -219,7 +219,7 @@ BENCHMARK(BM_PMethod_AppendixD)->Unit(benchmark::kMillisecond);
 // The same with the transform from a warm TransformCache (the time of the tracking alone, as
 // in BM_TimeMarchingSearch_AppendixD's search_over_pmethod): for profiling the per-p work.
 static void BM_PMethod_AppendixD_Warm(benchmark::State& state) {
-  const input::Case c = load(kAppD);
+  const input::Configuration c = load(kAppD);
   stability::TransformCache cache;
   stability::BoundaryPoint b = stability::flutter_point(c, 1.35, {}, &cache);
   for (auto _ : state) b = stability::flutter_point(c, 1.35, {}, &cache);
@@ -231,7 +231,7 @@ BENCHMARK(BM_PMethod_AppendixD_Warm)->Unit(benchmark::kMillisecond);
 // A new process's call with the transform cache warm: the forms from disk into an empty
 // TransformCache at every iteration (what a cold taifun-boundary run costs after the first).
 static void BM_PMethod_AppendixD_Stored(benchmark::State& state) {
-  const input::Case c = load(kAppD);
+  const input::Configuration c = load(kAppD);
   const std::string dir = scratch_cache_dir();
   io::CacheOptions co;
   co.dir = dir;
@@ -259,8 +259,8 @@ BENCHMARK(BM_PMethod_AppendixD_Stored)->Unit(benchmark::kMillisecond);
 // work per p (lib/aero/potential/compressed_transform.cpp; TAIFUN_SIMD=portable|avx2|avx512
 // forces an implementation of its products).
 static void BM_CompressedEvaluate_AppendixD(benchmark::State& state) {
-  input::Case c = load(kAppD);
-  c.mach = 1.35;
+  input::Configuration c = load(kAppD);
+  c.aero.flow.mach = 1.35;
   aero::AdmittanceSpec s = input::admittance_spec(c);
   s.ds = 0.01;
   s.nsteps = 0;
@@ -280,7 +280,7 @@ static void BM_CompressedEvaluate_AppendixD(benchmark::State& state) {
 BENCHMARK(BM_CompressedEvaluate_AppendixD)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 static void BM_PMethod_Dip(benchmark::State& state) {
-  const input::Case c = load(kDip, {"Compute trajectory = .false."});
+  const input::Configuration c = load(kDip, {"Compute trajectory = .false."});
   stability::BoundaryPoint b;
   for (auto _ : state) b = stability::flutter_boundary(c, {1.3}).front();
   state.counters["lambda_crit"] = b.lambda_crit;
@@ -288,7 +288,7 @@ static void BM_PMethod_Dip(benchmark::State& state) {
 BENCHMARK(BM_PMethod_Dip)->Unit(benchmark::kMillisecond);
 
 static void BM_PMethodBeforeIssue11_Dip(benchmark::State& state) {
-  const input::Case c = load(kDip, {"Compute trajectory = .false."});
+  const input::Configuration c = load(kDip, {"Compute trajectory = .false."});
   double lc = 0;
   for (auto _ : state) lc = old_boundary(c, 1.3);
   state.counters["lambda_crit"] = lc;
@@ -296,7 +296,7 @@ static void BM_PMethodBeforeIssue11_Dip(benchmark::State& state) {
 BENCHMARK(BM_PMethodBeforeIssue11_Dip)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 static void BM_PMethod_2DClamped8_M12(benchmark::State& state) {
-  const input::Case c = make_case(potential_2d("clamped", 8));
+  const input::Configuration c = make_case(potential_2d("clamped", 8));
   stability::BoundaryPoint b;
   for (auto _ : state) b = stability::flutter_boundary(c, {1.2}).front();
   state.counters["lambda_crit"] = b.lambda_crit;
@@ -304,7 +304,7 @@ static void BM_PMethod_2DClamped8_M12(benchmark::State& state) {
 BENCHMARK(BM_PMethod_2DClamped8_M12)->Unit(benchmark::kMillisecond);
 
 static void BM_PMethodBeforeIssue11_2DClamped8_M12(benchmark::State& state) {
-  const input::Case c = make_case(potential_2d("clamped", 8));
+  const input::Configuration c = make_case(potential_2d("clamped", 8));
   double lc = 0;
   for (auto _ : state) lc = old_boundary(c, 1.2);
   state.counters["lambda_crit"] = lc;
@@ -316,7 +316,7 @@ BENCHMARK(BM_PMethodBeforeIssue11_2DClamped8_M12)->Unit(benchmark::kMillisecond)
 // (--benchmark_filter=Digest, compare the output before and after).
 static void BM_Digest(benchmark::State& state) {
   for (auto _ : state) {
-    auto show = [](const char* name, const input::Case& c, double mach) {
+    auto show = [](const char* name, const input::Configuration& c, double mach) {
       const stability::BoundaryPoint b = stability::flutter_boundary(c, {mach}).front();
       std::fprintf(stderr, "%s M=%.2f lambda=%.17g freq=%.17g branch=%d failures=%d\n", name, mach,
                    b.lambda_crit, b.frequency, b.branch, b.root_failures);
@@ -350,13 +350,13 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   study::StudyOptions so;
   so.run.progress = false;
   so.threads = 1;                                               // single core, like the p-method
-  study::run_adjustment(lc.parameters, lc.c, lc.raw, log, so);  // warms the table cache
+  study::run_adjustment(lc.provenance.parameters, lc.config, lc.provenance.raw, log, so);  // warms the table cache
   study::AdjustmentResult r;
   double search_s = 0;
   double search_cpu = 0;
   for (auto _ : state) {
     const auto t =
-        best_of(1, [&] { r = study::run_adjustment(lc.parameters, lc.c, lc.raw, log, so); });
+        best_of(1, [&] { r = study::run_adjustment(lc.provenance.parameters, lc.config, lc.provenance.raw, log, so); });
     search_s = t.first;
     search_cpu = t.second;
   }
@@ -364,15 +364,15 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   state.counters["lambda_crit"] = r.critical;
   // The p-method on the same case in the same run (wall clock like the search, and CPU).
   stability::FlutterResult old;
-  const auto t_old = best_of(3, [&] { old = pmethod(lc.c, true); });
-  const stability::FlutterResult now = pmethod(lc.c, false);
+  const auto t_old = best_of(3, [&] { old = pmethod(lc.config, true); });
+  const stability::FlutterResult now = pmethod(lc.config, false);
   stability::BoundaryPoint cold, warm;
   const auto t_cold =
-      best_of(3, [&] { cold = stability::flutter_boundary(lc.c, {lc.c.mach}).front(); });
+      best_of(3, [&] { cold = stability::flutter_boundary(lc.config, {lc.config.aero.flow.mach}).front(); });
   stability::TransformCache cache;
-  stability::flutter_point(lc.c, lc.c.mach, {}, &cache);  // builds the transform, compressed
+  stability::flutter_point(lc.config, lc.config.aero.flow.mach, {}, &cache);  // builds the transform, compressed
   const auto t_warm =
-      best_of(10, [&] { warm = stability::flutter_point(lc.c, lc.c.mach, {}, &cache); });
+      best_of(10, [&] { warm = stability::flutter_point(lc.config, lc.config.aero.flow.mach, {}, &cache); });
   // As taifun-boundary runs it in a new process with its transform cache warm (like the
   // search's admittance table cache): an empty in-memory cache, the forms read from disk.
   const std::string dir = scratch_cache_dir();
@@ -382,12 +382,12 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   stability::BoundaryPoint stored;
   {
     stability::TransformCache fill(store);  // builds and stores the forms
-    stability::flutter_point(lc.c, lc.c.mach, {}, &fill);
+    stability::flutter_point(lc.config, lc.config.aero.flow.mach, {}, &fill);
   }
   int rules = 0;
   const auto t_stored = best_of(10, [&] {
     stability::TransformCache fresh(store);
-    stored = stability::flutter_point(lc.c, lc.c.mach, {}, &fresh);
+    stored = stability::flutter_point(lc.config, lc.config.aero.flow.mach, {}, &fresh);
     rules = fresh.rules_built();
   });
   std::filesystem::remove_all(dir);

@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "study/study.hpp"
 
@@ -19,7 +19,7 @@ static void BM_CriticalSearch_2DPinnedPiston6(benchmark::State& state) {
       "Automatic adjustment = .true.\nLower range value = 600\nUpper range value = 650\n"
       "Expand upper range by = 50\nRange precision = 0.5\nKeep interim solutions = .false.\n";
   const input::ParameterSet p = input::ParameterSet::parse(text, "bench.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   Log log("bench", false);
   study::StudyOptions so;
   so.run.progress = false;

@@ -6,6 +6,11 @@ cmake_policy(VERSION 3.18)
 # Run as cmake -DSOURCE_DIR=... -DTABLE=<layering_table.cmake> -P check_includes.cmake.
 include(${TABLE})
 set(errors "")
+# Internal headers that no header may include (only the sources of their own folder), so that
+# their types cannot reach another folder even through a public header: the input file's
+# legacy shape (input::Case) stays inside lib/input; every other folder takes the components'
+# configurations (input/config.hpp).
+set(SOURCE_ONLY_HEADERS input/detail/case.hpp)
 
 # The lines of `f` as a list (';' and brackets would split or join CMake list elements).
 function(read_lines f out)
@@ -38,6 +43,10 @@ foreach(layer IN LISTS LAYERS)
           string(APPEND errors
             "${rel}:${n}: ${layer} includes '${used}/${path}', an internal header of ${used} "
             "(under detail/); use the public headers of lib/${used} or move the code there\n")
+        elseif("${used}/${path}" IN_LIST SOURCE_ONLY_HEADERS AND rel MATCHES "\\.hpp$")
+          string(APPEND errors
+            "${rel}:${n}: a header includes '${used}/${path}', which only the sources of "
+            "lib/${used} may include (its types stay inside lib/${used})\n")
         endif()
       elseif(line MATCHES "^[ \t]*#[ \t]*include[ \t]*<(hdf5|H5)[A-Za-z0-9_]*\\.h>"
              AND NOT rel STREQUAL "lib/h5/hdf5.cpp")

@@ -12,7 +12,7 @@
 
 #include "aero/aero_model.hpp"
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/detail/exponential.hpp"
 #include "panel_util.hpp"
@@ -55,7 +55,7 @@ double onset(const structure::PlateModel& p, double mach, double mu, aero::Pisto
 
 std::string violation(const std::string& text) {
   try {
-    input::build_case(input::ParameterSet::parse(text, "case.inp"));
+    input::configure(input::ParameterSet::parse(text, "case.inp"));
   } catch (const Error& e) {
     EXPECT_EQ(static_cast<int>(e.kind()), static_cast<int>(ErrorKind::Input)) << e.what();
     return e.what();
@@ -157,10 +157,10 @@ TEST(AeroPiston, SupersonicDampingFactor) {
 
 // taifun-boundary: third-order piston theory enters by its linearization, the classical one.
 TEST(AeroPiston, ThirdOrderLinearizationIsClassical) {
-  const input::Case cc = input::build_case(input::ParameterSet::parse(kPiston, "c.inp"));
-  const input::Case c3 = input::build_case(input::ParameterSet::parse(
+  const input::Configuration cc = input::configure(input::ParameterSet::parse(kPiston, "c.inp"));
+  const input::Configuration c3 = input::configure(input::ParameterSet::parse(
       kPiston + "Piston theory = 'third-order'\nThickness ratio = 0.01\n", "c.inp"));
-  const input::Case cs = input::build_case(
+  const input::Configuration cs = input::configure(
       input::ParameterSet::parse(kPiston + "Piston theory = 'supersonic'\n", "c.inp"));
   const auto bc = stability::flutter_boundary(cc, {2.0, 4.0});
   const auto b3 = stability::flutter_boundary(c3, {2.0, 4.0});
@@ -187,11 +187,11 @@ TEST(AeroPiston, InputRules) {
   EXPECT_NE(violation(kPiston + "Piston theory = 'third-order'\n").find("Thickness ratio"),
             std::string::npos);
   EXPECT_EQ(violation(kPiston + "Mach number = 1\n"), "");  // classical: M = 1 allowed
-  const input::Case c = input::build_case(input::ParameterSet::parse(
+  const input::Configuration c = input::configure(input::ParameterSet::parse(
       kPiston + "Piston theory = 'third-order'\nThickness ratio = 0.01\n", "c.inp"));
-  EXPECT_EQ(c.piston_theory, input::PistonTheory::ThirdOrder);
-  EXPECT_DOUBLE_EQ(c.piston_gamma, 1.4);
-  EXPECT_DOUBLE_EQ(c.thickness_ratio, 0.01);
+  EXPECT_EQ(c.aero.piston.theory, aero::PistonTheory::ThirdOrder);
+  EXPECT_DOUBLE_EQ(c.aero.piston.gamma, 1.4);
+  EXPECT_DOUBLE_EQ(c.aero.piston.thickness_ratio, 0.01);
   // The library refuses M <= 1 too (a boundary asked at M = 1 with --mach).
   const structure::PlateModel p(test::panel_spec(modes::Edge::Pinned, 0.0, 2, false));
   auto a = aero::make_piston(p, form(aero::PistonTheory::Supersonic));

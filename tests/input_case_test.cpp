@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/linalg.hpp"
-#include "input/case.hpp"
+#include "input/detail/case.hpp"
 #include "run/simulation.hpp"
 #include "structure/plate.hpp"
 
@@ -18,6 +18,7 @@ namespace {
 using taifun::Error;
 using taifun::ErrorKind;
 using namespace taifun::input;
+namespace aero = taifun::aero;
 
 Case build(const std::string& text) { return build_case(ParameterSet::parse(text, "case.inp")); }
 
@@ -41,7 +42,7 @@ TEST(InputCase, DefaultsBuild) {
   EXPECT_EQ(c.modes_y, 1);
   EXPECT_EQ(c.integration_order, 4);
   EXPECT_EQ(c.bc, taifun::modes::Edge::Clamped);
-  EXPECT_EQ(c.aero, AeroModelKind::Potential);
+  EXPECT_EQ(c.aero, aero::ModelKind::Potential);
   EXPECT_TRUE(c.nonlinear);
   EXPECT_EQ(c.q0.size(), 12u);
   EXPECT_EQ(c.qdot0.size(), 12u);
@@ -86,11 +87,11 @@ TEST(InputCase, FieldsFromFile) {
   EXPECT_EQ(c.bc, taifun::modes::Edge::Pinned);
   EXPECT_FALSE(c.nonlinear);
   EXPECT_TRUE(c.zero_edge_displacement);
-  EXPECT_EQ(c.aero, AeroModelKind::Piston);
+  EXPECT_EQ(c.aero, aero::ModelKind::Piston);
   EXPECT_TRUE(c.admittance.set_ds);
   EXPECT_DOUBLE_EQ(c.admittance.ds, 0.01);
   EXPECT_TRUE(c.admittance.interpolate);  // implied by Set delta s
-  EXPECT_EQ(c.admittance.interpolation, Interpolation::Linear);
+  EXPECT_EQ(c.admittance.interpolation, aero::KernelInterpolation::Linear);
   ASSERT_EQ(c.q0.size(), 12u);
   EXPECT_DOUBLE_EQ(c.q0[2], 0.1);
   EXPECT_DOUBLE_EQ(c.q0[0], 0.0);
@@ -307,13 +308,13 @@ TEST(InputCase, AppendixDExampleBuilds) {
   EXPECT_EQ(c.modes_x, 12);
   EXPECT_EQ(c.q0.size(), 12u);
   EXPECT_EQ(c.bc, taifun::modes::Edge::Clamped);
-  EXPECT_EQ(c.aero, AeroModelKind::Potential);
-  EXPECT_EQ(c.admittance.interpolation, Interpolation::Polynomic);
+  EXPECT_EQ(c.aero, aero::ModelKind::Potential);
+  EXPECT_EQ(c.admittance.interpolation, aero::KernelInterpolation::Lagrange);
   EXPECT_TRUE(c.adjustment.enabled);
   EXPECT_EQ(c.adjustment.parameter, "Lambda");
   EXPECT_DOUBLE_EQ(c.adjustment.lower, 485.0);
   EXPECT_EQ(c.adjustment.max_steps, 50);
-  EXPECT_EQ(c.analysis.start_attempt[2], 15);
+  EXPECT_EQ(c.analysis.options.start_attempt3, 15);
   EXPECT_EQ(c.output_folder, "mode-1_cl");
   ASSERT_EQ(c.surface.windows.size(), 1u);  // No. of plot periods = 1
   EXPECT_DOUBLE_EQ(c.surface.windows[0].end, 0.01);
@@ -327,7 +328,7 @@ namespace {
 // Lowest eigenvalue of K q = omega^2 M q of the linear plate the case builds (pre-stress and
 // thermal load included): negative = statically unstable (buckled).
 double lowest_stiffness_eigenvalue(const Case& c) {
-  const taifun::structure::PlateModel p(taifun::integrate::plate_spec(c));
+  const taifun::structure::PlateModel p(taifun::input::configure(c).plate);
   return taifun::linalg::generalized_symmetric_eigen(p.stiffness(), p.mass()).values.minCoeff();
 }
 

@@ -14,7 +14,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential/detail/correlation.hpp"
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/detail/case.hpp"
 #include "input/parameters.hpp"
 #include "input/registry.hpp"
 #include "io/admittance_file.hpp"
@@ -66,7 +66,7 @@ TEST(InputChoices, EveryEdgeConditionThroughEveryConversion) {
     ps.edges = e;
     ps.modes_x = 2;
     EXPECT_EQ(structure::PlateModel(ps).family_x(), f);
-    EXPECT_EQ(surface::spec_from_case(c).edges, e);
+    EXPECT_EQ(surface::spec_from_config(input::configure(c)).edges, e);
     EXPECT_EQ(surface::parse_edges(word, "test"), e);
     // The admittance file stores the word and reads it back to the value.
     aero::AdmittanceSpec as;
@@ -90,29 +90,29 @@ TEST(InputChoices, EveryEdgeConditionThroughEveryConversion) {
 }
 
 TEST(InputChoices, EveryInputEnumerationThroughTheCaseBuilder) {
-  EXPECT_EQ(registry_words("Aerodynamic model"), enum_words(input::kAeroModelKinds));
-  EXPECT_EQ(registry_words("Interpolation type"), enum_words(input::kInterpolations));
-  EXPECT_EQ(registry_words("Integration method"), enum_words(input::kIntegrationMethods));
-  EXPECT_EQ(registry_words("Piston theory"), enum_words(input::kPistonTheories));
-  for (const auto v : input::kAeroModelKinds) {
-    const std::string word(input::to_string(v));
+  EXPECT_EQ(registry_words("Aerodynamic model"), enum_words(aero::kModelKinds));
+  EXPECT_EQ(registry_words("Interpolation type"), enum_words(aero::kKernelInterpolations));
+  EXPECT_EQ(registry_words("Integration method"), enum_words(integrate::kMethods));
+  EXPECT_EQ(registry_words("Piston theory"), enum_words(aero::kPistonTheories));
+  for (const auto v : aero::kModelKinds) {
+    const std::string word(to_string(v));
     // Potential flow needs a Mach number above 1 (the default 1.35 is).
     EXPECT_EQ(build("Aerodynamic model = '" + word + "'\n").aero, v) << word;
   }
-  for (const auto v : input::kPistonTheories) {
-    const std::string word(input::to_string(v));
+  for (const auto v : aero::kPistonTheories) {
+    const std::string word(to_string(v));
     EXPECT_EQ(build("Aerodynamic model = 'piston'\nPiston theory = '" + word +
                     "'\nThickness ratio = 0.01\n")
                   .piston_theory,
               v)
         << word;
   }
-  for (const auto v : input::kInterpolations) {
-    const std::string word(input::to_string(v));
+  for (const auto v : aero::kKernelInterpolations) {
+    const std::string word(to_string(v));
     EXPECT_EQ(build("Interpolation type = '" + word + "'\n").admittance.interpolation, v) << word;
   }
-  for (const auto v : input::kIntegrationMethods) {
-    const std::string word(input::to_string(v));
+  for (const auto v : integrate::kMethods) {
+    const std::string word(to_string(v));
     EXPECT_EQ(build("Integration method = '" + word + "'\n").integration_method, v) << word;
   }
 }

@@ -30,7 +30,7 @@ struct Outcome {
   std::string error;  // what() of the Error thrown, "" when loaded
   ErrorKind kind = ErrorKind::Internal;
   std::string err;  // everything written to stderr (load_case and report_input)
-  Case c;
+  Configuration c;
 };
 
 Outcome load_text(const std::string& text, LoadOptions o = {}, bool quiet = true) {
@@ -40,7 +40,7 @@ Outcome load_text(const std::string& text, LoadOptions o = {}, bool quiet = true
   try {
     const LoadedCase l = load_case_text(text, "case.inp", o, log);
     report_input(l, o, log, false);
-    out.c = l.c;
+    out.c = l.config;
   } catch (const Error& e) {
     out.error = e.what();
     out.kind = e.kind();
@@ -70,7 +70,7 @@ TEST(InputLoad, LenientIgnoresRejectedValuesWithAWarningEvenWhenQuiet) {
   o.lenient = true;
   const Outcome r = load_text(kPiston + "Mach number = 1,5\n", o, /*quiet=*/true);
   EXPECT_EQ(r.error, "");
-  EXPECT_DOUBLE_EQ(r.c.mach, 1.35);
+  EXPECT_DOUBLE_EQ(r.c.aero.flow.mach, 1.35);
   EXPECT_TRUE(contains(r.err,
                        "taifun-test: warning: case.inp:2: Mach number: not a real number (got "
                        "'1,5'); ignored (--lenient), using 1.35 (default)"))
@@ -95,7 +95,7 @@ TEST(InputLoad, KnownIdentifierWithoutSeparatorWarns) {
   const std::string text = kPiston + "Mach number 1.5\nLambda is the dynamic pressure\n";
   const Outcome r = load_text(text);
   EXPECT_EQ(r.error, "");
-  EXPECT_DOUBLE_EQ(r.c.mach, 1.35);
+  EXPECT_DOUBLE_EQ(r.c.aero.flow.mach, 1.35);
   EXPECT_TRUE(
       contains(r.err, "warning: case.inp:2: Mach number: no '=' or ':' after the identifier"))
       << r.err;
@@ -149,7 +149,7 @@ TEST(InputLoad, FilesWithoutIdentifiersAreRefused) {
       "\xEF\xBB\xBF"
       "Aerodynamic model = 'piston'\r\nMach number = 1.5\r\n");
   EXPECT_EQ(crlf.error, "");
-  EXPECT_DOUBLE_EQ(crlf.c.mach, 1.5);
+  EXPECT_DOUBLE_EQ(crlf.c.aero.flow.mach, 1.5);
 }
 
 TEST(InputLoad, DirectoryAndMissingFilesAreIoErrors) {
@@ -245,7 +245,7 @@ TEST(InputLoad, StoredCaseErrorsAreLocated) {
   ParameterSet p;
   p.apply_override("Number of modes = 0");
   try {
-    build_stored_case(p, "h.h5:/input");
+    configure_stored(p, "h.h5:/input");
     ADD_FAILURE() << "built";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), "--set: Number of modes: must be >= 1 and <= 64 (got 0)");

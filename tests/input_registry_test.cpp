@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/detail/case.hpp"
 #include "input/parameters.hpp"
 #include "input/registry.hpp"
 
@@ -191,6 +191,35 @@ TEST(InputRegistry, MatchesAppendixD) {
     const bool extension = s.description.find("TAIFUN extension") != std::string::npos;
     EXPECT_EQ(seen.count(&s) == 1, !extension) << s.identifier;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Every default is stated once: the values the input takes from their components (the
+// analysis options, the Poisson ratio, the interpolation degree) arrive there unchanged from
+// an input file that gives none of them, so the registry cannot state another.
+TEST(InputRegistry, DefaultsOfTheComponentsAreTheInputs) {
+  const taifun::input::Configuration c = taifun::input::configure(ParameterSet());
+  const taifun::analysis::Options a;
+  const taifun::analysis::Options& got = c.analysis.options;
+  EXPECT_EQ(got.compare_slopes, a.compare_slopes);
+  EXPECT_EQ(got.n_slopes, a.n_slopes);
+  EXPECT_EQ(got.min_stable_amplitudes, a.min_stable_amplitudes);
+  EXPECT_EQ(got.max_allowed_deviation, a.max_allowed_deviation);
+  EXPECT_EQ(got.max_amp_fluctuation, a.max_amp_fluctuation);
+  EXPECT_EQ(got.start_analyse_at_tau, a.start_analyse_at_tau);
+  EXPECT_EQ(got.skip_until_tau, a.skip_until_tau);
+  EXPECT_EQ(got.n_skipped_amplitudes, a.n_skipped_amplitudes);
+  EXPECT_EQ(got.start_attempt1, a.start_attempt1);
+  EXPECT_EQ(got.start_attempt2, a.start_attempt2);
+  EXPECT_EQ(got.start_attempt3, a.start_attempt3);
+  EXPECT_EQ(got.stop_analysis_at, a.stop_analysis_at);
+  EXPECT_EQ(c.plate.poisson, taifun::structure::PlateSpec().poisson);
+  EXPECT_EQ(c.plate.poisson, 0.33) << "thesis appendix D";
+  EXPECT_EQ(c.aero.potential.interpolation_nodes,
+            taifun::aero::PotentialFlowOptions().interpolation_nodes);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 #include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "integrate/integrate.hpp"
 #include "integrate/detail/exponential.hpp"
 #include "run/simulation.hpp"
@@ -254,7 +254,7 @@ TEST(IntegrateExponential, SelectedByTheCaseWithoutStepSizeWarning) {
       "Aerodynamic model = 'piston'\nInitial velocity (1) = 0.01\nDelta tau = 0.001\n";
   auto assembled = [&](const std::string& extra) {
     return integrate::assemble(
-        input::build_case(input::ParameterSet::parse(base + extra, "case.inp")));
+        input::configure(input::ParameterSet::parse(base + extra, "case.inp")));
   };
   auto step_warning = [](const integrate::Simulation& sim) {
     return std::any_of(sim.warnings.begin(), sim.warnings.end(),

@@ -14,7 +14,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/integrate.hpp"
 #include "run/simulation.hpp"
@@ -278,8 +278,8 @@ struct DipRun {
 };
 DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = -1) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
-  if (dtau > 0) c.dtau = dtau;
+  input::Configuration c = input::configure_located(input::ParameterSet::parse_file(file), file);
+  if (dtau > 0) c.integrator.dtau = dtau;
   integrate::AeroResources res;
   res.moment_order = moment_order;
   res.trajectory = std::make_shared<const trajectory::Trajectory>(trajectory::read(
@@ -318,11 +318,11 @@ DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = -1
 // 100 <= tau < 150 (settled: the same to 4 digits over 100..400 in a longer run).
 double steady_lco(double mach, double lambda) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
+  input::Configuration c = input::configure_located(input::ParameterSet::parse_file(file), file);
   c.trajectory.enabled = false;
-  c.mach = mach;
-  c.lambda = lambda;
-  c.max_tau = 150;
+  c.aero.flow.mach = mach;
+  c.aero.flow.lambda = lambda;
+  c.integrator.max_tau = 150;
   integrate::AeroResources res;
   res.table = std::make_shared<const aero::AdmittanceTable>(
       aero::compute_admittance(integrate::admittance_spec(c)));

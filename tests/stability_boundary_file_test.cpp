@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "io/boundary_file.hpp"
 #include "h5/output.hpp"
@@ -19,23 +19,23 @@
 namespace taifun {
 namespace {
 
-input::Case make_case(const std::string& extra) {
+input::Configuration make_case(const std::string& extra) {
   const std::string text =
       "Aerodynamic model = 'piston'\nBoundary constraints = 'pinned'\nAspect ratio = 0\n"
       "Density ratio = 0.01\nNumber of modes = 4\nNonlinear = .false.\nOutput to file = "
       ".false.\n" +
       extra;
-  return input::build_case(input::ParameterSet::parse(text, "test.inp"));
+  return input::configure(input::ParameterSet::parse(text, "test.inp"));
 }
 
 // The map gives each point exactly what flutter_boundary gives it alone, whatever the threads.
 TEST(StabilityBoundaryMap, EqualsSinglePointsOnAnyNumberOfThreads) {
-  std::vector<input::Case> cases;
+  std::vector<input::Configuration> cases;
   std::vector<double> machs;
   for (double mu : {0.01, 0.1})
     for (double m : {1.5, 2.0, 3.0}) {
-      input::Case c = make_case("");
-      c.mu = mu;
+      input::Configuration c = make_case("");
+      c.aero.flow.mu = mu;
       cases.push_back(c);
       machs.push_back(m);
     }
@@ -58,9 +58,9 @@ TEST(StabilityBoundaryMap, EqualsSinglePointsOnAnyNumberOfThreads) {
 
 // An error of a point names the point (the tool's "--grid point '...'"), the lowest in order.
 TEST(StabilityBoundaryMap, ErrorNamesThePoint) {
-  std::vector<input::Case> cases(3, make_case(""));
-  cases[1].aero = input::AeroModelKind::None;
-  cases[2].aero = input::AeroModelKind::None;
+  std::vector<input::Configuration> cases(3, make_case(""));
+  cases[1].aero.kind = aero::ModelKind::None;
+  cases[2].aero.kind = aero::ModelKind::None;
   try {
     stability::flutter_map(cases, {2.0, 2.0, 2.0}, {}, 2, {},
                            [](std::size_t i) { return "point " + std::to_string(i); });
@@ -73,29 +73,29 @@ TEST(StabilityBoundaryMap, ErrorNamesThePoint) {
 
 // Potential flow: points with the same (M, r, edges, modes) share one transform.
 TEST(StabilityBoundaryMap, TransformSharedPerMachAndShape) {
-  input::Case c = make_case("");
-  c.aero = input::AeroModelKind::Potential;
-  c.modes_x = 2;
-  c.mu = 0.1;
+  input::Configuration c = make_case("");
+  c.aero.kind = aero::ModelKind::Potential;
+  c.plate.modes_x = 2;
+  c.aero.flow.mu = 0.1;
   stability::TransformCache cache;
   stability::BoundaryOptions o;
   const auto a = stability::flutter_point(c, 2.0, o, &cache);
-  c.mu = 0.05;
+  c.aero.flow.mu = 0.05;
   const auto b = stability::flutter_point(c, 2.0, o, &cache);
   EXPECT_EQ(cache.built(), 1u);
   stability::flutter_point(c, 2.5, o, &cache);
   EXPECT_EQ(cache.built(), 2u);
-  c.mu = 0.1;
+  c.aero.flow.mu = 0.1;
   EXPECT_EQ(stability::flutter_boundary(c, {2.0}).front().lambda_crit, a.lambda_crit);
   EXPECT_NE(a.lambda_crit, b.lambda_crit);
 }
 
 // W(xi) of the 2-D panel = sum_k x_k sin(k pi xi) for pinned edges.
 TEST(StabilityBoundaryMap, ModeShapeIsTheModalSum) {
-  const input::Case c = make_case("");
+  const input::Configuration c = make_case("");
   Eigen::VectorXcd x(4);
   x << 1.0, std::complex<double>(0.3, -0.2), 0.0, std::complex<double>(0.0, 0.1);
-  const surface::ModeShape s = surface::flutter_mode_shape(c, x, 11, 7);
+  const surface::ModeShape s = surface::flutter_mode_shape(c.plate.basis(), x, 11, 7);
   ASSERT_EQ(s.x.size(), 11u);
   ASSERT_EQ(s.y.size(), 1u);  // the 2-D panel: one line
   for (std::size_t i = 0; i < s.x.size(); ++i) {
@@ -103,9 +103,9 @@ TEST(StabilityBoundaryMap, ModeShapeIsTheModalSum) {
     for (int k = 0; k < 4; ++k) w += x(k) * std::sin((k + 1) * std::numbers::pi * s.x[i]);
     EXPECT_NEAR(std::abs(s.w[i] - w), 0.0, 1e-12) << i;
   }
-  input::Case plate = make_case("");
-  plate.aspect_ratio = 1.0;
-  const surface::ModeShape p = surface::flutter_mode_shape(plate, x, 5, 3);
+  input::Configuration plate = make_case("");
+  plate.plate.aspect_ratio = 1.0;
+  const surface::ModeShape p = surface::flutter_mode_shape(plate.plate.basis(), x, 5, 3);
   ASSERT_EQ(p.w.size(), 15u);
   // Pinned: zero on the edges, sin(pi/2) Y at the centre row.
   EXPECT_NEAR(std::abs(p.w[0]), 0.0, 1e-12);
@@ -116,15 +116,15 @@ TEST(StabilityBoundaryMap, ModeShapeIsTheModalSum) {
 // has no boundary.
 TEST(BoundaryFile, WritesAndReadsTheMap) {
   test::TempDir tmp;
-  input::Case c = make_case("");
+  input::Configuration c = make_case("");
   stability::BoundaryOptions o;
   o.locus = {100, 400, 800};
-  std::vector<input::Case> cases;
+  std::vector<input::Configuration> cases;
   std::vector<double> machs;
   for (double m : {1.5, 2.0})
     for (double r : {0.0, 1.0}) {
-      input::Case ci = c;
-      ci.aspect_ratio = r;
+      input::Configuration ci = c;
+      ci.plate.aspect_ratio = r;
       cases.push_back(ci);
       machs.push_back(m);
     }

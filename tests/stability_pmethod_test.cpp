@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "aero/potential/admittance.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "stability/boundary.hpp"
 #include "stability/linear.hpp"
@@ -53,8 +53,8 @@ structure::PlateModel plate2d(int n, modes::Edge f = modes::Edge::Pinned) {
   return structure::PlateModel(ps);
 }
 
-input::Case make_case(const std::string& text) {
-  return input::build_case(input::ParameterSet::parse(text, "test.inp"));
+input::Configuration make_case(const std::string& text) {
+  return input::configure(input::ParameterSet::parse(text, "test.inp"));
 }
 
 std::string potential_2d(const std::string& edges, int modes, double mu = 0.1) {
@@ -148,7 +148,7 @@ TEST(StabilityPmethod, AppendixDUnchanged) {
   std::ifstream in(std::string(TAIFUN_SOURCE_DIR) + "/examples/appendix-d.inp");
   std::stringstream ss;
   ss << in.rdbuf();
-  const input::Case c = input::build_case(input::ParameterSet::parse(ss.str(), "appendix-d.inp"));
+  const input::Configuration c = input::configure(input::ParameterSet::parse(ss.str(), "appendix-d.inp"));
   const auto b = stability::flutter_boundary(c, {1.35}).front();
   ASSERT_TRUE(b.found);
   EXPECT_TRUE(near_rel(b.lambda_crit, 339.96, kUnchangedRelTol));
@@ -291,20 +291,20 @@ TEST(StabilityPmethod, CompressedTransformGivesTheExactBoundaries) {
   for (const Point& pt :
        {Point{potential_2d("pinned", 8), 1.05}, Point{potential_2d("pinned", 8), 1.1},
         Point{potential_2d("pinned", 6), 1.6}, Point{potential_2d("clamped", 8), 1.2}}) {
-    const input::Case c = make_case(pt.text);
+    const input::Configuration c = make_case(pt.text);
     structure::PlateSpec ps;
     ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
-    ps.modes_x = c.modes_x;
-    ps.edges = c.bc;
+    ps.modes_x = c.plate.modes_x;
+    ps.edges = c.plate.edges;
     ps.nonlinear = false;
     const structure::PlateModel plate(ps);
-    const aero::AdmittanceKernels k(spec2d(pt.mach, c.modes_x, ps.edges));
+    const aero::AdmittanceKernels k(spec2d(pt.mach, c.plate.modes_x, ps.edges));
     const aero::KernelTransform Q(k);
     stability::TrackOptions old;
     old.confirm_convergence = true;
     const auto e =
-        stability::potential_flutter(plate, Q, c.mu, old, stability::TransformForm::Exact);
-    const auto r = stability::potential_flutter(plate, Q, c.mu, stability::TrackOptions{});
+        stability::potential_flutter(plate, Q, c.aero.flow.mu, old, stability::TransformForm::Exact);
+    const auto r = stability::potential_flutter(plate, Q, c.aero.flow.mu, stability::TrackOptions{});
     ASSERT_TRUE(e.found && r.found) << pt.mach;
     EXPECT_TRUE(near_rel(r.lambda_crit, e.lambda_crit, 1e-9))
         << pt.mach << ": " << r.lambda_crit << " vs " << e.lambda_crit;
@@ -335,7 +335,7 @@ TEST(StabilityPmethod, OnsetDoesNotDependOnTheStart) {
   // CompressedTransformGivesTheExactBoundaries; cli.taifun_boundary runs five per Mach number).
   for (const Dip& d : {Dip{8, 1.05, 20.0942045, 4.1847213, {0.5, 2.0}},
                        Dip{6, 1.03, 16.569266, 2.4517996, {1.0, 2.0}}}) {
-    const input::Case c = make_case(potential_2d("pinned", d.modes));
+    const input::Configuration c = make_case(potential_2d("pinned", d.modes));
     stability::TransformCache cache;
     for (double start : d.starts) {
       stability::BoundaryOptions o;

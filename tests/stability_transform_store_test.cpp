@@ -13,7 +13,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential/compressed_transform.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "stability/boundary.hpp"
 
@@ -43,11 +43,11 @@ class MemoryStore : public stability::TransformStore {
   std::string last_refusal;
 };
 
-input::Case appendix_d() {
+input::Configuration appendix_d() {
   std::ifstream in(std::string(TAIFUN_SOURCE_DIR) + "/examples/appendix-d.inp");
   std::stringstream ss;
   ss << in.rdbuf();
-  return input::build_case(input::ParameterSet::parse(ss.str(), "appendix-d.inp"));
+  return input::configure(input::ParameterSet::parse(ss.str(), "appendix-d.inp"));
 }
 
 void expect_same_point(const stability::BoundaryPoint& a, const stability::BoundaryPoint& b) {
@@ -63,7 +63,7 @@ void expect_same_point(const stability::BoundaryPoint& a, const stability::Bound
 
 // Appendix D: built once (both forms, stored), then served: the second cache builds no rule.
 TEST(StabilityTransformStore, StoredFormsEvaluateNoKernelAndChangeNothing) {
-  const input::Case c = appendix_d();
+  const input::Configuration c = appendix_d();
   auto store = std::make_shared<MemoryStore>();
   const stability::BoundaryPoint alone = stability::flutter_boundary(c, {1.35}).front();
   stability::BoundaryPoint first, second;
@@ -88,7 +88,7 @@ TEST(StabilityTransformStore, StoredFormsEvaluateNoKernelAndChangeNothing) {
 // A form of another Mach number is refused (its pieces and S, D differ), nothing adopted: the
 // transform builds its own and the point is the one without a store.
 TEST(StabilityTransformStore, MismatchingFormIsRefusedAndRebuilt) {
-  input::Case c = input::build_case(input::ParameterSet::parse(
+  input::Configuration c = input::configure(input::ParameterSet::parse(
       "Aerodynamic model = 'potential'\nBoundary constraints = 'pinned'\nAspect ratio = 0\n"
       "Density ratio = 0.1\nNumber of modes = 4\nNonlinear = .false.\nOutput to file = .false.\n",
       "test.inp"));

@@ -16,7 +16,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/integrate.hpp"
 #include "run/simulation.hpp"
@@ -31,8 +31,8 @@ namespace {
 
 // lambda_crit of the same case by the p-method with the exact kernels (lib/stability, what
 // taifun-boundary computes; about a second): the frequency-domain reference, computed here.
-double pmethod_lambda(const input::Case& c) {
-  const std::vector<stability::BoundaryPoint> b = stability::flutter_boundary(c, {c.mach});
+double pmethod_lambda(const input::Configuration& c) {
+  const std::vector<stability::BoundaryPoint> b = stability::flutter_boundary(c, {c.aero.flow.mach});
   EXPECT_TRUE(!b.empty() && b.front().found);
   return b.empty() ? 0.0 : b.front().lambda_crit;
 }
@@ -45,9 +45,9 @@ TEST(StudyExamples, AppendixDSearchConvergesToThePMethodBoundary) {
   p.apply_override("Analyse solution = .true.");
   p.apply_override("Initial velocity (1) = 0.01");
   p.apply_override("Keep interim solutions = .false.");
-  const input::Case c = input::build_case_located(p, file);
-  ASSERT_EQ(c.integration_method, input::IntegrationMethod::Exponential);  // the default
-  ASSERT_LT(c.max_tau, c.analysis.start_tau);  // the file's Max tau = 0.2: the rule applies
+  const input::Configuration c = input::configure_located(p, file);
+  ASSERT_EQ(c.integrator.method, integrate::Method::Exponential);  // the default
+  ASSERT_LT(c.integrator.max_tau, c.analysis.options.start_analyse_at_tau);  // the file's Max tau = 0.2: the rule applies
   test::TempDir dir;
   Log log("test", false);
   study::StudyOptions so;
@@ -75,11 +75,11 @@ struct Dip {
 // The appendix C run from the shipped input with `method` at `dtau`: the largest |w/h| at
 // xi = 0.75 after tau = 10 (the envelope peak in the dip; the first 10 units carry the decaying
 // initial excitation).
-Dip run_dip(input::IntegrationMethod method, double dtau) {
+Dip run_dip(integrate::Method method, double dtau) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
-  c.integration_method = method;
-  c.dtau = dtau;
+  input::Configuration c = input::configure_located(input::ParameterSet::parse_file(file), file);
+  c.integrator.method = method;
+  c.integrator.dtau = dtau;
   integrate::AeroResources res;
   res.trajectory = std::make_shared<const trajectory::Trajectory>(trajectory::read(
       test::source_dir() + "/examples/" + c.trajectory.file, c.trajectory.first_data_line));
@@ -110,9 +110,9 @@ Dip run_dip(input::IntegrationMethod method, double dtau) {
 }  // namespace
 
 TEST(StudyExamples, AppendixCPeakWithTheDefaultEqualsAdamsBashforthAtASmallStep) {
-  const Dip etd = run_dip(input::IntegrationMethod::Exponential, 1e-3);  // the file's step
-  const Dip ab = run_dip(input::IntegrationMethod::AdamsBashforth, 2.5e-4);
-  const Dip ab_same = run_dip(input::IntegrationMethod::AdamsBashforth, 1e-3);
+  const Dip etd = run_dip(integrate::Method::Exponential, 1e-3);  // the file's step
+  const Dip ab = run_dip(integrate::Method::AdamsBashforth, 2.5e-4);
+  const Dip ab_same = run_dip(integrate::Method::AdamsBashforth, 1e-3);
   const double rel = std::abs(etd.peak - ab.peak) / ab.peak;
   std::printf(
       "[ appendix ] C peak max|w/h|: exponential dtau 1e-3 %.6e (M %.4f, %.2f s), AB4 dtau "

@@ -11,7 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "run/case_run.hpp"
 #include "run/simulation.hpp"
@@ -63,7 +63,7 @@ struct ScopedEnv {
 Histories run_both(const std::string& text, const integrate::CaseRunOptions& ro,
                    const test::TempDir& dir, const std::string& tag) {
   const input::ParameterSet p = input::ParameterSet::parse(text, "case.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   Log log("test", false);
   Histories h;
   study::StudyOptions so;
@@ -79,7 +79,7 @@ Histories run_both(const std::string& text, const integrate::CaseRunOptions& ro,
   integrate::CaseRunOptions single = ro;
   single.output = dir / (tag + "_single.h5");
   single.progress = false;
-  h.single = integrate::run_case(p, c, text, log, single);
+  h.single = integrate::run_case(c, input::Provenance{p, text}, log, single);
   h.single_file = h.single.output_path;
   return h;
 }
@@ -189,7 +189,7 @@ TEST(StudyOptions, AdmittanceTable) {
   test::TempDir dir;
   ScopedEnv env("TAIFUN_CACHE_DIR", dir / "env_cache");
   const input::ParameterSet p = input::ParameterSet::parse(kPotential, "case.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   // A given table computed with other quadrature settings than the cache's: its kernels differ
   // slightly, so the motion tells which table a run used.
   aero::AccuracyOptions coarse;
@@ -212,7 +212,7 @@ TEST(StudyOptions, AdmittanceTable) {
   input::ParameterSet other = p;
   other.set_number("Mach number", 3);
   ro.admittance = std::make_shared<const aero::AdmittanceTable>(
-      aero::compute_admittance(integrate::admittance_spec(input::build_case(other)), coarse));
+      aero::compute_admittance(integrate::admittance_spec(input::configure(other)), coarse));
   EXPECT_THROW(run_both(kPotential, ro, dir, "mismatch"), Error);
   study::StudyOptions so;
   so.run = ro;

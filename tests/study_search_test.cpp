@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "stability/linear.hpp"
 #include "structure/plate.hpp"
@@ -74,7 +74,7 @@ TEST(StudySearch, CriticalLambdaMatchesEigenvalues) {
     // A bracket that does not contain the boundary: the search must expand it first.
     const std::string text = search_case(c.edges, c.r, c.modes, 0.85 * eig, 0.97 * eig, c.dtau);
     const input::ParameterSet p = input::ParameterSet::parse(text, "search.inp");
-    const input::Case cs = input::build_case(p);
+    const input::Configuration cs = input::configure(p);
     Log log("test", false);
     study::StudyOptions so;
     so.run.progress = false;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "input/resources.hpp"
 #include "run/case_run.hpp"
@@ -35,7 +35,7 @@ std::string piston_case(const std::string& extra) {
 
 study::AdjustmentResult search(const std::string& text) {
   const input::ParameterSet p = input::ParameterSet::parse(text, "search.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   Log log("test", false);
   study::StudyOptions so;
   so.run.progress = false;
@@ -148,7 +148,7 @@ TEST(StudyStops, AnalysedRunEndsWhenTheMotionIsIdentified) {
   const std::string text = piston_case(
       "Automatic adjustment = .false.\nMax tau = 0.2\nStart analyse at tau = 15\nLambda = 640\n");
   const input::ParameterSet p = input::ParameterSet::parse(text, "run.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   // 2-D: T_ref = 2/pi; skip 5 + 500 amplitudes.
   EXPECT_NEAR(c.analysis_tau_cap(), 5 + 500 * 2 / M_PI, 1e-9);
   EXPECT_DOUBLE_EQ(c.run_end_tau(), c.analysis_tau_cap());
@@ -156,21 +156,21 @@ TEST(StudyStops, AnalysedRunEndsWhenTheMotionIsIdentified) {
   Log log("test", false);
   integrate::CaseRunOptions ro;
   ro.progress = false;
-  input::Case run = c;
-  run.plot_solution = false;
-  const integrate::CaseRunResult r = integrate::run_case(p, run, text, log, ro);
+  input::Configuration run = c;
+  run.output.plot_solution = false;
+  const integrate::CaseRunResult r = integrate::run_case(run, input::Provenance{p, text}, log, ro);
   EXPECT_EQ(r.analysis.classification, analysis::Classification::Damped) << r.analysis.reason;
   EXPECT_GE(r.summary.tau_end, 15);  // past Max tau = 0.2, at least to Start analyse at tau
   EXPECT_LT(r.summary.tau_end, c.analysis_tau_cap());
   EXPECT_EQ(r.summary.status, integrate::Status::Stopped);
 
-  input::Case plain = c;
+  input::Configuration plain = c;
   plain.analysis.enabled = false;
   EXPECT_DOUBLE_EQ(plain.run_end_tau(), 0.2);
   plain.analysis.enabled = true;
   plain.analysis.continue_past_max_tau = false;  // as a sweep runs an unanalysed case
   EXPECT_DOUBLE_EQ(plain.run_end_tau(), 0.2);
-  plain.max_tau = 1000;  // Max tau beyond the cap: Max tau
+  plain.integrator.max_tau = 1000;  // Max tau beyond the cap: Max tau
   plain.analysis.continue_past_max_tau = true;
   EXPECT_DOUBLE_EQ(plain.run_end_tau(), 1000);
 }
@@ -188,7 +188,7 @@ TEST(StudyStops, ClippedEndThatIsInvalidIsNotRun) {
       "Keep interim solutions = .false.\n";
   test::TempDir dir;
   const input::ParameterSet p = input::ParameterSet::parse(text, "search.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   Log log("test", false);
   study::StudyOptions so;
   so.run.progress = false;

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/integrate.hpp"
 #include "run/simulation.hpp"
@@ -234,8 +234,8 @@ TEST(SurfaceRecorder, SpecFromHistoryAttributes) {
 
 namespace {
 TEST(SurfaceRecorder, OutputPathNextToTheHistory) {
-  taifun::input::Case c;
-  c.output_folder = "out";
+  taifun::input::Configuration c;
+  c.output.output_folder = "out";
   EXPECT_EQ(taifun::surface::surface_output_path(c, ""), "out/surface.h5");
   EXPECT_EQ(taifun::surface::surface_output_path(c, "-"), "out/surface.h5");
   EXPECT_EQ(taifun::surface::surface_output_path(c, "out/history.h5"), "out/surface.h5");
@@ -258,12 +258,12 @@ TEST(SurfaceRecorder, FedByTheIntegratorLikeTaifunRun) {
       "Surface plot period = 5\nNo. of plot periods = 1\nStart surface plot(1) = 0.02\n"
       "End surface plot(1) = 0.08\nScaling = 3\n";
   const input::ParameterSet params = input::ParameterSet::parse(raw, "case.inp");
-  const input::Case c = input::build_case(params);
+  const input::Configuration c = input::configure(params);
   integrate::Simulation sim = integrate::assemble(c);
   io::File f = io::File::create_in_memory("surface.h5");
   std::vector<std::pair<double, Eigen::VectorXd>> states;
   {
-    surface::SurfaceRecorder rec(f, surface::spec_from_case(c));
+    surface::SurfaceRecorder rec(f, surface::spec_from_config(c));
     integrate::integrate(
         *sim.plate, *sim.aero, sim.flow, sim.options, sim.q0, sim.qdot0,
         [&](std::size_t, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd&) {

@@ -6,8 +6,10 @@
 //   M q'' + C q' + K q + f_nl(q) + f_aero = F,   f_aero = lambda Q(s)   (eq. 3.25, 3.34, 3.36)
 // with Q the generalized pressure of eq. (3.34) in units of rho U^2 h / a.
 #include <Eigen/Dense>
+#include <array>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace taifun::structure {
 class PlateModel;
@@ -60,6 +62,11 @@ std::unique_ptr<AeroModel> make_no_aero(const structure::PlateModel& plate);
 //    Its linearization (linearization()) is the classical one; the rest is a force.
 // Supersonic and ThirdOrder need M > 1 (Error(Input) naming `Piston theory`).
 enum class PistonTheory { Classical, Supersonic, ThirdOrder };
+// Every value, in the order of the input's `Piston theory` words.
+inline constexpr std::array<PistonTheory, 3> kPistonTheories = {
+    PistonTheory::Classical, PistonTheory::Supersonic, PistonTheory::ThirdOrder};
+// "classical", "supersonic", "third-order" (the input's words; a switch without default).
+std::string_view to_string(PistonTheory theory);
 
 struct PistonOptions {
   PistonTheory theory = PistonTheory::Classical;

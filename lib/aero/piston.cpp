@@ -10,6 +10,18 @@
 
 namespace taifun::aero {
 
+std::string_view to_string(PistonTheory theory) {
+  switch (theory) {
+    case PistonTheory::Classical:
+      return "classical";
+    case PistonTheory::Supersonic:
+      return "supersonic";
+    case PistonTheory::ThirdOrder:
+      return "third-order";
+  }
+  return "?";
+}
+
 namespace {
 
 class NoAero final : public AeroModel {
@@ -134,7 +146,7 @@ void piston_coefficients(const PistonOptions& o, const FlowState& flow, double& 
     throw Error(
         ErrorKind::Input, "Piston theory",
         fmt::format("'{}' needs Mach number > 1 (got {})",
-                    o.theory == PistonTheory::Supersonic ? "supersonic" : "third-order", m));
+                    to_string(o.theory), m));
   // lambda/M and (lambda/M) sqrt(mu/lambda) = sqrt(lambda mu)/M (finite at lambda = 0).
   const double root = std::sqrt(flow.lambda * flow.mu);
   if (o.theory == PistonTheory::Supersonic) {

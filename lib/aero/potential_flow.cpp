@@ -11,6 +11,16 @@
 
 namespace taifun::aero {
 
+std::string_view to_string(KernelInterpolation kind) {
+  switch (kind) {
+    case KernelInterpolation::Linear:
+      return "linear";
+    case KernelInterpolation::Lagrange:
+      return "polynomic";
+  }
+  return "?";
+}
+
 double aerodynamic_step(double dtau, const FlowState& flow) {
   if (!(flow.mu > 0) || !(flow.lambda > 0))
     throw Error(

@@ -12,7 +12,9 @@
 // (linearization) and integrated exactly by the exponential scheme. Error O(ds^2.5) (the
 // kernels' breakpoints), docs/integration.md. The sum over the past states is direct or by
 // partitioned FFT (aero/detail/convolution.hpp), no allocation in the step.
+#include <array>
 #include <memory>
+#include <string_view>
 
 #include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
@@ -20,12 +22,17 @@
 namespace taifun::aero {
 
 enum class KernelInterpolation { Linear, Lagrange };
+// Every value, in the order of the input's `Interpolation type` words.
+inline constexpr std::array<KernelInterpolation, 2> kKernelInterpolations = {
+    KernelInterpolation::Linear, KernelInterpolation::Lagrange};
+// "linear", "polynomic" (the input's words: Lagrange is the thesis's polynomial interpolation).
+std::string_view to_string(KernelInterpolation kind);
 
 struct PotentialFlowOptions {
   double dtau = 1e-3;  // time step of the run (fixes ds = dtau sqrt(lambda/mu))
   // How kernel values at the run's s_k = k ds are taken from a table of another spacing.
   KernelInterpolation interpolation = KernelInterpolation::Lagrange;
-  int interpolation_nodes = 4;  // Lagrange: nodes used (thesis "Interpolation degree")
+  int interpolation_nodes = 3;  // Lagrange: nodes used (thesis "Interpolation degree", app. D)
   // The Euler-Maclaurin end correction of the memory trapezoid (off: the plain trapezoid of
   // the earlier versions, error O(ds^2); kept for comparisons).
   bool end_correction = true;

@@ -1,4 +1,4 @@
-#include "input/case.hpp"
+#include "input/detail/case.hpp"
 
 #include <fmt/format.h>
 
@@ -50,68 +50,6 @@ void check_study_parameter(std::string_view id, const std::string& parameter, bo
 
 }  // namespace
 
-std::string_view to_string(AeroModelKind aero) {
-  switch (aero) {
-    case AeroModelKind::None:
-      return "none";
-    case AeroModelKind::Piston:
-      return "piston";
-    case AeroModelKind::Potential:
-      return "potential";
-  }
-  return "?";
-}
-
-std::string_view to_string(PistonTheory theory) {
-  switch (theory) {
-    case PistonTheory::Classical:
-      return "classical";
-    case PistonTheory::Supersonic:
-      return "supersonic";
-    case PistonTheory::ThirdOrder:
-      return "third-order";
-  }
-  return "?";
-}
-
-std::string_view to_string(Interpolation kind) {
-  switch (kind) {
-    case Interpolation::Linear:
-      return "linear";
-    case Interpolation::Polynomic:
-      return "polynomic";
-  }
-  return "?";
-}
-
-std::string_view to_string(IntegrationMethod method) {
-  switch (method) {
-    case IntegrationMethod::AdamsBashforth:
-      return "adams-bashforth";
-    case IntegrationMethod::Exponential:
-      return "exponential";
-  }
-  return "?";
-}
-
-bool Case::analysis_extends_run() const {
-  return analysis.enabled && analysis.continue_past_max_tau && !trajectory.enabled;
-}
-
-double Case::analysis_tau_cap() const {
-  // Stop analysis at counts amplitudes, one per cycle, after Skip until tau and the skipped
-  // amplitudes. The lowest pinned bending frequency pi^2 (1 + r^2) bounds every panel's lowest
-  // frequency from below (clamped edges and tension raise it), so the cap leaves room for the
-  // Stop analysis at cycles; only a motion that does not oscillate (or a compressed panel)
-  // reaches it.
-  constexpr double kPi = 3.14159265358979323846;
-  const double period = 2.0 / (kPi * (1.0 + aspect_ratio * aspect_ratio));
-  const double cycles = static_cast<double>(analysis.skipped_amplitudes) + analysis.stop_at;
-  return std::max({max_tau, analysis.start_tau, analysis.skip_until_tau + cycles * period});
-}
-
-double Case::run_end_tau() const { return analysis_extends_run() ? analysis_tau_cap() : max_tau; }
-
 std::vector<NamedValue> Case::derived_values() const {
   if (!derived.available) return {};
   const DerivedValues& d = derived;
@@ -155,12 +93,12 @@ void imply_admittance_interpolation(Case& c) {
 }
 
 void check_mach_for_aero_model(const Case& c) {
-  if (c.aero == AeroModelKind::Piston && c.piston_theory != PistonTheory::Classical &&
+  if (c.aero == aero::ModelKind::Piston && c.piston_theory != aero::PistonTheory::Classical &&
       !(c.mach > 1)) {
     violate("Piston theory", fmt::format("'{}' needs Mach number > 1 (got {})",
-                                         to_string(c.piston_theory), num(c.mach)));
+                                         aero::to_string(c.piston_theory), num(c.mach)));
   }
-  if (c.aero == AeroModelKind::Potential && !(c.mach > 1)) {
+  if (c.aero == aero::ModelKind::Potential && !(c.mach > 1)) {
     violate("Mach number",
             fmt::format("must be > 1 with Aerodynamic model = 'potential' (got {})", num(c.mach)));
   }
@@ -200,7 +138,7 @@ void convert_dimensioned_values(Case& c, const ParameterSet& p) {
   }
   DerivedValues& x = c.derived;
   const double h = d.thickness, a = d.edge_a;
-  x.bending_stiffness = d.youngs_modulus * h * h * h / (12.0 * (1.0 - c.poisson * c.poisson));
+  x.bending_stiffness = structure::bending_stiffness(d.youngs_modulus, h, c.poisson);
   x.mass_per_area = d.structure_density * h;
   x.speed_of_sound = std::sqrt(d.isentropic_exponent * d.gas_constant * d.fluid_temperature);
   x.velocity = c.mach * x.speed_of_sound;
@@ -268,7 +206,7 @@ void check_panel_ratios(const Case& c) {
   }
   at_least("Lambda", c.lambda, 0);
   at_least("Density ratio", c.mu, 0);
-  if (c.aero == AeroModelKind::Potential && !(c.mu > 0)) {
+  if (c.aero == aero::ModelKind::Potential && !(c.mu > 0)) {
     violate("Density ratio",
             fmt::format("must be > 0 with Aerodynamic model = 'potential' (got {})", num(c.mu)));
   }
@@ -279,7 +217,8 @@ void check_panel_ratios(const Case& c) {
 void set_third_order_piston(Case& c) {
   const DimensionalInput& d = c.dimensional;
   c.piston_gamma = d.isentropic_exponent;
-  if (c.aero != AeroModelKind::Piston || c.piston_theory != PistonTheory::ThirdOrder) return;
+  if (c.aero != aero::ModelKind::Piston || c.piston_theory != aero::PistonTheory::ThirdOrder)
+    return;
   if (c.thickness_ratio == 0 && c.dimensioned && d.edge_a > 0)
     c.thickness_ratio = d.thickness / d.edge_a;
   if (!(c.thickness_ratio > 0))
@@ -328,7 +267,8 @@ void check_iteration(const Case& c, const ParameterSet& p) {
 }
 
 void check_analysis(const Case& c) {
-  const AnalysisOptions& an = c.analysis;
+  const AnalysisConfig& an = c.analysis;
+  const analysis::Options& o = an.options;
   if (!an.enabled) return;
   if (!(an.point >= 1 && an.point <= c.plot_points)) {
     violate("Analyse sol. at point",
@@ -336,12 +276,12 @@ void check_analysis(const Case& c) {
                         "(got {})",
                         c.plot_points, an.point));
   }
-  at_least("No. of values to comp.", an.values_to_compare, 1);
-  at_least("Min. stable amplitudes", an.min_stable_amplitudes, 1);
-  greater("Max. allowed deviation", an.max_deviation, 0);
-  greater("Max. amp. fluctuation", an.max_amplitude_fluctuation, 0);
-  at_least("Skip until tau", an.skip_until_tau, 0);
-  at_least("Nr. of skipped amp.", an.skipped_amplitudes, 0);
+  at_least("No. of values to comp.", o.n_slopes, 1);
+  at_least("Min. stable amplitudes", o.min_stable_amplitudes, 1);
+  greater("Max. allowed deviation", o.max_allowed_deviation, 0);
+  greater("Max. amp. fluctuation", o.max_amp_fluctuation, 0);
+  at_least("Skip until tau", o.skip_until_tau, 0);
+  at_least("Nr. of skipped amp.", o.n_skipped_amplitudes, 0);
   at_least("Analysis increment", an.increment, 1);
 }
 

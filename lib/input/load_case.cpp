@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "input/detail/case.hpp"
 
 namespace taifun::input {
 
@@ -90,9 +91,9 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
   }
   LoadedCase out;
   out.file = file;
-  out.raw = std::move(raw);
-  out.parameters = ParameterSet::parse(out.raw, file);
-  ParameterSet& p = out.parameters;
+  out.provenance.raw = std::move(raw);
+  out.provenance.parameters = ParameterSet::parse(out.provenance.raw, file);
+  ParameterSet& p = out.provenance.parameters;
 
   std::vector<Diagnostic> errors;
   for (const Diagnostic& d : p.diagnostics()) {
@@ -117,13 +118,20 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
     throw Error(ErrorKind::Input, last.identifier, last.message, {last.file, last.line});
   }
   for (const std::string& s : o.sets) p.apply_override(s);
-  out.c = build_case_located(p, file);
-  if (o.check_resources) check_resources(p, out.c, o.limits, file, o.output_every);
+  const Case c = build_case_located(p, file);
+  out.warnings = c.diagnostics;
+  try {
+    out.config = configure(c);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Input) throw;
+    throw e.located(value_location(p, e.subject(), file));
+  }
+  if (o.check_resources) check_resources(p, out.config, o.limits, file, o.output_every);
   return out;
 }
 
 void report_input(const LoadedCase& loaded, const LoadOptions& o, Log& log, bool with_report) {
-  const ParameterSet& p = loaded.parameters;
+  const ParameterSet& p = loaded.provenance.parameters;
   if (with_report) log.block(p.report());
   for (const Diagnostic& d : p.diagnostics()) {
     switch (policy_level(d, o)) {
@@ -137,11 +145,11 @@ void report_input(const LoadedCase& loaded, const LoadOptions& o, Log& log, bool
         break;
     }
   }
-  for (const Diagnostic& d : loaded.c.diagnostics) log.warning(d.located());
+  for (const Diagnostic& d : loaded.warnings) log.warning(d.located());
 }
 
-Case build_stored_case(const ParameterSet& parameters, const std::string& where) {
-  return build_case_located(parameters, where);
+Configuration configure_stored(const ParameterSet& parameters, const std::string& where) {
+  return configure_located(parameters, where);
 }
 
 }  // namespace taifun::input

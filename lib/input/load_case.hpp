@@ -1,10 +1,11 @@
 #pragma once
 // The one way a tool loads a case (taifun-run, taifun-boundary, taifun-admittance with an input
 // file): read the file, parse it, apply the --set lines, enforce the diagnostics policy, build
-// and validate the case (errors located "case.inp:12: Mach number: ..."), check the resources
-// it will need; then report_input writes the parameter report and the warnings to the log.
+// and validate the case (errors located "case.inp:12: Mach number: ...") into the components'
+// configurations (input/config.hpp), check the resources it will need; then report_input writes
+// the parameter report and the warnings to the log.
 //
-// Policy (issue 14, docs/input.md "Diagnostics"):
+// Policy (docs/input.md "Diagnostics"):
 //   - a rejected value (a known identifier whose value does not parse) is an error: every such
 //     line is listed as "FILE:LINE: Identifier: rule (got 'text')" and nothing is run;
 //     with `lenient` (--lenient, the legacy rule "reported and ignored") each becomes a warning
@@ -19,7 +20,7 @@
 #include <vector>
 
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "input/resources.hpp"
 
@@ -37,10 +38,10 @@ struct LoadOptions {
 };
 
 struct LoadedCase {
-  std::string file;  // as given
-  std::string raw;   // the file's text (stored in the outputs' provenance)
-  ParameterSet parameters;
-  Case c;
+  std::string file;         // as given
+  Provenance provenance;    // the parameters as used and the file's text (for the outputs)
+  Configuration config;     // the validated configurations of the components
+  std::vector<Diagnostic> warnings;  // the case's own (ignored initial conditions, ...)
 };
 
 // Reads the input file. Error(Io) when it does not exist, cannot be read or is a directory.
@@ -59,8 +60,8 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
 void report_input(const LoadedCase& loaded, const LoadOptions& options, Log& log,
                   bool with_report = true);
 
-// The case of parameters stored in a file written by taifun-run (the /input group of a
-// history): the same build and validation, errors located at `where` (the file and group).
-Case build_stored_case(const ParameterSet& parameters, const std::string& where);
+// The configuration of parameters stored in a file written by taifun-run (the /input group of
+// a history): the same build and validation, errors located at `where` (the file and group).
+Configuration configure_stored(const ParameterSet& parameters, const std::string& where);
 
 }  // namespace taifun::input

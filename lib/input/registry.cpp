@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/detail/case.hpp"
 #include "input/parameters.hpp"
 #include "modes/limits.hpp"
 
@@ -25,10 +25,10 @@ using VT = ValueType;
 
 // The enumeration of a Choice field and its array of every value (the registry's words are
 // made from the array, and a word is mapped back by the same array).
-constexpr const auto& all_values(AeroModelKind) { return kAeroModelKinds; }
-constexpr const auto& all_values(PistonTheory) { return kPistonTheories; }
-constexpr const auto& all_values(Interpolation) { return kInterpolations; }
-constexpr const auto& all_values(IntegrationMethod) { return kIntegrationMethods; }
+constexpr const auto& all_values(aero::ModelKind) { return aero::kModelKinds; }
+constexpr const auto& all_values(aero::PistonTheory) { return aero::kPistonTheories; }
+constexpr const auto& all_values(aero::KernelInterpolation) { return aero::kKernelInterpolations; }
+constexpr const auto& all_values(integrate::Method) { return integrate::kMethods; }
 constexpr const auto& all_values(modes::Edge) { return modes::kEdges; }
 
 template <class T>
@@ -116,6 +116,26 @@ constexpr Rule greater(double lo) { return {Rule::Greater, lo, 0}; }
 constexpr Rule between(double lo, double hi) { return {Rule::Between, lo, hi}; }
 constexpr Rule open(double lo, double hi) { return {Rule::Open, lo, hi}; }
 
+// A row's default taken from the component that owns the value (its bound field in a
+// default-constructed Case, which holds the component's own default: analysis::Options,
+// structure::PlateSpec's Poisson ratio), so that the default is stated once.
+constexpr const char* kFromComponent = nullptr;
+
+// A value in input-file syntax: 0.0005, 12, .true., 'classical'.
+std::string input_text(const Value& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>)
+          return x ? ".true." : ".false.";
+        else if constexpr (std::is_same_v<T, std::string>)
+          return "'" + x + "'";
+        else
+          return fmt::format("{}", x);
+      },
+      v);
+}
+
 struct Row {
   const char* identifier;
   ValueType type;
@@ -152,7 +172,7 @@ std::vector<ParameterSpec> build_registry() {
             F(aspect_ratio)},
            {"Lambda", VT::Real, "250", "-", "Non-dimensional dynamic pressure lambda", F(lambda)},
            {"Density ratio", VT::Real, "0.1", "-", "Mass ratio mu = rho a / (rho_m h)", F(mu)},
-           {"Poisson ratio", VT::Real, "0.33", "-", "Poisson ratio nu of the plate", F(poisson), "",
+           {"Poisson ratio", VT::Real, kFromComponent, "-", "Poisson ratio nu of the plate", F(poisson), "",
             open(-1, 0.5)},
            {"Number of modes", VT::Int, "12", "-", "Number of streamwise modes", F(modes_x), "",
             between(1, modes::kMaxStreamwiseModes)},
@@ -223,7 +243,7 @@ std::vector<ParameterSpec> build_registry() {
            {"Interpolation type", VT::Choice, "'polynomic'", "-",
             "Admittance interpolation: 'linear' or 'polynomic' (Lagrange)",
             F(admittance.interpolation), "admittance functions, lib/aero"},
-           {"Interpolation degree", VT::Int, "3", "-",
+           {"Interpolation degree", VT::Int, kFromComponent, "-",
             "Number of nodes of the Lagrange interpolation", F(admittance.interpolation_degree),
             "admittance functions, lib/aero", at_least(1)},
            {"Overwrite adm. fcn.", VT::Bool, ".false.", "-",
@@ -292,43 +312,43 @@ std::vector<ParameterSpec> build_registry() {
            {"Analyse sol. at point", VT::Int, "2", "-",
             "Plot point (1..Plot points) whose displacement is analysed", F(analysis.point),
             "solution analysis, lib/analysis"},
-           {"Compare slopes", VT::Bool, ".false.", "-",
-            "Find amplitudes by comparing slopes instead of values", F(analysis.compare_slopes),
+           {"Compare slopes", VT::Bool, kFromComponent, "-",
+            "Find amplitudes by comparing slopes instead of values", F(analysis.options.compare_slopes),
             "solution analysis, lib/analysis"},
-           {"No. of values to comp.", VT::Int, "5", "-", "Number of slopes that are compared",
-            F(analysis.values_to_compare), "solution analysis, lib/analysis"},
-           {"Min. stable amplitudes", VT::Int, "100", "-",
+           {"No. of values to comp.", VT::Int, kFromComponent, "-", "Number of slopes that are compared",
+            F(analysis.options.n_slopes), "solution analysis, lib/analysis"},
+           {"Min. stable amplitudes", VT::Int, kFromComponent, "-",
             "Number of stable amplitudes that declare a sustained oscillation",
-            F(analysis.min_stable_amplitudes), "solution analysis, lib/analysis"},
+            F(analysis.options.min_stable_amplitudes), "solution analysis, lib/analysis"},
            {"Max. adjustment steps", VT::Int, "50", "-",
             "Adjustment steps after which the critical-value search is cancelled",
             F(adjustment.max_steps), "critical-value search, lib/stability"},
-           {"Max. allowed deviation", VT::Real, "0.0005", "-",
+           {"Max. allowed deviation", VT::Real, kFromComponent, "-",
             "Range in which the growth of the mean amplitude counts as stable",
-            F(analysis.max_deviation), "solution analysis, lib/analysis"},
-           {"Max. amp. fluctuation", VT::Real, "0.001", "-",
+            F(analysis.options.max_allowed_deviation), "solution analysis, lib/analysis"},
+           {"Max. amp. fluctuation", VT::Real, kFromComponent, "-",
             "Range in which amplitude differences count as stable",
-            F(analysis.max_amplitude_fluctuation), "solution analysis, lib/analysis"},
-           {"Start analyse at tau", VT::Real, "15", "-",
-            "Non-dimensional time after which the analysis starts", F(analysis.start_tau),
+            F(analysis.options.max_amp_fluctuation), "solution analysis, lib/analysis"},
+           {"Start analyse at tau", VT::Real, kFromComponent, "-",
+            "Non-dimensional time after which the analysis starts", F(analysis.options.start_analyse_at_tau),
             "solution analysis, lib/analysis"},
-           {"Skip until tau", VT::Real, "5", "-",
-            "Non-dimensional time up to which the solution is excluded", F(analysis.skip_until_tau),
+           {"Skip until tau", VT::Real, kFromComponent, "-",
+            "Non-dimensional time up to which the solution is excluded", F(analysis.options.skip_until_tau),
             "solution analysis, lib/analysis"},
-           {"Nr. of skipped amp.", VT::Int, "0", "-",
-            "Amplitudes after the skipped time that are excluded", F(analysis.skipped_amplitudes),
+           {"Nr. of skipped amp.", VT::Int, kFromComponent, "-",
+            "Amplitudes after the skipped time that are excluded", F(analysis.options.n_skipped_amplitudes),
             "solution analysis, lib/analysis"},
-           {"Start 1st attempt at", VT::Int, "5", "-",
+           {"Start 1st attempt at", VT::Int, kFromComponent, "-",
             "Amplitudes needed for the 1st attempt (all local log. decrements)",
-            F(analysis.start_attempt[0]), "solution analysis, lib/analysis"},
-           {"Start 2nd attempt at", VT::Int, "10", "-",
+            F(analysis.options.start_attempt1), "solution analysis, lib/analysis"},
+           {"Start 2nd attempt at", VT::Int, kFromComponent, "-",
             "Amplitudes needed for the 2nd attempt (majority of local decrements)",
-            F(analysis.start_attempt[1]), "solution analysis, lib/analysis"},
-           {"Start 3rd attempt at", VT::Int, "15", "-",
+            F(analysis.options.start_attempt2), "solution analysis, lib/analysis"},
+           {"Start 3rd attempt at", VT::Int, kFromComponent, "-",
             "Amplitudes needed for the 3rd attempt (mean decrement vs growth)",
-            F(analysis.start_attempt[2]), "solution analysis, lib/analysis"},
-           {"Stop analysis at", VT::Int, "500", "-",
-            "Number of amplitudes after which the analysis is aborted", F(analysis.stop_at),
+            F(analysis.options.start_attempt3), "solution analysis, lib/analysis"},
+           {"Stop analysis at", VT::Int, kFromComponent, "-",
+            "Number of amplitudes after which the analysis is aborted", F(analysis.options.stop_analysis_at),
             "solution analysis, lib/analysis"},
            {"Analysis increment", VT::Int, "500", "-", "Time steps between two analysis attempts",
             F(analysis.increment), "solution analysis, lib/analysis"},
@@ -450,7 +470,9 @@ std::vector<ParameterSpec> build_registry() {
       ParameterSpec s;
       s.identifier = row.identifier;
       s.type = row.type;
-      s.default_value = row.default_value;
+      static const Case component_defaults;
+      s.default_value = row.default_value ? std::string(row.default_value)
+                                          : input_text(row.binding.get(component_defaults));
       s.unit = row.unit;
       s.section = std::string(block.section);
       s.description = row.description;

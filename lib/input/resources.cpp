@@ -7,6 +7,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
+#include "input/detail/case.hpp"
 
 namespace taifun::input {
 
@@ -34,8 +35,8 @@ double iteration_runs(double start, const IterationOptions& it) {
 }
 
 // Frames of the surface grid: every `period`-th step in the windows (clipped to the run).
-double surface_frames(const Case& c, double steps) {
-  const SurfaceOptions& s = c.surface;
+double surface_frames(const Configuration& c, double steps) {
+  const SurfaceOptions& s = c.output.surface;
   const double period = std::max(1, s.period);
   const double t0 = std::max(0.0, s.start_tau);
   double span = 0, windows = 1;
@@ -46,7 +47,7 @@ double surface_frames(const Case& c, double steps) {
     for (const SurfaceWindow& w : s.windows)
       span += std::max(0.0, std::min(w.end, c.run_end_tau()) - std::max(w.start, t0));
   }
-  const double frames = span / c.dtau / period + windows;
+  const double frames = span / c.integrator.dtau / period + windows;
   return std::min(frames, steps / period + 1);
 }
 
@@ -59,27 +60,27 @@ struct Located {
   }
 };
 
-void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int output_every,
+void check_one(const Located& at, const Configuration& c, const ResourceLimits& lim, int output_every,
                const std::string& study) {
   const ResourceEstimate e = estimate_resources(c, output_every);
   // With the analysis on the run may go on past Max tau up to its cap: the cap is estimated.
   const std::string end =
-      c.run_end_tau() > c.max_tau
-          ? fmt::format("{} (the analysed run's cap; Max tau = {})", c.run_end_tau(), c.max_tau)
-          : fmt::format("{}", c.max_tau);
+      c.run_end_tau() > c.integrator.max_tau
+          ? fmt::format("{} (the analysed run's cap; Max tau = {})", c.run_end_tau(), c.integrator.max_tau)
+          : fmt::format("{}", c.integrator.max_tau);
   if (!(e.steps <= lim.max_steps))
     at.fail("Max tau", fmt::format("{} / Delta tau {} = {} time steps{} (limit {}, --max-steps)",
-                                   end, c.dtau, num(e.steps), study, num(lim.max_steps)));
+                                   end, c.integrator.dtau, num(e.steps), study, num(lim.max_steps)));
   const double n = static_cast<double>(c.total_modes());
-  const double P = c.plot_points;
+  const double P = c.output.plot_points;
   if (e.table_rows > aero::kMaxAdmittanceRows)
-    at.fail(c.admittance.set_ds ? "Delta s" : "Delta tau",
+    at.fail(c.aero.table.set_ds ? "Delta s" : "Delta tau",
             fmt::format("the admittance table needs {} steps of ds up to s_max = M/(M-1) (limit "
                         "{:g}, as taifun-admittance){}",
                         num(e.table_rows), aero::kMaxAdmittanceRows, study));
   if (!(e.memory_bytes <= lim.max_memory_bytes)) {
     const double shapes = P * n * kDouble * 3;
-    const double tensor = c.nonlinear ? n * n * n * (n + 1) / 2 * kDouble : 0;
+    const double tensor = c.plate.nonlinear ? n * n * n * (n + 1) / 2 * kDouble : 0;
     const std::string what =
         fmt::format("a run needs about {} of memory{} (limit {}, --max-memory)",
                     format_bytes(e.memory_bytes), study, format_bytes(lim.max_memory_bytes));
@@ -87,13 +88,13 @@ void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int 
       at.fail("Delta tau",
               fmt::format("{} memory states s_max/ds (ds = Delta tau sqrt(Lambda / Density ratio) "
                           "= {} sqrt({} / {}) = {:.3g}) and a table of {} rows: {}",
-                          num(e.memory_states), c.dtau, c.lambda, c.mu,
-                          c.dtau * std::sqrt(c.lambda / c.mu), num(e.table_rows), what));
+                          num(e.memory_states), c.integrator.dtau, c.aero.flow.lambda, c.aero.flow.mu,
+                          c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu), num(e.table_rows), what));
     if (tensor >= shapes)
       at.fail("Number of modes",
               fmt::format("{} modes: the membrane tensor alone has {} values: {}", n,
                           num(tensor / kDouble), what));
-    at.fail("Plot points", fmt::format("{} plot points x {} modes: {}", c.plot_points, n, what));
+    at.fail("Plot points", fmt::format("{} plot points x {} modes: {}", c.output.plot_points, n, what));
   }
   if (!(e.output_bytes <= lim.max_output_bytes)) {
     const std::string what =
@@ -101,14 +102,14 @@ void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int 
                     format_bytes(e.output_bytes), study, format_bytes(lim.max_output_bytes));
     if (e.surface_bytes > e.history_bytes)
       at.fail("Plot surface solution",
-              fmt::format("{} x {} grid points in {} frames: {}", c.surface.elements_x,
-                          c.surface.elements_y,
+              fmt::format("{} x {} grid points in {} frames: {}", c.output.surface.elements_x,
+                          c.output.surface.elements_y,
                           num(e.surface_bytes /
-                              (c.surface.elements_x * c.surface.elements_y * kDouble + kDouble)),
+                              (c.output.surface.elements_x * c.output.surface.elements_y * kDouble + kDouble)),
                           what));
     if (2 * P > 2 * n + 1)
       at.fail("Plot points", fmt::format("{} plot points in each of {} stored steps: {}",
-                                         c.plot_points, num(e.steps / output_every + 1), what));
+                                         c.output.plot_points, num(e.steps / output_every + 1), what));
     at.fail("Max tau", fmt::format("{} stored steps of {} modes: {}",
                                    num(e.steps / output_every + 1), n, what));
   }
@@ -116,32 +117,32 @@ void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int 
 
 }  // namespace
 
-ResourceEstimate estimate_resources(const Case& c, int output_every) {
+ResourceEstimate estimate_resources(const Configuration& c, int output_every) {
   ResourceEstimate e;
   const double n = static_cast<double>(c.total_modes());
-  const double P = c.plot_points;
-  e.steps = c.run_end_tau() / c.dtau;  // with the analysis on, the run's hard cap
+  const double P = c.output.plot_points;
+  e.steps = c.run_end_tau() / c.integrator.dtau;  // with the analysis on, the run's hard cap
   const double every = std::max(1, output_every);
   const double rows = std::floor(e.steps / every) + 2;
-  const double row_bytes = kDouble * (1 + 2 * n + 2 * P + (c.plot_modal_participation ? n : 0) +
+  const double row_bytes = kDouble * (1 + 2 * n + 2 * P + (c.output.plot_modal_participation ? n : 0) +
                                       (c.trajectory.enabled ? 3 : 0));
-  e.history_bytes = c.plot_solution ? rows * row_bytes : 0;
-  if (c.plot_surface)
+  e.history_bytes = c.output.plot_solution ? rows * row_bytes : 0;
+  if (c.output.plot_surface)
     e.surface_bytes =
         surface_frames(c, e.steps) *
-        (static_cast<double>(c.surface.elements_x) * c.surface.elements_y * kDouble + kDouble);
+        (static_cast<double>(c.output.surface.elements_x) * c.output.surface.elements_y * kDouble + kDouble);
 
   // Plate: mass, stiffness and damping matrices, eigen-decomposition work; the cubic membrane
   // tensor (N^2 rows x N(N+1)/2 pairs); the plot-point shapes and their two work vectors.
   e.memory_bytes = 8 * n * n * kDouble + P * n * kDouble + 3 * P * kDouble;
-  if (c.nonlinear) e.memory_bytes += n * n * n * (n + 1) / 2 * kDouble;
-  if (c.aero == AeroModelKind::Potential && c.mach > 1 && c.lambda > 0 && c.mu > 0 &&
+  if (c.plate.nonlinear) e.memory_bytes += n * n * n * (n + 1) / 2 * kDouble;
+  if (c.aero.kind == aero::ModelKind::Potential && c.aero.flow.mach > 1 && c.aero.flow.lambda > 0 && c.aero.flow.mu > 0 &&
       !c.trajectory.enabled) {
-    const double ds_run = c.dtau * std::sqrt(c.lambda / c.mu);
-    const double ds_table = c.admittance.set_ds ? c.admittance.ds : ds_run;
+    const double ds_run = c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu);
+    const double ds_table = c.aero.table.set_ds ? c.aero.table.ds : ds_run;
     e.table_rows =
-        aero::admittance_rows(c.mach, ds_table, c.admittance.set_nsteps ? c.admittance.nsteps : 0);
-    e.memory_states = aero::admittance_memory_length(c.mach) / ds_run;
+        aero::admittance_rows(c.aero.flow.mach, ds_table, c.aero.table.set_nsteps ? c.aero.table.nsteps : 0);
+    e.memory_states = aero::admittance_memory_length(c.aero.flow.mach) / ds_run;
     // Table H, I (n x n per row); the convolution weights (n x 2n per state); the ring buffer
     // of past states, written twice (2 x 2n per state).
     e.memory_bytes +=
@@ -151,17 +152,17 @@ ResourceEstimate estimate_resources(const Case& c, int output_every) {
   return e;
 }
 
-void check_resources(const ParameterSet& p, const Case& c, const ResourceLimits& lim,
+void check_resources(const ParameterSet& p, const Configuration& c, const ResourceLimits& lim,
                      const std::string& file, int output_every) {
   const Located at{p, file};
-  if (c.iteration.enabled) {
-    const double start = p.get(c.iteration.parameter).number();
-    const double runs = iteration_runs(start, c.iteration);
+  if (c.study.iteration.enabled) {
+    const double start = p.get(c.study.iteration.parameter).number();
+    const double runs = iteration_runs(start, c.study.iteration);
     if (!(runs <= lim.max_runs))
       at.fail("Iteration increment",
               fmt::format("the iteration of {} from {} by {} to {} has {} runs (limit {}, "
                           "--max-runs)",
-                          c.iteration.parameter, start, c.iteration.increment, c.iteration.limit,
+                          c.study.iteration.parameter, start, c.study.iteration.increment, c.study.iteration.limit,
                           num(runs), num(lim.max_runs)));
   }
   // A study: each run at both ends of the parameter range (the cost is monotonic in every
@@ -169,32 +170,32 @@ void check_resources(const ParameterSet& p, const Case& c, const ResourceLimits&
   std::string parameter;
   std::vector<double> ends;
   double runs = 1;
-  if (c.iteration.enabled) {
-    parameter = c.iteration.parameter;
+  if (c.study.iteration.enabled) {
+    parameter = c.study.iteration.parameter;
     const double start = p.get(parameter).number();
-    runs = iteration_runs(start, c.iteration);
-    ends = {start, c.iteration.limit};
-  } else if (c.adjustment.enabled && c.analysis.enabled) {
-    parameter = c.adjustment.parameter;
-    runs = c.adjustment.max_steps;
-    ends = {c.adjustment.lower, c.adjustment.upper};
+    runs = iteration_runs(start, c.study.iteration);
+    ends = {start, c.study.iteration.limit};
+  } else if (c.study.adjustment.enabled && c.analysis.enabled) {
+    parameter = c.study.adjustment.parameter;
+    runs = c.study.adjustment.max_steps;
+    ends = {c.study.adjustment.lower, c.study.adjustment.upper};
   }
   if (parameter.empty()) {
     check_one(at, c, lim, output_every, "");
     return;
   }
-  const bool kept = c.adjustment.keep_interim;  // Keep interim solutions: a history per run
+  const bool kept = c.study.adjustment.keep_interim;  // Keep interim solutions: a history per run
   for (double v : ends) {
     ParameterSet q = p;
-    Case cv;
+    Configuration cv;
     try {
       q.set_number(parameter, v);
-      cv = build_case(q);
+      cv = configure(q);
     } catch (const Error&) {
       continue;  // the study reports its own invalid values
     }
-    cv.plot_solution = kept;  // as the study runs it (study::evaluate)
-    cv.plot_surface = cv.plot_surface && kept;
+    cv.output.plot_solution = kept;  // as the study runs it (study::evaluate)
+    cv.output.plot_surface = cv.output.plot_surface && kept;
     const std::string study = fmt::format(" (a run at {} = {})", parameter, v);
     check_one(at, cv, lim, output_every, study);
     const ResourceEstimate est = estimate_resources(cv, output_every);

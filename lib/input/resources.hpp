@@ -9,7 +9,7 @@
 // (the largest thesis run: 12 modes, Delta tau = 2e-5, Max tau = 10, 5e5 steps, ~0.2 GB).
 #include <string>
 
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 
 namespace taifun::input {
@@ -34,13 +34,14 @@ struct ResourceEstimate {
 // The estimate for a case (constant flow; a trajectory run is estimated at the case's own
 // Mach number and lambda).
 // `output_every`: taifun-run --output-every (every n-th step stored).
-ResourceEstimate estimate_resources(const Case& c, int output_every = 1);
+ResourceEstimate estimate_resources(const Configuration& c, int output_every = 1);
 
 // Refuses a case above a limit (Error(Input), located by the identifier's line in
 // `parameters`). A study is checked at both ends of its parameter range.
 // Runs of a study: a parameter iteration counts its runs (--max-runs), kept interim histories
 // add up (--max-output-bytes).
-void check_resources(const ParameterSet& parameters, const Case& c, const ResourceLimits& limits,
+void check_resources(const ParameterSet& parameters, const Configuration& c,
+                     const ResourceLimits& limits,
                      const std::string& file, int output_every = 1);
 
 // "1.5 GiB", "312 MiB", "640 B".

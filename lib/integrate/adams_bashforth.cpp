@@ -34,7 +34,13 @@ std::string to_string(Status s) {
 }
 
 std::string to_string(Method m) {
-  return m == Method::Exponential ? "exponential" : "adams-bashforth";
+  switch (m) {
+    case Method::AdamsBashforth:
+      return "adams-bashforth";
+    case Method::Exponential:
+      return "exponential";
+  }
+  return "?";
 }
 
 namespace detail {

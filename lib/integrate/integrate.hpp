@@ -9,6 +9,7 @@
 // Method::Exponential (integrate/detail/exponential.hpp) integrates the linear part exactly instead
 // and has no such bound.
 #include <Eigen/Dense>
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -25,7 +26,9 @@ enum class Method {
   AdamsBashforth,  // explicit AB-k on the whole right-hand side (thesis 4.1)
   Exponential,     // ETD-AB-k: linear part exact, the rest explicit (docs/integration.md)
 };
-std::string to_string(Method m);  // "adams-bashforth", "exponential"
+// Every value, in the order of the input's `Integration method` words.
+inline constexpr std::array<Method, 2> kMethods = {Method::AdamsBashforth, Method::Exponential};
+std::string to_string(Method m);  // "adams-bashforth", "exponential" (a switch without default)
 
 struct IntegratorOptions {
   double dtau = 1e-3;    // Delta tau [-]

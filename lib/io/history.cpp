@@ -4,7 +4,7 @@
 
 #include <variant>
 
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "io/admittance_file.hpp"
 
@@ -174,8 +174,10 @@ void write_model(const Group& root, const ModelRecord& m) {
   }
 }
 
-void write_case_metadata(const Group& root, const input::ParameterSet& parameters,
-                         const input::Case& c, std::string_view raw_input) {
+void write_case_metadata(const Group& root, const input::Provenance& provenance,
+                         const input::Configuration& c) {
+  const input::ParameterSet& parameters = provenance.parameters;
+  const std::string& raw_input = provenance.raw;
   Group in = root.require_group("input");
   in.set_string_attr("long_name",
                      "input parameters: every identifier of the input file with "
@@ -211,12 +213,12 @@ void write_case_metadata(const Group& root, const input::ParameterSet& parameter
   d.set_string_attr("long_name",
                     "values used by the run (non-dimensional) and, with "
                     "Dimensioned values, the quantities derived from SI input");
-  d.set_double_attr("mach", c.mach);
-  d.set_double_attr("lambda", c.lambda);
-  d.set_double_attr("mu", c.mu);
-  d.set_double_attr("aspect_ratio", c.aspect_ratio);
+  d.set_double_attr("mach", c.aero.flow.mach);
+  d.set_double_attr("lambda", c.aero.flow.lambda);
+  d.set_double_attr("mu", c.aero.flow.mu);
+  d.set_double_attr("aspect_ratio", c.plate.aspect_ratio);
   d.set_int_attr("modes", c.total_modes());
-  for (const input::NamedValue& v : c.derived_values()) {
+  for (const input::NamedValue& v : c.derived) {
     d.set_double_attr("si_" + v.name, v.value);
     d.set_string_attr("si_" + v.name + "_units", v.unit);
   }

@@ -11,8 +11,8 @@
 #include "h5/hdf5.hpp"
 
 namespace taifun::input {
-class ParameterSet;
-struct Case;
+struct Configuration;
+struct Provenance;
 }  // namespace taifun::input
 
 namespace taifun::io {
@@ -74,8 +74,8 @@ void write_used_admittance(const Group& root, const aero::AdmittanceTable& table
 
 // Parameters of the run: /input (every identifier with value, source and line as JSON, typed
 // attributes, the raw input text) and /derived (values derived from dimensioned input).
-void write_case_metadata(const Group& root, const input::ParameterSet& parameters,
-                         const input::Case& c, std::string_view raw_input);
+void write_case_metadata(const Group& root, const input::Provenance& provenance,
+                         const input::Configuration& c);
 
 // Final state of the run: root attributes status, status_message, steps, tau_end.
 void write_run_status(const Group& root, std::string_view status, std::string_view message,

@@ -9,7 +9,7 @@
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
 #include "core/ticker.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "cache/policy.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
@@ -87,28 +87,28 @@ struct Values {
 void from_case_file(Values& v, const AdmittanceRequest& r, Log& log) {
   const input::LoadedCase loaded = input::load_case(r.case_file, r.load, log);
   input::report_input(loaded, r.load, log, false);
-  const input::ParameterSet& p = loaded.parameters;
-  const input::Case& c = loaded.c;
+  const input::ParameterSet& p = loaded.provenance.parameters;
+  const input::Configuration& c = loaded.config;
   const std::string& f = r.case_file;
-  assign_from(v.mach, c.mach, p, f, "Mach number");
-  assign_from(v.aspect, c.aspect_ratio, p, f, "Aspect ratio");
-  assign_from(v.nx, c.modes_x, p, f, "Number of modes");
-  assign_from(v.ny, c.modes_y, p, f, "Spanwise modes");
-  assign_from(v.edges, c.bc, p, f, "Boundary constraints");
-  if (c.admittance.set_ds) {
-    assign_from(v.ds, c.admittance.ds, p, f, "Delta s");
+  assign_from(v.mach, c.aero.flow.mach, p, f, "Mach number");
+  assign_from(v.aspect, c.plate.aspect_ratio, p, f, "Aspect ratio");
+  assign_from(v.nx, c.plate.modes_x, p, f, "Number of modes");
+  assign_from(v.ny, c.plate.modes_y, p, f, "Spanwise modes");
+  assign_from(v.edges, c.plate.edges, p, f, "Boundary constraints");
+  if (c.aero.table.set_ds) {
+    assign_from(v.ds, c.aero.table.ds, p, f, "Delta s");
   } else {
     // Thesis eq. (4.1): the run's step in s is ds = dtau sqrt(lambda / mu).
     const double natural =
-        c.mu > 0 ? aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu}) : 0.0;
+        c.aero.flow.mu > 0 ? aero::aerodynamic_step(c.integrator.dtau, c.aero.flow) : 0.0;
     v.ds.assign(natural,
                 fmt::format("Delta s (Set delta s = .false.: natural ds = Delta tau "
                             "sqrt(Lambda / Density ratio) = {} sqrt({} / {}), eq. 4.1)",
-                            c.dtau, c.lambda, c.mu),
+                            c.integrator.dtau, c.aero.flow.lambda, c.aero.flow.mu),
                 {f});
   }
-  if (c.admittance.set_nsteps)
-    assign_from(v.steps, c.admittance.nsteps, p, f, "Number of time steps");
+  if (c.aero.table.set_nsteps)
+    assign_from(v.steps, c.aero.table.nsteps, p, f, "Number of time steps");
 }
 
 // The options override the file.

@@ -19,8 +19,8 @@ void check_analyze_request(const AnalyzeRequest& q) {
 }
 
 int run_analyze(const AnalyzeRequest& q, const io::HistoryData& h, Log& log) {
-  const input::Case c = input::build_stored_case(h.parameters, h.input_where);
-  analysis::Options o = integrate::analysis_options(c);
+  const input::Configuration c = input::configure_stored(h.parameters, h.input_where);
+  analysis::Options o = c.analysis.options;
   o.outlier_fraction = q.outlier_fraction;
   if (q.compare_slopes) o.compare_slopes = *q.compare_slopes;
   if (q.slopes) o.n_slopes = *q.slopes;

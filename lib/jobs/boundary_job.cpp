@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "cache/policy.hpp"
 #include "run/simulation.hpp"
 #include "io/boundary_file.hpp"
@@ -28,7 +28,7 @@ namespace st = stability;
 // The points of the boundary: a grid's cases, or the case at each Mach number of a list.
 struct Points {
   std::vector<Axis> axes;  // empty for a Mach list
-  std::vector<input::Case> cases;
+  std::vector<input::Configuration> cases;
   std::vector<double> mach;
   std::vector<std::string> text;  // "Mach number = 1.2, Aspect ratio = 1" or "M = 1.2"
   std::size_t size() const { return cases.size(); }
@@ -76,7 +76,7 @@ std::pair<int, int> mode_grid(const std::string& text, bool h5) {
 
 // The Mach numbers of a list: --mach, a range --from/--to/--points or the trajectory's range;
 // else the case's own.
-std::vector<double> mach_list(const BoundaryRequest& q, const input::Case& c) {
+std::vector<double> mach_list(const BoundaryRequest& q, const input::Configuration& c) {
   std::vector<double> machs = q.machs;
   double from = q.from, to = q.to;
   const int n = q.points > 0 ? q.points : 21;
@@ -95,7 +95,7 @@ std::vector<double> mach_list(const BoundaryRequest& q, const input::Case& c) {
                   fmt::format("need from < to and points >= 2 (got {}, {}, {})", from, to, n));
     for (int i = 0; i < n; ++i) machs.push_back(from + (to - from) * i / (n - 1));
   }
-  if (q.grids.empty() && machs.empty()) machs.push_back(c.mach);
+  if (q.grids.empty() && machs.empty()) machs.push_back(c.aero.flow.mach);
   return machs;
 }
 
@@ -129,7 +129,7 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
   Points pts;
   if (q.grids.empty()) {
     for (double m : machs) {
-      pts.cases.push_back(loaded.c);
+      pts.cases.push_back(loaded.config);
       pts.mach.push_back(m);
       pts.text.push_back(fmt::format("M = {:.6g}", m));
     }
@@ -144,12 +144,13 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
     for (const std::string& l : lines) text += (text.empty() ? "" : ", ") + l;
     try {
       pts.cases.push_back(
-          input::load_case_text(loaded.raw, q.case_file, with_point_lines(q.load, lines), silent)
-              .c);
+          input::load_case_text(loaded.provenance.raw, q.case_file, with_point_lines(q.load, lines),
+                                silent)
+              .config);
     } catch (const Error& e) {
       throw point_error(e, pts.axes, fmt::format("--grid point '{}'", text));
     }
-    pts.mach.push_back(pts.cases.back().mach);
+    pts.mach.push_back(pts.cases.back().aero.flow.mach);
     pts.text.push_back(text);
   }
   return pts;
@@ -208,16 +209,16 @@ std::string locus_csv(const Points& pts, const std::vector<st::BoundaryPoint>& c
 }
 
 // The boundary CSV: provenance comments, then one row per point.
-std::string boundary_csv(const BoundaryRequest& q, const input::Case& c, const Points& pts,
+std::string boundary_csv(const BoundaryRequest& q, const input::Configuration& c, const Points& pts,
                          const std::vector<st::BoundaryPoint>& curve) {
   int nmodes = 0;  // the most of any point (a grid over Number of modes: NaN beyond)
-  for (const auto& ci : pts.cases) nmodes = std::max(nmodes, ci.modes_x * ci.modes_y);
+  for (const auto& ci : pts.cases) nmodes = std::max(nmodes, ci.total_modes());
   std::ostringstream csv;
   csv << "# taifun-boundary " << kVersion << " (" << kGitCommit << "):";
   for (int i = 0; i < q.argc; ++i) csv << ' ' << q.argv[i];
   csv << fmt::format("\n# {} aerodynamics, {} edges, aspect ratio {}, {} modes, mu = {}\n",
-                     input::to_string(c.aero), modes::to_string(c.bc), c.aspect_ratio,
-                     c.modes_x * c.modes_y, c.mu);
+                     aero::to_string(c.aero.kind), modes::to_string(c.plate.edges),
+                     c.plate.aspect_ratio, c.total_modes(), c.aero.flow.mu);
   // branch: the natural mode (1 = lowest frequency) whose root crosses into instability.
   csv << axis_header(pts) << "mach,lambda_crit,frequency,root_failures,branch";
   if (q.with_mode)
@@ -245,11 +246,11 @@ std::string boundary_csv(const BoundaryRequest& q, const input::Case& c, const P
 void add_mode_shapes(io::BoundaryMapData& d, const Points& pts,
                      const std::vector<st::BoundaryPoint>& curve, int mode_nx, int mode_ny) {
   d.two_d = std::all_of(pts.cases.begin(), pts.cases.end(),
-                        [](const auto& ci) { return ci.aspect_ratio == 0.0; });
+                        [](const auto& ci) { return ci.plate.aspect_ratio == 0.0; });
   const int ny = d.two_d ? 1 : mode_ny;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const surface::ModeShape s =
-        surface::flutter_mode_shape(pts.cases[i], curve[i].mode, mode_nx, ny);
+        surface::flutter_mode_shape(pts.cases[i].plate.basis(), curve[i].mode, mode_nx, ny);
     if (i == 0 || s.y.size() > d.y.size()) {
       d.x = s.x;
       d.y = s.y;
@@ -273,7 +274,7 @@ void add_mode_shapes(io::BoundaryMapData& d, const Points& pts,
 void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& loaded,
                          const Points& pts, const std::vector<st::BoundaryPoint>& curve,
                          const std::vector<double>& locus, std::pair<int, int> shape_grid) {
-  const input::Case& c = loaded.c;
+  const input::Configuration& c = loaded.config;
   io::BoundaryMapData d;
   if (pts.axes.empty()) {
     d.axes.push_back({"mach_number", "Mach number", pts.mach});
@@ -282,23 +283,23 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
   }
   d.points = curve;
   {
-    const input::Case* most = &pts.cases.front();
+    const input::Configuration* most = &pts.cases.front();
     for (const auto& ci : pts.cases)
-      if (ci.modes_x * ci.modes_y > most->modes_x * most->modes_y) most = &ci;
-    const surface::SurfaceSpec ss = surface::spec_from_case(*most);
+      if (ci.total_modes() > most->total_modes()) most = &ci;
+    const surface::SurfaceSpec ss = surface::spec_from_config(*most);
     for (int k = 0; k < ss.size(); ++k) {
       d.mode_m.push_back(ss.m_of(k));
       d.mode_n.push_back(ss.n_of(k));
     }
   }
   d.locus_lambda = locus;
-  d.aerodynamics = input::to_string(c.aero);
-  d.edges = modes::to_string(c.bc);
+  d.aerodynamics = aero::to_string(c.aero.kind);
+  d.edges = modes::to_string(c.plate.edges);
   if (shape_grid.first > 0) add_mode_shapes(d, pts, curve, shape_grid.first, shape_grid.second);
   io::AtomicOutput out(q.output);
   io::write_provenance(out.file(), "taifun-boundary", q.argc, q.argv,
                        pts.axes.size() > 1 ? "TAIFUN boundary map" : "TAIFUN flutter boundary");
-  io::write_case_metadata(out.file(), loaded.parameters, c, loaded.raw);
+  io::write_case_metadata(out.file(), loaded.provenance, c);
   io::write_boundary_map(out.file(), d);
   out.commit();
 }
@@ -316,7 +317,7 @@ int run_boundary(const BoundaryRequest& q, Log& log) {
   // The options' own checks after the input, whose errors come first.
   const bool h5 = hdf5_output(q);
   const std::pair<int, int> shape_grid = mode_grid(q.mode_grid, h5);
-  const std::vector<double> machs = mach_list(q, loaded.c);
+  const std::vector<double> machs = mach_list(q, loaded.config);
   st::BoundaryOptions bo = q.options;
   bo.locus = locus_grid(q, h5);
   const Points pts = build_points(q, loaded, machs);
@@ -335,7 +336,7 @@ int run_boundary(const BoundaryRequest& q, Log& log) {
   if (h5)
     write_boundary_file(q, loaded, pts, curve, bo.locus, shape_grid);
   else
-    io::write_text_output(q.output, boundary_csv(q, loaded.c, pts, curve));
+    io::write_text_output(q.output, boundary_csv(q, loaded.config, pts, curve));
   if (!q.locus_output.empty()) io::write_text_output(q.locus_output, locus_csv(pts, curve));
   return kExitOk;
 }

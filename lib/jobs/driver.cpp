@@ -15,25 +15,25 @@ namespace taifun::study {
 
 namespace {
 
-std::string study_path(const input::Case& c, const std::string& output) {
+std::string study_path(const input::Configuration& c, const std::string& output) {
   if (!output.empty()) return output;
-  return (std::filesystem::path(c.output_folder.empty() ? "." : c.output_folder) / "study.h5")
+  return (std::filesystem::path(c.output.output_folder.empty() ? "." : c.output.output_folder) / "study.h5")
       .string();
 }
 
 // Interim histories go beside the study file: <stem>_runs/.
-std::string interim_folder(const input::Case& c, const std::string& path) {
-  if (!c.adjustment.keep_interim) return "";
+std::string interim_folder(const input::Configuration& c, const std::string& path) {
+  if (!c.study.adjustment.keep_interim) return "";
   if (path == "-")
-    return (std::filesystem::path(c.output_folder.empty() ? "." : c.output_folder) / "runs")
+    return (std::filesystem::path(c.output.output_folder.empty() ? "." : c.output.output_folder) / "runs")
         .string();
   std::filesystem::path p(path);
   return (p.parent_path() / (p.stem().string() + "_runs")).string();
 }
 
 template <class WriteBody>
-void write_study_file(const std::string& path, const input::ParameterSet& parameters,
-                      const input::Case& c, const std::string& raw, const DriverOptions& o,
+void write_study_file(const std::string& path, const input::Provenance& provenance,
+                      const input::Configuration& c, const DriverOptions& o,
                       WriteBody body) {
   if (path != "-") {
     const auto dir = std::filesystem::path(path).parent_path();
@@ -42,7 +42,7 @@ void write_study_file(const std::string& path, const input::ParameterSet& parame
   io::AtomicOutput out(path);
   io::write_provenance(out.file(), o.run.tool, o.run.argc, o.run.argv, "TAIFUN parameter study");
   body(out.file());
-  io::write_case_metadata(out.file(), parameters, c, raw);
+  io::write_case_metadata(out.file(), provenance, c);
   out.commit();
 }
 
@@ -92,19 +92,21 @@ void DriverOptions::validate() const {
     throw Error(ErrorKind::Input, "--threads", fmt::format("must be >= 0 (got {})", threads));
 }
 
-DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
-                    const std::string& raw_input, Log& log, const DriverOptions& o) {
+DriverOutcome drive(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+                    const DriverOptions& o) {
+  const input::ParameterSet& parameters = provenance.parameters;
+  const std::string& raw_input = provenance.raw;
   o.validate();
   DriverOutcome outcome;
   StudyOptions so;
   so.run = o.run;  // every option of the single run (only the output path is the study's)
   so.threads = o.threads;
 
-  if (c.iteration.enabled) {
+  if (c.study.iteration.enabled) {
     const std::string path = study_path(c, o.run.output);
     so.interim_folder = interim_folder(c, path);
     const IterationResult r = run_iteration(parameters, c, raw_input, log, so);
-    write_study_file(path, parameters, c, raw_input, o, [&](const io::Group& root) {
+    write_study_file(path, provenance, c, o, [&](const io::Group& root) {
       io::write_study_runs(root, "iteration", r.parameter, study_runs(r.runs));
     });
     log.info(fmt::format("iteration: {} runs, study file {}", r.runs.size(), path));
@@ -116,15 +118,15 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
   // The critical-value search classifies its runs by the oscillation analysis; the thesis
   // couples it to "Analyse solution" (appendix D asks for the search with the analysis off,
   // which runs the single case).
-  if (c.adjustment.enabled && !c.analysis.enabled)
+  if (c.study.adjustment.enabled && !c.analysis.enabled)
     log.warning(
         "Automatic adjustment needs 'Analyse solution = .true.' to classify its runs; "
         "running the single case as given");
-  if (c.adjustment.enabled && c.analysis.enabled) {
+  if (c.study.adjustment.enabled && c.analysis.enabled) {
     const std::string path = study_path(c, o.run.output);
     so.interim_folder = interim_folder(c, path);
     const AdjustmentResult r = run_adjustment(parameters, c, raw_input, log, so);
-    write_study_file(path, parameters, c, raw_input, o,
+    write_study_file(path, provenance, c, o,
                      [&](const io::Group& root) { io::write_adjustment(root, study_search(r)); });
     if (r.status == SearchStatus::Converged)
       log.info(
@@ -145,13 +147,13 @@ DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
                                                              : kExitNotConverged;
     return outcome;
   }
-  const integrate::CaseRunResult r = integrate::run_case(parameters, c, raw_input, log, o.run);
+  const integrate::CaseRunResult r = integrate::run_case(c, provenance, log, o.run);
   outcome.json = fmt::format(
       "{{\"status\": {}, \"steps\": {}, \"tau_end\": {}, \"history\": {}, \"analysis\": {}}}",
       io::json_quote(integrate::to_string(r.summary.status)), r.summary.steps, r.summary.tau_end,
       io::json_quote(r.output_path),
       r.analysed ? io::analysis_json(r.analysis, c.analysis.point,
-                                     static_cast<double>(c.analysis.point) / (c.plot_points + 1))
+                                     static_cast<double>(c.analysis.point) / (c.output.plot_points + 1))
                  : "null");
   if (r.summary.status == integrate::Status::Diverged) {
     log.error(fmt::format("diverged: {}", r.summary.message));

@@ -4,8 +4,7 @@
 #include <string>
 
 #include "core/log.hpp"
-#include "input/case.hpp"
-#include "input/parameters.hpp"
+#include "input/config.hpp"
 #include "run/case_run.hpp"
 
 namespace taifun::study {
@@ -22,7 +21,7 @@ struct DriverOutcome {
   std::string json;  // one-object summary
 };
 
-DriverOutcome drive(const input::ParameterSet& parameters, const input::Case& c,
-                    const std::string& raw_input, Log& log, const DriverOptions& options);
+DriverOutcome drive(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+                    const DriverOptions& options);
 
 }  // namespace taifun::study

@@ -12,10 +12,10 @@ namespace taifun::study {
 namespace {
 
 // Output options that have no effect in the combination asked for.
-void note_studies(const input::Case& c, Log& log) {
-  if (c.plot_admittance && c.aero != input::AeroModelKind::Potential)
+void note_studies(const input::Configuration& c, Log& log) {
+  if (c.output.plot_admittance && c.aero.kind != aero::ModelKind::Potential)
     log.warning("Plot adm. fcn.: there is no admittance table without 'potential' aerodynamics");
-  if (c.plot_amplitudes && !c.analysis.enabled)
+  if (c.output.plot_amplitudes && !c.analysis.enabled)
     log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");
 }
 
@@ -33,10 +33,8 @@ int run_from_file(const RunRequest& q, Log& log) {
   load.check_resources = true;
   load.output_every = opt.output_every;
   const taifun::input::LoadedCase loaded = taifun::input::load_case(case_file, load, log);
-  const std::string& raw = loaded.raw;
-  const taifun::input::ParameterSet& params = loaded.parameters;
-  const taifun::input::Case& c = loaded.c;
-  log.set_stderr(!q.quiet && c.output_to_shell);
+  const taifun::input::Configuration& c = loaded.config;
+  log.set_stderr(!q.quiet && c.output.output_to_shell);
   opt.output = output;
   {
     // An output that is one of the inputs would replace it (the case file, the trajectory,
@@ -49,7 +47,7 @@ int run_from_file(const RunRequest& q, Log& log) {
     }
     taifun::io::refuse_output_overwriting_input(target, {case_file, traj, traj_beside, admittance});
   }
-  if (c.output_to_file && output != "-" && !taifun::io::is_special_target(output)) {
+  if (c.output.output_to_file && output != "-" && !taifun::io::is_special_target(output)) {
     const std::string target = output.empty() ? taifun::integrate::default_output_path(c) : output;
     taifun::io::create_parent_directories(target);
     log.open_file(std::filesystem::path(target).replace_extension(".log").string());
@@ -73,7 +71,7 @@ int run_from_file(const RunRequest& q, Log& log) {
   if (q.json && output == "-")
     throw taifun::Error(taifun::ErrorKind::Usage, "--json",
                         "stdout carries the HDF5 output with -o -; choose one");
-  const auto outcome = drive(params, c, raw, log, dopt);
+  const auto outcome = drive(c, loaded.provenance, log, dopt);
   if (q.json) taifun::io::write_text_output("-", outcome.json + "\n");  // checked: exit 2 on loss
   return outcome.exit_code;
 }

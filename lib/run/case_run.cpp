@@ -20,8 +20,8 @@
 
 namespace taifun::integrate {
 
-std::string default_output_path(const input::Case& c) {
-  const std::string folder = c.output_folder.empty() ? "." : c.output_folder;
+std::string default_output_path(const input::Configuration& c) {
+  const std::string folder = c.output.output_folder.empty() ? "." : c.output.output_folder;
   return (std::filesystem::path(folder) / "history.h5").string();
 }
 
@@ -31,7 +31,7 @@ namespace {
 io::ModelRecord model_record(const Simulation& sim) {
   const structure::PlateModel& p = *sim.plate;
   io::ModelRecord m;
-  m.edges = std::string(modes::to_string(sim.config.bc));
+  m.edges = std::string(modes::to_string(sim.config.plate.edges));
   m.aerodynamic_model = sim.aero->name();
   m.adams_bashforth_order = sim.options.order;
   m.integration_method = to_string(sim.options.method);
@@ -41,7 +41,7 @@ io::ModelRecord model_record(const Simulation& sim) {
   m.trajectory_moment_order = sim.trajectory_moment_order;
   const Eigen::VectorXd w = stability::natural_frequencies(p);
   m.natural_frequency.assign(w.data(), w.data() + w.size());
-  if (sim.config.plot_b && p.has_nonlinear()) {
+  if (sim.config.output.plot_b && p.has_nonlinear()) {
     m.membrane_tensor = io::RowMatrix(p.nonlinear_tensor());
     for (const auto& [k, l] : p.pairs()) m.pair_k.push_back(k + 1), m.pair_l.push_back(l + 1);
   }
@@ -51,7 +51,7 @@ io::ModelRecord model_record(const Simulation& sim) {
 }  // namespace
 
 std::shared_ptr<const aero::AdmittanceTable> admittance_for(
-    const input::Case& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
+    const input::Configuration& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
     const io::CacheOptions& cache, Log& log, bool verbose) {
   const aero::AdmittanceSpec want = admittance_spec(c);
   if (given) {
@@ -73,7 +73,7 @@ std::shared_ptr<const aero::AdmittanceTable> admittance_for(
   return table;
 }
 
-aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::Trajectory& t,
+aero::MachNodeTables trajectory_tables(const input::Configuration& c, const trajectory::Trajectory& t,
                                        const CaseRunOptions& options, Log& log) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<aero::AdmittanceSpec> specs = trajectory_admittance_specs(c, t);
@@ -96,30 +96,13 @@ aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::T
   return nodes;
 }
 
-std::string analysed_end_rule(const input::Case& c) {
-  if (!c.analysis_extends_run()) return fmt::format("the run ends at Max tau = {}", c.max_tau);
+std::string analysed_end_rule(const input::Configuration& c) {
+  if (!c.analysis_extends_run())
+    return fmt::format("the run ends at Max tau = {}", c.integrator.max_tau);
   return fmt::format(
       "the analysed run goes on past Max tau until the analysis identifies the motion or gives "
       "up (Stop analysis at = {} amplitudes), at most to tau = {:.6g}",
-      c.analysis.stop_at, c.analysis_tau_cap());
-}
-
-analysis::Options analysis_options(const input::Case& c) {
-  const input::AnalysisOptions& a = c.analysis;
-  analysis::Options o;
-  o.compare_slopes = a.compare_slopes;
-  o.n_slopes = a.values_to_compare;
-  o.min_stable_amplitudes = a.min_stable_amplitudes;
-  o.max_allowed_deviation = a.max_deviation;
-  o.max_amp_fluctuation = a.max_amplitude_fluctuation;
-  o.start_analyse_at_tau = a.start_tau;
-  o.skip_until_tau = a.skip_until_tau;
-  o.n_skipped_amplitudes = a.skipped_amplitudes;
-  o.start_attempt1 = a.start_attempt[0];
-  o.start_attempt2 = a.start_attempt[1];
-  o.start_attempt3 = a.start_attempt[2];
-  o.stop_analysis_at = a.stop_at;
-  return o;
+      c.analysis.options.stop_analysis_at, c.analysis_tau_cap());
 }
 
 namespace {
@@ -128,9 +111,9 @@ namespace {
 // run_case calls them.
 class CaseRun {
  public:
-  CaseRun(const input::ParameterSet& parameters, const input::Case& c, const std::string& raw_input,
-          Log& log, const CaseRunOptions& options)
-      : parameters_(parameters), c_(c), raw_input_(raw_input), log_(log), options_(options) {}
+  CaseRun(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+          const CaseRunOptions& options)
+      : c_(c), provenance_(provenance), log_(log), options_(options) {}
 
   // The trajectory (Compute trajectory) and the admittance tables of potential flow.
   void load_resources();
@@ -156,9 +139,8 @@ class CaseRun {
   void write_state(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
   bool observe(std::size_t n, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
-  const input::ParameterSet& parameters_;
-  const input::Case& c_;
-  const std::string& raw_input_;
+  const input::Configuration& c_;
+  const input::Provenance& provenance_;
   Log& log_;
   const CaseRunOptions& options_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
@@ -186,7 +168,7 @@ class CaseRun {
 
 void CaseRun::load_resources() {
   if (c_.trajectory.enabled) {
-    res_.trajectory = load_trajectory(c_, parameters_.file());
+    res_.trajectory = load_trajectory(c_, provenance_.parameters.file());
     const trajectory::Trajectory& t = *res_.trajectory;
     log_.info(fmt::format("trajectory {}: {} rows, tau {} .. {}, M {} .. {}, lambda {} .. {} ({})",
                           t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
@@ -203,13 +185,13 @@ void CaseRun::load_resources() {
                             c_.trajectory.a3_over_d_factor, c_.trajectory.a3_over_d_factor,
                             1.0 / std::sqrt(c_.trajectory.a3_over_d_factor)));
   }
-  if (c_.aero == input::AeroModelKind::Potential && c_.trajectory.enabled) {
+  if (c_.aero.kind == aero::ModelKind::Potential && c_.trajectory.enabled) {
     if (options_.admittance)
       throw Error(ErrorKind::Input, "--admittance",
                   "a potential-flow trajectory run needs tables at several Mach numbers; they "
                   "come from the cache (drop --admittance)");
     res_.mach_nodes = trajectory_tables(c_, *res_.trajectory, options_, log_);
-  } else if (c_.aero == input::AeroModelKind::Potential) {
+  } else if (c_.aero.kind == aero::ModelKind::Potential) {
     res_.table = admittance_for(c_, options_.admittance, options_.cache, log_, options_.verbose);
   }
 }
@@ -225,9 +207,9 @@ void CaseRun::assemble_models() {
   if (c_.analysis_extends_run()) {
     sim.options.max_tau = c_.run_end_tau();
     // A study says it once for all its runs (study::announce_end_rule).
-    if (options_.verbose && c_.max_tau < c_.analysis.start_tau)
-      log_.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c_.max_tau,
-                             c_.analysis.start_tau, end_rule_));
+    if (options_.verbose && c_.integrator.max_tau < c_.analysis.options.start_analyse_at_tau)
+      log_.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c_.integrator.max_tau,
+                             c_.analysis.options.start_analyse_at_tau, end_rule_));
     else if (options_.verbose)
       log_.info(fmt::format("analysis: {}", end_rule_));
   }
@@ -240,20 +222,20 @@ void CaseRun::assemble_models() {
 
 void CaseRun::log_setup() const {
   const Simulation& sim = *sim_;
-  for (const input::NamedValue& v : c_.derived_values())
+  for (const input::NamedValue& v : c_.derived)
     log_.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
   for (const std::string& w : sim.warnings) log_.warning(w);
   if (!options_.verbose) return;
   log_.info(fmt::format(
       "model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
       "{} membrane forces",
-      sim.plate->size(), c_.modes_x, c_.modes_y, modes::to_string(c_.bc), c_.aspect_ratio,
+      sim.plate->size(), c_.plate.modes_x, c_.plate.modes_y, modes::to_string(c_.plate.edges), c_.plate.aspect_ratio,
       sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
   log_.info(fmt::format(
       "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({}{} steps, "
       "{} order {})",
       sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
-      c_.dtau, c_.max_tau, sim.options.max_tau > c_.max_tau ? "at most " : "",
+      c_.integrator.dtau, c_.integrator.max_tau, sim.options.max_tau > c_.integrator.max_tau ? "at most " : "",
       step_count(sim.options),
       sim.options.method == Method::Exponential ? "exponential Adams-Bashforth" : "Adams-Bashforth",
       sim.options.order));
@@ -261,7 +243,7 @@ void CaseRun::log_setup() const {
 
 void CaseRun::open_history() {
   const Simulation& sim = *sim_;
-  if (!c_.plot_solution) {
+  if (!c_.output.plot_solution) {
     if (options_.verbose) log_.info("Plot solution = .false.: no time history is written");
     return;
   }
@@ -277,19 +259,19 @@ void CaseRun::open_history() {
     layout.mode_m.push_back(mi.m);
     layout.mode_n.push_back(mi.n);
   }
-  layout.participation = c_.plot_modal_participation;
+  layout.participation = c_.output.plot_modal_participation;
   layout.flow = static_cast<bool>(sim.schedule);
   layout.flow_mu = sim.trajectory && !sim.trajectory->mu.empty();
   writer_.emplace(f, layout);
-  io::write_case_metadata(f, parameters_, c_, raw_input_);
+  io::write_case_metadata(f, provenance_, c_);
   io::write_model(f, model_record(sim));
-  if (c_.plot_admittance && res_.table)  // "Plot adm. fcn.": the table used, in /admittance
+  if (c_.output.plot_admittance && res_.table)  // "Plot adm. fcn.": the table used, in /admittance
     io::write_used_admittance(f, *res_.table, aero::AccuracyOptions{});
   io::write_run_status(f, "running", "", 0, 0.0);
 }
 
 void CaseRun::open_surface() {
-  if (!c_.plot_surface) return;
+  if (!c_.output.plot_surface) return;
   // Named after the history, unless that is a device or FIFO (-o /dev/null): then as for -o -.
   const std::string sp = surface::surface_output_path(
       c_, io::is_special_target(options_.output) ? std::string("-") : options_.output);
@@ -297,7 +279,7 @@ void CaseRun::open_surface() {
   sout_.emplace(sp);
   io::write_provenance(sout_->file(), options_.tool, options_.argc, options_.argv,
                        "TAIFUN panel surface deflection");
-  srec_.emplace(sout_->file(), surface::spec_from_case(c_));
+  srec_.emplace(sout_->file(), surface::spec_from_config(c_));
   result_.surface_path = sp;
 }
 
@@ -306,7 +288,7 @@ void CaseRun::write_state(double tau, const Eigen::VectorXd& q, const Eigen::Vec
   w_.noalias() = sim.shapes * q;
   wd_.noalias() = sim.shapes * v;
   const Eigen::VectorXd* pp = nullptr;
-  if (c_.plot_modal_participation) {
+  if (c_.output.plot_modal_participation) {
     const double n2 = q.squaredNorm();
     part_ = n2 > 0 ? Eigen::VectorXd(q.cwiseAbs2() / n2) : Eigen::VectorXd::Zero(q.size());
     pp = &part_;
@@ -341,7 +323,7 @@ void CaseRun::march() {
   const Simulation& sim = *sim_;
   // In-run oscillation analysis: identifies the motion and stops the run once it is known.
   if (c_.analysis.enabled) {
-    analyzer_.emplace(analysis_options(c_));
+    analyzer_.emplace(c_.analysis.options);
     apoint_ = c_.analysis.point - 1;
     result_.analysed = true;
   }
@@ -392,10 +374,10 @@ void CaseRun::close_history() {
   writer_.reset();
   if (analyzer_) {
     // The end rule applied and its numbers (the actual end is the root's tau_end).
-    const io::AnalysisEnd end{c_.max_tau, sim_->options.max_tau,
+    const io::AnalysisEnd end{c_.integrator.max_tau, sim_->options.max_tau,
                               c_.analysis_extends_run() ? end_rule_ : "Max tau"};
     io::write_history_analysis(out_->file(), result_.analysis, c_.analysis.point, sim_->xi[apoint_],
-                               c_.plot_amplitudes, end);
+                               c_.output.plot_amplitudes, end);
   }
   io::write_run_status(out_->file(),
                        stopped_by_signal_ ? "interrupted" : to_string(result_.summary.status),
@@ -429,11 +411,11 @@ void CaseRun::report() {
     log_.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
                           r.summary.linear_updates));
   if (analyzer_ && c_.analysis_extends_run() && r.summary.status == Status::Completed &&
-      r.summary.tau_end > c_.max_tau)
+      r.summary.tau_end > c_.integrator.max_tau)
     log_.warning(
         fmt::format("analysis: the run reached its cap tau = {:.6g} (Max tau = {}) without "
                     "the analysis identifying the motion",
-                    r.summary.tau_end, c_.max_tau));
+                    r.summary.tau_end, c_.integrator.max_tau));
   log_.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(r.summary.status),
                         r.summary.steps, r.summary.tau_end, r.wall_seconds,
                         r.output_path.empty() ? "" : ", history: " + r.output_path));
@@ -455,10 +437,10 @@ void CaseRunOptions::validate() const {
                             argv ? "given" : "null"));
 }
 
-CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
-                       const std::string& raw_input, Log& log, const CaseRunOptions& options) {
+CaseRunResult run_case(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+                       const CaseRunOptions& options) {
   options.validate();
-  CaseRun run(parameters, c, raw_input, log, options);
+  CaseRun run(c, provenance, log, options);
   run.load_resources();
   run.assemble_models();
   run.log_setup();

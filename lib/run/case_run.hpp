@@ -9,8 +9,7 @@
 #include "aero/potential_trajectory.hpp"
 #include "analysis/analysis.hpp"
 #include "core/log.hpp"
-#include "input/case.hpp"
-#include "input/parameters.hpp"
+#include "input/config.hpp"
 #include "integrate/integrate.hpp"
 #include "io/admittance_cache.hpp"
 #include "trajectory/trajectory.hpp"
@@ -46,27 +45,25 @@ struct CaseRunResult {
   analysis::Result analysis;  // its result (the run stops once the motion is identified)
 };
 
-// The analysis options of a case (Solution analysis section).
-analysis::Options analysis_options(const input::Case& c);
-
 // One sentence on when a run of the case ends (Max tau, or the analysed run's rule and cap).
-std::string analysed_end_rule(const input::Case& c);
+std::string analysed_end_rule(const input::Configuration& c);
 
 // The admittance table of a potential-flow case: `given` when it matches the case (else
 // Error(Input) naming the difference), otherwise from the cache or computed.
 std::shared_ptr<const aero::AdmittanceTable> admittance_for(
-    const input::Case& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
+    const input::Configuration& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
     const io::CacheOptions& cache, Log& log, bool verbose);
 
 // The admittance tables at the Mach nodes of a potential-flow trajectory run, from the cache
 // (or computed), integrate::trajectory_admittance_specs.
-aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::Trajectory& t,
+aero::MachNodeTables trajectory_tables(const input::Configuration& c, const trajectory::Trajectory& t,
                                        const CaseRunOptions& options, Log& log);
 
 // The output path a case writes to when no -o is given.
-std::string default_output_path(const input::Case& c);
+std::string default_output_path(const input::Configuration& c);
 
-CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
-                       const std::string& raw_input, Log& log, const CaseRunOptions& options);
+// `provenance`: what the files record of the input (input/config.hpp); `c` is what runs.
+CaseRunResult run_case(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+                       const CaseRunOptions& options);
 
 }  // namespace taifun::integrate

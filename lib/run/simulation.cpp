@@ -14,7 +14,7 @@ namespace taifun::integrate {
 
 namespace {
 
-trajectory::Interpolation trajectory_kind(const input::Case& c) {
+trajectory::Interpolation trajectory_kind(const input::Configuration& c) {
   return c.trajectory.polynomial_interpolation ? trajectory::Interpolation::Lagrange
                                                : trajectory::Interpolation::Linear;
 }
@@ -29,7 +29,7 @@ std::size_t nearest_row(const trajectory::Trajectory& t, double tau) {
 
 }  // namespace
 
-std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case& c,
+std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Configuration& c,
                                                               const std::string& input_file) {
   std::filesystem::path tp(c.trajectory.file);
   if (tp.is_relative() && !std::filesystem::exists(tp) && !input_file.empty()) {
@@ -43,48 +43,40 @@ std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case&
   s.static_pressure = c.trajectory.static_pressure;
   s.a3_over_d_factor = c.trajectory.a3_over_d_factor;
   if (s.dimensional) {
-    const double h = c.trajectory.thickness;
     s.edge_a = c.trajectory.edge_a;
-    s.bending_stiffness =
-        c.trajectory.youngs_modulus * h * h * h / (12.0 * (1.0 - c.poisson * c.poisson));
-    s.mass_per_area = c.trajectory.structure_density * h;
+    s.bending_stiffness = c.trajectory.bending_stiffness;  // D of the plate (input/config.hpp)
+    s.mass_per_area = c.trajectory.structure_density * c.trajectory.thickness;
     s.isentropic_exponent = c.trajectory.isentropic_exponent;
   }
   trajectory::apply(t, s);
   return std::make_shared<const trajectory::Trajectory>(std::move(t));
 }
 
-TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Trajectory& t) {
-  IntegratorOptions o;
-  o.dtau = c.dtau;
-  o.max_tau = c.max_tau;
-  const std::size_t n = step_count(o);
+TrajectoryRange trajectory_range(const input::Configuration& c, const trajectory::Trajectory& t) {
+  const std::size_t n = step_count(c.integrator);
   const auto kind = trajectory_kind(c);
   TrajectoryRange r;
   r.mach_min = r.lambda_min = std::numeric_limits<double>::infinity();
   r.mach_max = r.lambda_max = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k <= n; ++k) {
-    const trajectory::Point p = trajectory::at(t, static_cast<double>(k) * c.dtau, kind);
+    const trajectory::Point p = trajectory::at(t, static_cast<double>(k) * c.integrator.dtau, kind);
     r.mach_min = std::min(r.mach_min, p.mach);
     r.mach_max = std::max(r.mach_max, p.mach);
     r.lambda_min = std::min(r.lambda_min, p.lambda);
     r.lambda_max = std::max(r.lambda_max, p.lambda);
-    const double mu = t.mu.empty() ? c.mu : p.mu;
+    const double mu = t.mu.empty() ? c.aero.flow.mu : p.mu;
     if (mu > 0) r.lambda_over_mu_max = std::max(r.lambda_over_mu_max, p.lambda / mu);
   }
   return r;
 }
 
-std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
+std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Configuration& c,
                                                               const trajectory::Trajectory& t,
                                                               double relative_spacing) {
-  IntegratorOptions o;
-  o.dtau = c.dtau;
-  o.max_tau = c.max_tau;
-  const std::size_t n = step_count(o);
+  const std::size_t n = step_count(c.integrator);
   const auto kind = trajectory_kind(c);
   for (std::size_t k = 0; k <= n; ++k) {
-    const double tau = static_cast<double>(k) * c.dtau;
+    const double tau = static_cast<double>(k) * c.integrator.dtau;
     const trajectory::Point p = trajectory::at(t, tau, kind);
     if (!t.mu.empty() && !(p.mu > 0.0)) {
       const std::size_t row = nearest_row(t, tau);
@@ -98,19 +90,19 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case&
                   fmt::format("{} = {:.6g} at tau = {:.6g}: potential flow needs M > 1 and "
                               "lambda > 0 along the whole run (up to Max tau = {})",
                               p.mach > 1.0 ? "lambda" : "M", p.mach > 1.0 ? p.lambda : p.mach, tau,
-                              c.max_tau),
+                              c.integrator.max_tau),
                   SourceLocation{t.file, static_cast<int>(t.line[row])});
     }
   }
   const TrajectoryRange r = trajectory_range(c, t);
-  double h = aero::trajectory_grid_spacing(c.dtau, r.lambda_over_mu_max, 1.0);
-  if (c.admittance.set_ds && c.admittance.ds > h) h = c.admittance.ds;
+  double h = aero::trajectory_grid_spacing(c.integrator.dtau, r.lambda_over_mu_max, 1.0);
+  if (c.aero.table.set_ds && c.aero.table.ds > h) h = c.aero.table.ds;
   std::vector<double> rows;
   for (std::size_t i = 0; i < t.mach.size(); ++i) rows.push_back(t.mach[i]);
   std::vector<aero::AdmittanceSpec> specs;
   for (double m : aero::mach_nodes(r.mach_min, r.mach_max, rows, relative_spacing)) {
-    input::Case cm = c;
-    cm.mach = m;
+    input::Configuration cm = c;
+    cm.aero.flow.mach = m;
     aero::AdmittanceSpec s = admittance_spec(cm);
     s.ds = h;
     s.nsteps = 0;  // each table up to its own s_max
@@ -119,20 +111,20 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case&
   return specs;
 }
 
-Simulation assemble(const input::Case& c, const AeroResources& resources) {
+Simulation assemble(const input::Configuration& c, const AeroResources& resources) {
   Simulation sim;
   sim.config = c;
-  sim.plate = std::make_unique<structure::PlateModel>(plate_spec(c));
+  sim.plate = std::make_unique<structure::PlateModel>(c.plate);
   const structure::PlateModel& p = *sim.plate;
 
-  switch (c.aero) {
-    case input::AeroModelKind::None:
+  switch (c.aero.kind) {
+    case aero::ModelKind::None:
       sim.aero = aero::make_no_aero(p);
       break;
-    case input::AeroModelKind::Piston:
-      sim.aero = aero::make_piston(p, piston_options(c));
+    case aero::ModelKind::Piston:
+      sim.aero = aero::make_piston(p, c.aero.piston);
       break;
-    case input::AeroModelKind::Potential: {
+    case aero::ModelKind::Potential: {
       if (c.trajectory.enabled) {
         if (resources.mach_nodes.tables.empty())
           throw Error(ErrorKind::Internal, "assemble",
@@ -147,15 +139,10 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
       }
       if (!resources.table)
         throw Error(ErrorKind::Internal, "assemble", "potential flow without an admittance table");
-      aero::PotentialFlowOptions po;
-      po.dtau = c.dtau;
-      po.interpolation = c.admittance.interpolation == input::Interpolation::Linear
-                             ? aero::KernelInterpolation::Linear
-                             : aero::KernelInterpolation::Lagrange;
-      po.interpolation_nodes = c.admittance.interpolation_degree;
+      const aero::PotentialFlowOptions& po = c.aero.potential;
       sim.aero = aero::make_potential(resources.table, po);
       const aero::AdmittanceTable& t = *resources.table;
-      const double ds = aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu});
+      const double ds = aero::aerodynamic_step(c.integrator.dtau, c.aero.flow);
       if (t.n_steps() * t.spec.ds < t.s_max * (1 - 1e-12))
         sim.warnings.push_back(fmt::format(
             "Number of time steps: the admittance table ends at s = {:.4g} before the memory "
@@ -172,26 +159,26 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
       break;
     }
   }
-  sim.flow = {c.mach, c.lambda, c.mu};
+  sim.flow = c.aero.flow;
   if (c.trajectory.enabled) {
     if (!resources.trajectory)
       throw Error(ErrorKind::Internal, "assemble", "Compute trajectory without a trajectory");
     const trajectory::Trajectory& t = *resources.trajectory;
     for (std::size_t i = 0; i < t.tau.size(); ++i)
-      if (c.aero == input::AeroModelKind::Piston && t.mach[i] < 1.0)
+      if (c.aero.kind == aero::ModelKind::Piston && t.mach[i] < 1.0)
         throw Error(ErrorKind::Input, "",
                     fmt::format("M = {} < 1: piston theory needs supersonic flow", t.mach[i]),
                     SourceLocation{t.file, static_cast<int>(t.line[i])});
-    if (c.max_tau > t.tau.back())
+    if (c.integrator.max_tau > t.tau.back())
       sim.warnings.push_back(fmt::format(
           "Compute trajectory: the trajectory ends at tau = {} before Max tau = {}; its last "
           "values are held",
-          t.tau.back(), c.max_tau));
+          t.tau.back(), c.integrator.max_tau));
     sim.trajectory = resources.trajectory;
     sim.trajectory_interpolation = trajectory_kind(c);
     const auto traj = sim.trajectory;
     const auto kind = sim.trajectory_interpolation;
-    const double mu = c.mu;
+    const double mu = c.aero.flow.mu;
     sim.schedule = [traj, kind, mu](double tau) {
       const trajectory::Point pt = trajectory::at(*traj, tau, kind);
       return aero::FlowState{pt.mach, pt.lambda, traj->mu.empty() ? mu : pt.mu};
@@ -199,27 +186,24 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
     sim.flow = sim.schedule(0.0);
   }
 
-  sim.options.dtau = c.dtau;
-  sim.options.max_tau = c.max_tau;
-  sim.options.order = c.integration_order;
-  sim.options.method = c.integration_method == input::IntegrationMethod::Exponential
-                           ? Method::Exponential
-                           : Method::AdamsBashforth;
+  sim.options = c.integrator;
 
   const int N = p.size();
   sim.q0 = Eigen::VectorXd::Zero(N);
   sim.qdot0 = Eigen::VectorXd::Zero(N);
-  for (int k = 0; k < N && k < static_cast<int>(c.q0.size()); ++k) sim.q0(k) = c.q0[k];
-  for (int k = 0; k < N && k < static_cast<int>(c.qdot0.size()); ++k) sim.qdot0(k) = c.qdot0[k];
+  const input::InitialState& in = c.initial;
+  for (int k = 0; k < N && k < static_cast<int>(in.q0.size()); ++k) sim.q0(k) = in.q0[k];
+  for (int k = 0; k < N && k < static_cast<int>(in.qdot0.size()); ++k) sim.qdot0(k) = in.qdot0[k];
 
-  sim.shapes.resize(c.plot_points, N);
-  for (int i = 1; i <= c.plot_points; ++i) {
-    const double xi = static_cast<double>(i) / (c.plot_points + 1);
+  const int P = c.output.plot_points;
+  sim.shapes.resize(P, N);
+  for (int i = 1; i <= P; ++i) {
+    const double xi = static_cast<double>(i) / (P + 1);
     sim.xi.push_back(xi);
     sim.shapes.row(i - 1) = p.shape_row(xi, 0.5);
   }
 
-  if (c.nonlinear && c.aspect_ratio == 0.0 && !c.zero_edge_displacement)
+  if (c.plate.nonlinear && c.plate.aspect_ratio == 0.0 && !c.plate.immovable_edges)
     sim.warnings.push_back(
         "Nonlinear: the two-dimensional panel with in-plane sliding edges (Zero edge "
         "displacement = .false.) has no membrane stiffening, so the model is linear; set "
@@ -234,7 +218,8 @@ Simulation assemble(const input::Case& c, const AeroResources& resources) {
     sim.warnings.push_back(fmt::format(
         "Delta tau: {} gives |s| dtau = {:.3g} above the stability bound {:.3g} of "
         "Adams-Bashforth order {}; expect spurious growth (try Delta tau <= {:.3g})",
-        c.dtau, sc.omega_dtau, sc.limit, c.integration_order, c.dtau * sc.limit / sc.omega_dtau));
+        c.integrator.dtau, sc.omega_dtau, sc.limit, c.integrator.order,
+        c.integrator.dtau * sc.limit / sc.omega_dtau));
   return sim;
 }
 

@@ -10,8 +10,7 @@
 #include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_trajectory.hpp"
-#include "input/case.hpp"
-#include "input/model_specs.hpp"
+#include "input/config.hpp"
 #include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 #include "trajectory/trajectory.hpp"
@@ -19,7 +18,7 @@
 namespace taifun::integrate {
 
 struct Simulation {
-  input::Case config;  // the case it was built from
+  input::Configuration config;  // the case it was built from
   std::unique_ptr<structure::PlateModel> plate;
   std::unique_ptr<aero::AeroModel> aero;
   aero::FlowState flow;  // constant flow of the case
@@ -42,10 +41,8 @@ struct Simulation {
   int trajectory_moment_order = 0;
 };
 
-// The model specs of a case (input/model_specs.hpp), also under their former names here.
+// The admittance table a potential-flow case asks for (input/config.hpp).
 using input::admittance_spec;
-using input::piston_options;
-using input::plate_spec;
 
 // What a potential-flow run needs from outside (the admittance table, from a file or the cache).
 struct AeroResources {
@@ -59,7 +56,7 @@ struct AeroResources {
 // The trajectory of a case (Compute trajectory): the file (relative paths from the working
 // directory, else from the folder of `input_file`), converted with the case's Trajectory units,
 // Trajectory pressure and Trajectory a3/D factor (trajectory::apply).
-std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Case& c,
+std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Configuration& c,
                                                               const std::string& input_file);
 
 // The flow a trajectory run sees: M, lambda (and mu when the trajectory has densities) at every
@@ -69,20 +66,20 @@ struct TrajectoryRange {
   double mach_min = 0, mach_max = 0, lambda_min = 0, lambda_max = 0;
   double lambda_over_mu_max = 0;  // largest (ds/dtau)^2 = lambda/mu
 };
-TrajectoryRange trajectory_range(const input::Case& c, const trajectory::Trajectory& t);
+TrajectoryRange trajectory_range(const input::Configuration& c, const trajectory::Trajectory& t);
 
 // The admittance tables a potential-flow trajectory run needs: one per Mach node
 // (aero::mach_nodes over the run's Mach range, the trajectory's Mach numbers as base nodes),
 // all on the s-grid h = the run's largest ds (or Delta s when set and larger). Error(Input)
 // naming the trajectory file and line when the run meets M <= 1 or lambda <= 0.
 // `relative_spacing`: aero::mach_nodes (neighbouring nodes at most relative_spacing (M - 1) apart).
-std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Case& c,
+std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Configuration& c,
                                                               const trajectory::Trajectory& t,
                                                               double relative_spacing = 0.1);
 
 // Builds the models. Throws Error(Input) for combinations that cannot run; 'potential' needs
 // resources.table (Error(Internal) otherwise).
-Simulation assemble(const input::Case& c, const AeroResources& resources = {});
+Simulation assemble(const input::Configuration& c, const AeroResources& resources = {});
 
 // Largest |s| dtau over the eigenvalues s of the linearized system (structure plus the
 // instantaneous aerodynamic operators) and the Adams–Bashforth bound it must stay below.

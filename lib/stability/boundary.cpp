@@ -16,7 +16,6 @@
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
-#include "input/model_specs.hpp"
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
@@ -98,30 +97,30 @@ int TransformCache::rules_built() const {
 
 namespace {
 
-void check_case(const input::Case& c) {
-  if (c.aero == input::AeroModelKind::None)
+void check_case(const input::Configuration& c) {
+  if (c.aero.kind == aero::ModelKind::None)
     throw Error(ErrorKind::Input, "Aerodynamic model",
                 "'none' has no flutter boundary; use 'piston' or 'potential'");
 }
 
-structure::PlateModel linear_plate(const input::Case& c) {
-  structure::PlateSpec ps = input::plate_spec(c);
+structure::PlateModel linear_plate(const input::Configuration& c) {
+  structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;  // the static load does not enter the linear stability of the flat panel
   return structure::PlateModel(ps);
 }
 
 // The spec of the kernel transform of the case at Mach number m.
-aero::AdmittanceSpec transform_spec(const input::Case& c, double m) {
-  input::Case cm = c;
-  cm.mach = m;
+aero::AdmittanceSpec transform_spec(const input::Configuration& c, double m) {
+  input::Configuration cm = c;
+  cm.aero.flow.mach = m;
   aero::AdmittanceSpec s = input::admittance_spec(cm);
   s.ds = 0.01;  // the p-method uses the exact kernels; ds only sets the breakpoints' table
   s.nsteps = 0;
   return s;
 }
 
-std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m,
+std::shared_ptr<const aero::KernelTransform> make_transform(const input::Configuration& c, double m,
                                                             TransformStore* store = nullptr) {
   const aero::AdmittanceSpec s = transform_spec(c, m);
   // The kernels are made, and evaluated once at the Gauss nodes, on the first need.
@@ -136,23 +135,25 @@ std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c
   return q;
 }
 
-BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate, double m,
+BoundaryPoint point_of(const input::Configuration& c, const structure::PlateModel& plate, double m,
                        const BoundaryOptions& options,
                        const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q) {
-  if (c.aero == input::AeroModelKind::Piston) {
+  if (c.aero.kind == aero::ModelKind::Piston) {
     if (!(m >= 1.0))
       throw Error(ErrorKind::Input, "Mach number",
                   fmt::format("piston theory needs M >= 1 (got {})", m));
     // Piston theory: the run's own linearized operators, through the same tracker.
-    const aero::PistonOptions po = input::piston_options(c);
-    return track([&](const TrackOptions& t) { return piston_flutter(plate, m, c.mu, t, po); }, m,
+    const aero::PistonOptions& po = c.aero.piston;
+    const double mu = c.aero.flow.mu;
+    return track([&](const TrackOptions& t) { return piston_flutter(plate, m, mu, t, po); }, m,
                  options);
   }
   if (!(m > 1.0))
     throw Error(ErrorKind::Input, "Mach number",
                 fmt::format("potential flow needs M > 1 (got {})", m));
   const std::shared_ptr<const aero::KernelTransform> q = Q();
-  return track([&](const TrackOptions& t) { return potential_flutter(plate, *q, c.mu, t); }, m,
+  const double mu = c.aero.flow.mu;
+  return track([&](const TrackOptions& t) { return potential_flutter(plate, *q, mu, t); }, m,
                options);
 }
 
@@ -180,7 +181,7 @@ void BoundaryOptions::validate() const {
   }
 }
 
-std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vector<double>& machs,
+std::vector<BoundaryPoint> flutter_boundary(const input::Configuration& c, const std::vector<double>& machs,
                                             const BoundaryOptions& options) {
   options.validate();
   check_case(c);
@@ -191,7 +192,7 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vec
   return out;
 }
 
-BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOptions& options,
+BoundaryPoint flutter_point(const input::Configuration& c, double m, const BoundaryOptions& options,
                             TransformCache* cache) {
   options.validate();
   check_case(c);
@@ -221,7 +222,7 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
   });
 }
 
-std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
+std::vector<BoundaryPoint> flutter_map(const std::vector<input::Configuration>& cases,
                                        const std::vector<double>& machs,
                                        const BoundaryOptions& options, int threads,
                                        const std::function<void(std::size_t)>& done,

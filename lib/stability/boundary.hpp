@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "stability/tracking.hpp"
 
 namespace taifun::aero {
@@ -66,7 +66,7 @@ struct BoundaryOptions {
 };
 
 // Error(Input) for aerodynamic model 'none' or M <= 1 with potential flow (naming the value).
-std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vector<double>& machs,
+std::vector<BoundaryPoint> flutter_boundary(const input::Configuration& c, const std::vector<double>& machs,
                                             const BoundaryOptions& options = {});
 
 // The kernels' Laplace transform (aero::KernelTransform) depends only on the Mach number, the
@@ -102,7 +102,7 @@ class TransformCache {
   int rules_built() const;
 
  private:
-  friend BoundaryPoint flutter_point(const input::Case&, double, const BoundaryOptions&,
+  friend BoundaryPoint flutter_point(const input::Configuration&, double, const BoundaryOptions&,
                                      TransformCache*);
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -110,7 +110,7 @@ class TransformCache {
 
 // One point of the boundary: the case at Mach number `mach` (flutter_boundary(c, {mach})
 // exactly), the potential-flow transform taken from `cache` when given.
-BoundaryPoint flutter_point(const input::Case& c, double mach, const BoundaryOptions& options,
+BoundaryPoint flutter_point(const input::Configuration& c, double mach, const BoundaryOptions& options,
                             TransformCache* cache = nullptr);
 
 // A boundary map: point i is case cases[i] at Mach number machs[i] (flutter_point), computed by
@@ -120,7 +120,7 @@ BoundaryPoint flutter_point(const input::Case& c, double mach, const BoundaryOpt
 // worker) after each finished point with the count finished so far. The first error of any
 // point stops the others and is rethrown, prefixed by `where(i)` of its point when given.
 // `store` (optional) serves and keeps the transforms between processes.
-std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
+std::vector<BoundaryPoint> flutter_map(const std::vector<input::Configuration>& cases,
                                        const std::vector<double>& machs,
                                        const BoundaryOptions& options, int threads,
                                        const std::function<void(std::size_t)>& done = {},

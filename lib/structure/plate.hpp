@@ -36,6 +36,15 @@ struct PlateSpec : modes::Basis {
   void validate() const;
 };
 
+// The bending stiffness D = E h^3 / (12 (1 - nu^2)) [N m] of the isotropic plate (eq. 3.5),
+// from Young's modulus E [Pa], the thickness h [m] and Poisson's ratio nu.
+double bending_stiffness(double youngs_modulus, double thickness, double poisson);
+
+// A bound of the plate's longest natural period without pre-stress, per unit tau: 2 pi over
+// the lowest pinned bending frequency pi^2 (1 + r^2) of the isotropic plate (clamped edges
+// only raise it). The analysed run's cap counts its `Stop analysis at` cycles in it.
+double longest_period_bound(const PlateSpec& spec);
+
 struct ModeIndex {
   int m;  // streamwise index (1-based)
   int n;  // spanwise index (1-based)

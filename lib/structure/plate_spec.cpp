@@ -24,4 +24,15 @@ void PlateSpec::validate() const {
     bad("stress_terms_x", fmt::format("must be >= 0 (got {}, {})", stress_terms_x, stress_terms_y));
 }
 
+double bending_stiffness(double youngs_modulus, double thickness, double poisson) {
+  const double h = thickness;
+  return youngs_modulus * h * h * h / (12.0 * (1.0 - poisson * poisson));
+}
+
+double longest_period_bound(const PlateSpec& spec) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double r = spec.aspect_ratio;
+  return 2.0 / (kPi * (1.0 + r * r));  // 2 pi / (pi^2 (1 + r^2))
+}
+
 }  // namespace taifun::structure

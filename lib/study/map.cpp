@@ -70,17 +70,17 @@ MapPoint load_point(const MapSpec& spec, std::size_t flat, Log& log) {
   } catch (const Error& e) {
     throw point_error(e, spec.axes, where);
   }
-  const input::Case& c = p.loaded.c;
-  if (c.iteration.enabled || c.adjustment.enabled)
+  const input::Configuration& c = p.loaded.config;
+  if (c.study.iteration.enabled || c.study.adjustment.enabled)
     throw Error(ErrorKind::Input, spec.case_file,
-                std::string(c.iteration.enabled ? "Iteration status" : "Automatic adjustment") +
+                std::string(c.study.iteration.enabled ? "Iteration status" : "Automatic adjustment") +
                     " is on: taifun-map runs single cases at every point (the map is the "
                     "study); switch it off");
-  if (c.analysis.point < 1 || c.analysis.point > c.plot_points)
+  if (c.analysis.point < 1 || c.analysis.point > c.output.plot_points)
     throw Error(ErrorKind::Input, where,
                 fmt::format("Analyse sol. at point: must be 1..Plot points = {} (got {})",
-                            c.plot_points, c.analysis.point));
-  p.case_text = case_text(p.loaded.parameters);
+                            c.output.plot_points, c.analysis.point));
+  p.case_text = case_text(p.loaded.provenance.parameters);
   p.key = point_key(p.case_text);
   return p;
 }
@@ -116,7 +116,7 @@ void PointOptions::validate() const {
 PointResult compute_point(const MapPoint& point, const PointOptions& options, Log& log) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const input::Case& c = point.loaded.c;
+  const input::Configuration& c = point.loaded.config;
   PointResult r;
   r.key = point.key;
   r.case_text = point.case_text;
@@ -128,22 +128,22 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
     throw Error(ErrorKind::Input, point.loaded.file,
                 "Compute trajectory is on: a map needs constant flow (a motion after the "
                 "transient)");
-  if (c.aero == input::AeroModelKind::Potential) {
+  if (c.aero.kind == aero::ModelKind::Potential) {
     res.table = integrate::admittance_for(c, nullptr, options.cache, log, false);
   }
   integrate::Simulation sim = integrate::assemble(c, res);
   sim.options.divergence_bound = options.divergence_bound;
-  sim.options.max_tau = c.max_tau;  // no extension by the in-run analysis: a fixed window
+  sim.options.max_tau = c.integrator.max_tau;  // no extension by the in-run analysis: a fixed window
   const int apoint = c.analysis.point - 1;
   r.xi = sim.xi[static_cast<std::size_t>(apoint)];
   const Eigen::RowVectorXd shape = sim.shapes.row(apoint);
-  const double skip = c.analysis.skip_until_tau;
+  const double skip = c.analysis.options.skip_until_tau;
 
   // Only the window is recorded (the classification reads nothing before it; a divergence in
   // the transient is the integrator's status).
   std::vector<double> tau, w;
   const std::size_t window_steps =
-      static_cast<std::size_t>(std::max(0.0, (c.max_tau - skip) / c.dtau)) + 2;
+      static_cast<std::size_t>(std::max(0.0, (c.integrator.max_tau - skip) / c.integrator.dtau)) + 2;
   tau.reserve(std::min<std::size_t>(window_steps, std::size_t{1} << 22));
   w.reserve(tau.capacity());
   bool record = true;  // the reference (Lyapunov: not the perturbed trajectory)
@@ -155,7 +155,7 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
       first_sample_of_segment = false;
       return true;
     }
-    if (t < skip - 0.5 * c.dtau) return true;
+    if (t < skip - 0.5 * c.integrator.dtau) return true;
     tau.push_back(t);
     w.push_back(shape.dot(q));
     return true;
@@ -180,14 +180,14 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
   };
 
   // Part 1: the transient, one continuous run to the start of the window (or to Max tau).
-  const bool lyapunov_possible = c.aero != input::AeroModelKind::Potential;
-  const bool with_lyapunov = options.lyapunov && lyapunov_possible && skip < c.max_tau;
+  const bool lyapunov_possible = c.aero.kind != aero::ModelKind::Potential;
+  const bool with_lyapunov = options.lyapunov && lyapunov_possible && skip < c.integrator.max_tau;
   Eigen::VectorXd q = sim.q0, v = sim.qdot0;
-  const double steps_per_interval = std::max(1.0, std::round(options.lyapunov_interval / c.dtau));
-  const double interval = steps_per_interval * c.dtau;
-  double lyap_from = std::max(0.0, std::round(skip / c.dtau) * c.dtau);
+  const double steps_per_interval = std::max(1.0, std::round(options.lyapunov_interval / c.integrator.dtau));
+  const double interval = steps_per_interval * c.integrator.dtau;
+  double lyap_from = std::max(0.0, std::round(skip / c.integrator.dtau) * c.integrator.dtau);
   if (!with_lyapunov) {
-    total = march(q, v, 0.0, c.max_tau);
+    total = march(q, v, 0.0, c.integrator.max_tau);
     r.lyapunov_reason = !options.lyapunov ? "not asked for (--no-lyapunov)"
                         : !lyapunov_possible
                             ? "potential flow: its aerodynamic memory is not part of the modal "
@@ -221,7 +221,7 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
         return s.status == integrate::Status::Completed;
       };
       const double end =
-          lyap_from + std::floor((c.max_tau - lyap_from) / interval + 1e-9) * interval;
+          lyap_from + std::floor((c.integrator.max_tau - lyap_from) / interval + 1e-9) * interval;
       const analysis::LyapunovResult lr =
           analysis::largest_lyapunov(advance, x, lyap_from, end, lo);
       r.lyapunov = lr.exponent;
@@ -235,8 +235,8 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
         total.tau_end = end;
         q = lr.x_end.head(nq);
         v = lr.x_end.tail(nq);
-        if (end < c.max_tau - 0.5 * c.dtau) {  // the rest of the window (part of an interval)
-          const integrate::RunSummary s = march(q, v, end, c.max_tau);
+        if (end < c.integrator.max_tau - 0.5 * c.integrator.dtau) {  // the rest of the window (part of an interval)
+          const integrate::RunSummary s = march(q, v, end, c.integrator.max_tau);
           total.steps += s.steps;
           total.status = s.status;
           total.message = s.message;
@@ -254,7 +254,7 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
   analysis::MotionOptions mo;
   mo.skip_until_tau = skip;
   mo.divergence_bound = options.divergence_bound;
-  mo.damping = integrate::analysis_options(c);
+  mo.damping = c.analysis.options;
   analysis::MotionResult m = analysis::classify_motion(tau, w, mo);
   if (r.status == "diverged" && m.motion != analysis::Motion::Diverged) {
     m.motion = analysis::Motion::Diverged;

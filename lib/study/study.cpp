@@ -62,13 +62,14 @@ int thread_count(const StudyOptions& o, std::size_t jobs) {
 }
 
 // The end rule of the study's runs, once for the study (the runs log to a quiet log).
-void announce_end_rule(input::Case c, Log& log) {
+void announce_end_rule(input::Configuration c, Log& log) {
   c.analysis.continue_past_max_tau = c.analysis.continue_past_max_tau && c.analysis.enabled;
   c.analysis.enabled = true;  // as evaluate() runs it
   if (!c.analysis_extends_run()) return;
-  if (c.max_tau < c.analysis.start_tau)
+  if (c.integrator.max_tau < c.analysis.options.start_analyse_at_tau)
     log.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: in this study {}",
-                          c.max_tau, c.analysis.start_tau, integrate::analysed_end_rule(c)));
+                          c.integrator.max_tau, c.analysis.options.start_analyse_at_tau,
+                          integrate::analysed_end_rule(c)));
   else
     log.info(fmt::format("analysis: in this study {}", integrate::analysed_end_rule(c)));
 }
@@ -110,20 +111,20 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
   // Build (and so validate) every case up front: an invalid value stops the study before any
   // run starts.
   std::vector<input::ParameterSet> sets(values.size(), base);
-  std::vector<input::Case> cases;
+  std::vector<input::Configuration> cases;
   for (std::size_t i = 0; i < values.size(); ++i) {
     sets[i].set_number(identifier, values[i]);
-    input::Case c = input::build_case(sets[i]);
+    input::Configuration c = input::configure(sets[i]);
     // A study classifies every run; a run the user did not ask to analyse still ends at Max
     // tau (only an analysed run goes on until the motion is identified).
     c.analysis.continue_past_max_tau = c.analysis.continue_past_max_tau && c.analysis.enabled;
     c.analysis.enabled = true;
-    c.iteration.enabled = false;
-    c.adjustment.enabled = false;
-    c.plot_solution = !o.interim_folder.empty();
+    c.study.iteration.enabled = false;
+    c.study.adjustment.enabled = false;
+    c.output.plot_solution = !o.interim_folder.empty();
     // Surfaces only beside kept interim histories (their paths are unique per run; without
     // them all runs would share <Output folder>/surface.h5).
-    c.plot_surface = c.plot_surface && c.plot_solution;
+    c.output.plot_surface = c.output.plot_surface && c.output.plot_solution;
     cases.push_back(std::move(c));
   }
   if (!o.interim_folder.empty()) std::filesystem::create_directories(o.interim_folder);
@@ -136,7 +137,7 @@ std::vector<Evaluation> evaluate(const input::ParameterSet& base, const std::str
         integrate::CaseRunOptions ro = study_run_options(o, i, values[i]);
         Log quiet("taifun-run", false);
         const integrate::CaseRunResult r =
-            integrate::run_case(sets[i], cases[i], raw_input, quiet, ro);
+            integrate::run_case(cases[i], input::Provenance{sets[i], raw_input}, quiet, ro);
         Evaluation& e = out[i];
         e.value = values[i];
         e.classification = r.analysis.classification;
@@ -195,18 +196,18 @@ std::vector<double> iteration_values(double start, const input::IterationOptions
   return v;
 }
 
-IterationResult run_iteration(const input::ParameterSet& base, const input::Case&,
+IterationResult run_iteration(const input::ParameterSet& base, const input::Configuration& c,
                               const std::string& raw_input, Log& log, const StudyOptions& o) {
   o.validate();
-  const input::Case c = input::build_case(base);
+  const input::IterationOptions& it = c.study.iteration;
   IterationResult res;
-  res.parameter = c.iteration.parameter;
+  res.parameter = it.parameter;
   const double start = base.get(res.parameter).number();
-  const std::vector<double> values = iteration_values(start, c.iteration);
+  const std::vector<double> values = iteration_values(start, it);
   if (values.empty())
     throw Error(ErrorKind::Input, "Iteration limit",
-                fmt::format("the iteration from {} by {} never reaches {}", start,
-                            c.iteration.increment, c.iteration.limit));
+                fmt::format("the iteration from {} by {} never reaches {}", start, it.increment,
+                            it.limit));
   log.info(fmt::format("parameter iteration: {} from {} to {} ({} runs)", res.parameter,
                        values.front(), values.back(), values.size()));
   announce_end_rule(c, log);
@@ -214,11 +215,11 @@ IterationResult run_iteration(const input::ParameterSet& base, const input::Case
   return res;
 }
 
-AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Case& c,
+AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Configuration& c,
                                 const std::string& raw_input, Log& log, const StudyOptions& o) {
   o.validate();
   AdjustmentResult res;
-  const input::AdjustmentOptions& a = c.adjustment;
+  const input::AdjustmentOptions& a = c.study.adjustment;
   res.parameter = a.parameter;
   double lo = a.lower, hi = a.upper;
   int budget = a.max_steps;
@@ -276,7 +277,7 @@ AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Ca
     try {
       input::ParameterSet q = base;
       q.set_number(a.parameter, v);
-      (void)input::build_case(q);
+      (void)input::configure(q);
     } catch (const Error& e) {
       return e.what();
     }

@@ -9,7 +9,7 @@
 
 #include "analysis/analysis.hpp"
 #include "core/log.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/integrate.hpp"
 #include "run/case_run.hpp"
@@ -82,7 +82,7 @@ struct IterationResult {
   std::string parameter;
   std::vector<Evaluation> runs;
 };
-IterationResult run_iteration(const input::ParameterSet& base, const input::Case& c,
+IterationResult run_iteration(const input::ParameterSet& base, const input::Configuration& c,
                               const std::string& raw_input, Log& log, const StudyOptions& o);
 
 // LowerLimit: the range reached 0 of a parameter that cannot be negative (Lambda, Density
@@ -106,7 +106,7 @@ struct AdjustmentResult {
 // until upper - lower <= `Range precision` or `Max. adjustment steps` runs were made.
 // Never below 0 for Lambda, Density ratio and Aspect ratio (clipped to 0, then LowerLimit);
 // stops (Unstable) when every run so far diverged early (Evaluation::diverged_early).
-AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Case& c,
+AdjustmentResult run_adjustment(const input::ParameterSet& base, const input::Configuration& c,
                                 const std::string& raw_input, Log& log, const StudyOptions& o);
 
 // Time resolution index of thesis eq. (5.1): TRI = Fs |eps| r^p / (r^p - 1), with

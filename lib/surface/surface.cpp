@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/load_case.hpp"
 #include "io/history_reader.hpp"
 
@@ -179,9 +179,10 @@ void SurfaceRecorder::close() {
   }
 }
 
-std::string surface_output_path(const input::Case& c, const std::string& history_output) {
+std::string surface_output_path(const input::Configuration& c, const std::string& history_output) {
   namespace fs = std::filesystem;
-  const fs::path folder = c.output_folder.empty() ? fs::path(".") : fs::path(c.output_folder);
+  const std::string& out = c.output.output_folder;
+  const fs::path folder = out.empty() ? fs::path(".") : fs::path(out);
   if (history_output.empty() || history_output == "-") return (folder / "surface.h5").string();
   fs::path p(history_output);
   if (p.filename() == "history.h5") return (p.parent_path() / "surface.h5").string();
@@ -194,19 +195,17 @@ modes::Edge parse_edges(const std::string& edges, const std::string& where) {
               fmt::format("edges '{}' (expected {})", edges, modes::edge_words()));
 }
 
-SurfaceSpec spec_from_case(const input::Case& c) {
+SurfaceSpec spec_from_config(const input::Configuration& c) {
   SurfaceSpec s;
-  s.edges = c.bc;
-  s.aspect_ratio = c.aspect_ratio;
-  s.modes_x = c.modes_x;
-  s.modes_y = c.modes_y;
-  s.points_x = c.surface.elements_x;
-  s.points_y = c.surface.elements_y;
-  s.scale = c.surface.scaling;
-  s.every = c.surface.period;
-  s.start_tau = c.surface.start_tau;
-  for (const auto& w : c.surface.windows) s.windows.push_back({w.start, w.end});
-  s.tecplot_header = c.write_tecplot_header;
+  static_cast<modes::Basis&>(s) = c.plate.basis();
+  const input::SurfaceOptions& o = c.output.surface;
+  s.points_x = o.elements_x;
+  s.points_y = o.elements_y;
+  s.scale = o.scaling;
+  s.every = o.period;
+  s.start_tau = o.start_tau;
+  for (const auto& w : o.windows) s.windows.push_back({w.start, w.end});
+  s.tecplot_header = c.output.write_tecplot_header;
   return s;
 }
 
@@ -214,18 +213,20 @@ SurfaceSpec spec_from_history(const io::File& h) {
   const io::HistoryModel m = io::read_history_model(h);
   // The stored parameters rebuilt into the case as taifun-run validated it (the one input
   // path, input/load_case.hpp): the same defaults and rules as the run that wrote the file.
-  SurfaceSpec s = spec_from_case(input::build_stored_case(m.parameters, m.input_where));
+  SurfaceSpec s = spec_from_config(input::configure_stored(m.parameters, m.input_where));
   static_cast<modes::Basis&>(s) = m.basis;
   return s;
 }
 
-ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny) {
+ModeShape flutter_mode_shape(const modes::Basis& basis, const Eigen::VectorXcd& mode, int nx,
+                             int ny) {
   if (nx < 1 || ny < 1)
     throw Error(ErrorKind::Usage, "--mode-grid",
                 fmt::format("needs at least one point each way (got {}, {})", nx, ny));
-  SurfaceSpec s = spec_from_case(c);
+  SurfaceSpec s;
+  static_cast<modes::Basis&>(s) = basis;
   s.points_x = nx;
-  s.points_y = c.aspect_ratio == 0.0 ? 1 : ny;  // the 2-D panel: one line (Y = 1)
+  s.points_y = basis.aspect_ratio == 0.0 ? 1 : ny;  // the 2-D panel: one line (Y = 1)
   s.scale = 1.0;
   const SurfaceGrid g(s);
   ModeShape out;

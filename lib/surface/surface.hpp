@@ -23,7 +23,7 @@
 #include "modes/beam_functions.hpp"
 
 namespace taifun::input {
-struct Case;
+struct Configuration;
 }
 
 namespace taifun::surface {
@@ -124,8 +124,8 @@ class SurfaceRecorder {
   std::uint64_t samples_ = 0, frames_ = 0;
 };
 
-// The surface settings of a run: from the validated case (taifun-run) ...
-SurfaceSpec spec_from_case(const input::Case& c);
+// The surface settings of a run: from the validated case's configuration (taifun-run) ...
+SurfaceSpec spec_from_config(const input::Configuration& c);
 // ... or from a history file (schemas/history.json): /model edges, /derived aspect_ratio,
 // mode_m/mode_n and the /input identifiers (defaults of docs/input.md when absent).
 SurfaceSpec spec_from_history(const io::File& history);
@@ -133,7 +133,7 @@ SurfaceSpec spec_from_history(const io::File& history);
 // Where taifun-run writes the surface of a case: next to the history ("<dir>/<stem>.surface.h5"
 // for -o <dir>/<stem>.h5), and <Output folder>/surface.h5 when the history goes to stdout ("-") or
 // to its default <Output folder>/history.h5.
-std::string surface_output_path(const input::Case& c, const std::string& history_output);
+std::string surface_output_path(const input::Configuration& c, const std::string& history_output);
 
 modes::Edge parse_edges(const std::string& edges, const std::string& where);
 
@@ -144,6 +144,7 @@ struct ModeShape {
   std::vector<double> x, y;             // xi, eta of the grid
   std::vector<std::complex<double>> w;  // [j * nx + i] (row-major [y, x])
 };
-ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny);
+ModeShape flutter_mode_shape(const modes::Basis& basis, const Eigen::VectorXcd& mode, int nx,
+                             int ny);
 
 }  // namespace taifun::surface

@@ -13,7 +13,7 @@
 
 #include "analysis/analysis.hpp"
 #include "fuzz_util.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "run/case_run.hpp"
 #include "io/admittance_file.hpp"
 #include "io/boundary_file.hpp"
@@ -46,11 +46,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     expect_clean([&] { (void)taifun::io::file_kind(f); });
     expect_clean([&] {
       const io::HistoryData h = io::read_history(f);
-      const taifun::input::Case c = taifun::input::build_case(h.parameters);
+      const taifun::input::Configuration c = taifun::input::configure(h.parameters);
       if (h.x.empty() || h.time.size() > kMaxAnalysedSteps) return;
       std::vector<double> w(h.time.size());
       for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), 0);
-      (void)taifun::analysis::analyze(h.time, w, taifun::integrate::analysis_options(c));
+      (void)taifun::analysis::analyze(h.time, w, c.analysis.options);
     });
     expect_clean([&] {
       io::AdmittanceFileInfo info;

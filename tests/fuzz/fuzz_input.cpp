@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "fuzz_util.hpp"
-#include "input/case.hpp"
+#include "input/detail/case.hpp"
 #include "input/parameters.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
