@@ -21,7 +21,7 @@
 #include "core/log.hpp"
 #include "h5/hdf5.hpp"
 #include "run/case_run.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/integrate.hpp"
 #include "potential_growth.hpp"
@@ -37,8 +37,8 @@ using namespace taifun;
 
 namespace {
 
-input::Case case_of(const std::string& text) {
-  return input::build_case(input::ParameterSet::parse(text, "case.inp"));
+input::Configuration case_of(const std::string& text) {
+  return input::configure(input::ParameterSet::parse(text, "case.inp"));
 }
 
 std::string pinned_potential(double mach, double r, double lambda) {
@@ -49,7 +49,7 @@ std::string pinned_potential(double mach, double r, double lambda) {
       r, mach, lambda);
 }
 
-double auto_dtau(const input::Case& c) {
+double auto_dtau(const input::Configuration& c) {
   const integrate::AutoStep s = integrate::auto_time_step(c);
   std::printf("[ auto     ] %s\n", s.describe().c_str());
   return s.dtau;
@@ -116,10 +116,9 @@ namespace {
 // A case run through run_case at its auto step: max |w/h| at the last plot point after tau0.
 double lco_at_auto(const std::string& text, double tau0, double* dtau_out, double scale = 1) {
   input::ParameterSet p = input::ParameterSet::parse(text, "case.inp");
-  input::Case c = input::build_case(p);
-  const double dtau = scale * auto_dtau(c);
+  const double dtau = scale * auto_dtau(input::configure(p));
   p.apply_override(fmt::format("Delta tau = {}", dtau));
-  c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   test::TempDir dir;
   Log log("test", false);
   integrate::CaseRunOptions o;
@@ -127,7 +126,7 @@ double lco_at_auto(const std::string& text, double tau0, double* dtau_out, doubl
   o.progress = false;
   o.verbose = false;
   o.cache.dir = dir / "cache";
-  const integrate::CaseRunResult r = integrate::run_case(p, c, text, log, o);
+  const integrate::CaseRunResult r = integrate::run_case(c, input::Provenance{p, text}, log, o);
   EXPECT_EQ(r.summary.status, integrate::Status::Completed) << r.summary.message;
   io::File f = io::File::open_read(r.output_path);
   const std::vector<double> t = f.open_dataset("time").read_doubles();
@@ -175,15 +174,15 @@ TEST(AutoStepValidation, AppendixDSearchWithinOnePercent) {
   // demanding run, as every run of the search shares one Delta tau.
   input::ParameterSet upper = p;
   upper.apply_override("Lambda = 500");
-  const double dtau = auto_dtau(input::build_case_located(upper, file));
+  const double dtau = auto_dtau(input::configure_located(upper, file));
   p.apply_override(fmt::format("Delta tau = {}", dtau));
-  const input::Case c = input::build_case_located(p, file);
+  const input::Configuration c = input::configure_located(p, file);
   test::TempDir dir;
   Log log("test", false);
   study::StudyOptions so;
   so.run.progress = false;
   so.run.cache.dir = dir / "cache";
-  const std::vector<stability::BoundaryPoint> b = stability::flutter_boundary(c, {c.mach});
+  const std::vector<stability::BoundaryPoint> b = stability::flutter_boundary(c, {c.aero.flow.mach});
   ASSERT_TRUE(!b.empty() && b.front().found);
   const study::AdjustmentResult r = study::run_adjustment(p, c, "", log, so);
   std::printf("[ auto     ] appendix D at dtau %.4g: lambda_crit %.4f, p-method %.4f (%+.3f %%)\n",
@@ -194,14 +193,15 @@ TEST(AutoStepValidation, AppendixDSearchWithinOnePercent) {
 
 TEST(AutoStepValidation, AppendixCPeakWithinHalfAPercent) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  auto peak_at = [&](input::IntegrationMethod method, double dtau, double* chosen) {
-    input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
-    c.integration_method = method;
+  auto peak_at = [&](integrate::Method method, double dtau, double* chosen) {
+    input::Configuration c = input::configure_located(input::ParameterSet::parse_file(file), file);
+    c.integrator.method = method;
     integrate::AeroResources res;
     res.trajectory = std::make_shared<const trajectory::Trajectory>(trajectory::read(
         test::source_dir() + "/examples/" + c.trajectory.file, c.trajectory.first_data_line));
-    c.dtau = dtau > 0 ? dtau : integrate::auto_time_step(c, res.trajectory).dtau;
-    if (chosen) *chosen = c.dtau;
+    c.integrator.dtau = dtau > 0 ? dtau : integrate::auto_time_step(c, res.trajectory).dtau;
+    c.aero.potential.dtau = c.integrator.dtau;
+    if (chosen) *chosen = c.integrator.dtau;
     for (const aero::AdmittanceSpec& s : integrate::trajectory_admittance_specs(c, *res.trajectory)) {
       res.mach_nodes.mach.push_back(s.mach);
       res.mach_nodes.tables.push_back(
@@ -220,8 +220,8 @@ TEST(AutoStepValidation, AppendixCPeakWithinHalfAPercent) {
     return peak;
   };
   double dtau = 0;
-  const double a = peak_at(input::IntegrationMethod::Exponential, 0, &dtau);
-  const double ref = peak_at(input::IntegrationMethod::AdamsBashforth, 2.5e-4, nullptr);
+  const double a = peak_at(integrate::Method::Exponential, 0, &dtau);
+  const double ref = peak_at(integrate::Method::AdamsBashforth, 2.5e-4, nullptr);
   std::printf("[ auto     ] appendix C peak at dtau %.4g: %.6e, AB4 at 2.5e-4: %.6e (%.3f %%)\n",
               dtau, a, ref, 100 * std::abs(a / ref - 1));
   EXPECT_LT(std::abs(a / ref - 1), 5e-3);

@@ -15,8 +15,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "h5/hdf5.hpp"
-#include "input/case.hpp"
-#include "input/model_specs.hpp"
+#include "input/config.hpp"
 #include "run/case_run.hpp"
 #include "run/memory_check.hpp"
 #include "test_util.hpp"
@@ -36,20 +35,20 @@ const std::string kLightFluid =
     "Number of modes = 12\nBoundary constraints = 'pinned'\nAerodynamic model = 'potential'\n"
     "Initial velocity (1) = 0.01\nOutput to file = .false.\n";
 
-input::Case case_of(const std::string& text, const std::string& more = "") {
-  return input::build_case(input::ParameterSet::parse(text + more, "case.inp"));
+input::Configuration case_of(const std::string& text, const std::string& more = "") {
+  return input::configure(input::ParameterSet::parse(text + more, "case.inp"));
 }
 
-integrate::MemoryCheck check(const input::Case& c) {
-  const structure::PlateModel p(input::plate_spec(c));
-  const aero::FlowState f{c.mach, c.lambda, c.mu};
+integrate::MemoryCheck check(const input::Configuration& c) {
+  const structure::PlateModel p(c.plate);
+  const aero::FlowState f = c.aero.flow;
   const aero::AdmittanceSpec s = input::admittance_spec(c);
-  return integrate::check_memory(p, s, f, c.dtau, integrate::samples_from_kernels(s, s.ds));
+  return integrate::check_memory(p, s, f, c.integrator.dtau, integrate::samples_from_kernels(s, s.ds));
 }
 
-double step_of(const input::Case& c) {
-  const structure::PlateModel p(input::plate_spec(c));
-  return integrate::memory_step(p, input::admittance_spec(c), {c.mach, c.lambda, c.mu});
+double step_of(const input::Configuration& c) {
+  const structure::PlateModel p(c.plate);
+  return integrate::memory_step(p, input::admittance_spec(c), c.aero.flow);
 }
 
 struct Marched {
@@ -60,7 +59,7 @@ struct Marched {
 Marched run(const std::string& text, const test::TempDir& dir, const std::string& tag,
         bool memory_check = true) {
   const input::ParameterSet p = input::ParameterSet::parse(text, "case.inp");
-  const input::Case c = input::build_case(p);
+  const input::Configuration c = input::configure(p);
   Log log("test", false);
   integrate::CaseRunOptions o;
   o.output = dir / (tag + ".h5");
@@ -69,7 +68,7 @@ Marched run(const std::string& text, const test::TempDir& dir, const std::string
   o.cache.dir = dir / "cache";
   o.memory_check = memory_check;
   Marched out;
-  out.r = integrate::run_case(p, c, text, log, o);
+  out.r = integrate::run_case(c, input::Provenance{p, text}, log, o);
   io::File f = io::File::open_read(out.r.output_path);
   const std::vector<double> t = f.open_dataset("time").read_doubles();
   const Eigen::MatrixXd w = f.open_dataset("w").read_matrix();

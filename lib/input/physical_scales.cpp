@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "input/config.hpp"
 
 namespace taifun::input {
 
@@ -21,31 +22,22 @@ double PhysicalScales::flow_speed(double lambda) const {
   return std::sqrt(2.0 * dynamic_pressure(lambda) / fluid_density);
 }
 
-PhysicalScales physical_scales(const Case& c) {
-  PhysicalScales s;
-  if (!c.dimensioned || !c.derived.available) return s;
-  s.available = true;
-  s.thickness = c.dimensional.thickness;
-  s.edge_a = c.dimensional.edge_a;
-  s.edge_b = c.aspect_ratio == 0.0 ? 0.0 : c.dimensional.edge_b;
-  s.time_scale = c.derived.time_scale;
-  s.bending_stiffness = c.derived.bending_stiffness;
-  s.fluid_density = c.dimensional.fluid_density;
-  s.speed_of_sound = c.derived.speed_of_sound;
-  return s;
+double PhysicalScales::lambda_of(double q) const {
+  return 2.0 * q * edge_a * edge_a * edge_a / bending_stiffness;
 }
 
-PhysicalScales scales_for_units(const Case& c, const std::string& units) {
+double PhysicalScales::mu_of(double rho) const { return rho * edge_a / mass_per_area; }
+
+PhysicalScales scales_for_units(const Configuration& c, const std::string& units) {
   if (units == "nondimensional") return {};
   if (units != "auto" && units != "si")
     throw Error(ErrorKind::Usage, "--units",
                 fmt::format("must be auto, si or nondimensional (got '{}')", units));
-  PhysicalScales s = physical_scales(c);
-  if (units == "si" && !s.available)
+  if (units == "si" && !c.si.available)
     throw Error(ErrorKind::Usage, "--units",
                 "si needs a dimensioned case (Dimensioned values = .true. with the panel's SI "
                 "data: Edge a, Edge b, Youngs modulus, Thickness, Structure density and the flow)");
-  return s;
+  return c.si;
 }
 
 }  // namespace taifun::input

@@ -9,7 +9,6 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
-#include "input/model_specs.hpp"
 #include "integrate/integrate.hpp"
 #include "run/memory_check.hpp"
 #include "stability/linear.hpp"
@@ -21,16 +20,17 @@ namespace {
 
 // max |s| of the linearized system at `flow`: structure plus the instantaneous aerodynamic
 // operators (piston theory's exactly; potential flow's piston-like S and D).
-double fastest(const input::Case& c, const structure::PlateModel& p, const aero::FlowState& f) {
+double fastest(const input::Configuration& c, const structure::PlateModel& p,
+               const aero::FlowState& f) {
   Eigen::MatrixXd Ks = Eigen::MatrixXd::Zero(p.size(), p.size()), Cs = Ks;
-  if (c.aero == input::AeroModelKind::Piston) {
+  if (c.aero.kind == aero::ModelKind::Piston) {
     double ks = 0, cs = 0;
-    aero::piston_coefficients(input::piston_options(c), f, ks, cs);
+    aero::piston_coefficients(c.aero.piston, f, ks, cs);
     Ks = ks * p.slope();
     Cs = cs * p.mass();
-  } else if (c.aero == input::AeroModelKind::Potential) {
-    input::Case cm = c;
-    cm.mach = f.mach;
+  } else if (c.aero.kind == aero::ModelKind::Potential) {
+    input::Configuration cm = c;
+    cm.aero.flow.mach = f.mach;
     Eigen::MatrixXd S, D;
     aero::piston_matrices(input::admittance_spec(cm), S, D);
     Ks = f.lambda * S;
@@ -54,15 +54,17 @@ std::string AutoStep::describe() const {
       memory_decides ? integrator : memory);
 }
 
-AutoStep auto_time_step(const input::Case& c,
+AutoStep auto_time_step(const input::Configuration& c,
                         const std::shared_ptr<const trajectory::Trajectory>& t) {
-  const bool ab = c.integration_method == input::IntegrationMethod::AdamsBashforth;
-  if (ab && stability_limit(c.integration_order) <= 0)
+  const int order = c.integrator.order;
+  const bool ab = c.integrator.method == Method::AdamsBashforth;
+  if (ab && stability_limit(order) <= 0)
     throw Error(ErrorKind::Input, "Delta tau",
                 fmt::format("'auto' with Adams-Bashforth order {} (no stability region on the "
                             "imaginary axis): use order 3 or 4, or the exponential method",
-                            c.integration_order));
-  const structure::PlateModel p(input::plate_spec(c));
+                            order));
+  const structure::PlateModel p(c.plate);
+  const double max_tau = c.integrator.max_tau;
   // The flow states: the case's, or samples of the trajectory (its rows inside the run and 64
   // points evenly in tau, with the case's interpolation).
   std::vector<aero::FlowState> states;
@@ -71,25 +73,25 @@ AutoStep auto_time_step(const input::Case& c,
                                                             : trajectory::Interpolation::Linear;
     std::vector<double> taus;
     for (double tau : t->tau)
-      if (tau <= c.max_tau) taus.push_back(tau);
-    for (int i = 0; i <= 64; ++i) taus.push_back(c.max_tau * i / 64.0);
+      if (tau <= max_tau) taus.push_back(tau);
+    for (int i = 0; i <= 64; ++i) taus.push_back(max_tau * i / 64.0);
     for (double tau : taus) {
       const trajectory::Point pt = trajectory::at(*t, tau, kind);
-      states.push_back({pt.mach, pt.lambda, t->mu.empty() ? c.mu : pt.mu});
+      states.push_back({pt.mach, pt.lambda, t->mu.empty() ? c.aero.flow.mu : pt.mu});
     }
   } else {
-    states.push_back({c.mach, c.lambda, c.mu});
+    states.push_back(c.aero.flow);
   }
   AutoStep best;
   best.dtau = std::numeric_limits<double>::infinity();
   for (const aero::FlowState& f : states) {
     const double w = fastest(c, p, f);
     double integ = w > 0 ? kAutoOmegaStep / w : 1e-2;
-    if (ab) integ = std::min(integ, kAutoStabilityShare * stability_limit(c.integration_order) / w);
+    if (ab) integ = std::min(integ, kAutoStabilityShare * stability_limit(order) / w);
     double mem = 0;
-    if (c.aero == input::AeroModelKind::Potential && f.mach > 1 && f.lambda > 0 && f.mu > 0) {
-      input::Case cm = c;
-      cm.mach = f.mach;
+    if (c.aero.kind == aero::ModelKind::Potential && f.mach > 1 && f.lambda > 0 && f.mu > 0) {
+      input::Configuration cm = c;
+      cm.aero.flow.mach = f.mach;
       mem = memory_step(p, input::admittance_spec(cm), f, kMemoryAutoError, integ);
     }
     const double step = mem > 0 ? std::min(mem, integ) : integ;

@@ -12,7 +12,7 @@
 #include <memory>
 
 #include "aero/aero_model.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "trajectory/trajectory.hpp"
 
 namespace taifun::integrate {
@@ -31,7 +31,7 @@ struct AutoStep {
 
 // The step of `c` (its Delta tau is not used). `trajectory`: the converted table of a trajectory
 // case (Compute trajectory), else null.
-AutoStep auto_time_step(const input::Case& c,
+AutoStep auto_time_step(const input::Configuration& c,
                         const std::shared_ptr<const trajectory::Trajectory>& trajectory = nullptr);
 
 }  // namespace taifun::integrate

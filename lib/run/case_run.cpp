@@ -23,8 +23,8 @@
 
 namespace taifun::integrate {
 
-std::string default_output_path(const input::Case& c) {
-  const std::string folder = c.output_folder.empty() ? "." : c.output_folder;
+std::string default_output_path(const input::Configuration& c) {
+  const std::string folder = c.output.output_folder.empty() ? "." : c.output.output_folder;
   return (std::filesystem::path(folder) / "history.h5").string();
 }
 
@@ -34,7 +34,7 @@ namespace {
 io::ModelRecord model_record(const Simulation& sim) {
   const structure::PlateModel& p = *sim.plate;
   io::ModelRecord m;
-  m.edges = std::string(modes::to_string(sim.config.bc));
+  m.edges = std::string(modes::to_string(sim.config.plate.edges));
   m.aerodynamic_model = sim.aero->name();
   m.adams_bashforth_order = sim.options.order;
   m.integration_method = to_string(sim.options.method);
@@ -49,7 +49,7 @@ io::ModelRecord model_record(const Simulation& sim) {
   }
   const Eigen::VectorXd w = stability::natural_frequencies(p);
   m.natural_frequency.assign(w.data(), w.data() + w.size());
-  if (sim.config.plot_b && p.has_nonlinear()) {
+  if (sim.config.output.plot_b && p.has_nonlinear()) {
     m.membrane_tensor = io::RowMatrix(p.nonlinear_tensor());
     for (const auto& [k, l] : p.pairs()) m.pair_k.push_back(k + 1), m.pair_l.push_back(l + 1);
   }
@@ -59,7 +59,7 @@ io::ModelRecord model_record(const Simulation& sim) {
 }  // namespace
 
 std::shared_ptr<const aero::AdmittanceTable> admittance_for(
-    const input::Case& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
+    const input::Configuration& c, const std::shared_ptr<const aero::AdmittanceTable>& given,
     const io::CacheOptions& cache, Log& log, bool verbose) {
   const aero::AdmittanceSpec want = admittance_spec(c);
   if (given) {
@@ -76,12 +76,12 @@ std::shared_ptr<const aero::AdmittanceTable> admittance_for(
     log.info(fmt::format(
         "admittance table: M = {}, {}x{} modes, ds = {:.6g}, {} steps, s_max = "
         "{:.4g} ({}, {:.2f} s)",
-        want.mach, want.nx, want.ny, table->spec.ds, table->n_steps(), table->s_max, origin,
+        want.mach, want.modes_x, want.modes_y, table->spec.ds, table->n_steps(), table->s_max, origin,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
   return table;
 }
 
-aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::Trajectory& t,
+aero::MachNodeTables trajectory_tables(const input::Configuration& c, const trajectory::Trajectory& t,
                                        const CaseRunOptions& options, Log& log) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<aero::AdmittanceSpec> specs = trajectory_admittance_specs(c, t);
@@ -104,30 +104,13 @@ aero::MachNodeTables trajectory_tables(const input::Case& c, const trajectory::T
   return nodes;
 }
 
-std::string analysed_end_rule(const input::Case& c) {
-  if (!c.analysis_extends_run()) return fmt::format("the run ends at Max tau = {}", c.max_tau);
+std::string analysed_end_rule(const input::Configuration& c) {
+  if (!c.analysis_extends_run())
+    return fmt::format("the run ends at Max tau = {}", c.integrator.max_tau);
   return fmt::format(
       "the analysed run goes on past Max tau until the analysis identifies the motion or gives "
       "up (Stop analysis at = {} amplitudes), at most to tau = {:.6g}",
-      c.analysis.stop_at, c.analysis_tau_cap());
-}
-
-analysis::Options analysis_options(const input::Case& c) {
-  const input::AnalysisOptions& a = c.analysis;
-  analysis::Options o;
-  o.compare_slopes = a.compare_slopes;
-  o.n_slopes = a.values_to_compare;
-  o.min_stable_amplitudes = a.min_stable_amplitudes;
-  o.max_allowed_deviation = a.max_deviation;
-  o.max_amp_fluctuation = a.max_amplitude_fluctuation;
-  o.start_analyse_at_tau = a.start_tau;
-  o.skip_until_tau = a.skip_until_tau;
-  o.n_skipped_amplitudes = a.skipped_amplitudes;
-  o.start_attempt1 = a.start_attempt[0];
-  o.start_attempt2 = a.start_attempt[1];
-  o.start_attempt3 = a.start_attempt[2];
-  o.stop_analysis_at = a.stop_at;
-  return o;
+      c.analysis.options.stop_analysis_at, c.analysis_tau_cap());
 }
 
 namespace {
@@ -136,9 +119,9 @@ namespace {
 // run_case calls them.
 class CaseRun {
  public:
-  CaseRun(const input::ParameterSet& parameters, const input::Case& c, const std::string& raw_input,
-          Log& log, const CaseRunOptions& options)
-      : parameters_(parameters), c_(c), raw_input_(raw_input), log_(log), options_(options) {}
+  CaseRun(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+          const CaseRunOptions& options)
+      : c_(c), provenance_(provenance), log_(log), options_(options) {}
 
   // The trajectory (Compute trajectory) and the admittance tables of potential flow.
   void load_resources();
@@ -170,9 +153,8 @@ class CaseRun {
   void write_state(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
   bool observe(std::size_t n, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
-  const input::ParameterSet& parameters_;
-  const input::Case& c_;
-  const std::string& raw_input_;
+  const input::Configuration& c_;
+  const input::Provenance& provenance_;
   Log& log_;
   const CaseRunOptions& options_;
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
@@ -203,7 +185,7 @@ class CaseRun {
 
 void CaseRun::load_resources() {
   if (c_.trajectory.enabled) {
-    res_.trajectory = load_trajectory(c_, parameters_.file());
+    res_.trajectory = load_trajectory(c_, provenance_.parameters.file());
     const trajectory::Trajectory& t = *res_.trajectory;
     log_.info(fmt::format("trajectory {}: {} rows, tau {} .. {}, M {} .. {}, lambda {} .. {} ({})",
                           t.file, t.tau.size(), t.tau.front(), t.tau.back(), t.mach.front(),
@@ -226,13 +208,13 @@ void CaseRun::load_resources() {
                             c_.trajectory.a3_over_d_factor, c_.trajectory.a3_over_d_factor,
                             1.0 / std::sqrt(c_.trajectory.a3_over_d_factor)));
   }
-  if (c_.aero == input::AeroModelKind::Potential && c_.trajectory.enabled) {
+  if (c_.aero.kind == aero::ModelKind::Potential && c_.trajectory.enabled) {
     if (options_.admittance)
       throw Error(ErrorKind::Input, "--admittance",
                   "a potential-flow trajectory run needs tables at several Mach numbers; they "
                   "come from the cache (drop --admittance)");
     res_.mach_nodes = trajectory_tables(c_, *res_.trajectory, options_, log_);
-  } else if (c_.aero == input::AeroModelKind::Potential) {
+  } else if (c_.aero.kind == aero::ModelKind::Potential) {
     res_.table = admittance_for(c_, options_.admittance, options_.cache, log_, options_.verbose);
   }
 }
@@ -248,9 +230,9 @@ void CaseRun::assemble_models() {
   if (c_.analysis_extends_run()) {
     sim.options.max_tau = c_.run_end_tau();
     // A study says it once for all its runs (study::announce_end_rule).
-    if (options_.verbose && c_.max_tau < c_.analysis.start_tau)
-      log_.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c_.max_tau,
-                             c_.analysis.start_tau, end_rule_));
+    if (options_.verbose && c_.integrator.max_tau < c_.analysis.options.start_analyse_at_tau)
+      log_.alert(fmt::format("Max tau: {} is before Start analyse at tau = {}: {}", c_.integrator.max_tau,
+                             c_.analysis.options.start_analyse_at_tau, end_rule_));
     else if (options_.verbose)
       log_.info(fmt::format("analysis: {}", end_rule_));
   }
@@ -262,12 +244,10 @@ void CaseRun::assemble_models() {
 }
 
 void CaseRun::check_memory_quadrature() {
-  if (c_.aero != input::AeroModelKind::Potential) return;
+  if (c_.aero.kind != aero::ModelKind::Potential) return;
   const Simulation& sim = *sim_;
   const aero::AdmittanceSpec spec = admittance_spec(c_);
-  const aero::KernelInterpolation kind = c_.admittance.interpolation == input::Interpolation::Linear
-                                             ? aero::KernelInterpolation::Linear
-                                             : aero::KernelInterpolation::Lagrange;
+  const aero::KernelInterpolation kind = c_.aero.potential.interpolation;
   // The flow states to check with their memory grid and tables: the constant flow with the
   // run's ds; along a trajectory each Mach node with the largest lambda/mu met near it, on the
   // run's s-grid h (the trajectory model's memory spacing).
@@ -278,14 +258,14 @@ void CaseRun::check_memory_quadrature() {
   };
   std::vector<Point> points;
   if (!sim.schedule) {
-    points.push_back({sim.flow, aero::aerodynamic_step(c_.dtau, sim.flow), res_.table});
+    points.push_back({sim.flow, aero::aerodynamic_step(c_.integrator.dtau, sim.flow), res_.table});
   } else {
     const std::vector<double>& nodes = res_.mach_nodes.mach;
     std::vector<std::optional<aero::FlowState>> worst(nodes.size());
     const std::size_t n = step_count(sim.options);
     const std::size_t every = std::max<std::size_t>(1, n / 2000);
     for (std::size_t k = 0; k <= n; k += every) {
-      const aero::FlowState f = sim.schedule(static_cast<double>(k) * c_.dtau);
+      const aero::FlowState f = sim.schedule(static_cast<double>(k) * c_.integrator.dtau);
       std::size_t j = 0;
       for (std::size_t i = 1; i < nodes.size(); ++i)
         if (std::abs(nodes[i] - f.mach) < std::abs(nodes[j] - f.mach)) j = i;
@@ -302,11 +282,11 @@ void CaseRun::check_memory_quadrature() {
     const double dtau = pt.ds / std::sqrt(pt.flow.lambda / pt.flow.mu);
     const MemoryCheck mc = check_memory(*sim.plate, s, pt.flow, dtau,
                                         samples_from_table(*pt.table, pt.ds, kind,
-                                                           c_.admittance.interpolation_degree));
+                                                           c_.aero.potential.interpolation_nodes));
     if (mc.acceptable()) continue;
     // The step that would do: the largest meeting the accuracy of Delta tau = 'auto', scaled
     // from this flow state's ds to the run's (a trajectory's grid follows its largest lambda/mu).
-    const double ok = memory_step(*sim.plate, s, pt.flow) * (c_.dtau / dtau);
+    const double ok = memory_step(*sim.plate, s, pt.flow) * (c_.integrator.dtau / dtau);
     const std::string where =
         sim.schedule ? fmt::format(" at M = {:.4g}, lambda = {:.4g}, mu = {:.4g} (trajectory)",
                                    pt.flow.mach, pt.flow.lambda, pt.flow.mu)
@@ -320,26 +300,26 @@ void CaseRun::check_memory_quadrature() {
       memory_refused_ = true;
       continue;
     }
-    throw Error(ErrorKind::Input, "Delta tau", fmt::format("{} (got {})", what, c_.dtau));
+    throw Error(ErrorKind::Input, "Delta tau", fmt::format("{} (got {})", what, c_.integrator.dtau));
   }
 }
 
 void CaseRun::log_setup() const {
   const Simulation& sim = *sim_;
-  for (const input::NamedValue& v : c_.derived_values())
+  for (const input::NamedValue& v : c_.derived)
     log_.info(fmt::format("derived from SI input: {} = {:.6g} {}", v.name, v.value, v.unit));
   for (const std::string& w : sim.warnings) log_.warning(w);
   if (!options_.verbose) return;
   log_.info(fmt::format(
       "model: {} modes ({} x {}), {} edges, aspect ratio {}, {} aerodynamics, "
       "{} membrane forces",
-      sim.plate->size(), c_.modes_x, c_.modes_y, modes::to_string(c_.bc), c_.aspect_ratio,
+      sim.plate->size(), c_.plate.modes_x, c_.plate.modes_y, modes::to_string(c_.plate.edges), c_.plate.aspect_ratio,
       sim.aero->name(), sim.plate->has_nonlinear() ? "nonlinear" : "no"));
   log_.info(fmt::format(
       "flow: M = {}, lambda = {}, mu = {}{}; Delta tau = {}, Max tau = {} ({}{} steps, "
       "{} order {})",
       sim.flow.mach, sim.flow.lambda, sim.flow.mu, sim.schedule ? " at tau = 0 (trajectory)" : "",
-      c_.dtau, c_.max_tau, sim.options.max_tau > c_.max_tau ? "at most " : "",
+      c_.integrator.dtau, c_.integrator.max_tau, sim.options.max_tau > c_.integrator.max_tau ? "at most " : "",
       step_count(sim.options),
       sim.options.method == Method::Exponential ? "exponential Adams-Bashforth" : "Adams-Bashforth",
       sim.options.order));
@@ -347,7 +327,7 @@ void CaseRun::log_setup() const {
 
 void CaseRun::open_history() {
   const Simulation& sim = *sim_;
-  if (!c_.plot_solution) {
+  if (!c_.output.plot_solution) {
     if (options_.verbose) log_.info("Plot solution = .false.: no time history is written");
     return;
   }
@@ -363,11 +343,11 @@ void CaseRun::open_history() {
     layout.mode_m.push_back(mi.m);
     layout.mode_n.push_back(mi.n);
   }
-  layout.participation = c_.plot_modal_participation;
+  layout.participation = c_.output.plot_modal_participation;
   layout.flow = static_cast<bool>(sim.schedule);
   layout.flow_mu = sim.trajectory && !sim.trajectory->mu.empty();
   // SI series: a dimensioned case's scales, or a dimensional trajectory's time (from its own t).
-  const input::PhysicalScales si = input::physical_scales(c_);
+  const input::PhysicalScales& si = c_.si;
   layout.thickness = si.available ? si.thickness : 0.0;
   layout.time_scale = si.available ? si.time_scale : 0.0;
   if (sim.trajectory && sim.trajectory->seconds_per_tau > 0) {
@@ -375,15 +355,15 @@ void CaseRun::open_history() {
     layout.time_offset = sim.trajectory->start;
   }
   writer_.emplace(f, layout);
-  io::write_case_metadata(f, parameters_, c_, raw_input_);
+  io::write_case_metadata(f, provenance_, c_);
   io::write_model(f, model_record(sim));
-  if (c_.plot_admittance && res_.table)  // "Plot adm. fcn.": the table used, in /admittance
+  if (c_.output.plot_admittance && res_.table)  // "Plot adm. fcn.": the table used, in /admittance
     io::write_used_admittance(f, *res_.table, aero::AccuracyOptions{});
   io::write_run_status(f, "running", "", 0, 0.0);
 }
 
 void CaseRun::open_surface() {
-  if (!c_.plot_surface) return;
+  if (!c_.output.plot_surface) return;
   // Named after the history, unless that is a device or FIFO (-o /dev/null): then as for -o -.
   const std::string sp = surface::surface_output_path(
       c_, io::is_special_target(options_.output) ? std::string("-") : options_.output);
@@ -391,7 +371,7 @@ void CaseRun::open_surface() {
   sout_.emplace(sp);
   io::write_provenance(sout_->file(), options_.tool, options_.argc, options_.argv,
                        "TAIFUN panel surface deflection");
-  srec_.emplace(sout_->file(), surface::spec_from_case(c_));
+  srec_.emplace(sout_->file(), surface::spec_from_config(c_));
   result_.surface_path = sp;
 }
 
@@ -400,7 +380,7 @@ void CaseRun::write_state(double tau, const Eigen::VectorXd& q, const Eigen::Vec
   w_.noalias() = sim.shapes * q;
   wd_.noalias() = sim.shapes * v;
   const Eigen::VectorXd* pp = nullptr;
-  if (c_.plot_modal_participation) {
+  if (c_.output.plot_modal_participation) {
     const double n2 = q.squaredNorm();
     part_ = n2 > 0 ? Eigen::VectorXd(q.cwiseAbs2() / n2) : Eigen::VectorXd::Zero(q.size());
     pp = &part_;
@@ -435,7 +415,7 @@ void CaseRun::march() {
   const Simulation& sim = *sim_;
   // In-run oscillation analysis: identifies the motion and stops the run once it is known.
   if (c_.analysis.enabled) {
-    analyzer_.emplace(analysis_options(c_));
+    analyzer_.emplace(c_.analysis.options);
     apoint_ = c_.analysis.point - 1;
     result_.analysed = true;
   }
@@ -448,13 +428,13 @@ void CaseRun::march() {
   {
     // The convergence checks watch the natural modes' energy in windows of two periods of the
     // lowest mode, and |w/h| on a grid of the panel (7 x 3 points, 7 for the 2-D panel).
-    Eigen::MatrixXd grid(c_.aspect_ratio == 0.0 ? 7 : 21, sim.plate->size());
+    Eigen::MatrixXd grid(c_.plate.aspect_ratio == 0.0 ? 7 : 21, sim.plate->size());
     for (int i = 0; i < 7; ++i)
-      for (int j = 0; j < (c_.aspect_ratio == 0.0 ? 1 : 3); ++j)
-        grid.row(i * (c_.aspect_ratio == 0.0 ? 1 : 3) + j) =
-            sim.plate->shape_row((i + 1) / 8.0, c_.aspect_ratio == 0.0 ? 0.5 : (j + 1) / 4.0);
+      for (int j = 0; j < (c_.plate.aspect_ratio == 0.0 ? 1 : 3); ++j)
+        grid.row(i * (c_.plate.aspect_ratio == 0.0 ? 1 : 3) + j) =
+            sim.plate->shape_row((i + 1) / 8.0, c_.plate.aspect_ratio == 0.0 ? 0.5 : (j + 1) / 4.0);
     const double window =
-        result_.lowest_period > 0 ? 2.0 * result_.lowest_period : std::max(c_.max_tau, c_.dtau) / 20;
+        result_.lowest_period > 0 ? 2.0 * result_.lowest_period : std::max(c_.integrator.max_tau, c_.integrator.dtau) / 20;
     content_.emplace(sim.plate->stiffness(), sim.plate->mass(), std::move(grid), window);
     content_every_ = static_cast<std::size_t>(std::max(1, sim.plate->size() / 16));
   }
@@ -500,10 +480,10 @@ void CaseRun::close_history() {
   writer_.reset();
   if (analyzer_) {
     // The end rule applied and its numbers (the actual end is the root's tau_end).
-    const io::AnalysisEnd end{c_.max_tau, sim_->options.max_tau,
+    const io::AnalysisEnd end{c_.integrator.max_tau, sim_->options.max_tau,
                               c_.analysis_extends_run() ? end_rule_ : "Max tau"};
     io::write_history_analysis(out_->file(), result_.analysis, c_.analysis.point, sim_->xi[apoint_],
-                               c_.plot_amplitudes, end);
+                               c_.output.plot_amplitudes, end);
   }
   io::write_run_status(out_->file(),
                        stopped_by_signal_ ? "interrupted" : to_string(result_.summary.status),
@@ -552,10 +532,10 @@ void CaseRun::check_motion() {
   // (A bound set below that range, --divergence-bound 0.3, can be crossed by a physical limit
   // cycle: then the crossing counts.)
   const bool stiffened = sim.plate->has_nonlinear() &&
-                         !(c_.aspect_ratio == 0.0 && !c_.zero_edge_displacement) &&
+                         !(c_.plate.aspect_ratio == 0.0 && !c_.plate.immovable_edges) &&
                          !(sim.options.divergence_bound <= analysis::kDeflectionBound);
   // Piston theory and 'none': the linearized system is the model's linear part exactly.
-  const bool exact_linear = c_.aero != input::AeroModelKind::Potential;
+  const bool exact_linear = c_.aero.kind != aero::ModelKind::Potential;
   const double g = result_.content.end_growth;
   const bool early = result_.lowest_period > 0 && tau < result_.lowest_period &&
                      !(result_.linear_growth * tau >= 1.0);
@@ -602,11 +582,11 @@ void CaseRun::report() {
     log_.info(fmt::format("exponential integration: exp(h A) and the phi-functions built {} times",
                           r.summary.linear_updates));
   if (analyzer_ && c_.analysis_extends_run() && r.summary.status == Status::Completed &&
-      r.summary.tau_end > c_.max_tau)
+      r.summary.tau_end > c_.integrator.max_tau)
     log_.warning(
         fmt::format("analysis: the run reached its cap tau = {:.6g} (Max tau = {}) without "
                     "the analysis identifying the motion",
-                    r.summary.tau_end, c_.max_tau));
+                    r.summary.tau_end, c_.integrator.max_tau));
   log_.info(fmt::format("{}: {} steps, tau = {}, {:.2f} s{}", to_string(r.summary.status),
                         r.summary.steps, r.summary.tau_end, r.wall_seconds,
                         r.output_path.empty() ? "" : ", history: " + r.output_path));
@@ -628,10 +608,10 @@ void CaseRunOptions::validate() const {
                             argv ? "given" : "null"));
 }
 
-CaseRunResult run_case(const input::ParameterSet& parameters, const input::Case& c,
-                       const std::string& raw_input, Log& log, const CaseRunOptions& options) {
+CaseRunResult run_case(const input::Configuration& c, const input::Provenance& provenance, Log& log,
+                       const CaseRunOptions& options) {
   options.validate();
-  CaseRun run(parameters, c, raw_input, log, options);
+  CaseRun run(c, provenance, log, options);
   run.load_resources();
   run.assemble_models();
   run.check_memory_quadrature();

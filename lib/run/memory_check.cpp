@@ -7,7 +7,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <tuple>
 
 #include "core/error.hpp"
 #include "core/linalg.hpp"
@@ -22,17 +21,15 @@ using cd = std::complex<double>;
 // study checks every run at the same kernels (building one evaluates the kernels at its Gauss
 // nodes, 5-60 ms).
 std::shared_ptr<const aero::KernelTransform> exact_transform(const aero::AdmittanceSpec& spec) {
-  using Key = std::tuple<double, double, int, int, int>;
   static std::mutex m;
-  static std::map<Key, std::shared_ptr<const aero::KernelTransform>> cache;
-  const Key key{spec.mach, spec.aspect_ratio, static_cast<int>(spec.edges), spec.nx, spec.ny};
+  static std::map<std::string, std::shared_ptr<const aero::KernelTransform>> cache;
+  // The kernels depend on the spec's identity without its grid (ds, nsteps).
+  aero::AdmittanceSpec s = spec;
+  s.ds = 1.0;
+  s.nsteps = 0;
   std::lock_guard<std::mutex> lock(m);
-  auto& slot = cache[key];
-  if (!slot) {
-    aero::AdmittanceSpec s = spec;
-    s.nsteps = 0;
-    slot = std::make_shared<const aero::KernelTransform>(s);
-  }
+  auto& slot = cache[aero::admittance_identity(s)];
+  if (!slot) slot = std::make_shared<const aero::KernelTransform>(s);
   return slot;
 }
 

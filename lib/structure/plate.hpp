@@ -12,16 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "modes/basis.hpp"
 #include "modes/beam_functions.hpp"
 
 namespace taifun::structure {
 
-struct PlateSpec {
-  modes::Edge edges = modes::Edge::Pinned;  // out-of-plane edge condition
-  double aspect_ratio = 0.0;                // r = a/b; exactly 0: the 2-D panel
-  int modes_x = 6;                          // streamwise functions X_m, m = 1..modes_x
-  int modes_y = 1;                          // spanwise functions Y_n (1 for the 2-D panel)
-  double poisson = 0.3;                     // nu [-]
+// The basis (modes/basis.hpp: edges, r = a/b with exactly 0 the 2-D panel, modes_x, modes_y),
+// by default 6 pinned streamwise modes of the 2-D panel, and the plate's own data.
+struct PlateSpec : modes::Basis {
+  PlateSpec() : modes::Basis{modes::Edge::Pinned, 0.0, 6, 1} {}
+  double poisson = 0.33;                    // nu [-] (thesis appendix D)
   bool nonlinear = true;                    // von Kármán membrane forces
   bool immovable_edges = true;              // in-plane edge displacement zero in the mean
   double prestress_x = 0.0;                 // R_x = N_x0 a^2 / D [-], tension positive
@@ -33,7 +33,20 @@ struct PlateSpec {
   std::vector<double> modal_damping;
   int stress_terms_x = 0;                   // Airy basis size in xi (0 = automatic)
   int stress_terms_y = 0;                   // Airy basis size in eta (0 = automatic)
+  // Throws Error(Input, "<field>", "<rule> (got <value>)") naming the first bad field: the
+  // basis (modes::Basis::validate), poisson in (-1, 0.5), every load and coefficient finite,
+  // stress terms >= 0.
+  void validate() const;
 };
+
+// The bending stiffness D = E h^3 / (12 (1 - nu^2)) [N m] of the isotropic plate (eq. 3.5),
+// from Young's modulus E [Pa], the thickness h [m] and Poisson's ratio nu.
+double bending_stiffness(double youngs_modulus, double thickness, double poisson);
+
+// A bound of the plate's longest natural period without pre-stress, per unit tau: 2 pi over
+// the lowest pinned bending frequency pi^2 (1 + r^2) of the isotropic plate (clamped edges
+// only raise it). The analysed run's cap counts its `Stop analysis at` cycles in it.
+double longest_period_bound(const PlateSpec& spec);
 
 struct ModeIndex {
   int m;  // streamwise index (1-based)
