@@ -256,7 +256,11 @@ TEST(InputCase, DimensionalConversion) {
   EXPECT_NEAR(c.derived.time_scale, std::sqrt(0.00658125), 1e-14);
   EXPECT_TRUE(c.diagnostics.empty());
   const auto values = c.derived_values();
-  ASSERT_EQ(values.size(), 10u);
+  ASSERT_EQ(values.size(), 13u);
+  EXPECT_EQ(values[10].name, "fluid_density");
+  EXPECT_EQ(values[10].value, 0.4);  // Fluid density as given
+  EXPECT_EQ(values[12].name, "temperature");
+  EXPECT_EQ(values[12].unit, "K");
   EXPECT_EQ(values[0].name, "bending_stiffness");
   EXPECT_EQ(values[0].unit, "N m");
   EXPECT_EQ(values[5].name, "time_scale");

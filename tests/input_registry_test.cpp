@@ -27,7 +27,9 @@ std::string fmt_double(double v) {
 TEST(InputRegistry, SizeAndUniqueKeys) {
   // 86 scalar identifiers of appendix D, 4 indexed ones, 9 TAIFUN extensions (the last three:
   // Thermal load, Temperature difference, Thermal expansion).
-  EXPECT_EQ(registry().size(), 101u);  // + Piston theory, Thickness ratio
+  // + Piston theory, Thickness ratio; + the SI front end: Modal damping ratio, Damping ratio
+  // of mode (k), Flight condition, Speed of sound, Altitude, Dynamic pressure, Flow speed.
+  EXPECT_EQ(registry().size(), 108u);
   std::set<std::string> keys;
   for (const auto& s : registry()) {
     EXPECT_TRUE(keys.insert(s.key + (s.indexed ? "(k)" : "")).second) << s.identifier;
@@ -43,7 +45,8 @@ TEST(InputRegistry, SizeAndUniqueKeys) {
 // build_case step that reads it; no two rows bind the same field. A new row without a binding
 // fails here (and a value that is read nowhere is the silent failure to avoid).
 TEST(InputRegistry, EveryIdentifierIsBoundToACaseField) {
-  const std::set<std::string> steps = {"set_initial_conditions", "read_surface_windows"};
+  const std::set<std::string> steps = {"set_initial_conditions", "read_surface_windows",
+                                       "set_modal_damping"};
   std::set<std::string> fields;
   for (const auto& s : registry()) {
     const Binding& b = s.binding;

@@ -528,6 +528,14 @@ Dataspace Attribute::space() const {
 
 std::uint64_t Attribute::num_elements() const { return space().num_elements(); }
 
+bool Attribute::is_string() const {
+  const Hdf5Lock lock;
+  hid_t t = H5Aget_type(id());
+  if (t < 0) fail("cannot get type");
+  Datatype th = Datatype::adopt(t);
+  return is_string_class(t);
+}
+
 std::string Attribute::read_string() const {
   const Hdf5Lock lock;
   hid_t t = H5Aget_type(id());

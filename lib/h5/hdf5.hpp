@@ -125,6 +125,7 @@ class Attribute {
   Dataspace space() const;
   std::uint64_t num_elements() const;
 
+  bool is_string() const;           // of a string type
   std::string read_string() const;  // fixed- or variable-length string, scalar or [1]
   double read_double() const;       // any numeric type, exactly one element
   std::int64_t read_int() const;    // integer type, exactly one element

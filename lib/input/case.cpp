@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "atmosphere/standard_atmosphere.hpp"
 #include "core/error.hpp"
 #include "input/registry.hpp"
 
@@ -30,6 +31,9 @@ void greater(std::string_view id, double v, double min) {
 void check_study_parameter(std::string_view id, const std::string& parameter, bool dimensioned,
                            const ParameterSet& p) {
   const ParameterSpec& s = spec(parameter);
+  if (!s.word.empty() && std::holds_alternative<std::string>(p.get(parameter).value))
+    violate(id, fmt::format("'{}' is '{}': a study needs a number to start from", parameter,
+                            s.word));
   const bool trajectory = p.flag("Compute trajectory");
   const bool si_trajectory = trajectory && p.text("Trajectory units") == "dimensional";
   if (trajectory && (s.identifier == "Lambda" || s.identifier == "Mach number")) {
@@ -64,6 +68,9 @@ std::vector<NamedValue> Case::derived_values() const {
       {"lambda_check", d.lambda_check, "-"},
       {"mu", d.mu, "-"},
       {"aspect_ratio", d.aspect_ratio, "-"},
+      {"fluid_density", d.fluid_density, "kg/m^3"},
+      {"pressure", d.pressure, "Pa"},
+      {"temperature", d.temperature, "K"},
   };
 }
 
@@ -105,7 +112,7 @@ void check_mach_for_aero_model(const Case& c) {
 }
 
 void check_time_steps(const Case& c) {
-  if (!(c.max_tau >= c.dtau)) {
+  if (!c.dtau_auto && !(c.max_tau >= c.dtau)) {
     violate("Max tau",
             fmt::format("must be >= Delta tau ({}) (got {})", num(c.dtau), num(c.max_tau)));
   }
@@ -114,45 +121,154 @@ void check_time_steps(const Case& c) {
   if (adm.set_nsteps) at_least("Number of time steps", adm.nsteps, 1);
 }
 
+// A value of the flight condition that the chosen condition does not use: given = it differs
+// from its default (by value: a stored case read back from a history has every identifier
+// set, at its default when it was not given). The unused value is an error; stated in the file at
+// its default value it is only noted.
+void check_unused(Case& c, const ParameterSet& p, const char* identifier, const std::string& why) {
+  const Entry e = p.get(identifier);
+  const ParameterSpec& s = *e.spec;
+  Value dflt;
+  std::string ignored;
+  parse_value(s, s.default_value, dflt, ignored);
+  if (e.value != dflt)
+    violate(identifier, fmt::format("{}: remove it, or choose another Flight condition (got {})",
+                                    why, e.value_text()));
+  if (e.source == Source::File)
+    c.diagnostics.push_back({Level::Note, e.file, e.line, identifier,
+                             fmt::format("not used: {}", why)});
+}
+
+// The SI-only inputs of the flight: errors without Dimensioned values (a value given that would
+// have no effect).
+void check_flight_inputs_need_dimensioned(const Case& c) {
+  if (c.dimensioned) return;
+  const DimensionalInput& d = c.dimensional;
+  const std::pair<const char*, bool> given[] = {
+      {"Flight condition", d.flight_condition != "temperature"},
+      {"Speed of sound", d.speed_of_sound != 0},
+      {"Altitude", d.altitude != 0},
+      {"Dynamic pressure", d.dynamic_pressure != 0},
+      {"Flow speed", d.flow_speed != 0},
+  };
+  for (const auto& [id, set] : given)
+    if (set)
+      violate(id, "needs Dimensioned values = .true. (the panel in SI units); otherwise give "
+                  "Lambda and Density ratio");
+}
+
 // Dimensioned values (eq. 5.2, 5.3): the SI inputs must be positive; lambda, mu and a/b are
-// computed from them and overwrite the values given.
+// computed from them and overwrite the values given. The flow's rho, p and c come from the
+// Flight condition; Dynamic pressure or Flow speed, when given, set lambda in place of
+// rho (M c)^2 (Mach number and rho stay: mu and the aerodynamics).
 void convert_dimensioned_values(Case& c, const ParameterSet& p) {
+  check_flight_inputs_need_dimensioned(c);
   if (!c.dimensioned) return;
   const DimensionalInput& d = c.dimensional;
+  // The flow's state as used (the given values, or the atmosphere's at the altitude).
+  double rho = d.fluid_density, pres = d.pressure, temp = d.fluid_temperature, gas = d.gas_constant;
+  const std::string& fc = d.flight_condition;
+  if (fc != "speed of sound" && d.speed_of_sound != 0)
+    violate("Speed of sound",
+            fmt::format("is used only with Flight condition = 'speed of sound' (it is '{}'; got {})",
+                        fc, num(d.speed_of_sound)));
+  if (fc != "altitude" && d.altitude != 0)
+    violate("Altitude", fmt::format("is used only with Flight condition = 'altitude' (it is '{}'; "
+                                    "got {})",
+                                    fc, num(d.altitude)));
+  if (d.dynamic_pressure > 0 && d.flow_speed > 0)
+    violate("Flow speed",
+            fmt::format("give either Dynamic pressure or Flow speed, not both: each sets lambda "
+                        "(got {} Pa and {} m/s)",
+                        num(d.dynamic_pressure), num(d.flow_speed)));
+  double c_sound = 0;
+  if (fc == "altitude") {
+    const std::string why = "Flight condition = 'altitude' takes rho, p and T from the standard "
+                            "atmosphere";
+    check_unused(c, p, "Fluid density", why);
+    check_unused(c, p, "Pressure", why);
+    check_unused(c, p, "Fluid temperature", why);
+    check_unused(c, p, "Gas constant", why);
+    const atmosphere::State st = atmosphere::us_standard_1976(d.altitude);  // Error(Input, Altitude)
+    rho = st.density;
+    pres = st.pressure;
+    temp = st.temperature;
+    gas = atmosphere::kSpecificGasConstant;
+    c_sound = st.speed_of_sound;
+    if (std::abs(d.isentropic_exponent - atmosphere::kGamma) > 1e-12)
+      violate("Isentropic exponent",
+              fmt::format("the standard atmosphere's speed of sound is for air, kappa = {}; with "
+                          "Flight condition = 'altitude' leave Isentropic exponent at {} (got {})",
+                          atmosphere::kGamma, atmosphere::kGamma, num(d.isentropic_exponent)));
+  } else if (fc == "speed of sound") {
+    if (!(d.speed_of_sound > 0))
+      violate("Speed of sound",
+              fmt::format("must be > 0 with Flight condition = 'speed of sound' (got {})",
+                          num(d.speed_of_sound)));
+    check_unused(c, p, "Fluid temperature",
+                 "Flight condition = 'speed of sound' takes c from Speed of sound");
+    c_sound = d.speed_of_sound;
+  }
   const std::pair<const char*, double> inputs[] = {
       {"Edge a", d.edge_a},
       {"Edge b", d.edge_b},
       {"Youngs modulus", d.youngs_modulus},
       {"Thickness", d.thickness},
       {"Structure density", d.structure_density},
-      {"Fluid density", d.fluid_density},
-      {"Pressure", d.pressure},
+      {"Fluid density", rho},
+      {"Pressure", pres},
       {"Isentropic exponent", d.isentropic_exponent},
-      {"Gas constant", d.gas_constant},
-      {"Fluid temperature", d.fluid_temperature},
+      {"Gas constant", gas},
+      {"Fluid temperature", fc == "speed of sound" ? 1.0 : temp},
   };
   for (const auto& [id, v] : inputs) {
     if (!(v > 0)) {
       violate(id, fmt::format("must be > 0 with Dimensioned values = .true. (got {})", num(v)));
     }
   }
+  if (fc == "speed of sound")  // the temperature of that c (for the record; c is what is used)
+    temp = c_sound * c_sound / (d.isentropic_exponent * gas);
   DerivedValues& x = c.derived;
   const double h = d.thickness, a = d.edge_a;
   x.bending_stiffness = structure::bending_stiffness(d.youngs_modulus, h, c.poisson);
   x.mass_per_area = d.structure_density * h;
-  x.speed_of_sound = std::sqrt(d.isentropic_exponent * d.gas_constant * d.fluid_temperature);
-  x.velocity = c.mach * x.speed_of_sound;
-  x.dynamic_pressure = 0.5 * d.fluid_density * x.velocity * x.velocity;
+  x.speed_of_sound =
+      c_sound > 0 ? c_sound : std::sqrt(d.isentropic_exponent * gas * temp);
+  // The flow speed: M c, or given (Flow speed), or of the given dynamic pressure.
+  x.velocity = d.flow_speed > 0         ? d.flow_speed
+               : d.dynamic_pressure > 0 ? std::sqrt(2.0 * d.dynamic_pressure / rho)
+                                        : c.mach * x.speed_of_sound;
+  x.dynamic_pressure =
+      d.dynamic_pressure > 0 ? d.dynamic_pressure : 0.5 * rho * x.velocity * x.velocity;
   x.time_scale = std::sqrt(x.mass_per_area * a * a * a * a / x.bending_stiffness);
-  x.lambda = d.fluid_density * x.velocity * x.velocity * a * a * a / x.bending_stiffness;
+  x.lambda = d.dynamic_pressure > 0
+                 ? 2.0 * d.dynamic_pressure * a * a * a / x.bending_stiffness
+                 : rho * x.velocity * x.velocity * a * a * a / x.bending_stiffness;
   x.lambda_check =
-      d.isentropic_exponent * c.mach * c.mach * d.pressure * a * a * a / x.bending_stiffness;
-  x.mu = d.fluid_density * a / x.mass_per_area;
+      d.isentropic_exponent * c.mach * c.mach * pres * a * a * a / x.bending_stiffness;
+  x.mu = rho * a / x.mass_per_area;
   x.aspect_ratio = a / d.edge_b;
+  x.fluid_density = rho;
+  x.pressure = pres;
+  x.temperature = temp;
   x.available = true;
   c.lambda = x.lambda;
   c.mu = x.mu;
   c.aspect_ratio = x.aspect_ratio;
+  if (d.dynamic_pressure > 0 || d.flow_speed > 0) {
+    // An off-design point: lambda from q (or U), Mach number and mu from the flight condition.
+    const char* id = d.dynamic_pressure > 0 ? "Dynamic pressure" : "Flow speed";
+    const Entry e = p.get(id);
+    const double q_flight = 0.5 * rho * std::pow(c.mach * x.speed_of_sound, 2);
+    c.diagnostics.push_back(
+        {Level::Note, e.source == Source::File ? e.file : p.file(), e.line, id,
+         fmt::format("lambda = 2 q a^3/D = {:.6g} with q = {:.6g} Pa ({:.4g} x the flight "
+                     "condition's rho (M c)^2/2 = {:.6g} Pa); Mach number {} and mu = {:.6g} as "
+                     "given",
+                     x.lambda, x.dynamic_pressure, x.dynamic_pressure / q_flight, q_flight,
+                     num(c.mach), x.mu)});
+    return;
+  }
   if (std::abs(x.lambda_check - x.lambda) > 0.01 * std::abs(x.lambda)) {
     const Entry e = p.get("Pressure");
     c.diagnostics.push_back(
@@ -252,6 +368,28 @@ void set_initial_conditions(Case& c, const ParameterSet& p) {
   }
 }
 
+// Modal damping ratio (every natural mode) and Damping ratio of mode (k) (mode k in place of
+// it): zeta_k in [0, 1]; k beyond the modes is ignored with a warning.
+void set_modal_damping(Case& c, const ParameterSet& p) {
+  const int total = c.total_modes();
+  c.mode_damping.assign(static_cast<std::size_t>(total), c.modal_damping_ratio);
+  for (const Entry* e : p.indexed("Damping ratio of mode (k)")) {
+    const double z = std::get<double>(e->value);
+    if (!(z >= 0 && z <= 1))
+      violate(e->identifier, fmt::format("must be >= 0 and <= 1 (got {})", num(z)));
+    if (e->index <= total) {
+      c.mode_damping[static_cast<std::size_t>(e->index - 1)] = z;
+    } else {
+      c.diagnostics.push_back(
+          {Level::Warning, e->file, e->line, e->identifier,
+           fmt::format("mode {} does not exist (Number of modes x Spanwise modes = {}); ignored",
+                       e->index, total)});
+    }
+  }
+  if (std::all_of(c.mode_damping.begin(), c.mode_damping.end(), [](double z) { return z == 0; }))
+    c.mode_damping.clear();
+}
+
 void check_iteration(const Case& c, const ParameterSet& p) {
   const IterationOptions& it = c.iteration;
   if (!it.enabled) return;
@@ -325,9 +463,10 @@ void check_trajectory(Case& c) {
       violate("Isentropic exponent",
               fmt::format("must be > 0 with Trajectory pressure = '{}' (got {})",
                           tr.atmosphere ? "atmosphere" : "static", num(d.isentropic_exponent)));
-  } else if (tr.atmosphere) {
+  } else if (tr.atmosphere || tr.altitude) {
     violate("Trajectory pressure",
-            "'atmosphere' needs Trajectory units = 'dimensional' (rows t, M, rho, p)");
+            tr.altitude ? "'altitude' needs Trajectory units = 'dimensional' (rows t [s], M, Z [m])"
+                        : "'atmosphere' needs Trajectory units = 'dimensional' (rows t, M, rho, p)");
   }
 }
 
@@ -371,6 +510,7 @@ Case build_case(const ParameterSet& p) {
   check_panel_ratios(c);
   set_third_order_piston(c);
   set_initial_conditions(c, p);
+  set_modal_damping(c, p);
   check_iteration(c, p);
   check_analysis(c);
   check_adjustment(c, p);

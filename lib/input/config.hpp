@@ -89,6 +89,7 @@ struct TrajectoryOptions {
   bool dimensional = false;              // Trajectory units = 'dimensional'
   bool static_pressure = false;          // Trajectory pressure = 'static' (or 'atmosphere')
   bool atmosphere = false;               // Trajectory pressure = 'atmosphere': t, M, rho, p
+  bool altitude = false;                 // Trajectory pressure = 'altitude': t, M, Z [m]
   double a3_over_d_factor = 1.0;         // Trajectory a3/D factor
   // Dimensional trajectories: the panel's SI data (from the Dimensioned values section) and
   // its bending stiffness D = E h^3 / (12 (1 - nu^2)) [N m].
@@ -138,6 +139,10 @@ struct Configuration {
   structure::PlateSpec plate;               // the panel and its modes (plate.basis())
   AeroConfig aero;                          // the flow and the aerodynamic model
   integrate::IntegratorOptions integrator;  // Delta tau, Max tau, order, method
+  // Delta tau = 'auto': the run chooses the step (integrate::resolve_auto_step, run/auto_step.hpp,
+  // before anything uses it); until then integrator.dtau and aero.potential.dtau are 0.
+  bool dtau_auto = false;
+  bool dtau_resolved() const { return integrator.dtau > 0; }
   InitialState initial;
   AnalysisConfig analysis;
   OutputConfig output;

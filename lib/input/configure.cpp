@@ -33,6 +33,7 @@ structure::PlateSpec plate_of(const Case& c) {
   // Both pressure inputs are uniform loads P = dp a^4/(D h), positive in +w.
   s.pressure = c.static_pressure + c.cavity_pressure;
   s.damping = c.structural_damping;
+  s.modal_damping = c.mode_damping;
   return s;
 }
 
@@ -91,7 +92,7 @@ PhysicalScales scales_of(const Case& c) {
   s.time_scale = c.derived.time_scale;
   s.bending_stiffness = c.derived.bending_stiffness;
   s.mass_per_area = c.derived.mass_per_area;
-  s.fluid_density = c.dimensional.fluid_density;
+  s.fluid_density = c.derived.fluid_density;
   s.speed_of_sound = c.derived.speed_of_sound;
   return s;
 }
@@ -127,6 +128,7 @@ Configuration configure(const Case& c) {
   cfg.plate = plate_of(c);
   cfg.aero = aero_of(c);
   cfg.integrator = integrator_of(c);
+  cfg.dtau_auto = c.dtau_auto;
   cfg.initial = {c.q0, c.qdot0};
   cfg.analysis = c.analysis;
   cfg.output = output_of(c);
@@ -158,6 +160,9 @@ Configuration configure_located(const ParameterSet& parameters, const std::strin
 }
 
 aero::AdmittanceSpec admittance_spec(const Configuration& c) {
+  if (!c.aero.table.set_ds && !c.dtau_resolved())
+    throw Error(ErrorKind::Internal, "admittance_spec",
+                "Delta tau = 'auto' not chosen yet (integrate::resolve_auto_step)");
   aero::AdmittanceSpec s;
   static_cast<modes::Basis&>(s) = c.plate.basis();
   s.mach = c.aero.flow.mach;
@@ -242,8 +247,14 @@ void OutputConfig::validate() const {
 
 void Configuration::validate() const {
   plate.validate();
-  aero.validate();
-  integrator.validate();
+  {
+    // Delta tau = 'auto' before the run chose it: the other rules of the two options.
+    AeroConfig a = aero;
+    integrate::IntegratorOptions i = integrator;
+    if (dtau_auto && !dtau_resolved()) a.potential.dtau = i.dtau = std::max(i.max_tau, 1.0);
+    a.validate();
+    i.validate();
+  }
   analysis.validate();
   output.validate();
   study.validate();

@@ -126,7 +126,8 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
     if (e.kind() != ErrorKind::Input) throw;
     throw e.located(value_location(p, e.subject(), file));
   }
-  if (o.check_resources) check_resources(p, out.config, o.limits, file, o.output_every);
+  if (o.check_resources)
+    check_resources(p, out.config, o.limits, file, o.output_every, o.choose_step);
   return out;
 }
 

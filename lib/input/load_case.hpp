@@ -33,6 +33,9 @@ struct LoadOptions {
   bool check_resources = false;   // estimate the run's cost and refuse it above `limits`
   ResourceLimits limits;
   int output_every = 1;  // taifun-run --output-every, for the output estimate
+  // Delta tau = 'auto' in the resource check: the run's step rule (the tools pass
+  // integrate::resolve_auto_step; input/resources.hpp).
+  StepChooser choose_step;
   // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
   void validate() const;
 };

@@ -157,12 +157,15 @@ std::string_view to_string(Source source) {
 double Entry::number() const {
   if (const double* d = std::get_if<double>(&value)) return *d;
   if (const int* i = std::get_if<int>(&value)) return *i;
+  if (const std::string* w = std::get_if<std::string>(&value); w && spec && spec->type == ValueType::Real)
+    throw Error(ErrorKind::Input, identifier, fmt::format("is '{}', not a number here", *w));
   throw Error(ErrorKind::Internal, identifier, "is not numeric");
 }
 
 std::string Entry::value_text() const {
   switch (spec->type) {
     case ValueType::Real:
+      if (const std::string* w = std::get_if<std::string>(&value)) return quoted(*w);
       return fmt::format("{}", std::get<double>(value));
     case ValueType::Int:
       return std::to_string(std::get<int>(value));
@@ -183,8 +186,15 @@ bool parse_value(const ParameterSpec& spec, std::string_view text_in, Value& val
   switch (spec.type) {
     case ValueType::Real: {
       double d = 0;
+      if (!spec.word.empty()) {
+        std::string s, ignored;
+        if (unquote(text, s, ignored) && lower(trim(s)) == spec.word) {
+          value = spec.word;
+          return true;
+        }
+      }
       if (!parse_real(text, d)) {
-        error = "not a real number" + got(text);
+        error = (spec.word.empty() ? "not a real number" : "not a real number or '" + spec.word + "'") + got(text);
         return false;
       }
       value = d;
@@ -465,7 +475,7 @@ double ParameterSet::real(std::string_view identifier) const {
   const Entry e = get(identifier);
   if (e.spec->type != ValueType::Real)
     throw Error(ErrorKind::Internal, e.identifier, "is not real");
-  return std::get<double>(e.value);
+  return e.number();  // Error(Input) for a word (Delta tau = 'auto')
 }
 
 int ParameterSet::integer(std::string_view identifier) const {

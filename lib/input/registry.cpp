@@ -79,6 +79,20 @@ Binding field(const char* name, Access) {
 // A value that the build_case step `step` reads (with others) into the Case field `field`.
 Binding read_by(const char* field, const char* step) { return {field, nullptr, nullptr, step, {}}; }
 
+// Delta tau = <number> | 'auto' (the word: Case::dtau_auto, the step chosen by the run).
+Binding delta_tau() {
+  Binding b;
+  b.field = "dtau, dtau_auto";
+  b.set = [](Case& c, const Entry& e) {
+    c.dtau_auto = std::holds_alternative<std::string>(e.value);
+    c.dtau = c.dtau_auto ? 0.0 : std::get<double>(e.value);
+  };
+  b.get = [](const Case& c) -> Value {
+    return c.dtau_auto ? Value(std::string("auto")) : Value(c.dtau);
+  };
+  return b;
+}
+
 // Trajectory units = 'nondimensional' | 'dimensional'.
 Binding trajectory_units() {
   Binding b;
@@ -92,17 +106,20 @@ Binding trajectory_units() {
   return b;
 }
 
-// Trajectory pressure = 'dynamic' | 'static' | 'atmosphere' (atmosphere is static too).
+// Trajectory pressure = 'dynamic' | 'static' | 'atmosphere' | 'altitude' (atmosphere is static
+// too; altitude rows carry no pressure).
 Binding trajectory_pressure() {
   Binding b;
-  b.field = "trajectory.static_pressure, trajectory.atmosphere";
+  b.field = "trajectory.static_pressure, trajectory.atmosphere, trajectory.altitude";
   b.set = [](Case& c, const Entry& e) {
     const std::string& word = std::get<std::string>(e.value);
     c.trajectory.atmosphere = word == "atmosphere";
+    c.trajectory.altitude = word == "altitude";
     c.trajectory.static_pressure = c.trajectory.atmosphere || word == "static";
   };
   b.get = [](const Case& c) -> Value {
     return std::string(c.trajectory.atmosphere        ? "atmosphere"
+                       : c.trajectory.altitude        ? "altitude"
                        : c.trajectory.static_pressure ? "static"
                                                       : "dynamic");
   };
@@ -146,6 +163,7 @@ struct Row {
   const char* honoured_by = "";  // the part of the program that honours the field
   Rule rule = {};
   std::vector<std::string> choices = {};  // Choice rows whose field is not an enumeration
+  const char* word = "";                  // Real rows: a word accepted instead of a number
 };
 
 std::vector<ParameterSpec> build_registry() {
@@ -191,10 +209,22 @@ std::vector<ParameterSpec> build_registry() {
             "Non-dimensional thermal load R_T = 12 (1 + nu) alpha Delta T (a/h)^2 of a panel "
             "restrained in-plane, added as -R_T to Pre-stress Rx and Ry (TAIFUN extension)",
             F(thermal_load), "prestress_x, prestress_y"},
-           {"Structural Damping", VT::Real, "0", "-", "Structural damping coefficient",
-            F(structural_damping)},
-           {"Delta tau", VT::Real, "0.001", "-", "Non-dimensional time step of the integration",
-            F(dtau), "lib/integrate", greater(0)},
+           {"Structural Damping", VT::Real, "0", "-",
+            "Viscous damping coefficient g per unit tau, mass-proportional (C = g M: mode k gets "
+            "the damping ratio g / (2 omega_k)); for a damping ratio see Modal damping ratio",
+            F(structural_damping), "lib/structure"},
+           {"Modal damping ratio", VT::Real, "0", "-",
+            "Damping ratio zeta of every natural mode (NASTRAN's structural damping g = 2 zeta); "
+            "added to Structural Damping (TAIFUN extension, docs/input.md \"Damping\")",
+            F(modal_damping_ratio), "lib/structure/modal_damping.cpp", between(0, 1)},
+           {"Damping ratio of mode (k)", VT::Real, "0", "-",
+            "Damping ratio zeta_k of natural mode k (ascending frequency), in place of Modal "
+            "damping ratio for that mode (TAIFUN extension)",
+            read_by("mode_damping[k-1]", "set_modal_damping"), "lib/structure/modal_damping.cpp"},
+           {"Delta tau", VT::Real, "0.001", "-",
+            "Non-dimensional time step of the integration; 'auto': the largest step that meets "
+            "the accuracy rule of docs/integration.md (\"Delta tau = 'auto'\")",
+            delta_tau(), "lib/integrate, lib/run/auto_step.cpp", greater(0), {}, "auto"},
            {"Max tau", VT::Real, "0.2", "-",
             "Non-dimensional time at which the run stops (with Analyse solution: when the "
             "motion is identified, see docs/analysis.md)",
@@ -272,6 +302,29 @@ std::vector<ParameterSpec> build_registry() {
             F(dimensional.gas_constant)},
            {"Fluid temperature", VT::Real, "233.75714885495", "K", "Static temperature T",
             F(dimensional.fluid_temperature)},
+           {"Flight condition", VT::Choice, "'temperature'", "-",
+            "Where the flow's rho, p and speed of sound come from: 'temperature' (Fluid "
+            "density, Pressure, c = sqrt(kappa R T) of Fluid temperature), 'speed of sound' "
+            "(Fluid density, Pressure, Speed of sound) or 'altitude' (the 1976 U.S. Standard "
+            "Atmosphere at Altitude, docs/atmosphere.md) (TAIFUN extension)",
+            F(dimensional.flight_condition), "convert_dimensioned_values, lib/atmosphere", {},
+            {"temperature", "speed of sound", "altitude"}},
+           {"Speed of sound", VT::Real, "0", "m/s",
+            "Speed of sound c of the flow, with Flight condition = 'speed of sound' (TAIFUN "
+            "extension)",
+            F(dimensional.speed_of_sound), "convert_dimensioned_values", at_least(0)},
+           {"Altitude", VT::Real, "0", "m",
+            "Geometric altitude Z (-5000 to 86000 m), with Flight condition = 'altitude': rho, "
+            "p, T, c of the 1976 U.S. Standard Atmosphere (TAIFUN extension)",
+            F(dimensional.altitude), "convert_dimensioned_values, lib/atmosphere"},
+           {"Dynamic pressure", VT::Real, "0", "Pa",
+            "Dynamic pressure q: lambda = 2 q a^3 / D in place of rho (M c)^2 a^3 / D, Mach "
+            "number and rho as given (0: from the flight condition) (TAIFUN extension)",
+            F(dimensional.dynamic_pressure), "convert_dimensioned_values", at_least(0)},
+           {"Flow speed", VT::Real, "0", "m/s",
+            "Flow speed U: lambda = rho U^2 a^3 / D in place of U = M c, Mach number as given "
+            "(0: M c) (TAIFUN extension)",
+            F(dimensional.flow_speed), "convert_dimensioned_values", at_least(0)},
            {"Temperature difference", VT::Real, "0", "K",
             "Uniform temperature rise Delta T of the panel over its stress-free state, with "
             "Thermal expansion: the thermal load R_T (TAIFUN extension)",
@@ -406,11 +459,13 @@ std::vector<ParameterSpec> build_registry() {
             "Dimensional trajectories: the third column is the dynamic pressure q = rho U^2/2 "
             "(lambda = 2 q a^3/D) or the static pressure p (lambda = kappa M^2 p a^3/D, eq. 5.2); "
             "'atmosphere': four columns t, M, rho [kg/m^3], p [Pa] of the altitude, lambda by "
-            "eq. 5.2 and mu = rho a/m along the path (TAIFUN extension)",
+            "eq. 5.2 and mu = rho a/m along the path; 'altitude': three columns t, M, Z [m] "
+            "(geometric altitude), rho, p, c of the 1976 U.S. Standard Atmosphere at each row, "
+            "lambda = rho (M c)^2 a^3/D and mu = rho a/m (TAIFUN extension)",
             trajectory_pressure(),
-            "trajectory reader, lib/trajectory",
+            "trajectory reader, lib/trajectory, lib/atmosphere",
             {},
-            {"dynamic", "static", "atmosphere"}},
+            {"dynamic", "static", "atmosphere", "altitude"}},
            {"Trajectory a3/D factor", VT::Real, "1", "-",
             "Shift of the trajectory (thesis 5.4.1): a^3/D is multiplied by this factor through "
             "the bending stiffness D (a and mass fixed): lambda x f, tau x 1/sqrt(f) (TAIFUN "
@@ -481,6 +536,7 @@ std::vector<ParameterSpec> build_registry() {
       if (*row.honoured_by) s.maps_to += std::string(" (") + row.honoured_by + ")";
       s.rule = row.rule;
       s.choices = row.choices.empty() ? s.binding.choices : row.choices;
+      s.word = row.word;
       const std::string id = s.identifier;
       if (id.size() > 3 && id.compare(id.size() - 3, 3, "(k)") == 0) {
         s.indexed = true;
@@ -647,6 +703,9 @@ bool is_study_parameter(const ParameterSpec& s) {
 
 std::string rule_violation(const Rule& rule, const Entry& e) {
   if (rule.kind == Rule::None) return {};
+  // The word of a Real row (Delta tau = 'auto') is not a number: the rule is the number's.
+  if (e.spec && e.spec->type == ValueType::Real && std::holds_alternative<std::string>(e.value))
+    return {};
   if (rule.kind == Rule::NotEmpty)
     return std::get<std::string>(e.value).empty() ? "must not be empty" : "";
   const double v = e.number();
@@ -711,6 +770,7 @@ std::string registry_markdown_table() {
       out += "| **" + section + "** | | | | | |\n";
     }
     std::string type(to_string(s.type));
+    if (!s.word.empty()) type += " or '" + s.word + "'";
     if (s.type == ValueType::Choice) {
       type += ": ";
       for (std::size_t i = 0; i < s.choices.size(); ++i) {

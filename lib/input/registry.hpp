@@ -63,6 +63,9 @@ struct ParameterSpec {
   Binding binding;                   // how build_case sets the Case field (maps_to names it)
   Rule rule;                         // the identifier's own rule (None: only cross-field rules)
   std::vector<std::string> choices;  // Choice: the canonical words (lower case)
+  // Real: a word accepted instead of a number (Delta tau = 'auto'); the entry's value is then
+  // that word (a std::string). Empty: numbers only.
+  std::string word;
   bool indexed = false;              // Identifier "(k)", k = 1, 2, ...
   std::string key;                   // normalised identifier (without "(k)" when indexed)
 };

@@ -152,9 +152,18 @@ ResourceEstimate estimate_resources(const Configuration& c, int output_every) {
   return e;
 }
 
-void check_resources(const ParameterSet& p, const Configuration& c, const ResourceLimits& lim,
-                     const std::string& file, int output_every) {
+void check_resources(const ParameterSet& p, const Configuration& c_in, const ResourceLimits& lim,
+                     const std::string& file, int output_every, const StepChooser& choose_step) {
   const Located at{p, file};
+  // Delta tau = 'auto': the step of each configuration checked (false: not known here).
+  auto with_step = [&](Configuration& cv) {
+    if (!cv.dtau_auto || cv.dtau_resolved()) return true;
+    if (!choose_step) return false;
+    choose_step(cv);
+    return true;
+  };
+  Configuration c = c_in;
+  const bool stepped = with_step(c);
   if (c.study.iteration.enabled) {
     const double start = p.get(c.study.iteration.parameter).number();
     const double runs = iteration_runs(start, c.study.iteration);
@@ -181,7 +190,7 @@ void check_resources(const ParameterSet& p, const Configuration& c, const Resour
     ends = {c.study.adjustment.lower, c.study.adjustment.upper};
   }
   if (parameter.empty()) {
-    check_one(at, c, lim, output_every, "");
+    if (stepped) check_one(at, c, lim, output_every, "");
     return;
   }
   const bool kept = c.study.adjustment.keep_interim;  // Keep interim solutions: a history per run
@@ -194,6 +203,7 @@ void check_resources(const ParameterSet& p, const Configuration& c, const Resour
     } catch (const Error&) {
       continue;  // the study reports its own invalid values
     }
+    if (!with_step(cv)) continue;
     cv.output.plot_solution = kept;  // as the study runs it (study::evaluate)
     cv.output.plot_surface = cv.output.plot_surface && kept;
     const std::string study = fmt::format(" (a run at {} = {})", parameter, v);

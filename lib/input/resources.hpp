@@ -7,6 +7,7 @@
 // The limits are options of taifun-run (--max-steps, --max-output-bytes, --max-memory,
 // --max-runs); the defaults are far above the thesis cases, the examples and the test suite
 // (the largest thesis run: 12 modes, Delta tau = 2e-5, Max tau = 10, 5e5 steps, ~0.2 GB).
+#include <functional>
 #include <string>
 
 #include "input/config.hpp"
@@ -40,9 +41,14 @@ ResourceEstimate estimate_resources(const Configuration& c, int output_every = 1
 // `parameters`). A study is checked at both ends of its parameter range.
 // Runs of a study: a parameter iteration counts its runs (--max-runs), kept interim histories
 // add up (--max-output-bytes).
+// Delta tau = 'auto': `choose_step` sets the step of a configuration (the run's rule,
+// integrate::resolve_auto_step, which input cannot call); without it the step-dependent
+// estimates of such a case are left to the run.
+using StepChooser = std::function<void(Configuration&)>;
 void check_resources(const ParameterSet& parameters, const Configuration& c,
                      const ResourceLimits& limits,
-                     const std::string& file, int output_every = 1);
+                     const std::string& file, int output_every = 1,
+                     const StepChooser& choose_step = {});
 
 // "1.5 GiB", "312 MiB", "640 B".
 std::string format_bytes(double bytes);

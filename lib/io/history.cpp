@@ -134,6 +134,7 @@ void write_model(const Group& root, const ModelRecord& m) {
   g.set_int_attr("adams_bashforth_order", m.adams_bashforth_order);
   g.set_string_attr("integration_method", m.integration_method);
   g.set_double_attr("divergence_bound", m.divergence_bound);
+  g.set_double_attr("dtau", m.dtau);
   if (!m.trajectory_mach_nodes.empty()) {
     g.set_doubles_attr("trajectory_mach_nodes", m.trajectory_mach_nodes);
     g.set_double_attr("trajectory_grid_ds", m.trajectory_grid_ds);

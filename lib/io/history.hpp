@@ -59,6 +59,7 @@ struct ModelRecord {
   int adams_bashforth_order = 0;
   std::string integration_method;  // integrate::to_string(Method)
   double divergence_bound = 0;
+  double dtau = 0;  // the run's Delta tau (the one Delta tau = 'auto' chose)
   // Potential flow along a trajectory (empty: none): the Mach nodes of the tables, their s-grid
   // spacing and the order option of the Mach expansion.
   std::vector<double> trajectory_mach_nodes;

@@ -21,6 +21,11 @@ input::ParameterSet read_parameters(const Group& g) {
     std::string value;
     switch (lk.spec->type) {
       case input::ValueType::Real:
+        // The word of a Real identifier (Delta tau = 'auto') is stored as a string.
+        if (!lk.spec->word.empty() && a.is_string()) {
+          value = fmt::format("'{}'", a.read_string());
+          break;
+        }
         value = fmt::format("{:.17g}", a.read_double());
         break;
       case input::ValueType::Int:

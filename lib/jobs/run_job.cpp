@@ -6,6 +6,8 @@
 #include "core/error.hpp"
 #include "io/admittance_file.hpp"
 #include "h5/output.hpp"
+#include "run/auto_step.hpp"
+#include "run/simulation.hpp"
 
 namespace taifun::study {
 
@@ -32,6 +34,11 @@ int run_from_file(const RunRequest& q, Log& log) {
   const std::string& admittance = q.admittance;
   load.check_resources = true;
   load.output_every = opt.output_every;
+  // Delta tau = 'auto' in the resource check: the run's own rule.
+  load.choose_step = [&case_file](taifun::input::Configuration& c) {
+    taifun::integrate::resolve_auto_step(
+        c, c.trajectory.enabled ? taifun::integrate::load_trajectory(c, case_file) : nullptr);
+  };
   const taifun::input::LoadedCase loaded = taifun::input::load_case(case_file, load, log);
   const taifun::input::Configuration& c = loaded.config;
   log.set_stderr(!q.quiet && c.output.output_to_shell);

@@ -31,6 +31,7 @@ double fastest(const input::Configuration& c, const structure::PlateModel& p,
   } else if (c.aero.kind == aero::ModelKind::Potential) {
     input::Configuration cm = c;
     cm.aero.flow.mach = f.mach;
+    cm.integrator.dtau = 1.0;  // the kernels' grid is not used here
     Eigen::MatrixXd S, D;
     aero::piston_matrices(input::admittance_spec(cm), S, D);
     Ks = f.lambda * S;
@@ -92,6 +93,7 @@ AutoStep auto_time_step(const input::Configuration& c,
     if (c.aero.kind == aero::ModelKind::Potential && f.mach > 1 && f.lambda > 0 && f.mu > 0) {
       input::Configuration cm = c;
       cm.aero.flow.mach = f.mach;
+      cm.integrator.dtau = integ;  // memory_step varies the grid itself
       mem = memory_step(p, input::admittance_spec(cm), f, kMemoryAutoError, integ);
     }
     const double step = mem > 0 ? std::min(mem, integ) : integ;
@@ -103,6 +105,15 @@ AutoStep auto_time_step(const input::Configuration& c,
     }
   }
   return best;
+}
+
+std::string resolve_auto_step(input::Configuration& c,
+                              const std::shared_ptr<const trajectory::Trajectory>& t) {
+  if (!c.dtau_auto) return {};
+  const AutoStep s = auto_time_step(c, t);
+  c.integrator.dtau = s.dtau;
+  c.aero.potential.dtau = s.dtau;
+  return s.describe();
 }
 
 }  // namespace taifun::integrate

@@ -10,6 +10,7 @@
 //     none on the imaginary axis: Error(Input)).
 // Along a trajectory every sampled flow state must meet both (the smallest step is taken).
 #include <memory>
+#include <string>
 
 #include "aero/aero_model.hpp"
 #include "input/config.hpp"
@@ -33,5 +34,11 @@ struct AutoStep {
 // case (Compute trajectory), else null.
 AutoStep auto_time_step(const input::Configuration& c,
                         const std::shared_ptr<const trajectory::Trajectory>& trajectory = nullptr);
+
+// Delta tau = 'auto' (c.dtau_auto): sets c's step (integrator and potential flow) by
+// auto_time_step and returns its description for the log; "" (and c unchanged) otherwise.
+std::string resolve_auto_step(
+    input::Configuration& c,
+    const std::shared_ptr<const trajectory::Trajectory>& trajectory = nullptr);
 
 }  // namespace taifun::integrate

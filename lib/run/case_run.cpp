@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/signals.hpp"
 #include "cache/policy.hpp"
+#include "run/auto_step.hpp"
 #include "run/memory_check.hpp"
 #include "run/simulation.hpp"
 #include "io/admittance_file.hpp"
@@ -39,6 +40,7 @@ io::ModelRecord model_record(const Simulation& sim) {
   m.adams_bashforth_order = sim.options.order;
   m.integration_method = to_string(sim.options.method);
   m.divergence_bound = sim.options.divergence_bound;
+  m.dtau = sim.options.dtau;
   m.trajectory_mach_nodes = sim.mach_nodes;
   m.trajectory_grid_ds = sim.trajectory_grid_ds;
   m.trajectory_moment_order = sim.trajectory_moment_order;
@@ -153,7 +155,7 @@ class CaseRun {
   void write_state(double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
   bool observe(std::size_t n, double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
-  const input::Configuration& c_;
+  input::Configuration c_;  // a copy: Delta tau = 'auto' is chosen in load_resources
   const input::Provenance& provenance_;
   Log& log_;
   const CaseRunOptions& options_;
@@ -208,6 +210,8 @@ void CaseRun::load_resources() {
                             c_.trajectory.a3_over_d_factor, c_.trajectory.a3_over_d_factor,
                             1.0 / std::sqrt(c_.trajectory.a3_over_d_factor)));
   }
+  // Delta tau = 'auto': chosen for this run (its flow, or every flow state of its trajectory).
+  if (c_.dtau_auto && !c_.dtau_resolved()) log_.info(resolve_auto_step(c_, res_.trajectory));
   if (c_.aero.kind == aero::ModelKind::Potential && c_.trajectory.enabled) {
     if (options_.admittance)
       throw Error(ErrorKind::Input, "--admittance",

@@ -41,6 +41,7 @@ std::shared_ptr<const trajectory::Trajectory> load_trajectory(const input::Confi
   trajectory::Scaling s;
   s.dimensional = c.trajectory.dimensional;
   s.static_pressure = c.trajectory.static_pressure;
+  s.altitude = c.trajectory.altitude;
   s.a3_over_d_factor = c.trajectory.a3_over_d_factor;
   if (s.dimensional) {
     s.edge_a = c.trajectory.edge_a;

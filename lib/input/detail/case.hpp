@@ -54,6 +54,14 @@ struct DimensionalInput {          // SI units, used only when Case::dimensioned
   double isentropic_exponent = 0;  // Isentropic exponent [-]
   double gas_constant = 0;         // Gas constant [J/(kg K)]
   double fluid_temperature = 0;    // Fluid temperature [K]
+  // Flight condition: 'temperature' (Fluid density, Pressure, Fluid temperature: c =
+  // sqrt(kappa R T)), 'speed of sound' (Fluid density, Pressure, Speed of sound) or 'altitude'
+  // (rho, p, T and c of the 1976 U.S. Standard Atmosphere at Altitude).
+  std::string flight_condition;
+  double speed_of_sound = 0;       // Speed of sound c [m/s] ('speed of sound')
+  double altitude = 0;             // Altitude Z [m], geometric ('altitude')
+  double dynamic_pressure = 0;     // Dynamic pressure q [Pa] (0: rho (M c)^2 / 2)
+  double flow_speed = 0;           // Flow speed U [m/s] (0: M c)
   double delta_t = 0;              // Temperature difference Delta T [K]
   double alpha = 0;                // Thermal expansion alpha [1/K]
 };
@@ -70,6 +78,9 @@ struct DerivedValues {  // filled only when Case::dimensioned
   double lambda_check = 0;       // kappa M^2 p a^3 / D (eq. 5.2) [-]
   double mu = 0;                 // rho a / m                     [-]
   double aspect_ratio = 0;       // a / b                         [-]
+  double fluid_density = 0;      // rho of the flight condition   [kg/m^3]
+  double pressure = 0;           // p of the flight condition     [Pa]
+  double temperature = 0;        // T of the flight condition     [K]
 };
 
 struct Case {
@@ -90,7 +101,10 @@ struct Case {
   // and `Thermal expansion` when dimensioned), already included in prestress_x/y.
   double thermal_load = 0;
   double structural_damping = 0;
+  double modal_damping_ratio = 0;      // Modal damping ratio: zeta of every natural mode
+  std::vector<double> mode_damping;    // Damping ratio of mode (k): zeta_k (overrides), k-1
   double dtau = 0;
+  bool dtau_auto = false;  // Delta tau = 'auto' (the run chooses dtau: run/auto_step.hpp)
   double max_tau = 0;
   int integration_order = 0;
   integrate::Method integration_method{};
