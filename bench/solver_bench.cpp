@@ -85,7 +85,7 @@ BENCHMARK(BM_Potential2D_12modes_M1_8)->Unit(benchmark::kMillisecond);
 static void BM_BuildSquare_12x1(benchmark::State& state) {
   for (auto _ : state) {
     structure::PlateModel p(panel(1.0, 12, 1));
-    benchmark::DoNotOptimize(p.nonlinear_tensor().data());
+    benchmark::DoNotOptimize(p.membrane());
   }
 }
 BENCHMARK(BM_BuildSquare_12x1)->Unit(benchmark::kMillisecond);

@@ -9,10 +9,13 @@
 //     - [n_x W_xixi + r^2 n_y W_etaeta + 2 r n_xy W_xieta] + lambda P_aero = P_static
 // where n_x = N_x a^2/D, n_y = N_y a^2/D, n_xy = N_xy a^2/D are the in-plane stress resultants.
 #include <Eigen/Dense>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "modes/beam_functions.hpp"
+#include "structure/membrane.hpp"
 
 namespace taifun::structure {
 
@@ -30,6 +33,9 @@ struct PlateSpec {
   double damping = 0.0;                     // g: viscous term g W_tau, i.e. C = g M [-]
   int stress_terms_x = 0;                   // Airy basis size in xi (0 = automatic)
   int stress_terms_y = 0;                   // Airy basis size in eta (0 = automatic)
+  // How the membrane force is evaluated (structure/membrane.hpp): by the measured cost model
+  // (Automatic), or always the tensor or the grid. The force is the same to rounding.
+  MembraneEvaluation membrane = MembraneEvaluation::Automatic;
 };
 
 struct ModeIndex {
@@ -63,13 +69,22 @@ class PlateModel {
   const Eigen::MatrixXd& stretch_x() const { return Gx_; }
   const Eigen::MatrixXd& stretch_y() const { return Gy_; }
 
-  // Cubic membrane force f_j = sum_{m, k<=l} T(j*N+m, pair(k,l)) q_m q_k q_l.
-  bool has_nonlinear() const { return spec_.nonlinear && T_.size() > 0; }
+  // Cubic membrane force f(q) (structure/membrane.hpp), zero for the linear plate.
+  bool has_nonlinear() const { return membrane_ != nullptr; }
   void nonlinear_force(const Eigen::VectorXd& q, Eigen::VectorXd& f) const;
-  const Eigen::MatrixXd& nonlinear_tensor() const { return T_; }
-  const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
-  int stress_terms_x() const { return sx_; }
-  int stress_terms_y() const { return sy_; }
+  // J dq and J = df/dq (symmetric), exact; zero for the linear plate.
+  void nonlinear_jacobian_product(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                                  Eigen::VectorXd& df) const;
+  void nonlinear_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& J) const;
+  // The evaluator in use (nullptr for the linear plate) and what it depends on.
+  const MembraneForce* membrane() const { return membrane_.get(); }
+  const MembraneSpec& membrane_spec() const { return mspec_; }
+  // The cubic tensor f_j = sum_{m, k<=l} T(j*N+m, pair(k,l)) q_m q_k q_l, (N*N) x N(N+1)/2,
+  // built on request when the plate evaluates on the grid (N^4 values: an output, Plot B).
+  Eigen::MatrixXd nonlinear_tensor() const;
+  std::vector<std::pair<int, int>> pairs() const;  // the tensor's columns (k, l), k <= l
+  int stress_terms_x() const { return mspec_.stress_x; }
+  int stress_terms_y() const { return mspec_.stress_y; }
 
   // Deflection w/h at (xi, eta) for modal coordinates q.
   double deflection(const Eigen::VectorXd& q, double xi, double eta) const;
@@ -80,7 +95,6 @@ class PlateModel {
 
  private:
   void build_linear();
-  void build_nonlinear();
 
   PlateSpec spec_;
   modes::Family fx_, fy_;
@@ -88,11 +102,8 @@ class PlateModel {
   Eigen::MatrixXd M_, K_, Kb_, C_, A_, Gx_, Gy_;
   Eigen::VectorXd F_;
   Eigen::VectorXd maxabs_;
-  Eigen::MatrixXd T_;  // (N*N) x npairs
-  std::vector<std::pair<int, int>> pairs_;
-  int sx_ = 0, sy_ = 0;
-  // per-call work buffers (nonlinear_force is called once per step)
-  mutable Eigen::VectorXd pq_, tq_;
+  MembraneSpec mspec_;
+  std::unique_ptr<const MembraneForce> membrane_;
 };
 
 }  // namespace taifun::structure

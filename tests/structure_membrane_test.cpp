@@ -1,0 +1,263 @@
+// The membrane force on the grid against the tensor form (structure/membrane.hpp): the same
+// Galerkin projection to rounding, its exact Jacobian, the Airy solve, memory and the choice.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "structure/membrane_grid.hpp"
+#include "structure/membrane_tensor.hpp"
+#include "structure/plate.hpp"
+
+using taifun::modes::Edge;
+using taifun::structure::AiryOperator;
+using taifun::structure::MembraneEvaluation;
+using taifun::structure::MembraneGrid;
+using taifun::structure::MembraneSpec;
+using taifun::structure::MembraneTensor;
+using taifun::structure::PlateModel;
+using taifun::structure::PlateSpec;
+
+namespace {
+
+// Force equality of the two evaluations: "the same projection to rounding" (issue acceptance).
+constexpr double kSameForceRel = 1e-12;
+// Central differences of a cubic with step 1e-5 (truncation h^2 |f'''| ~ 1e-9 of the scale).
+constexpr double kFiniteDifferenceRel = 1e-7;
+
+PlateSpec plate(Edge e, double r, int mx, int my, bool immovable) {
+  PlateSpec s;
+  s.edges = e;
+  s.aspect_ratio = r;
+  s.modes_x = mx;
+  s.modes_y = my;
+  s.poisson = 0.3;
+  s.nonlinear = true;
+  s.immovable_edges = immovable;
+  return s;
+}
+
+// A state with the amplitudes of an LCO (|w/h| ~ 1), decaying with the mode index.
+Eigen::VectorXd random_state(const PlateModel& p, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::VectorXd q(p.size());
+  for (int k = 0; k < p.size(); ++k) q(k) = g(rng) / (p.index()[k].m * p.index()[k].n);
+  return q;
+}
+
+double rel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+struct Case {
+  Edge edge;
+  double r;
+  int mx, my;
+  bool immovable;
+};
+
+const Case kCases[] = {
+    {Edge::Pinned, 0.0, 8, 1, true},   {Edge::Clamped, 0.0, 8, 1, true},
+    {Edge::Pinned, 0.5, 5, 3, true},   {Edge::Pinned, 1.0, 6, 3, true},
+    {Edge::Pinned, 2.0, 4, 4, false},  {Edge::Pinned, 3.0, 3, 5, true},
+    {Edge::Clamped, 0.5, 4, 3, true},  {Edge::Clamped, 1.0, 5, 3, false},
+    {Edge::Clamped, 2.0, 3, 4, true},  {Edge::Clamped, 3.0, 4, 2, true},
+    {Edge::Pinned, 1.0, 7, 1, true},   {Edge::Clamped, 1.5, 1, 1, true},
+};
+
+std::string name(const Case& c) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s r=%.1f %dx%d %s", c.edge == Edge::Pinned ? "pinned" : "clamped",
+                c.r, c.mx, c.my, c.immovable ? "immovable" : "sliding");
+  return buf;
+}
+
+}  // namespace
+
+TEST(StructureMembrane, GridForceEqualsTheTensorForm) {
+  std::mt19937 rng(11);
+  double worst = 0;
+  for (const Case& c : kCases) {
+    PlateSpec s = plate(c.edge, c.r, c.mx, c.my, c.immovable);
+    s.membrane = MembraneEvaluation::Tensor;
+    const PlateModel tensor(s);
+    s.membrane = MembraneEvaluation::Grid;
+    const PlateModel grid(s);
+    ASSERT_EQ(tensor.membrane()->evaluation(), MembraneEvaluation::Tensor);
+    ASSERT_EQ(grid.membrane()->evaluation(), MembraneEvaluation::Grid);
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::VectorXd q = random_state(tensor, rng);
+      Eigen::VectorXd ft, fg;
+      tensor.nonlinear_force(q, ft);
+      grid.nonlinear_force(q, fg);
+      if (c.r == 0.0 && !c.immovable) continue;  // no membrane force at all
+      const double e = rel(fg, ft);
+      worst = std::max(worst, e);
+      EXPECT_LT(e, kSameForceRel) << name(c) << ": |f_grid - f_tensor| / |f_tensor| = " << e
+                                  << " (|f| = " << ft.norm() << ")";
+    }
+  }
+  std::printf("[ membrane ] grid vs tensor force: worst relative difference %.2e\n", worst);
+}
+
+TEST(StructureMembrane, TheSlidingTwoDimensionalPanelHasNoMembraneForce) {
+  const PlateModel p(plate(Edge::Pinned, 0.0, 6, 1, false));
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, 0.5, -0.2), f;
+  p.nonlinear_force(q, f);
+  EXPECT_EQ(f.size(), 6);
+  EXPECT_EQ(f.norm(), 0.0);
+}
+
+TEST(StructureMembrane, JacobianIsExactSymmetricAndTheTensorsToo) {
+  std::mt19937 rng(5);
+  for (const Case& c : kCases) {
+    PlateSpec s = plate(c.edge, c.r, c.mx, c.my, c.immovable);
+    s.membrane = MembraneEvaluation::Grid;
+    const PlateModel grid(s);
+    s.membrane = MembraneEvaluation::Tensor;
+    const PlateModel tensor(s);
+    const int N = grid.size();
+    const Eigen::VectorXd q = random_state(grid, rng), dq = random_state(grid, rng);
+    Eigen::MatrixXd J, Jt;
+    grid.nonlinear_jacobian(q, J);
+    tensor.nonlinear_jacobian(q, Jt);
+    ASSERT_EQ(J.rows(), N);
+    ASSERT_EQ(J.cols(), N);
+    const double scale = J.cwiseAbs().maxCoeff();
+    if (scale == 0.0) continue;
+    EXPECT_LT((J - J.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale) << name(c) << ": not symmetric";
+    EXPECT_LT((J - Jt).cwiseAbs().maxCoeff(), kSameForceRel * scale) << name(c) << ": grid vs tensor";
+    // Against central differences of the force.
+    Eigen::VectorXd fp, fm, jv, jvt;
+    const double h = 1e-5;
+    grid.nonlinear_force(q + h * dq, fp);
+    grid.nonlinear_force(q - h * dq, fm);
+    grid.nonlinear_jacobian_product(q, dq, jv);
+    tensor.nonlinear_jacobian_product(q, dq, jvt);
+    const Eigen::VectorXd fd = (fp - fm) / (2 * h);
+    EXPECT_LT(rel(jv, fd), kFiniteDifferenceRel) << name(c);
+    EXPECT_LT(rel(jv, jvt), kSameForceRel) << name(c);
+    EXPECT_LT(rel(J * dq, jv), 1e-13) << name(c) << ": jacobian() and jacobian_product()";
+    // Euler's theorem for a cubic: J(q) q = 3 f(q).
+    Eigen::VectorXd f;
+    grid.nonlinear_force(q, f);
+    EXPECT_LT(rel(J * q, 3 * f), 1e-13) << name(c);
+  }
+}
+
+TEST(StructureMembrane, AirySolvesAgreeWithTheDenseSystem) {
+  // The four banded parity blocks and the blocks of the active inverse against one dense
+  // Cholesky of the whole Galerkin matrix, on the active corner of the functions.
+  using Method = AiryOperator::Method;
+  for (double r : {0.5, 1.0, 3.0}) {
+    const std::vector<taifun::structure::AiryTerm> terms = {
+        {1.0, 2, 2, 0, 0}, {2 * r * r, 1, 1, 1, 1}, {r * r * r * r, 0, 0, 2, 2}};
+    const int sx = 13, sy = 8, lx = 10, ly = 5;
+    const AiryOperator banded(sx, sy, lx, ly, terms, true, Method::Banded),
+        inverse(sx, sy, lx, ly, terms, true, Method::Inverse),
+        dense(sx, sy, lx, ly, terms, false, Method::Banded);
+    EXPECT_EQ(banded.blocks(), 4);
+    EXPECT_EQ(dense.blocks(), 1);
+    EXPECT_LT(banded.banded_cost(), 0.2 * dense.banded_cost());
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    Eigen::VectorXd b(lx * ly);
+    for (int i = 0; i < b.size(); ++i) b(i) = g(rng);
+    Eigen::VectorXd a1(lx * ly), a2(lx * ly), a3 = b;
+    banded.solve(b.data(), a1.data(), lx);
+    inverse.solve(b.data(), a2.data(), lx);
+    dense.solve(a3.data(), a3.data(), lx);  // in place
+    EXPECT_LT(rel(a1, a3), 1e-12) << "r = " << r;
+    EXPECT_LT(rel(a2, a3), 1e-12) << "r = " << r;
+  }
+  // The whole force with each solve.
+  MembraneSpec m;
+  m.modes_x = 5;
+  m.modes_y = 3;
+  m.stress_x = 16;
+  m.stress_y = 12;
+  m.aspect_ratio = 1.3;
+  const MembraneGrid banded(m, true, 0, Method::Banded), inverse(m, true, 0, Method::Inverse),
+      dense(m, false);
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(15, 0.4, -0.3), f1, f2, f3;
+  banded.force(q, f1);
+  inverse.force(q, f2);
+  dense.force(q, f3);
+  EXPECT_LT(rel(f1, f3), 1e-12);
+  EXPECT_LT(rel(f2, f3), 1e-12);
+}
+
+TEST(StructureMembrane, GridIsExactOnItsNodesAndNotWithFewer) {
+  // The grid has the fewest midpoint nodes that integrate the products exactly, 2 k_W + k_C <=
+  // 2 Q - 1 with the active Airy functions i <= 2 k_W + 1 (k_C = 2 k_W + 2): Q = 2 k_W + 2.
+  // Pinned 6 modes (k_W = 6): 13 of 18 Airy functions active, Q = 14; clamped (k_W = 7): 16.
+  using taifun::modes::Family;
+  EXPECT_EQ(MembraneGrid::active_stress(Family::Pinned, 6, 18), 13);
+  EXPECT_EQ(MembraneGrid::grid_points(Family::Pinned, 6, 18), 14);
+  EXPECT_EQ(MembraneGrid::grid_points(Family::Clamped, 6, 18), 16);
+  EXPECT_EQ(MembraneGrid::grid_points(Family::Pinned, 6, 0), 7);  // mean stretching only
+  EXPECT_EQ(MembraneGrid::grid_points(Family::Unit, 1, 0), 1);
+  // More nodes: the same force; one node fewer: aliased, visibly different.
+  for (Edge e : {Edge::Pinned, Edge::Clamped}) {
+    PlateSpec s = plate(e, 1.2, 5, 3, false);
+    s.membrane = MembraneEvaluation::Tensor;
+    const PlateModel tensor(s);
+    const MembraneSpec& m = tensor.membrane_spec();
+    std::mt19937 rng(9);
+    const Eigen::VectorXd q = random_state(tensor, rng);
+    Eigen::VectorXd ft, exact, more, fewer;
+    tensor.nonlinear_force(q, ft);
+    MembraneGrid(m).force(q, exact);
+    MembraneGrid(m, true, 3).force(q, more);
+    MembraneGrid(m, true, -1).force(q, fewer);
+    EXPECT_LT(rel(exact, ft), kSameForceRel);
+    EXPECT_LT(rel(more, ft), kSameForceRel);
+    EXPECT_GT(rel(fewer, ft), 1e-8) << "one node fewer should alias";
+  }
+}
+
+TEST(StructureMembrane, BytesAreTheEstimateAndLinearInTheModes) {
+  for (const Case& c : kCases) {
+    const PlateModel p(plate(c.edge, c.r, c.mx, c.my, c.immovable));
+    PlateSpec s = plate(c.edge, c.r, c.mx, c.my, c.immovable);
+    s.membrane = MembraneEvaluation::Grid;
+    const PlateModel g(s);
+    EXPECT_EQ(g.membrane()->bytes(), taifun::structure::grid_bytes(g.membrane_spec())) << name(c);
+    s.membrane = MembraneEvaluation::Tensor;
+    const PlateModel t(s);
+    EXPECT_LE(t.membrane()->bytes(), taifun::structure::tensor_bytes(t.membrane_spec())) << name(c);
+  }
+  // 16 x 6 modes: the grid holds under a megabyte where the tensor held 343 MB.
+  MembraneSpec m;
+  m.modes_x = 16;
+  m.modes_y = 6;
+  m.stress_x = 38;
+  m.stress_y = 18;
+  m.aspect_ratio = 1.0;
+  EXPECT_LT(taifun::structure::grid_bytes(m), 1024u * 1024);
+  EXPECT_GT(taifun::structure::tensor_bytes(m), 343u * 1000 * 1000);
+}
+
+TEST(StructureMembrane, CostModelKeepsTheTensorForFewModes) {
+  auto choice = [](double r, int mx, int my) {
+    PlateSpec s = plate(Edge::Pinned, r, mx, my, true);
+    return PlateModel(s).membrane()->evaluation();
+  };
+  EXPECT_EQ(choice(1.0, 2, 2), MembraneEvaluation::Tensor);
+  EXPECT_EQ(choice(1.0, 12, 3), MembraneEvaluation::Grid);
+  EXPECT_EQ(choice(0.0, 12, 1), MembraneEvaluation::Grid);  // 2-D: mean stretching, O(N^2)
+}
+
+TEST(StructureMembrane, PlotBTensorIsBuiltOnRequestFromTheGridPlate) {
+  PlateSpec s = plate(Edge::Clamped, 1.0, 3, 2, true);
+  s.membrane = MembraneEvaluation::Grid;
+  const PlateModel g(s);
+  s.membrane = MembraneEvaluation::Tensor;
+  const PlateModel t(s);
+  const Eigen::MatrixXd tg = g.nonlinear_tensor(), tt = t.nonlinear_tensor();
+  ASSERT_EQ(tg.rows(), 36);
+  ASSERT_EQ(tg.cols(), 21);
+  EXPECT_EQ((tg - tt).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(g.pairs().size(), 21u);
+  EXPECT_EQ(g.pairs()[1], (std::pair<int, int>{0, 1}));
+}
