@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <random>
 
+#include "input/case.hpp"
+#include "input/resources.hpp"
 #include "structure/membrane_grid.hpp"
 #include "structure/membrane_tensor.hpp"
 #include "structure/plate.hpp"
@@ -239,13 +241,20 @@ TEST(StructureMembrane, BytesAreTheEstimateAndLinearInTheModes) {
 }
 
 TEST(StructureMembrane, CostModelKeepsTheTensorForFewModes) {
+  // Measured (callgrind, docs/structure.md): the tensor is cheaper up to 12 modes (4 x 3: 23.1k
+  // against 26.1k instructions), the grid from 15 (5 x 3: 54.2k against 31.9k); the 2-D panel's
+  // grid is its mean stretching alone, cheaper from 3 or 4 modes.
   auto choice = [](double r, int mx, int my) {
     PlateSpec s = plate(Edge::Pinned, r, mx, my, true);
     return PlateModel(s).membrane()->evaluation();
   };
   EXPECT_EQ(choice(1.0, 2, 2), MembraneEvaluation::Tensor);
-  EXPECT_EQ(choice(1.0, 12, 3), MembraneEvaluation::Grid);
+  EXPECT_EQ(choice(1.0, 4, 3), MembraneEvaluation::Tensor);
+  EXPECT_EQ(choice(1.0, 5, 3), MembraneEvaluation::Grid);
+  EXPECT_EQ(choice(1.0, 4, 4), MembraneEvaluation::Grid);
+  EXPECT_EQ(choice(1.0, 6, 3), MembraneEvaluation::Grid);
   EXPECT_EQ(choice(0.0, 12, 1), MembraneEvaluation::Grid);  // 2-D: mean stretching, O(N^2)
+  EXPECT_EQ(choice(0.0, 4, 1), MembraneEvaluation::Grid);  // 563 against 928 instructions
 }
 
 TEST(StructureMembrane, PlotBTensorIsBuiltOnRequestFromTheGridPlate) {
@@ -260,4 +269,29 @@ TEST(StructureMembrane, PlotBTensorIsBuiltOnRequestFromTheGridPlate) {
   EXPECT_EQ((tg - tt).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(g.pairs().size(), 21u);
   EXPECT_EQ(g.pairs()[1], (std::pair<int, int>{0, 1}));
+}
+
+TEST(StructureMembrane, ResourceEstimateIsTheEvaluatorsAndPlotBAddsTheTensor) {
+  // The run's memory estimate (--max-memory) counts the evaluator in use, not the N^4 tensor,
+  // unless Plot B asks for the tensor in the history file.
+  taifun::input::Case c;
+  c.aspect_ratio = 1.0;
+  c.modes_x = 16;
+  c.modes_y = 6;
+  c.bc = Edge::Pinned;
+  c.nonlinear = true;
+  c.zero_edge_displacement = true;
+  c.aero = taifun::input::AeroModelKind::Piston;
+  c.plot_points = 3;
+  const double grid = taifun::input::estimate_resources(c).memory_bytes;
+  c.plot_b = true;
+  const double with_tensor = taifun::input::estimate_resources(c).memory_bytes;
+  EXPECT_LT(grid, 2e6);
+  EXPECT_GT(with_tensor - grid, 343e6);  // 96^2 x 4656 doubles and the build's transients
+  // 64 x 16 modes, the largest plate the input allows: refused before (the tensor alone was
+  // 4.4 TB), tens of MB now.
+  c.plot_b = false;
+  c.modes_x = 64;
+  c.modes_y = 16;
+  EXPECT_LT(taifun::input::estimate_resources(c).memory_bytes, 200e6);
 }

@@ -7,6 +7,8 @@
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
+#include "input/model_specs.hpp"
+#include "structure/plate.hpp"
 
 namespace taifun::input {
 
@@ -59,6 +61,17 @@ struct Located {
   }
 };
 
+// Bytes of the membrane force's evaluator (0 for the linear plate).
+double membrane_estimate(const Case& c) {
+  return static_cast<double>(structure::membrane_bytes(plate_spec(c)));
+}
+
+// Bytes of the cubic tensor (N^2 rows x N(N+1)/2 pairs) when Plot B writes it.
+double plot_b_estimate(const Case& c) {
+  if (!c.nonlinear || !c.plot_b) return 0;
+  return static_cast<double>(structure::tensor_bytes(structure::membrane_spec(plate_spec(c))));
+}
+
 void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int output_every,
                const std::string& study) {
   const ResourceEstimate e = estimate_resources(c, output_every);
@@ -79,20 +92,26 @@ void check_one(const Located& at, const Case& c, const ResourceLimits& lim, int 
                         num(e.table_rows), aero::kMaxAdmittanceRows, study));
   if (!(e.memory_bytes <= lim.max_memory_bytes)) {
     const double shapes = P * n * kDouble * 3;
-    const double tensor = c.nonlinear ? n * n * n * (n + 1) / 2 * kDouble : 0;
+    const double membrane = membrane_estimate(c);
+    const double tensor = plot_b_estimate(c);
     const std::string what =
         fmt::format("a run needs about {} of memory{} (limit {}, --max-memory)",
                     format_bytes(e.memory_bytes), study, format_bytes(lim.max_memory_bytes));
-    if (e.memory_states > 0 && shapes < e.memory_bytes / 2 && tensor < e.memory_bytes / 2)
+    if (e.memory_states > 0 && shapes < e.memory_bytes / 2 && membrane < e.memory_bytes / 2 &&
+        tensor < e.memory_bytes / 2)
       at.fail("Delta tau",
               fmt::format("{} memory states s_max/ds (ds = Delta tau sqrt(Lambda / Density ratio) "
                           "= {} sqrt({} / {}) = {:.3g}) and a table of {} rows: {}",
                           num(e.memory_states), c.dtau, c.lambda, c.mu,
                           c.dtau * std::sqrt(c.lambda / c.mu), num(e.table_rows), what));
-    if (tensor >= shapes)
+    if (tensor >= shapes && tensor >= membrane)
+      at.fail("Plot B", fmt::format("the membrane tensor of {} modes that Plot B writes has {} "
+                                    "values: {}",
+                                    n, num(tensor / kDouble), what));
+    if (membrane >= shapes)
       at.fail("Number of modes",
-              fmt::format("{} modes: the membrane tensor alone has {} values: {}", n,
-                          num(tensor / kDouble), what));
+              fmt::format("{} modes: the membrane force alone needs {}: {}", n,
+                          format_bytes(membrane), what));
     at.fail("Plot points", fmt::format("{} plot points x {} modes: {}", c.plot_points, n, what));
   }
   if (!(e.output_bytes <= lim.max_output_bytes)) {
@@ -131,10 +150,11 @@ ResourceEstimate estimate_resources(const Case& c, int output_every) {
         surface_frames(c, e.steps) *
         (static_cast<double>(c.surface.elements_x) * c.surface.elements_y * kDouble + kDouble);
 
-  // Plate: mass, stiffness and damping matrices, eigen-decomposition work; the cubic membrane
-  // tensor (N^2 rows x N(N+1)/2 pairs); the plot-point shapes and their two work vectors.
+  // Plate: mass, stiffness and damping matrices, eigen-decomposition work; the membrane force's
+  // evaluator (structure/membrane.hpp: the grid's O(N^2), or the cubic tensor for few modes) and
+  // the tensor that Plot B writes; the plot-point shapes and their two work vectors.
   e.memory_bytes = 8 * n * n * kDouble + P * n * kDouble + 3 * P * kDouble;
-  if (c.nonlinear) e.memory_bytes += n * n * n * (n + 1) / 2 * kDouble;
+  e.memory_bytes += membrane_estimate(c) + plot_b_estimate(c);
   if (c.aero == AeroModelKind::Potential && c.mach > 1 && c.lambda > 0 && c.mu > 0 &&
       !c.trajectory.enabled) {
     const double ds_run = c.dtau * std::sqrt(c.lambda / c.mu);

@@ -95,33 +95,28 @@ std::size_t grid_bytes(const MembraneSpec& s) {
   return static_cast<std::size_t>(v * sizeof(double) + airy);
 }
 
-// The cost model (docs/structure.md, "Choosing the evaluation"): multiply-adds of each step, the
-// grid's small products weighted against the tensor's one large matrix-vector product, plus a
-// fixed cost per product call; fitted to BM_Force of bench/membrane_bench.cpp.
-namespace {
-constexpr double kGridMac = 1.0;     // one multiply-add of the grid's small products
-constexpr double kGridCall = 100.0;  // per product call (12 per evaluation)
-constexpr double kTensorMac = 1.0;   // one multiply-add of the tensor's matrix-vector product
-}  // namespace
-
+// The cost model (docs/structure.md, "Choosing the evaluation"), in instructions of one
+// evaluation, fitted to callgrind counts of both evaluations (bench/membrane_bench.cpp
+// BM_Force sizes, 1 x 1 to 12 x 3 modes; within 15 %, the crossover at 12-16 modes exact):
+//   tensor: 2.1 per multiply-add of its matrix-vector product (N^2 x N(N+1)/2)
+//   grid:   1.7 per multiply-add of the separable products, 150 per grid point (the pointwise
+//           fields), 1650 fixed, plus the Airy solve (AiryOperator::plan, fitted alike);
+//           2-D (mean stretching only): 6 per multiply-add of G_x q, 400 fixed.
 double tensor_cost(const MembraneSpec& s) {
   const double N = s.size(), P = N * (N + 1) / 2;
-  return kTensorMac * (N * N * P + N * N + P);
+  return 2.1 * N * N * P + 2.0 * N * N + 200.0;
 }
 
 double grid_cost(const MembraneSpec& s) {
   const GridSizes g = grid_sizes(s);
-  double mac = 2 * (g.mx * g.mx * g.my + g.mx * g.my * g.my), calls = 0;  // mean stretching
-  if (g.airy) {
-    const AiryOperator::Plan pl = airy_plan(g);
-    const double fields = 3 * g.gx * g.mx * g.my + 3 * g.gx * g.my * g.gy;
-    const double transform = std::min(g.lx * g.gx * g.gy + g.lx * g.gy * g.ly,
-                                      g.gx * g.gy * g.ly + g.lx * g.gx * g.ly);
-    mac += kGridMac * (2 * fields + 2 * transform + 6 * g.gx * g.gy) +
-           std::min(pl.banded_cost, pl.inverse_cost);
-    calls += 12;
-  }
-  return mac + kGridCall * calls;
+  const double mean = g.mx * g.mx * g.my + g.mx * g.my * g.my;
+  if (!g.airy) return 400.0 + 6.0 * mean;
+  const AiryOperator::Plan pl = airy_plan(g);
+  const double fields = 3 * g.gx * g.mx * g.my + 3 * g.gx * g.my * g.gy;
+  const double transform = std::min(g.lx * g.gx * g.gy + g.lx * g.gy * g.ly,
+                                    g.gx * g.gy * g.ly + g.lx * g.gx * g.ly);
+  return 1.7 * (2 * fields + 2 * transform) + 150.0 * g.gx * g.gy + 1650.0 +
+         std::min(pl.banded_cost, pl.inverse_cost);
 }
 
 MembraneEvaluation choose_evaluation(const MembraneSpec& s, MembraneEvaluation requested) {

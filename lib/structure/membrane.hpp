@@ -63,8 +63,8 @@ class MembraneForce {
 std::size_t tensor_bytes(const MembraneSpec& s);
 std::size_t grid_bytes(const MembraneSpec& s);
 
-// Estimated cost of one force evaluation, in units of one multiply-add of a large dense
-// matrix-vector product (the measured model of docs/structure.md, "Choosing the evaluation").
+// Estimated cost of one force evaluation, in instructions (the measured model of
+// docs/structure.md, "Choosing the evaluation").
 double tensor_cost(const MembraneSpec& s);
 double grid_cost(const MembraneSpec& s);
 // Tensor or Grid: the cheaper per evaluation by the model (Automatic), or `requested`.

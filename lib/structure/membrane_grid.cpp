@@ -148,15 +148,16 @@ AiryOperator::AiryOperator(int sx, int sy, int lx, int ly, const std::vector<Air
 }
 
 AiryOperator::Plan AiryOperator::plan(int sx, int sy, int lx, int ly, bool split) {
-  // Instructions of one solve (measured with callgrind, docs/structure.md): the banded
-  // substitutions ~3 per multiply-add and ~20 per row on top (short loops), plus the padded
-  // right-hand side in and out; the inverse's product ~1 per multiply-add. Bytes: as held.
+  // Instructions of one solve, fitted to callgrind counts of both methods (3 x 2 to 32 x 12
+  // modes, within 10 %; docs/structure.md): the banded substitutions ~4 per multiply-add (short
+  // loops) and ~100 per unknown (rows, the padded right-hand side in and out, the gathers);
+  // the inverse's product ~2.2 per multiply-add (Eigen's matrix-vector product). Bytes: as held.
   Plan pl;
   const double d = sizeof(double), in = sizeof(int);
   double largest_n = 0, largest_nl = 0;
   auto block = [&](double n, double p, double nl) {
-    pl.banded_cost += 3.0 * 2.0 * n * p + 20.0 * 2.0 * n;
-    pl.inverse_cost += nl * nl + 4.0 * nl;
+    pl.banded_cost += 4.0 * 2.0 * n * p + 100.0 * n;
+    pl.inverse_cost += 2.2 * nl * nl + 6.5 * nl + 300.0;
     pl.banded_bytes += d * (2.0 * n * (p + 1) + n) + in * (n + 3 * nl);
     pl.inverse_bytes += d * nl * nl + in * 3 * nl;
     largest_n = std::max(largest_n, n);
@@ -175,7 +176,6 @@ AiryOperator::Plan AiryOperator::plan(int sx, int sy, int lx, int ly, bool split
     const double n = static_cast<double>(sx) * sy;
     block(n, n - 1, static_cast<double>(lx) * ly);
   }
-  pl.banded_cost += 2.0 * sx * sy;
   pl.banded_bytes += d * (static_cast<double>(sx) * sy + largest_n);
   pl.inverse_bytes += d * 2.0 * largest_nl;
   pl.choice = pl.inverse_cost < pl.banded_cost ? Method::Inverse : Method::Banded;

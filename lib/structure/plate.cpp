@@ -14,6 +14,31 @@ using modes::Family;
 using modes::Quadrature;
 using modes::SampledFamily;
 
+MembraneSpec membrane_spec(const PlateSpec& spec) {
+  MembraneSpec m;
+  m.family_x = modes::family(spec.edges);
+  m.family_y = spec.aspect_ratio == 0.0 ? Family::Unit : m.family_x;
+  m.modes_x = spec.modes_x;
+  m.modes_y = spec.modes_y;
+  m.aspect_ratio = spec.aspect_ratio;
+  m.poisson = spec.poisson;
+  m.immovable_edges = spec.immovable_edges;
+  if (spec.aspect_ratio > 0.0) {
+    // Airy basis: twice the modes' and 6 more (the right-hand side W_xieta^2 - W_xixi W_etaeta
+    // has twice W's wave numbers); StructurePlate.AiryStressConvergesWithBasisSize.
+    m.stress_x = spec.stress_terms_x > 0 ? spec.stress_terms_x : 2 * spec.modes_x + 6;
+    m.stress_y = spec.stress_terms_y > 0 ? spec.stress_terms_y : 2 * spec.modes_y + 6;
+  }
+  return m;
+}
+
+std::size_t membrane_bytes(const PlateSpec& spec) {
+  if (!spec.nonlinear) return 0;
+  const MembraneSpec m = membrane_spec(spec);
+  return choose_evaluation(m, spec.membrane) == MembraneEvaluation::Tensor ? tensor_bytes(m)
+                                                                           : grid_bytes(m);
+}
+
 PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
   if (spec.modes_x < 1) throw Error(ErrorKind::Input, "Number of modes", "must be >= 1");
   if (spec.aspect_ratio < 0) throw Error(ErrorKind::Input, "Aspect ratio", "must be >= 0");
@@ -26,19 +51,7 @@ PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
   for (int n = 1; n <= spec.modes_y; ++n)
     for (int m = 1; m <= spec.modes_x; ++m) index_.push_back({m, n});
   build_linear();
-  mspec_.family_x = fx_;
-  mspec_.family_y = fy_;
-  mspec_.modes_x = spec.modes_x;
-  mspec_.modes_y = spec.modes_y;
-  mspec_.aspect_ratio = spec.aspect_ratio;
-  mspec_.poisson = spec.poisson;
-  mspec_.immovable_edges = spec.immovable_edges;
-  if (spec.aspect_ratio > 0.0) {
-    // Airy basis: twice the modes' and 6 more (the right-hand side W_xieta^2 - W_xixi W_etaeta
-    // has twice W's wave numbers); StructurePlate.AiryStressConvergesWithBasisSize.
-    mspec_.stress_x = spec.stress_terms_x > 0 ? spec.stress_terms_x : 2 * spec.modes_x + 6;
-    mspec_.stress_y = spec.stress_terms_y > 0 ? spec.stress_terms_y : 2 * spec.modes_y + 6;
-  }
+  mspec_ = structure::membrane_spec(spec);
   if (spec.nonlinear) membrane_ = make_membrane_force(mspec_, spec.membrane);
 }
 

@@ -38,6 +38,12 @@ struct PlateSpec {
   MembraneEvaluation membrane = MembraneEvaluation::Automatic;
 };
 
+// What the membrane force of a plate depends on: its families, modes and Airy basis (the
+// default basis resolved) — PlateModel's membrane_spec() without building the model.
+MembraneSpec membrane_spec(const PlateSpec& spec);
+// Bytes the plate's membrane evaluator holds (0 for the linear plate): the resource estimate.
+std::size_t membrane_bytes(const PlateSpec& spec);
+
 struct ModeIndex {
   int m;  // streamwise index (1-based)
   int n;  // spanwise index (1-based)
