@@ -295,3 +295,49 @@ TEST(StructureMembrane, ResourceEstimateIsTheEvaluatorsAndPlotBAddsTheTensor) {
   c.modes_y = 16;
   EXPECT_LT(taifun::input::estimate_resources(c).memory_bytes, 200e6);
 }
+
+TEST(StructureMembrane, NewtonWithTheExactJacobianConvergesQuadraticallyOnAStaticDeflection) {
+  // Large static deflection of a square plate under uniform pressure P = dp a^4/(D h) = 400
+  // (w/h about 0.5 to 1): K q + f(q) = F by Newton's method with J = K + df/dq. Quadratic convergence
+  // shows the Jacobian is the force's derivative; grid and tensor reach the same state.
+  for (Edge e : {Edge::Pinned, Edge::Clamped}) {
+    Eigen::VectorXd states[2];
+    for (int k = 0; k < 2; ++k) {
+      PlateSpec s = plate(e, 1.0, 5, 5, true);
+      s.pressure = 400.0;
+      s.membrane = k == 0 ? MembraneEvaluation::Grid : MembraneEvaluation::Tensor;
+      const PlateModel p(s);
+      Eigen::VectorXd q = p.stiffness().ldlt().solve(p.load()), f, r;  // the linear deflection
+      Eigen::MatrixXd J;
+      std::vector<double> residual;
+      for (int it = 0; it < 20; ++it) {
+        p.nonlinear_force(q, f);
+        r = p.stiffness() * q + f - p.load();
+        residual.push_back(r.norm() / p.load().norm());
+        if (residual.back() < 1e-13) break;
+        p.nonlinear_jacobian(q, J);
+        q -= (p.stiffness() + J).ldlt().solve(r);
+      }
+      ASSERT_LT(residual.back(), 1e-13) << "Newton did not converge";
+      // The last steps: each residual below the square of the one before (times a modest
+      // constant), the signature of an exact Jacobian.
+      const std::size_t n = residual.size();
+      ASSERT_GE(n, 4u);
+      EXPECT_LT(residual[n - 2], 10 * residual[n - 3] * residual[n - 3] + 1e-14)
+          << residual[n - 3] << " -> " << residual[n - 2];
+      // Membrane stiffening: below the linear deflection (pinned: 1.625, 0.00406 P).
+      const double w = p.deflection(q, 0.5, 0.5);
+      const double linear = p.deflection(p.stiffness().ldlt().solve(p.load()), 0.5, 0.5);
+      EXPECT_LT(w, linear);
+      EXPECT_GT(w, 0.3 * linear);
+      if (k == 0) {
+        std::printf("[ newton   ] %s: w/h(1/2, 1/2) = %.6f (linear %.6f), residuals", 
+                    e == Edge::Pinned ? "pinned" : "clamped", w, linear);
+        for (double x : residual) std::printf(" %.1e", x);
+        std::printf("\n");
+      }
+      states[k] = q;
+    }
+    EXPECT_LT(rel(states[0], states[1]), 1e-12);
+  }
+}
