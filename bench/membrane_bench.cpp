@@ -25,7 +25,6 @@ using namespace taifun;
 namespace {
 
 constexpr double kDtau = 5e-4;
-constexpr int kSteps = 2000;
 
 structure::PlateSpec square(int mx, int my, int evaluation) {
   structure::PlateSpec s;
@@ -54,10 +53,12 @@ void BM_Step(benchmark::State& state) {
   const int mx = static_cast<int>(state.range(1)), my = static_cast<int>(state.range(2));
   const structure::PlateModel& p = plate(mx, my, evaluation);
   auto aero = aero::make_piston(p);
+  // 2000 steps; the tensor's 16 x 6 step takes ~20 ms: 200 there.
+  const int steps = evaluation == 1 && p.size() > 40 ? 200 : 2000;
   integrate::IntegratorOptions o;
   o.method = integrate::Method::Exponential;
   o.dtau = kDtau;
-  o.max_tau = kSteps * kDtau;
+  o.max_tau = steps * kDtau;
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
   q0(0) = 0.1;
   // The thread's CPU time (the machine is shared: wall time counts the other processes).
@@ -70,7 +71,7 @@ void BM_Step(benchmark::State& state) {
   for (auto _ : state) {
     auto observer = [&](std::size_t n, double, const Eigen::VectorXd&, const Eigen::VectorXd&) {
       if (n == 1) first = cpu();
-      if (n == static_cast<std::size_t>(kSteps)) per_step = (cpu() - first) / (kSteps - 1);
+      if (n == static_cast<std::size_t>(steps)) per_step = (cpu() - first) / (steps - 1);
       return true;
     };
     auto s = integrate::integrate(p, *aero, {2.0, 800.0, 0.1}, o, q0, v0, observer);
@@ -107,7 +108,7 @@ BENCHMARK(BM_Step)
     ->Apply([](benchmark::internal::Benchmark* b) { sizes(b, true); })
     ->ArgNames({"eval", "mx", "my"})
     ->UseManualTime()
-    ->Iterations(3)
+    ->Iterations(2)
     ->Unit(benchmark::kMicrosecond);
 
 // The cost model's data: small and mid sizes, square-ish and elongated mode sets.

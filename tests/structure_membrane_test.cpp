@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <random>
 
+#include "aero/aero_model.hpp"
 #include "input/case.hpp"
+#include "integrate/adams_bashforth.hpp"
 #include "input/resources.hpp"
 #include "structure/membrane_grid.hpp"
 #include "structure/membrane_tensor.hpp"
@@ -189,6 +191,59 @@ TEST(StructureMembrane, AirySolvesAgreeWithTheDenseSystem) {
   EXPECT_LT(rel(f2, f3), 1e-12);
 }
 
+TEST(StructureMembrane, AnisotropicAiryOperatorIsOneDenseBlockAndSolvesItsSystem) {
+  // The composite path (docs/structure.md): odd-order terms (a16, a26) pair a cosine with a sine
+  // and couple the parity classes, so the operator is one dense block. Its solve against the
+  // same Galerkin matrix assembled here independently (Gauss–Legendre on modes::eval) and solved
+  // by Eigen.
+  const int sx = 9, sy = 7, lx = 6, ly = 5;
+  const double r = 1.4, a16 = -0.15, a26 = 0.2, a12 = -0.3, a66 = 2.6;
+  const std::vector<taifun::structure::AiryTerm> terms = {
+      {1.0, 2, 2, 0, 0},           {(2 * a12 + a66) * r * r, 1, 1, 1, 1},
+      {r * r * r * r, 0, 0, 2, 2}, {-a26 * r, 2, 1, 0, 1},
+      {-a26 * r, 1, 2, 1, 0},      {-a16 * r * r * r, 1, 0, 1, 2},
+      {-a16 * r * r * r, 0, 1, 2, 1}};
+  const AiryOperator op(sx, sy, lx, ly, terms);
+  EXPECT_EQ(op.blocks(), 1);
+  // c[d][e](i, k) = ∫ C_i^(d) C_k^(e) by a fine Gauss–Legendre rule on modes::eval.
+  const auto q = taifun::modes::Quadrature::gauss_legendre(12, 40);
+  auto galerkin = [&](int n) {
+    std::vector<Eigen::MatrixXd> v(3, Eigen::MatrixXd(q.x.size(), n));
+    for (int d = 0; d < 3; ++d)
+      for (int i = 0; i < n; ++i)
+        for (std::size_t p = 0; p < q.x.size(); ++p)
+          v[d](p, i) = std::sqrt(q.w[p]) *
+                       taifun::modes::eval(taifun::modes::Family::Clamped, i + 1, q.x[p], d);
+    std::vector<std::vector<Eigen::MatrixXd>> c(3, std::vector<Eigen::MatrixXd>(3));
+    for (int d = 0; d < 3; ++d)
+      for (int e = 0; e < 3; ++e) c[d][e] = v[d].transpose() * v[e];
+    return c;
+  };
+  const auto cx = galerkin(sx), cy = galerkin(sy);
+  const int R = sx * sy;
+  Eigen::MatrixXd A(R, R);
+  for (int s = 0; s < R; ++s)
+    for (int t = 0; t < R; ++t) {
+      double v = 0;
+      for (const auto& term : terms)
+        v += term.coef * cx[term.dx][term.dx2](s % sx, t % sx) *
+             cy[term.dy][term.dy2](s / sx, t / sx);
+      A(s, t) = v;
+    }
+  EXPECT_LT((A - A.transpose()).cwiseAbs().maxCoeff(), 1e-9 * A.cwiseAbs().maxCoeff());
+  EXPECT_GT(std::abs(A(0, 1 + sx)), 1e-3 * std::abs(A(0, 0)));  // C_1 D_1 meets C_2 D_2
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(R), low(lx * ly), mine(lx * ly), ref(lx * ly);
+  for (int j = 0; j < ly; ++j)
+    for (int i = 0; i < lx; ++i) b(i + sx * j) = low(i + lx * j) = g(rng);
+  op.solve(low.data(), mine.data(), lx);
+  const Eigen::VectorXd a = A.llt().solve(b);
+  for (int j = 0; j < ly; ++j)
+    for (int i = 0; i < lx; ++i) ref(i + lx * j) = a(i + sx * j);
+  EXPECT_LT(rel(mine, ref), 1e-10);
+}
+
 TEST(StructureMembrane, GridIsExactOnItsNodesAndNotWithFewer) {
   // The grid has the fewest midpoint nodes that integrate the products exactly, 2 k_W + k_C <=
   // 2 Q - 1 with the active Airy functions i <= 2 k_W + 1 (k_C = 2 k_W + 2): Q = 2 k_W + 2.
@@ -340,4 +395,44 @@ TEST(StructureMembrane, NewtonWithTheExactJacobianConvergesQuadraticallyOnAStati
     }
     EXPECT_LT(rel(states[0], states[1]), 1e-12);
   }
+}
+
+namespace {
+// max |w/h|(0.75, 0.5) over tau in [15, 20] of the square pinned plate (classical piston theory,
+// M = 2, lambda/M = 800, mu/M = 0.01, immovable edges, ETD-AB4 at dtau = 5e-4; the case of the
+// LCO table of docs/structure.md), and the final state.
+double square_lco(MembraneEvaluation e, int mx, int my, Eigen::VectorXd& end) {
+  PlateSpec s = plate(Edge::Pinned, 1.0, mx, my, true);
+  s.membrane = e;
+  const PlateModel p(s);
+  auto aero = taifun::aero::make_piston(p);
+  taifun::integrate::IntegratorOptions o;
+  o.method = taifun::integrate::Method::Exponential;
+  o.dtau = 5e-4;
+  o.max_tau = 20.0;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
+  q0(0) = 0.1;
+  const Eigen::RowVectorXd row = p.shape_row(0.75, 0.5);
+  double amplitude = 0;
+  const auto summary = taifun::integrate::integrate(
+      p, *aero, {2.0, 1600.0, 0.02}, o, q0, v0,
+      [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+        if (t > 15.0) amplitude = std::max(amplitude, std::abs(row.dot(q)));
+        end = q;
+        return true;
+      });
+  EXPECT_EQ(summary.status, taifun::integrate::Status::Completed);
+  return amplitude;
+}
+}  // namespace
+
+TEST(StructureMembrane, SquarePlateLcoIsTheSameWithEitherEvaluation) {
+  // The limit cycle is stable, so the rounding difference of the two forces stays at rounding.
+  Eigen::VectorXd et, eg;
+  const double at = square_lco(MembraneEvaluation::Tensor, 6, 3, et);
+  const double ag = square_lco(MembraneEvaluation::Grid, 6, 3, eg);
+  std::printf("[ lco      ] square 6 x 3: max |w/h|(0.75, 0.5) tensor %.12f, grid %.12f\n", at, ag);
+  EXPECT_GT(at, 1.0);  // the LCO of the table: 1.15001
+  EXPECT_LT(std::abs(ag / at - 1), 1e-10);
+  EXPECT_LT(rel(eg, et), 1e-8);
 }

@@ -6,6 +6,7 @@
 #include <initializer_list>
 
 #include "core/error.hpp"
+#include "structure/modal_integrals.hpp"
 #include "structure/small_product.hpp"
 
 namespace taifun::structure {
@@ -41,13 +42,15 @@ AiryOperator::AiryOperator(int sx, int sy, int lx, int ly, const std::vector<Air
   if (sx < 1 || sy < 1 || lx < 1 || ly < 1 || lx > sx || ly > sy)
     throw Error(ErrorKind::Internal, "AiryOperator",
                 "needs 1 <= active <= functions in each direction");
-  // 1-D Galerkin matrices c[d][e](i, k) = ∫ C_i^(d) C_k^(e), exact on sx + 2 (sy + 2) midpoint
-  // nodes (the products have wave numbers up to 2 (s + 1)).
+  // 1-D Galerkin matrices c[d][e](i, k) = ∫ C_i^(d) C_k^(e) by Gauss–Legendre to rounding:
+  // with d + e odd (anisotropic terms) the product of a cosine and a sine is no cosine series,
+  // which the midpoint rule of the grid would not integrate exactly.
   auto galerkin = [](int s) {
-    const std::array<Mat, 3> v = sampled(Family::Clamped, s, s + 2);
+    const modes::Quadrature q = modes::rule_for(s, 2);
+    const modes::SampledFamily v = modes::sample(Family::Clamped, s, q, 2);
     std::array<std::array<Mat, 3>, 3> c;
     for (int d = 0; d < 3; ++d)
-      for (int e = 0; e < 3; ++e) c[d][e] = v[d].transpose() * v[e] / (s + 2.0);
+      for (int e = 0; e < 3; ++e) c[d][e] = detail::integral2(v, d, v, e, q);
     return c;
   };
   const auto cx = galerkin(sx), cy = galerkin(sy);
