@@ -17,7 +17,7 @@
 #include <tuple>
 
 #include "aero/aero_model.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 
 using namespace taifun;

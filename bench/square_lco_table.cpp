@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "aero/aero_model.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 
 using namespace taifun;

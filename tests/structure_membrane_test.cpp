@@ -7,7 +7,7 @@
 
 #include "aero/aero_model.hpp"
 #include "input/case.hpp"
-#include "integrate/adams_bashforth.hpp"
+#include "integrate/integrate.hpp"
 #include "input/resources.hpp"
 #include "structure/membrane_grid.hpp"
 #include "structure/membrane_tensor.hpp"
