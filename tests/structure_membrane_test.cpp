@@ -436,3 +436,20 @@ TEST(StructureMembrane, SquarePlateLcoIsTheSameWithEitherEvaluation) {
   EXPECT_LT(std::abs(ag / at - 1), 1e-10);
   EXPECT_LT(rel(eg, et), 1e-8);
 }
+
+TEST(StructureMembrane, CopiesOfAPlateOwnTheirEvaluator) {
+  PlateSpec s = plate(Edge::Clamped, 1.0, 6, 3, true);
+  const PlateModel p(s);
+  PlateModel copy(p);
+  EXPECT_NE(copy.membrane(), p.membrane());  // its own work buffers
+  PlateModel assigned(plate(Edge::Pinned, 0.0, 2, 1, false));
+  assigned = p;
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(18, 0.3, -0.2), f1, f2, f3;
+  p.nonlinear_force(q, f1);
+  copy.nonlinear_force(q, f2);
+  assigned.nonlinear_force(q, f3);
+  EXPECT_EQ((f1 - f2).norm(), 0.0);
+  EXPECT_EQ((f1 - f3).norm(), 0.0);
+  EXPECT_EQ(assigned.size(), 18);
+  EXPECT_TRUE((assigned.stiffness() - p.stiffness()).norm() == 0.0);
+}

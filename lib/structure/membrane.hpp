@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "modes/beam_functions.hpp"
 
@@ -57,6 +58,30 @@ class MembraneForce {
   virtual void jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& J) const;
   // Bytes the evaluator holds (operators and work buffers).
   virtual std::size_t bytes() const = 0;
+  // An independent copy (its own work buffers: usable on another thread).
+  virtual std::unique_ptr<MembraneForce> clone() const = 0;
+};
+
+// An owned evaluator that copies by clone(): what PlateModel holds, so that plates stay
+// copyable and each copy has its own work buffers.
+class MembraneHandle {
+ public:
+  MembraneHandle() = default;
+  explicit MembraneHandle(std::unique_ptr<MembraneForce> p) : p_(std::move(p)) {}
+  MembraneHandle(const MembraneHandle& o) : p_(o.p_ ? o.p_->clone() : nullptr) {}
+  MembraneHandle& operator=(const MembraneHandle& o) {
+    if (this != &o) p_ = o.p_ ? o.p_->clone() : nullptr;
+    return *this;
+  }
+  MembraneHandle(MembraneHandle&&) noexcept = default;
+  MembraneHandle& operator=(MembraneHandle&&) noexcept = default;
+  ~MembraneHandle() = default;
+  const MembraneForce* get() const { return p_.get(); }
+  const MembraneForce* operator->() const { return p_.get(); }
+  explicit operator bool() const { return p_ != nullptr; }
+
+ private:
+  std::unique_ptr<MembraneForce> p_;
 };
 
 // Bytes of each evaluator for a spec, without building it (the resource estimate of a case).

@@ -99,6 +99,9 @@ class MembraneGrid final : public MembraneForce {
                         Eigen::VectorXd& df) const override;
   void jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& J) const override;
   std::size_t bytes() const override;
+  std::unique_ptr<MembraneForce> clone() const override {
+    return std::make_unique<MembraneGrid>(*this);
+  }
 
   int grid_x() const { return gx_; }  // quadrature points in xi
   int grid_y() const { return gy_; }  // quadrature points in eta

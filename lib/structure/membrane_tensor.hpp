@@ -20,6 +20,9 @@ class MembraneTensor final : public MembraneForce {
   void jacobian_product(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
                         Eigen::VectorXd& df) const override;
   std::size_t bytes() const override;
+  std::unique_ptr<MembraneForce> clone() const override {
+    return std::make_unique<MembraneTensor>(*this);
+  }
 
   const Eigen::MatrixXd& tensor() const { return T_; }                // (N*N) x pairs
   const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }  // (k, l), k <= l

@@ -52,7 +52,7 @@ PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
     for (int m = 1; m <= spec.modes_x; ++m) index_.push_back({m, n});
   build_linear();
   mspec_ = structure::membrane_spec(spec);
-  if (spec.nonlinear) membrane_ = make_membrane_force(mspec_, spec.membrane);
+  if (spec.nonlinear) membrane_ = MembraneHandle(make_membrane_force(mspec_, spec.membrane));
 }
 
 void PlateModel::build_linear() {

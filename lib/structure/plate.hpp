@@ -76,7 +76,7 @@ class PlateModel {
   const Eigen::MatrixXd& stretch_y() const { return Gy_; }
 
   // Cubic membrane force f(q) (structure/membrane.hpp), zero for the linear plate.
-  bool has_nonlinear() const { return membrane_ != nullptr; }
+  bool has_nonlinear() const { return static_cast<bool>(membrane_); }
   void nonlinear_force(const Eigen::VectorXd& q, Eigen::VectorXd& f) const;
   // J dq and J = df/dq (symmetric), exact; zero for the linear plate.
   void nonlinear_jacobian_product(const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
@@ -109,7 +109,7 @@ class PlateModel {
   Eigen::VectorXd F_;
   Eigen::VectorXd maxabs_;
   MembraneSpec mspec_;
-  std::unique_ptr<const MembraneForce> membrane_;
+  MembraneHandle membrane_;  // copies own theirs (work buffers), so a copy may march elsewhere
 };
 
 }  // namespace taifun::structure
