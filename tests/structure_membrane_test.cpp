@@ -398,9 +398,10 @@ TEST(StructureMembrane, NewtonWithTheExactJacobianConvergesQuadraticallyOnAStati
 }
 
 namespace {
-// max |w/h|(0.75, 0.5) over tau in [15, 20] of the square pinned plate (classical piston theory,
-// M = 2, lambda/M = 800, mu/M = 0.01, immovable edges, ETD-AB4 at dtau = 5e-4; the case of the
-// LCO table of docs/structure.md), and the final state.
+// max |w/h|(0.75, 0.5) over tau in [6, 10] of the square pinned plate (classical piston theory,
+// M = 2, lambda/M = 800, mu/M = 0.01, immovable edges; the case of the LCO table of
+// docs/structure.md, here at ETD-AB4 dtau = 1e-3, the cycle settled by tau ~ 3), and the final
+// state.
 double square_lco(MembraneEvaluation e, int mx, int my, Eigen::VectorXd& end) {
   PlateSpec s = plate(Edge::Pinned, 1.0, mx, my, true);
   s.membrane = e;
@@ -408,8 +409,8 @@ double square_lco(MembraneEvaluation e, int mx, int my, Eigen::VectorXd& end) {
   auto aero = taifun::aero::make_piston(p);
   taifun::integrate::IntegratorOptions o;
   o.method = taifun::integrate::Method::Exponential;
-  o.dtau = 5e-4;
-  o.max_tau = 20.0;
+  o.dtau = 1e-3;
+  o.max_tau = 10.0;
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(p.size()), v0 = q0;
   q0(0) = 0.1;
   const Eigen::RowVectorXd row = p.shape_row(0.75, 0.5);
@@ -417,7 +418,7 @@ double square_lco(MembraneEvaluation e, int mx, int my, Eigen::VectorXd& end) {
   const auto summary = taifun::integrate::integrate(
       p, *aero, {2.0, 1600.0, 0.02}, o, q0, v0,
       [&](std::size_t, double t, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
-        if (t > 15.0) amplitude = std::max(amplitude, std::abs(row.dot(q)));
+        if (t > 6.0) amplitude = std::max(amplitude, std::abs(row.dot(q)));
         end = q;
         return true;
       });

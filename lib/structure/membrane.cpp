@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.hpp"
 #include "structure/membrane_grid.hpp"
 #include "structure/membrane_tensor.hpp"
 

@@ -1,7 +1,5 @@
 #include "structure/membrane_grid.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <initializer_list>
 
