@@ -6,7 +6,7 @@
 #include <random>
 
 #include "aero/aero_model.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "integrate/integrate.hpp"
 #include "input/resources.hpp"
 #include "structure/membrane_grid.hpp"
@@ -329,25 +329,20 @@ TEST(StructureMembrane, PlotBTensorIsBuiltOnRequestFromTheGridPlate) {
 TEST(StructureMembrane, ResourceEstimateIsTheEvaluatorsAndPlotBAddsTheTensor) {
   // The run's memory estimate (--max-memory) counts the evaluator in use, not the N^4 tensor,
   // unless Plot B asks for the tensor in the history file.
-  taifun::input::Case c;
-  c.aspect_ratio = 1.0;
-  c.modes_x = 16;
-  c.modes_y = 6;
-  c.bc = Edge::Pinned;
-  c.nonlinear = true;
-  c.zero_edge_displacement = true;
-  c.aero = taifun::input::AeroModelKind::Piston;
-  c.plot_points = 3;
+  taifun::input::Configuration c;
+  c.plate = plate(Edge::Pinned, 1.0, 16, 6, true);
+  c.aero.kind = taifun::aero::ModelKind::Piston;
+  c.output.plot_points = 3;
   const double grid = taifun::input::estimate_resources(c).memory_bytes;
-  c.plot_b = true;
+  c.output.plot_b = true;
   const double with_tensor = taifun::input::estimate_resources(c).memory_bytes;
   EXPECT_LT(grid, 2e6);
   EXPECT_GT(with_tensor - grid, 343e6);  // 96^2 x 4656 doubles and the build's transients
   // 64 x 16 modes, the largest plate the input allows: refused before (the tensor alone was
   // 4.4 TB), tens of MB now.
-  c.plot_b = false;
-  c.modes_x = 64;
-  c.modes_y = 16;
+  c.output.plot_b = false;
+  c.plate.modes_x = 64;
+  c.plate.modes_y = 16;
   EXPECT_LT(taifun::input::estimate_resources(c).memory_bytes, 200e6);
 }
 
