@@ -4,7 +4,8 @@
 // lambda/M = 800 and mu/M = 0.01 (lambda = 1600, mu = 0.02), ETD-AB4, q_1(0) = 0.1; the
 // quantity: max |w/h| at (xi, eta) = (0.75, 0.5) over tau in [T - 10, T] (and over the 10 before,
 // to show that the cycle has settled).
-//   build/square_lco_table [DTAU] [T] [MX,...] [MY,...]    defaults 5e-4 60 6,7,8,9,10,11,12 1,3,5
+//   build/square_lco_table [DTAU] [T] [MX,...] [MY,...] [grid|tensor] [DIGITS]
+//   defaults 5e-4 60 6,7,8,9,10,11,12 1,3,5 grid 5 (tensor: the old evaluation, to compare).
 // Prints a markdown table; one run at a time (the machine is shared: run it under nice).
 #include <time.h>
 
@@ -45,7 +46,7 @@ struct Lco {
   bool completed = false;
 };
 
-Lco run(int mx, int my, double dtau, double T) {
+Lco run(int mx, int my, double dtau, double T, structure::MembraneEvaluation evaluation) {
   const double t0 = cpu_seconds();
   structure::PlateSpec s;
   s.edges = modes::Edge::Pinned;
@@ -55,7 +56,7 @@ Lco run(int mx, int my, double dtau, double T) {
   s.poisson = 0.3;
   s.nonlinear = true;
   s.immovable_edges = true;
-  s.membrane = structure::MembraneEvaluation::Grid;
+  s.membrane = evaluation;
   const structure::PlateModel p(s);
   auto aero = aero::make_piston(p);
   integrate::IntegratorOptions o;
@@ -86,9 +87,17 @@ int main(int argc, char** argv) {
   const double T = argc > 2 ? std::atof(argv[2]) : 60.0;
   const std::vector<int> mxs = list(argc > 3 ? argv[3] : "6,7,8,9,10,11,12");
   const std::vector<int> mys = list(argc > 4 ? argv[4] : "1,3,5");
+  const std::string name = argc > 5 ? argv[5] : "grid";
+  if (name != "grid" && name != "tensor") {
+    std::fprintf(stderr, "square_lco_table: evaluation: must be grid or tensor, not '%s'\n", name.c_str());
+    return 2;
+  }
+  const int digits = argc > 6 ? std::atoi(argv[6]) : 5;
+  const auto evaluation =
+      name == "grid" ? structure::MembraneEvaluation::Grid : structure::MembraneEvaluation::Tensor;
   std::printf("square pinned plate, piston theory M = %g, lambda/M = %g, mu/M = %g, nu = 0.3, "
-              "immovable edges; ETD-AB4, dtau = %g, tau = %g\n",
-              kMach, kLambdaOverMach, kMuOverMach, dtau, T);
+              "immovable edges; ETD-AB4, dtau = %g, tau = %g; the %s evaluation\n",
+              kMach, kLambdaOverMach, kMuOverMach, dtau, T, name.c_str());
   std::printf("max |w/h|(0.75, 0.5) over [%g, %g] (change from [%g, %g]); CPU time per run\n\n",
               T - 10, T, T - 20, T - 10);
   std::printf("| streamwise modes |");
@@ -99,11 +108,11 @@ int main(int argc, char** argv) {
   for (int mx : mxs) {
     std::printf("| %d |", mx);
     for (int my : mys) {
-      const Lco l = run(mx, my, dtau, T);
+      const Lco l = run(mx, my, dtau, T, evaluation);
       if (!l.completed)
         std::printf(" diverged |");
       else
-        std::printf(" %.5f (%+.0e; %.1f s) |", l.last, l.last / l.before - 1, l.seconds);
+        std::printf(" %.*f (%+.0e; %.1f s) |", digits, l.last, l.last / l.before - 1, l.seconds);
       std::fflush(stdout);
     }
     std::printf("\n");

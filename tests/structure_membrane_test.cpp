@@ -9,8 +9,8 @@
 #include "input/config.hpp"
 #include "integrate/integrate.hpp"
 #include "input/resources.hpp"
-#include "structure/membrane_grid.hpp"
-#include "structure/membrane_tensor.hpp"
+#include "structure/detail/membrane_grid.hpp"
+#include "structure/detail/membrane_tensor.hpp"
 #include "structure/plate.hpp"
 
 using taifun::modes::Edge;

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "structure/membrane_grid.hpp"
-#include "structure/membrane_tensor.hpp"
+#include "structure/detail/membrane_grid.hpp"
+#include "structure/detail/membrane_tensor.hpp"
 
 namespace taifun::structure {
 

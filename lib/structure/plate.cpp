@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "structure/membrane_tensor.hpp"
-#include "structure/modal_integrals.hpp"
+#include "structure/detail/membrane_tensor.hpp"
+#include "structure/detail/modal_integrals.hpp"
 
 namespace taifun::structure {
 

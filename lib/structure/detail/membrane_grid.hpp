@@ -24,7 +24,7 @@
 #include <array>
 #include <vector>
 
-#include "structure/banded_cholesky.hpp"
+#include "structure/detail/banded_cholesky.hpp"
 #include "structure/membrane.hpp"
 
 namespace taifun::structure {

@@ -1,4 +1,4 @@
-#include "structure/banded_cholesky.hpp"
+#include "structure/detail/banded_cholesky.hpp"
 
 #include <fmt/format.h>
 

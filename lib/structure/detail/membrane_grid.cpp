@@ -1,11 +1,11 @@
-#include "structure/membrane_grid.hpp"
+#include "structure/detail/membrane_grid.hpp"
 
 #include <algorithm>
 #include <initializer_list>
 
 #include "core/error.hpp"
-#include "structure/modal_integrals.hpp"
-#include "structure/small_product.hpp"
+#include "structure/detail/modal_integrals.hpp"
+#include "structure/detail/small_product.hpp"
 
 namespace taifun::structure {
 

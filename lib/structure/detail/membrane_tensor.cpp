@@ -1,8 +1,8 @@
-#include "structure/membrane_tensor.hpp"
+#include "structure/detail/membrane_tensor.hpp"
 
 #include <algorithm>
 
-#include "structure/modal_integrals.hpp"
+#include "structure/detail/modal_integrals.hpp"
 
 namespace taifun::structure {
 
