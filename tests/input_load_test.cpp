@@ -219,6 +219,17 @@ TEST(InputLoad, ResourcesAreCheckedBeforeAnyWork) {
   EXPECT_TRUE(contains(memory, "Delta tau:") && contains(memory, "memory states s_max/ds") &&
               contains(memory, "--max-memory"))
       << memory;
+  // The exponential integrator's phi-functions: exp of a 6N x 6N matrix (24 x 8 modes: about
+  // 106 MB; a linear run's peak resident memory is 130 MB), none with Adams-Bashforth.
+  const std::string modes = "Aspect ratio = 1\nNumber of modes = 24\nSpanwise modes = 8\n";
+  ResourceLimits hundred_mb;
+  hundred_mb.max_memory_bytes = 1e8;
+  const std::string phi = resource_error(kPiston + modes, hundred_mb);
+  EXPECT_TRUE(contains(phi, "Number of modes: 192 modes: the exponential integrator's matrix "
+                            "exponential (size 1152) needs 101 MiB") &&
+              contains(phi, "--max-memory"))
+      << phi;
+  EXPECT_EQ(resource_error(kPiston + modes + "Integration method = 'adams-bashforth'\n", hundred_mb), "");
   const std::string runs =
       resource_error(kPiston + "Iteration status = .true.\nIteration increment = 1e-300\n");
   EXPECT_TRUE(contains(runs, "case.inp:3: Iteration increment:") && contains(runs, "--max-runs"))

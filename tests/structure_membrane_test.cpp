@@ -339,7 +339,8 @@ TEST(StructureMembrane, ResourceEstimateIsTheEvaluatorsAndPlotBAddsTheTensor) {
   EXPECT_LT(grid, 2e6);
   EXPECT_GT(with_tensor - grid, 343e6);  // 96^2 x 4656 doubles and the build's transients
   // 64 x 16 modes, the largest plate the input allows: refused before (the tensor alone was
-  // 4.4 TB), tens of MB now.
+  // 4.4 TB), tens of MB now (Adams-Bashforth; the exponential integrator's phi-functions add
+  // 10 (6N)^2 values, 3.0 GB: InputLoad.ResourcesAreCheckedBeforeAnyWork).
   c.output.plot_b = false;
   c.plate.modes_x = 64;
   c.plate.modes_y = 16;

@@ -8,6 +8,7 @@
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "input/detail/case.hpp"
+#include "integrate/integrate.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::input {
@@ -72,6 +73,17 @@ double plot_b_estimate(const Configuration& c) {
   return static_cast<double>(structure::tensor_bytes(structure::membrane_spec(c.plate)));
 }
 
+// Bytes of the exponential integrator's set-up (integrate/detail/exponential.cpp): the
+// phi-functions are the top block row of exp(X), X of size s = (2 + max(order, 3)) N, and the
+// matrix exponential (Eigen's Pade approximant with scaling and squaring) holds about ten
+// matrices of that size at its peak (peak resident memory of linear taifun-run processes less
+// their 20 MB base: 16 x 6 modes 24 MB = 9 s^2 values, 24 x 8 110 MB = 10.4, 32 x 8 193 MB = 10.2).
+double integrator_estimate(const Configuration& c) {
+  if (c.integrator.method != integrate::Method::Exponential) return 0;
+  const double s = (2.0 + std::max(c.integrator.order, 3)) * static_cast<double>(c.total_modes());
+  return 10 * s * s * kDouble;
+}
+
 void check_one(const Located& at, const Configuration& c, const ResourceLimits& lim, int output_every,
                const std::string& study) {
   const ResourceEstimate e = estimate_resources(c, output_every);
@@ -94,24 +106,31 @@ void check_one(const Located& at, const Configuration& c, const ResourceLimits& 
     const double shapes = P * n * kDouble * 3;
     const double membrane = membrane_estimate(c);
     const double tensor = plot_b_estimate(c);
+    const double integrator = integrator_estimate(c);
     const std::string what =
         fmt::format("a run needs about {} of memory{} (limit {}, --max-memory)",
                     format_bytes(e.memory_bytes), study, format_bytes(lim.max_memory_bytes));
     if (e.memory_states > 0 && shapes < e.memory_bytes / 2 && membrane < e.memory_bytes / 2 &&
-        tensor < e.memory_bytes / 2)
+        tensor < e.memory_bytes / 2 && integrator < e.memory_bytes / 2)
       at.fail("Delta tau",
               fmt::format("{} memory states s_max/ds (ds = Delta tau sqrt(Lambda / Density ratio) "
                           "= {} sqrt({} / {}) = {:.3g}) and a table of {} rows: {}",
                           num(e.memory_states), c.integrator.dtau, c.aero.flow.lambda, c.aero.flow.mu,
                           c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu), num(e.table_rows), what));
+    if (integrator >= shapes && integrator >= membrane && integrator >= tensor)
+      at.fail("Number of modes",
+              fmt::format("{} modes: the exponential integrator's matrix exponential (size {}) "
+                          "needs {} (Integration method = 'adams-bashforth' needs none): {}",
+                          n, num((2.0 + std::max(c.integrator.order, 3)) * n),
+                          format_bytes(integrator), what));
     if (tensor >= shapes && tensor >= membrane)
       at.fail("Plot B", fmt::format("the membrane tensor of {} modes that Plot B writes has {} "
                                     "values: {}",
                                     n, num(tensor / kDouble), what));
     if (membrane >= shapes)
       at.fail("Number of modes",
-              fmt::format("{} modes: the membrane force alone needs {}: {}", n,
-                          format_bytes(membrane), what));
+              fmt::format("{} modes: the plate's matrices need {} and its membrane force {}: {}", n,
+                          format_bytes(8 * n * n * kDouble), format_bytes(membrane), what));
     at.fail("Plot points", fmt::format("{} plot points x {} modes: {}", c.output.plot_points, n, what));
   }
   if (!(e.output_bytes <= lim.max_output_bytes)) {
@@ -152,9 +171,10 @@ ResourceEstimate estimate_resources(const Configuration& c, int output_every) {
 
   // Plate: mass, stiffness and damping matrices, eigen-decomposition work; the membrane force's
   // evaluator (structure/membrane.hpp: the grid's O(N^2), or the cubic tensor for few modes) and
-  // the tensor that Plot B writes; the plot-point shapes and their two work vectors.
+  // the tensor that Plot B writes; the plot-point shapes and their two work vectors; the
+  // exponential integrator's phi-functions.
   e.memory_bytes = 8 * n * n * kDouble + P * n * kDouble + 3 * P * kDouble;
-  e.memory_bytes += membrane_estimate(c) + plot_b_estimate(c);
+  e.memory_bytes += membrane_estimate(c) + plot_b_estimate(c) + integrator_estimate(c);
   if (c.aero.kind == aero::ModelKind::Potential && c.aero.flow.mach > 1 && c.aero.flow.lambda > 0 && c.aero.flow.mu > 0 &&
       !c.trajectory.enabled) {
     const double ds_run = c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu);
