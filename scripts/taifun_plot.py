@@ -559,8 +559,16 @@ def cmd_rootlocus(a):
         for ax in (ax1, ax2):
             ax.axvline(lc, color=CRITICAL_COLOUR, ls="--", lw=1)
         ax1.plot([lc], [0], "D", color=CRITICAL_COLOUR, ms=7, zorder=5)
+        # The label inside the axes (never over the title), on the side of the onset with room,
+        # with an arrow to it.
+        x0, x1 = ax1.get_xlim()
+        frac = (lc - x0) / (x1 - x0) if x1 > x0 else 0.5
         ax1.annotate(f"onset lambda_crit = {lc:.5g}\n(branch {crit})", (lc, 0),
-                     textcoords="offset points", xytext=(8, 12), fontsize=9, color=CRITICAL_COLOUR)
+                     xycoords="data", textcoords="axes fraction",
+                     xytext=(frac + 0.04 if frac < 0.6 else frac - 0.34, 0.12), fontsize=9,
+                     color=CRITICAL_COLOUR, annotation_clip=False,
+                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
+                     arrowprops=dict(arrowstyle="-", color=CRITICAL_COLOUR, lw=0.8))
         ax2.plot([lc], [float(d["omega"][idx])], "D", color=CRITICAL_COLOUR, ms=7, zorder=5)
     ax1.set_ylabel("growth rate Re p [1/tau]")
     ax2.set_ylabel("omega = Im p [rad/tau]")

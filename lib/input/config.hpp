@@ -181,7 +181,8 @@ struct Provenance {
 
 // The admittance table a potential-flow configuration asks for: its Mach number and basis,
 // ds = Delta s (Set delta s) or the run's own ds = dtau sqrt(lambda/mu) (eq. 4.1), length
-// Number of time steps (Set nr. of time steps) or up to s_max.
+// Number of time steps (Set nr. of time steps) or up to s_max. Delta tau = 'auto' not chosen
+// yet: ds = NaN (no table can be made of it).
 aero::AdmittanceSpec admittance_spec(const Configuration& c);
 
 // Validates and converts a parameter set: Error(Input, "<identifier>", "<rule>") on the first

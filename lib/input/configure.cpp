@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
@@ -160,14 +161,14 @@ Configuration configure_located(const ParameterSet& parameters, const std::strin
 }
 
 aero::AdmittanceSpec admittance_spec(const Configuration& c) {
-  if (!c.aero.table.set_ds && !c.dtau_resolved())
-    throw Error(ErrorKind::Internal, "admittance_spec",
-                "Delta tau = 'auto' not chosen yet (integrate::resolve_auto_step)");
   aero::AdmittanceSpec s;
   static_cast<modes::Basis&>(s) = c.plate.basis();
   s.mach = c.aero.flow.mach;
-  s.ds = c.aero.table.set_ds ? c.aero.table.ds
-                             : aero::aerodynamic_step(c.integrator.dtau, c.aero.flow);
+  // Delta tau = 'auto' before the run chose it: no grid (NaN; a table of it is refused, "ds must
+  // be > 0"); the kernels' users (the p-method) set their own.
+  s.ds = c.aero.table.set_ds      ? c.aero.table.ds
+         : !c.dtau_resolved()     ? std::numeric_limits<double>::quiet_NaN()
+                                  : aero::aerodynamic_step(c.integrator.dtau, c.aero.flow);
   s.nsteps = c.aero.table.set_nsteps ? c.aero.table.nsteps : 0;
   return s;
 }
