@@ -185,6 +185,33 @@ TEST(CompressedTransform, MatchesExactTransformWithinTheBound) {
   }
 }
 
+// Panels whose kernels have two non-analytic points at the same s: a/b = M puts the side-edge
+// point M/r and a corner root at s = 1, a/b = M + 1 puts M/r on M/(M+1). The breakpoints are
+// merged (strictly increasing), and the compressed form is finite and within its bound of the
+// converged reference. Before, the zero-length piece between the coincident points made every
+// entry NaN (0/0 in the Legendre analysis), though the kernels themselves are finite there.
+TEST(CompressedTransform, CoincidentBreakpointsAreOnePiece) {
+  for (const aero::AdmittanceSpec& s :
+       {spec(2.0, 4, modes::Edge::Pinned, 2.0), spec(2.0, 4, modes::Edge::Clamped, 3.0),
+        spec(1.5, 4, modes::Edge::Pinned, 1.5)}) {
+    const aero::AdmittanceKernels k(s);
+    const std::vector<double> b = k.breakpoints();
+    for (std::size_t i = 1; i < b.size(); ++i)
+      EXPECT_GT(b[i] - b[i - 1], 1e-9 * k.s_max()) << "M " << s.mach << " r " << s.aspect_ratio;
+    const aero::KernelTransform exact(k);
+    const aero::CompressedTransform& c = exact.compressed();
+    ASSERT_TRUE(std::isfinite(c.kernel_norm()) && std::isfinite(c.eps_h()) &&
+                std::isfinite(c.eps_i()))
+        << "M " << s.mach << " r " << s.aspect_ratio;
+    for (cd p : {cd(0.0, 0.0), cd(0.3, 2.0), cd(-0.2, 5.0)}) {
+      const Eigen::MatrixXcd ref = k.laplace(p, 400);
+      ASSERT_TRUE(c(p).allFinite());
+      EXPECT_LE((c(p) - ref).norm(), c.error_bound(p) + kExactRelError * ref.norm())
+          << "M " << s.mach << " r " << s.aspect_ratio << " p " << p;
+    }
+  }
+}
+
 // The rank forced small: the truncation error is large, and it stays within the bound at every
 // p; the bound is not vacuous (the error reaches at least 1e-4 of it somewhere) and both fall
 // as the rank grows.

@@ -294,7 +294,16 @@ std::vector<double> kernel_breakpoints(double M, double r, double s_max) {
     }
   }
   std::sort(b.begin(), b.end());
-  return b;
+  // Coincident points are one: at r = M the side-edge point M/r and a corner root are both
+  // s = 1, at r = M + 1 M/r equals M/(M+1), and a double corner root (disc = 0) is added
+  // twice. A piece of zero length between them had half-length 0, so the Legendre form divided
+  // 0 by 0 and the compressed transform held NaN (a/b = 2 at M = 2, a/b = 3 at M = 2, a/b = 1.5
+  // at M = 1.5). Points closer than 1e-9 s_max are merged: moving a non-analytic point of the
+  // kernels by that much changes a Gauss sum by far less than its own accuracy.
+  std::vector<double> merged;
+  for (double x : b)
+    if (merged.empty() || x - merged.back() > 1e-9 * s_max) merged.push_back(x);
+  return merged;
 }
 }  // namespace
 
