@@ -55,10 +55,10 @@ TEST(OptionsValidate, IntegratorOptionsNameTheBadField) {
 TEST(OptionsValidate, BoundaryOptionsNameTheBadField) {
   using O = taifun::stability::BoundaryOptions;
   expect_validate_names_each_field<O>({
-      {"lambda_start", [](O& o) { o.lambda_start = 0; }},
+      {"lambda_start", [](O& o) { o.lambda_start = -1; }},
       {"lambda_start", [](O& o) { o.lambda_start = INFINITY; }},
       {"growth_factor", [](O& o) { o.growth_factor = 1; }},
-      {"lambda_limit", [](O& o) { o.lambda_limit = 0.5; }},
+      {"lambda_limit", [](O& o) { o.lambda_limit = 0; }},
       {"lambda_limit", [](O& o) { o.lambda_limit = INFINITY; }},
       {"rel_tolerance", [](O& o) { o.rel_tolerance = 0; }},
       {"max_factor", [](O& o) { o.max_factor = 1; }},
@@ -67,6 +67,22 @@ TEST(OptionsValidate, BoundaryOptionsNameTheBadField) {
          o.locus = {10, 5};
        }},
       {"locus", [](O& o) { o.locus = {kNaN}; }},
+      {"check_modes", [](O& o) { o.check_modes = -1; }},
+  });
+}
+
+TEST(OptionsValidate, CertifiedOptionsNameTheBadField) {
+  using O = taifun::stability::CertifiedOptions;
+  expect_validate_names_each_field<O>({
+      {"lambda_start", [](O& o) { o.lambda_from = -1; }},
+      {"lambda_start", [](O& o) { o.lambda_from = kNaN; }},
+      {"growth_factor", [](O& o) { o.growth_factor = 1; }},
+      {"lambda_limit", [](O& o) { o.lambda_limit = 0; }},
+      {"lambda_limit", [](O& o) { o.lambda_limit = INFINITY; }},
+      {"rel_tolerance", [](O& o) { o.rel_tolerance = 1; }},
+      {"max_factor", [](O& o) { o.max_factor = 1; }},
+      {"locus", [](O& o) { o.locus = {10, 5}; }},
+      {"locus", [](O& o) { o.locus = {-1}; }},
   });
 }
 

@@ -18,8 +18,25 @@ struct ThinSvd {
 };
 ThinSvd thin_svd(const Eigen::MatrixXd& A);
 
+// The same for a complex matrix: A = U diag(singular_values) V^H (Eigen::JacobiSVD,
+// ComputeThinU | ComputeThinV; small matrices: the moments of a contour integral).
+struct ComplexThinSvd {
+  Eigen::MatrixXcd U;
+  Eigen::VectorXd singular_values;
+  Eigen::MatrixXcd V;
+};
+ComplexThinSvd complex_thin_svd(const Eigen::MatrixXcd& A);
+
 // Eigenvalues of a real square matrix, in Eigen::EigenSolver's order (no eigenvectors).
 Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A);
+
+// Eigenvalues and unit eigenvectors (columns) of a real square matrix (Eigen::EigenSolver with
+// eigenvectors; the same eigenvalues, in the same order, as eigenvalues(A)).
+struct RealEigen {
+  Eigen::VectorXcd values;
+  Eigen::MatrixXcd vectors;
+};
+RealEigen real_eigen(const Eigen::MatrixXd& A);
 
 // Eigenvalues (and, with vectors, unit eigenvectors as columns) of a complex square matrix
 // (Eigen::ComplexEigenSolver; `vectors` empty when not asked for).

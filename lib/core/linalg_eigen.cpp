@@ -9,6 +9,11 @@ Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A) {
   return es.eigenvalues();
 }
 
+RealEigen real_eigen(const Eigen::MatrixXd& A) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+  return {es.eigenvalues(), es.eigenvectors()};
+}
+
 ComplexEigen complex_eigen(const Eigen::MatrixXcd& A, bool vectors) {
   const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(A, vectors);
   ComplexEigen r;

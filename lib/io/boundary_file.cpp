@@ -7,6 +7,7 @@
 #include <span>
 
 #include "core/error.hpp"
+#include "io/history.hpp"
 #include "io/layout_check.hpp"
 
 namespace taifun::io {
@@ -113,9 +114,89 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
       "from; above the number of modes a root of the aerodynamic memory; 0: none");
   point_int(
       "root_failures", [](const P& p) -> std::int64_t { return p.root_failures; },
-      "continuation steps accepted without passing the branch-safety checks");
+      "continuation steps accepted without passing the branch-safety checks (0: the certified "
+      "method has none)");
   point_int(
-      "steps", [](const P& p) -> std::int64_t { return p.steps; }, "accepted continuation steps");
+      "steps", [](const P& p) -> std::int64_t { return p.steps; },
+      "accepted lambdas of the scan (the tracker: accepted continuation steps)");
+  Dataset kind = point_int(
+      "kind", [](const P& p) -> std::int64_t { return p.found ? static_cast<int>(p.kind) : 0; },
+      "what goes unstable: 1 flutter (a complex pair crosses), 2 divergence (a real root "
+      "crosses 0), 3 unstable_without_flow (a root grows at lambda = 0); 0 none");
+  const std::int64_t kv[4] = {0, 1, 2, 3};
+  kind.set_ints_attr("flag_values", std::span<const std::int64_t>(kv, 4));
+  kind.set_string_attr("flag_meanings", "none flutter divergence unstable_without_flow");
+  Dataset status = point_int(
+      "status",
+      [](const P& p) -> std::int64_t { return p.failed ? 2 : p.found ? 0 : 1; },
+      "0 found, 1 not found below the lambda limit, 2 failed (the reason: point_messages)");
+  const std::int64_t sv[3] = {0, 1, 2};
+  status.set_ints_attr("flag_values", std::span<const std::int64_t>(sv, 3));
+  status.set_string_attr("flag_meanings", "found not_found failed");
+  // The certificate (docs/boundary-method.md).
+  Dataset method = point_int(
+      "certificate_method",
+      [](const P& p) -> std::int64_t { return static_cast<int>(p.certificate.method); },
+      "how the roots were certified: 1 companion (every root of the polynomial det T by a dense "
+      "eigen-solve), 2 argument principle (every root in the region Omega counted); 0 none");
+  const std::int64_t mv[3] = {0, 1, 2};
+  method.set_ints_attr("flag_values", std::span<const std::int64_t>(mv, 3));
+  method.set_string_attr("flag_meanings", "none companion argument_principle");
+  point_var(
+      "certified_lambda_below", [](const P& p) { return p.found ? p.certificate.lambda_below : kNaN; },
+      "1", "lambda just below the onset at which no root grows (every root counted)");
+  point_var(
+      "certified_lambda_above", [](const P& p) { return p.found ? p.certificate.lambda_above : kNaN; },
+      "1", "lambda just above the onset at which a root grows (every root counted)");
+  point_int(
+      "certified_roots", [](const P& p) -> std::int64_t { return p.certificate.roots_counted; },
+      "roots counted at certified_lambda_below: 2n (companion) or those in Omega (both "
+      "half-planes)");
+  point_int(
+      "certified_unstable_roots",
+      [](const P& p) -> std::int64_t { return p.certificate.unstable_above; },
+      "growing roots (upper half-plane and real) at certified_lambda_above");
+  point_var(
+      "region_sigma", [](const P& p) { return p.found ? p.certificate.sigma : kNaN; }, "1",
+      "Omega = {Re p > -region_sigma, |p + region_sigma| < region_radius} (argument principle; 0 "
+      "for the companion: every root)");
+  point_var(
+      "region_radius", [](const P& p) { return p.found ? p.certificate.radius : kNaN; }, "1",
+      "the growth bound: no root with Re p > -region_sigma outside |p + region_sigma| = it");
+  point_int(
+      "certified_samples", [](const P& p) -> std::int64_t { return p.certificate.samples; },
+      "lambdas at which every root was certified (the scan, the refinement, the certificate)");
+  bool checked = false;
+  for (const P& p : d.points) checked = checked || p.check_modes > 0;
+  if (checked) {
+    point_var(
+        "check_lambda_crit", [](const P& p) { return p.check_lambda_crit; }, "1",
+        "--check-modes: lambda_crit with more streamwise modes (NaN: not found)");
+    point_int(
+        "check_modes", [](const P& p) -> std::int64_t { return p.check_modes; },
+        "--check-modes: the number of modes of check_lambda_crit");
+  }
+  // Reasons of failed points and notes, as JSON (one entry per point that has any).
+  {
+    std::string json = "[";
+    bool first = true;
+    for (std::uint64_t i = 0; i < np; ++i) {
+      const P& p = d.points[i];
+      if (p.reason.empty() && p.notes.empty()) continue;
+      json += fmt::format("{}\n  {{\"point\": {}, \"status\": {}, \"reason\": {}, \"notes\": [",
+                          first ? "" : ",", i,
+                          json_quote(p.failed ? "failed" : p.found ? "found" : "not_found"),
+                          json_quote(p.reason));
+      for (std::size_t k = 0; k < p.notes.size(); ++k)
+        json += (k ? ", " : "") + json_quote(p.notes[k]);
+      json += "]}";
+      first = false;
+    }
+    json += first ? "]" : "\n]";
+    root.write_text("point_messages", json,
+                    "JSON list of {point (row-major index), status, reason, notes} for the points "
+                    "with a reason (failed) or notes");
+  }
 
   // Flutter mode [..., mode].
   {
@@ -251,7 +332,10 @@ BoundaryMapData read_boundary_map(const File& f) {
   layout.push_back({"mode_m", {"mode"}});
   layout.push_back({"mode_n", {"mode"}});
   for (const char* v : {"lambda_crit", "frequency", "root_real", "root_imag", "found", "branch",
-                        "root_failures", "steps"})
+                        "root_failures", "steps", "kind", "status", "certificate_method",
+                        "certified_lambda_below", "certified_lambda_above", "certified_roots",
+                        "certified_unstable_roots", "region_sigma", "region_radius",
+                        "certified_samples", "check_lambda_crit", "check_modes"})
     layout.push_back({v, with({})});
   layout.push_back({"mode_real", with({"mode"})});
   layout.push_back({"mode_imag", with({"mode"})});
@@ -290,6 +374,20 @@ BoundaryMapData read_boundary_map(const File& f) {
   const auto rf =
       f.exists("root_failures") ? ints("root_failures") : std::vector<std::int64_t>(np, 0);
   const auto st = f.exists("steps") ? ints("steps") : std::vector<std::int64_t>(np, 0);
+  // Written since the certified onset (older files: kind from found, status from found).
+  auto ints_or = [&](const char* n, std::int64_t v) {
+    return f.exists(n) ? ints(n) : std::vector<std::int64_t>(np, v);
+  };
+  auto doubles_or = [&](const char* n) {
+    return f.exists(n) ? doubles(n) : std::vector<double>(np, kNaN);
+  };
+  const auto kd = ints_or("kind", -1), sd = ints_or("status", -1), cm = ints_or("certificate_method", 0);
+  const auto cr = ints_or("certified_roots", 0), cu = ints_or("certified_unstable_roots", 0);
+  const auto cs = ints_or("certified_samples", 0);
+  const auto lb = doubles_or("certified_lambda_below"), la = doubles_or("certified_lambda_above");
+  const auto rs = doubles_or("region_sigma"), rr2 = doubles_or("region_radius");
+  const auto ck = doubles_or("check_lambda_crit");
+  const auto cn = ints_or("check_modes", 0);
   std::size_t mach_axis = names.size();
   for (std::size_t k = 0; k < names.size(); ++k)
     if (names[k] == "mach_number") mach_axis = k;
@@ -312,6 +410,22 @@ BoundaryMapData read_boundary_map(const File& f) {
     p.root = {rr[i], ri[i]};
     p.root_failures = static_cast<int>(rf[i]);
     p.steps = static_cast<int>(st[i]);
+    p.kind = kd[i] >= 0 && kd[i] <= 3 ? static_cast<stability::InstabilityKind>(kd[i])
+             : p.found               ? stability::InstabilityKind::Flutter
+                                     : stability::InstabilityKind::None;
+    p.failed = sd[i] == 2;
+    p.certificate.method = cm[i] >= 0 && cm[i] <= 2
+                               ? static_cast<stability::CertificateMethod>(cm[i])
+                               : stability::CertificateMethod::None;
+    p.certificate.roots_counted = static_cast<int>(cr[i]);
+    p.certificate.unstable_above = static_cast<int>(cu[i]);
+    p.certificate.samples = static_cast<int>(cs[i]);
+    p.certificate.lambda_below = lb[i];
+    p.certificate.lambda_above = la[i];
+    p.certificate.sigma = rs[i];
+    p.certificate.radius = rr2[i];
+    p.check_lambda_crit = ck[i];
+    p.check_modes = static_cast<int>(cn[i]);
     if (mach_axis < names.size()) {
       std::uint64_t stride = 1;
       for (std::size_t k = names.size(); k-- > mach_axis + 1;) stride *= d.axes[k].values.size();
@@ -325,12 +439,12 @@ BoundaryMapData read_boundary_map(const File& f) {
         p.mode(static_cast<Eigen::Index>(k)) = {re[i * nm + k], im[i * nm + k]};
     }
     for (std::uint64_t l = 0; l < nl && nb > 0; ++l) {
+      // Every branch column (NaN where a branch has no root at this lambda), trailing NaN
+      // columns dropped (a point with fewer branches).
       std::vector<std::complex<double>> row;
-      for (std::uint64_t b = 0; b < nb; ++b) {
-        const double gr = g[(i * nl + l) * nb + b], fq = bf[(i * nl + l) * nb + b];
-        if (std::isnan(gr)) break;  // fewer branches at this point
-        row.emplace_back(gr, fq);
-      }
+      for (std::uint64_t b = 0; b < nb; ++b)
+        row.emplace_back(g[(i * nl + l) * nb + b], bf[(i * nl + l) * nb + b]);
+      while (!row.empty() && std::isnan(row.back().real())) row.pop_back();
       p.locus.lambda.push_back(d.locus_lambda[l]);
       p.locus.p.push_back(std::move(row));
     }

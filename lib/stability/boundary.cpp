@@ -26,6 +26,9 @@ namespace taifun::stability {
 
 namespace {
 
+// The longest memory (s_max = M/(M - 1), M = 1.01) the certified p-method takes.
+constexpr double kMaxMemoryLength = 101.0;
+
 // The first onset above a stable start: all branches tracked from `start` (going down by
 // growth_factor while a root already grows there; below 1e-6 x lambda_start the panel is
 // unstable without flow: lambda_crit = 0).
@@ -129,24 +132,94 @@ std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c
   return q;
 }
 
-BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate, double m,
-                       const BoundaryOptions& options,
-                       const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q) {
+// The Mach number's rule for the case's aerodynamic model (Error(Input)): checked for every
+// point before any work.
+void check_mach(const input::Case& c, double m) {
   if (c.aero == input::AeroModelKind::Piston) {
     if (!(m >= 1.0))
       throw Error(ErrorKind::Input, "Mach number",
                   fmt::format("piston theory needs M >= 1 (got {})", m));
-    // Piston theory: the run's own linearized operators, through the same tracker.
-    const aero::PistonOptions po = input::piston_options(c);
-    return track([&](const TrackOptions& t) { return piston_flutter(plate, m, c.mu, t, po); }, m,
-                 options);
+    double ks = 0, cs = 0;
+    aero::piston_coefficients(input::piston_options(c), {m, 1.0, c.mu}, ks, cs);
+    return;
   }
   if (!(m > 1.0))
     throw Error(ErrorKind::Input, "Mach number",
                 fmt::format("potential flow needs M > 1 (got {})", m));
-  const std::shared_ptr<const aero::KernelTransform> q = Q();
-  return track([&](const TrackOptions& t) { return potential_flutter(plate, *q, c.mu, t); }, m,
-               options);
+}
+
+BoundaryPoint from_certified(const CertifiedOnset& r, double mach, int modes) {
+  BoundaryPoint b;
+  b.mach = mach;
+  b.modes = modes;
+  b.found = r.found;
+  b.failed = r.failed;
+  b.reason = r.reason;
+  b.kind = r.kind;
+  b.lambda_crit = r.lambda_crit;
+  b.frequency = r.frequency;
+  b.branch = r.branch;
+  b.root = r.p;
+  b.mode = r.mode;
+  b.roots = r.roots;
+  b.locus = r.locus;
+  b.steps = r.steps;
+  b.certificate = r.certificate;
+  b.notes = r.notes;
+  b.unstable_without_flow = r.kind == InstabilityKind::UnstableWithoutFlow;
+  return b;
+}
+
+BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate, double m,
+                       const BoundaryOptions& options,
+                       const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q) {
+  check_mach(c, m);
+  if (options.certified) {
+    CertifiedOptions co;
+    co.lambda_from = options.lambda_start;
+    co.growth_factor = options.growth_factor;
+    co.lambda_limit = options.lambda_limit;
+    co.rel_tolerance = options.rel_tolerance;
+    co.max_factor = options.max_factor;
+    co.locus = options.locus;
+    if (c.aero == input::AeroModelKind::Piston) {
+      // Piston theory: the run's own linearized operators, every root by a dense eigen-solve.
+      const auto panel = piston_panel(plate, m, c.mu, input::piston_options(c));
+      return from_certified(certified_onset(*panel, co), m, plate.size());
+    }
+    // The memory s_max = M/(M - 1) chord lengths: its roots crowd towards the imaginary axis
+    // as M -> 1 (about c s_max / 2 pi per unit of Im p, c = sqrt(mu/lambda)), and counting them
+    // costs in proportion; M = 1.0001 (s_max = 10^4) would take hours. Linear potential flow does
+    // not describe the transonic flow there anyway. A point of the sweep, not the whole run.
+    if (const double s_max = aero::admittance_memory_length(m); s_max > kMaxMemoryLength)
+      throw Error(ErrorKind::Numeric, "Mach number",
+                  fmt::format("{}: the aerodynamic memory s_max = M/(M - 1) = {:.6g} chord "
+                              "lengths is beyond what the p-method resolves (s_max <= {}, "
+                              "M >= {:.4g}); linear potential flow does not hold that close to "
+                              "M = 1 (transonic flow)",
+                              m, s_max, kMaxMemoryLength,
+                              kMaxMemoryLength / (kMaxMemoryLength - 1.0)));
+    const std::shared_ptr<const aero::KernelTransform> q = Q();
+    const auto panel = potential_panel(plate, *q, c.mu);
+    return from_certified(certified_onset(*panel, co), m, plate.size());
+  }
+  // The continuation tracker as it was (from lambda_start, default 1).
+  BoundaryOptions t = options;
+  if (!(t.lambda_start > 0)) t.lambda_start = 1.0;
+  BoundaryPoint b;
+  if (c.aero == input::AeroModelKind::Piston) {
+    const aero::PistonOptions po = input::piston_options(c);
+    b = track([&](const TrackOptions& o) { return piston_flutter(plate, m, c.mu, o, po); }, m, t);
+  } else {
+    const std::shared_ptr<const aero::KernelTransform> q = Q();
+    b = track([&](const TrackOptions& o) { return potential_flutter(plate, *q, c.mu, o); }, m, t);
+  }
+  b.modes = plate.size();
+  if (b.found)
+    b.kind = b.unstable_without_flow ? InstabilityKind::UnstableWithoutFlow
+             : b.frequency == 0.0   ? InstabilityKind::Divergence
+                                    : InstabilityKind::Flutter;
+  return b;
 }
 
 }  // namespace
@@ -155,8 +228,8 @@ void BoundaryOptions::validate() const {
   auto bad = [](const char* field, const std::string& rule) {
     throw Error(ErrorKind::Input, field, rule);
   };
-  if (!(std::isfinite(lambda_start) && lambda_start > 0))
-    bad("lambda_start", fmt::format("must be finite and > 0 (got {})", lambda_start));
+  if (!(std::isfinite(lambda_start) && lambda_start >= 0))
+    bad("lambda_start", fmt::format("must be finite and >= 0 (got {})", lambda_start));
   if (!(growth_factor > 1 && std::isfinite(growth_factor)))
     bad("growth_factor", fmt::format("must be finite and > 1 (got {})", growth_factor));
   // Finite: a Mach number without an onset is tracked up to the limit (TrackOptions' rule).
@@ -171,6 +244,8 @@ void BoundaryOptions::validate() const {
     if (!std::isfinite(locus[k]) || (k > 0 && !(locus[k] > locus[k - 1])))
       bad("locus", fmt::format("must be finite and ascending (value {}: {})", k + 1, locus[k]));
   }
+  if (!(check_modes >= 0 && check_modes <= 64))
+    bad("check_modes", fmt::format("must lie in [0, 64] (got {})", check_modes));
 }
 
 std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vector<double>& machs,
@@ -188,6 +263,20 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
                             TransformCache* cache) {
   options.validate();
   check_case(c);
+  if (options.check_modes > 0) {
+    // The point, then the same point with more streamwise modes (no locus): did it move?
+    BoundaryOptions o = options;
+    o.check_modes = 0;
+    BoundaryPoint b = flutter_point(c, m, o, cache);
+    if (b.failed) return b;
+    input::Case more = c;
+    more.modes_x = c.modes_x + options.check_modes;
+    o.locus.clear();
+    const BoundaryPoint m2 = flutter_point(more, m, o, cache);
+    b.check_modes = more.modes_x * more.modes_y;
+    b.check_lambda_crit = m2.found ? m2.lambda_crit : std::numeric_limits<double>::quiet_NaN();
+    return b;
+  }
   const structure::PlateModel plate = linear_plate(c);
   using Ptr = std::shared_ptr<const aero::KernelTransform>;
   return point_of(c, plate, m, options, [&]() -> Ptr {
@@ -224,6 +313,15 @@ std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
   if (cases.size() != machs.size())
     throw Error(ErrorKind::Internal, "flutter_map", "one Mach number per case");
   const std::size_t n = cases.size();
+  options.validate();
+  // Every point's input first: an error names the point, and nothing is computed.
+  for (std::size_t i = 0; i < n; ++i) try {
+      check_case(cases[i]);
+      check_mach(cases[i], machs[i]);
+    } catch (const Error& e) {
+      if (!where) throw;
+      throw e.within(where(i));
+    }
   std::vector<BoundaryPoint> out(n);
   TransformCache cache(std::move(store));
   std::atomic<std::size_t> next{0};
@@ -238,7 +336,16 @@ std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
       if (i >= n || stop.load()) return;
       try {
         throw_if_interrupted();
-        out[i] = flutter_point(cases[i], machs[i], options, &cache);
+        try {
+          out[i] = flutter_point(cases[i], machs[i], options, &cache);
+        } catch (const Error& e) {
+          // A numerical failure is this point's: recorded, and the others are computed.
+          if (e.kind() != ErrorKind::Numeric) throw;
+          out[i] = BoundaryPoint{};
+          out[i].mach = machs[i];
+          out[i].failed = true;
+          out[i].reason = e.what();
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(m);
         // The error of the first point in point order, whatever the thread timing.

@@ -9,11 +9,13 @@
 #include <complex>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "input/case.hpp"
+#include "stability/certified.hpp"
 #include "stability/tracking.hpp"
 
 namespace taifun::aero {
@@ -28,6 +30,21 @@ struct BoundaryPoint {
   double lambda_crit = 0;  // 0 when not found below the limit
   double frequency = 0;    // |Im p| of the critical root (rad per unit tau)
   bool found = false;
+  // What goes unstable (none where not found): flutter, divergence or unstable_without_flow.
+  InstabilityKind kind = InstabilityKind::None;
+  // The point could not be computed (found = false): `reason` says why; the rest of a map is
+  // computed all the same.
+  bool failed = false;
+  std::string reason;
+  // How the onset was certified (docs/boundary-method.md): every root counted in the region at
+  // lambda just below (none growing) and just above (some growing).
+  Certificate certificate;
+  // Facts about the point a user should read (negative aerodynamic damping, a buckled panel).
+  std::vector<std::string> notes;
+  int modes = 0;  // the number of modes of the point's model (branch > modes: a memory root)
+  // --check-modes: the onset with more modes (NaN when not asked or not found) and their number.
+  double check_lambda_crit = std::numeric_limits<double>::quiet_NaN();
+  int check_modes = 0;
   // Continuation steps that were accepted at the smallest step without passing the
   // branch-safety checks (stability/tracking.hpp): a point with failures is a lower
   // confidence result (the tool warns).
@@ -42,7 +59,7 @@ struct BoundaryPoint {
   // Root locus: every branch at BoundaryOptions::locus (or, without it, at the continuation
   // points up to the onset). growth = Re p, frequency = Im p (per unit tau).
   RootLocus locus;
-  int steps = 0;  // accepted continuation steps
+  int steps = 0;  // accepted continuation steps (certified: accepted lambdas of the scan)
   // lambda_crit = 0 because a root grows already without flow (down to 1e-6 x lambda_start):
   // the flat panel is statically unstable (pre-stress beyond buckling, Rx < -pi^2 for the 2-D
   // pinned panel) or dynamically unstable by itself. The linear analysis about the flat state
@@ -51,12 +68,21 @@ struct BoundaryPoint {
 };
 
 struct BoundaryOptions {
-  double lambda_start = 1.0;    // first lambda of the tracking (going down by growth_factor
-  double growth_factor = 1.15;  // while a root grows there; unstable below 1e-6 x it: 0)
+  // Onsets below lambda_start are not searched (0: from zero flow). Unstable at lambda_start, the
+  // search goes down by growth_factor to the start of that unstable range.
+  double lambda_start = 0.0;
+  double growth_factor = 1.15;
   double lambda_limit = 1e5;    // give up above
   double rel_tolerance = 1e-9;  // onset refinement on the crossing branch (relative lambda)
   double max_factor = 1.5;      // largest continuation step lambda_next / lambda
   std::vector<double> locus;    // lambdas of the root locus (ascending; empty: none asked)
+  // The certified onset (stability/certified.hpp; the default), or the continuation tracker as
+  // it was (stability/tracking.hpp, for the benchmark's comparison: its answer may depend on the
+  // path, and it cannot start from a multiple root).
+  bool certified = true;
+  // > 0: every point computed once more with this many more streamwise modes
+  // (BoundaryPoint::check_lambda_crit), to see whether the onset moved with the mode count.
+  int check_modes = 0;
   // Every Mach number is tracked from lambda_start: the onset is the first crossing of any
   // branch above it.
 
@@ -117,8 +143,11 @@ BoundaryPoint flutter_point(const input::Case& c, double mach, const BoundaryOpt
 // `threads` worker threads (0: all cores) pulling points in order, one transform per key
 // shared. The result is in point order and does not depend on the number of threads (each
 // point is computed alone from the same inputs). `done(k)` is called (under a lock, from a
-// worker) after each finished point with the count finished so far. The first error of any
-// point stops the others and is rethrown, prefixed by `where(i)` of its point when given.
+// worker) after each finished point with the count finished so far. A point that fails
+// numerically (Error(Numeric), or a certificate that cannot be established) comes back with
+// failed = true and its reason, and the other points are computed; any other error stops the
+// others and is rethrown, prefixed by `where(i)` of its point when given. Every point's input
+// (the Mach number for its aerodynamic model) is checked before any work.
 // `store` (optional) serves and keeps the transforms between processes.
 std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
                                        const std::vector<double>& machs,

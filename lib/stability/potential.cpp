@@ -9,15 +9,10 @@ namespace taifun::stability {
 
 using cd = std::complex<double>;
 
-namespace {
-// The exact transform's accuracy (Gauss rules at the kernels' algebraic singularities, about
-// 1e-8 relative: tests/stability_pmethod_test.cpp, docs/potential-flow.md section 5).
-constexpr double kExactAccuracy = 1e-8;
-}  // namespace
 
 Characteristic potential_characteristic(const structure::PlateModel& plate,
                                         const aero::KernelTransform& Q, double mu,
-                                        TransformForm form) {
+                                        TransformForm form, double accuracy) {
   // Real structural matrices: complex scalar x real matrix costs half of complex x complex.
   const Eigen::MatrixXd M = plate.mass(), K = plate.stiffness(), C = plate.damping();
   if (form == TransformForm::Exact)
@@ -29,19 +24,20 @@ Characteristic potential_characteristic(const structure::PlateModel& plate,
       dT = 2.0 * p * M + C + (lambda * c) * dq;
     };
   const aero::CompressedTransform& Qc = Q.compressed();
-  return [M, K, C, &Q, &Qc, mu](double lambda, cd p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) {
+  return [M, K, C, &Q, &Qc, mu, accuracy](double lambda, cd p, Eigen::MatrixXcd& T,
+                                          Eigen::MatrixXcd& dT) {
     const double c = std::sqrt(mu / lambda);
     thread_local Eigen::MatrixXcd q, dq;
     Qc.evaluate(p * c, q, &dq);
-    // Error control: the compressed form only where its bound is below kExactAccuracy of
-    // |Q^| (the exact form's own accuracy); elsewhere the fine compressed form (100 x tighter
+    // Error control: the compressed form only where its bound is below `accuracy` of |Q^|
+    // (1e-8 by default: the exact form's own accuracy); elsewhere the fine compressed form (100 x tighter
     // tolerance, built on first need) where its bound is, and the exact node sum where neither
     // is. The bound grows like e^{|Re p| s_max}: strongly damped roots at low supersonic Mach
     // numbers (s_max = 21 at M = 1.05, where the 2-D kernels' s_max singularity also makes the
     // bound loose) get the exact form, most evaluations of the other cases the coarse one. The
     // fine form keeps the rest off the exact form, whose rule for a new |Im p| costs 40 ms of
     // kernel evaluations (appendix D: one scout iterate at p_s = -1.55 + 111 i).
-    const double limit = kExactAccuracy * q.norm();
+    const double limit = accuracy * q.norm();
     if (Qc.error_bound(p * c) > limit) {
       const aero::CompressedTransform& Qf = Q.compressed_fine();
       if (Qf.error_bound(p * c) <= limit)

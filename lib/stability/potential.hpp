@@ -27,9 +27,13 @@ enum class TransformForm { Compressed, Exact };
 
 // T(p; lambda) = p^2 M + p C + K + lambda Q^(p c), c = sqrt(mu/lambda), and dT/dp. The
 // plate and the transform must outlive the returned function.
+// `accuracy`: the compressed form serves where its error bound is below accuracy |Q^| (1e-8:
+// the exact form's own accuracy, what Newton's method on a root needs; the certified onset's
+// root counts need far less).
 Characteristic potential_characteristic(const structure::PlateModel& plate,
                                         const aero::KernelTransform& Q, double mu,
-                                        TransformForm form = TransformForm::Compressed);
+                                        TransformForm form = TransformForm::Compressed,
+                                        double accuracy = 1e-8);
 
 // All branches tracked from options.lambda_start; the first onset above options.onset_from.
 FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <complex>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -155,24 +157,78 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
   return pts;
 }
 
+// "M = 1.2, M = 1.3" (at most `limit` points, then "and N more").
+std::string point_list(const Points& pts, const std::vector<std::size_t>& idx,
+                       std::size_t limit = 6) {
+  std::string s;
+  for (std::size_t k = 0; k < idx.size() && k < limit; ++k)
+    s += (k ? "; " : "") + pts.text[idx[k]];
+  if (idx.size() > limit) s += fmt::format("; and {} more", idx.size() - limit);
+  return s;
+}
+
+// Each point's line, then every warning once per run with the points it concerns.
 void log_points(const Points& pts, const std::vector<st::BoundaryPoint>& curve,
                 const st::BoundaryOptions& bo, Log& log) {
+  std::vector<std::size_t> without_flow, high_mode, moved;
+  std::map<std::string, std::vector<std::size_t>> notes;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const st::BoundaryPoint& b = curve[i];
-    if (b.root_failures > 0)
-      log.warning(fmt::format(
-          "{}: {} continuation steps were accepted without passing the branch-safety checks; "
-          "treat lambda_crit there with care",
-          pts.text[i], b.root_failures));
-    if (b.unstable_without_flow)
-      log.warning(fmt::format(
-          "{}: lambda_crit = 0: the flat panel is unstable without flow (a root grows down to "
-          "lambda = {:.3g}; pre-stress beyond buckling?); this linear analysis about the flat "
-          "state does not describe the buckled panel (map it by time marching: taifun-map)",
-          pts.text[i], 1e-6 * bo.lambda_start));
-    log.info(fmt::format("{}: lambda_crit = {}", pts.text[i],
-                         b.found ? fmt::format("{:.6g}", b.lambda_crit)
-                                 : fmt::format("none below {}", bo.lambda_limit)));
+    if (b.failed) {
+      log.error(fmt::format("{}: not computed: {}", pts.text[i], b.reason));
+      continue;
+    }
+    for (const std::string& n : b.notes)
+      if (b.kind != st::InstabilityKind::UnstableWithoutFlow) notes[n].push_back(i);
+    if (b.kind == st::InstabilityKind::UnstableWithoutFlow) without_flow.push_back(i);
+    // One of the two highest modes kept (of four or more) goes unstable: the onset may move
+    // with the mode count (weak single-mode flutter of a high mode).
+    if (b.found && b.modes >= 4 && b.branch >= b.modes - 2 && b.branch < b.modes)
+      high_mode.push_back(i);
+    if (b.found && b.check_modes > 0 &&
+        !(std::abs(b.check_lambda_crit - b.lambda_crit) <= 0.01 * b.lambda_crit))
+      moved.push_back(i);
+    log.info(fmt::format(
+        "{}: lambda_crit = {}{}", pts.text[i],
+        b.found ? fmt::format("{:.6g}", b.lambda_crit)
+                : fmt::format("none below {}", bo.lambda_limit),
+        b.found ? fmt::format(" ({}, branch {})", st::to_string(b.kind), b.branch + 1) : ""));
+  }
+  if (!without_flow.empty()) {
+    std::string why;
+    for (std::size_t i : without_flow)
+      if (!curve[i].notes.empty()) why = "; " + curve[i].notes.front();
+    log.warning(fmt::format(
+        "lambda_crit = 0 at {}: the flat panel is unstable without flow (kind "
+        "unstable_without_flow{}); this linear analysis about the flat state does not describe "
+        "the buckled panel (map it by time marching: taifun-map)",
+        point_list(pts, without_flow), why));
+  }
+  for (const auto& [text, idx] : notes) log.warning(fmt::format("{}: {}", point_list(pts, idx), text));
+  if (!high_mode.empty()) {
+    std::string which;
+    for (std::size_t k = 0; k < high_mode.size() && k < 6; ++k) {
+      const st::BoundaryPoint& b = curve[high_mode[k]];
+      which += fmt::format("{}{} (mode {} of {})", k ? "; " : "", pts.text[high_mode[k]],
+                           b.branch + 1, b.modes);
+    }
+    if (high_mode.size() > 6) which += fmt::format("; and {} more", high_mode.size() - 6);
+    log.warning(fmt::format(
+        "the critical branch is one of the two highest modes kept at {}: the onset may move "
+        "with more modes (--check-modes N computes every point again with N more streamwise "
+        "modes, at about the cost of the run itself)",
+        which));
+  }
+  if (!moved.empty()) {
+    std::string which;
+    for (std::size_t k = 0; k < moved.size() && k < 6; ++k) {
+      const st::BoundaryPoint& b = curve[moved[k]];
+      which += fmt::format("{}{}: {:.6g} with {} modes, {:.6g} with {}", k ? "; " : "",
+                           pts.text[moved[k]], b.lambda_crit, b.modes, b.check_lambda_crit,
+                           b.check_modes);
+    }
+    if (moved.size() > 6) which += fmt::format("; and {} more", moved.size() - 6);
+    log.warning(fmt::format("the onset moves by more than 1 % with more modes: {}", which));
   }
 }
 
@@ -200,7 +256,8 @@ std::string locus_csv(const Points& pts, const std::vector<st::BoundaryPoint>& c
     const st::RootLocus& locus = curve[i].locus;
     for (std::size_t l = 0; l < locus.lambda.size(); ++l)
       for (std::size_t k = 0; k < locus.p[l].size(); ++k)
-        loc << axis_cells(pts, i)
+        if (!std::isnan(locus.p[l][k].real()))
+          loc << axis_cells(pts, i)
             << fmt::format("{:.10g},{:.10g},{},{:.8g},{:.8g}\n", pts.mach[i], locus.lambda[l],
                            k + 1, locus.p[l][k].real(), locus.p[l][k].imag());
   }
@@ -218,25 +275,43 @@ std::string boundary_csv(const BoundaryRequest& q, const input::Case& c, const P
   csv << fmt::format("\n# {} aerodynamics, {} edges, aspect ratio {}, {} modes, mu = {}\n",
                      input::to_string(c.aero), modes::to_string(c.bc), c.aspect_ratio,
                      c.modes_x * c.modes_y, c.mu);
-  // branch: the natural mode (1 = lowest frequency) whose root crosses into instability.
-  csv << axis_header(pts) << "mach,lambda_crit,frequency,root_failures,branch";
+  // branch: the natural mode (1 = lowest frequency) whose root crosses into instability; kind:
+  // flutter, divergence, unstable_without_flow or none; status: found, not_found (below the
+  // limit) or failed (reason: why); certified_roots: the roots counted just below the onset.
+  const bool checked = q.options.check_modes > 0;
+  csv << axis_header(pts)
+      << "mach,lambda_crit,frequency,root_failures,branch,kind,status,certified_roots";
+  if (checked) csv << ",check_lambda_crit,check_modes";
   if (q.with_mode)
     for (int k = 1; k <= nmodes; ++k) csv << ",mode_real_" << k << ",mode_imag_" << k;
-  csv << "\n";
+  csv << ",reason\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const st::BoundaryPoint& b = curve[i];
+    const char* status = b.failed ? "failed" : b.found ? "found" : "not_found";
     csv << axis_cells(pts, i)
-        << fmt::format("{:.10g},{},{},{},{}", pts.mach[i],
+        << fmt::format("{:.10g},{},{},{},{},{},{},{}", pts.mach[i],
                        b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
                        b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures,
-                       b.branch >= 0 ? std::to_string(b.branch + 1) : "nan");
+                       b.found && b.branch >= 0 ? std::to_string(b.branch + 1) : "nan",
+                       b.found ? st::to_string(b.kind) : "none", status,
+                       b.certificate.roots_counted);
+    if (checked)
+      csv << fmt::format(",{},{}",
+                         std::isnan(b.check_lambda_crit) ? "nan"
+                                                         : fmt::format("{:.8g}", b.check_lambda_crit),
+                         b.check_modes);
     if (q.with_mode)
       for (int k = 0; k < nmodes; ++k) {
-        const bool has = k < b.mode.size();
+        const bool has = b.found && k < b.mode.size();
         csv << ',' << (has ? fmt::format("{:.8g}", b.mode(k).real()) : "nan") << ','
             << (has ? fmt::format("{:.8g}", b.mode(k).imag()) : "nan");
       }
-    csv << '\n';
+    // The reason of a failed point, or the notes, quoted (RFC 4180: "" for a quote).
+    std::string why = b.reason;
+    for (const std::string& n : b.notes) why += (why.empty() ? "" : "; ") + n;
+    std::string quoted;
+    for (char ch : why) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    csv << ",\"" << quoted << "\"\n";
   }
   return csv.str();
 }
@@ -335,6 +410,16 @@ int run_boundary(const BoundaryRequest& q, Log& log) {
   else
     io::write_text_output(q.output, boundary_csv(q, loaded.c, pts, curve));
   if (!q.locus_output.empty()) io::write_text_output(q.locus_output, locus_csv(pts, curve));
+  // Every finished point is written; a point that could not be computed is exit 6 (its reason
+  // is in the output and on stderr).
+  std::size_t failed = 0;
+  for (const st::BoundaryPoint& b : curve) failed += b.failed ? 1 : 0;
+  if (failed > 0) {
+    log.error(fmt::format("{} of {} points could not be computed (status failed, NaN in the "
+                          "output); the others are written",
+                          failed, curve.size()));
+    return kExitNumeric;
+  }
   return kExitOk;
 }
 

@@ -31,7 +31,7 @@ struct BoundaryRequest {
   std::vector<std::string> grids;      // --grid axes
   int jobs = 0;                        // -j
   std::string mode_grid;               // --mode-grid NX[,NY]
-  stability::BoundaryOptions options;  // --lambda-start, --lambda-limit
+  stability::BoundaryOptions options;  // --lambda-start, --lambda-limit, --check-modes
   io::CacheOptions cache;              // --no-cache, --cache-dir: the transform cache
   bool progress = true;                // a progress bar on a terminal
   int argc = 0;                        // the command line, for the provenance
@@ -39,8 +39,9 @@ struct BoundaryRequest {
 };
 
 // Loads the case (input::load_case), checks the options, computes every point and writes the
-// outputs. Returns kExitOk (a point without a boundary below the limit is written as nan);
-// errors are thrown (a point's error names the point).
+// outputs. Returns kExitOk (a point without a boundary below the limit is written as nan), or
+// kExitNumeric after writing every point when some point could not be computed (written with
+// status failed, NaN and its reason); other errors are thrown (a point's error names the point).
 int run_boundary(const BoundaryRequest& request, Log& log);
 
 }  // namespace taifun::study

@@ -47,9 +47,9 @@ Output to file = .false.
 INP
 "$BND" p6.inp --mach 1.6 --mode -q -o p6.csv
 expect_rc "single-mode flutter of mode 5" 0 $?
-expect_grep "onset 194.3 on branch 5" "^1.6,194\.3[0-9]*,245\.[0-9]*,0,5," p6.csv
-expect_grep "mode columns" "branch,mode_real_1,mode_imag_1,.*mode_imag_6$" p6.csv
-expect_grep "mode 5 is the largest component" "^1.6,[^,]*,[^,]*,0,5,([^,]*,){8}1,0," p6.csv
+expect_grep "onset 194.3 on branch 5" "^1.6,194\.3[0-9]*,245\.[0-9]*,0,5,flutter,found," p6.csv
+expect_grep "mode columns" "certified_roots,mode_real_1,mode_imag_1,.*mode_imag_6,reason$" p6.csv
+expect_grep "mode 5 is the largest component" "^1.6,[^,]*,[^,]*,0,5,flutter,found,[0-9]*,([^,]*,){8}1,0," p6.csv
 
 # Root locus: every branch on the lambda grid; branch 5 damped at 150, growing at 200.
 "$BND" p6.inp --mach 1.6 --locus 50:450:9 --locus-output locus.csv -q -o p6b.csv
@@ -143,7 +143,9 @@ expect_no_grep "the replaced entry is whole" "warning" err.txt
 expect_rc "beyond buckling" 0 $?
 expect_grep "lambda_crit = 0 beyond buckling" "^2,0," buck.csv
 expect_grep "warns that the flat panel is unstable without flow" \
-  "warning: M = 2: lambda_crit = 0: the flat panel is unstable without flow" err.txt
+  "warning: lambda_crit = 0 at M = 2: the flat panel is unstable without flow" err.txt
+expect_grep "says which input makes it so" "negative eigenvalue .*: the flat panel buckles" err.txt
+expect_grep "kind unstable_without_flow in the CSV" "^2,0,0,0,nan,unstable_without_flow,found," buck.csv
 "$BND" pist.inp --mach 2 --set "Pre-stress Rx = -9" -o buck2.csv 2>err.txt
 expect_grep "below buckling: an onset" "^2,[1-9][0-9]*\.[0-9]*," buck2.csv
 expect_no_grep "below buckling: no such warning" "unstable without flow" err.txt

@@ -24,11 +24,19 @@ int main(int argc, char** argv) {
   app.add_option("--points", r.points, "points of the range (or along the trajectory; default 21)");
   app.add_flag("--along-trajectory", r.along_trajectory,
                "the Mach range the case's trajectory covers up to Max tau (Compute trajectory)");
-  app.add_option("--lambda-start", bo.lambda_start, "first lambda of the scan (stable)");
+  app.add_option("--lambda-start", bo.lambda_start,
+                 "onsets below this lambda are not searched (default 0: from zero flow; where the "
+                 "panel is unstable there, the start of that unstable range)");
   app.add_option("--lambda-limit", bo.lambda_limit, "give up above this lambda");
+  app.add_option("--check-modes", bo.check_modes,
+                 "N > 0: every point again with N more streamwise modes (columns "
+                 "check_lambda_crit, check_modes; a warning where the onset moves by more than "
+                 "1 %); about doubles the time")
+      ->check(CLI::Range(0, 64));
   app.add_option("-o,--output", r.output,
-                 "CSV file (mach,lambda_crit,frequency,root_failures,branch), '-' for stdout, "
-                 "or an HDF5 boundary file (.h5, .hdf5, .nc; schemas/boundary.json)");
+                 "CSV file (mach,lambda_crit,frequency,root_failures,branch,kind,status,"
+                 "certified_roots,...,reason), '-' for stdout, or an HDF5 boundary file (.h5, "
+                 ".hdf5, .nc; schemas/boundary.json)");
   app.add_flag("--mode", r.with_mode,
                "also the complex flutter mode: columns mode_real_k, mode_imag_k (modal "
                "amplitudes, largest component 1)");
@@ -64,7 +72,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "
       "with lambda_crit = nan), 1 usage/input error, 2 I/O error (also a full disk or a closed "
-      "pipe), 4 internal error, 6 numerical failure (the p-method lost a root), 128+N killed by "
+      "pipe), 4 internal error, 6 some point could not be computed (every other point is "
+      "written; the failed ones with status failed, nan and the reason), 128+N killed by "
       "signal N (SIGINT, SIGTERM, SIGHUP).");
   return tool.run(argc, argv, [&](taifun::Log& log) {
     r.progress = !tool.quiet();

@@ -28,6 +28,8 @@ struct Moments {
   double* j = nullptr;  // Re, Im of J_0 .. J_D
   int D = 0;
   int start = 0;  // > 0: Miller's recurrence from m = start still to run (miller, finish)
+  // true: J_m e^{-z} is stored, not J_m (Re z large: sinh z overflows; moments_begin's `scaled`)
+  bool scaled = false;
   cd j0, j1;
   double izr = 0, izi = 0;                    // 1/z
   double f1r = 0, f1i = 0, f0r = 0, f0i = 0;  // f_{m+1}, f_m
@@ -77,8 +79,15 @@ bool abs_not_less(cd a, cd b) {
 // componentwise), so the same bits as the std::complex code they replace, without its NaN
 // checks (the values here are finite).
 // Here: everything but Miller's recurrence (J complete unless s.start > 0).
-void moments_begin(cd z, int D, cd* J, Moments& s) {
+// With `scaled` and Re z > kScaledAbove, J_m e^{-z} instead of J_m (s.scaled): J_0 = 2 sinh(z)/z
+// overflows beyond Re z = 710, though the piece's moment c_m h e^{-p mid} J_m(p h) =
+// c_m h e^{-p (mid - h)} (J_m e^{-z}) is finite for every Re p > 0 (the potential flow's root
+// count evaluates Q^ at Re p up to the growth bound). The recurrences are linear, so they carry
+// the scale; below the threshold nothing changes (the same bits as before).
+constexpr double kScaledAbove = 600.0;
+void moments_begin(cd z, int D, cd* J, Moments& s, bool scaled = false) {
   s.start = 0;
+  s.scaled = scaled && z.real() > kScaledAbove;
   const double az = decision_abs(z, D);
   if (az < 1e-300) {
     J[0] = 2.0;
@@ -90,6 +99,11 @@ void moments_begin(cd z, int D, cd* J, Moments& s) {
     const cd z2 = z * z;
     j0 = 2.0 * (1.0 + z2 / 6.0 * (1.0 + z2 / 20.0 * (1.0 + z2 / 42.0 * (1.0 + z2 / 72.0))));
     j1 = -2.0 * z / 3.0 * (1.0 + z2 / 10.0 * (1.0 + z2 / 28.0 * (1.0 + z2 / 54.0)));
+  } else if (s.scaled) {
+    // e^{-z} sinh z = (1 - e^{-2z})/2, e^{-z} cosh z = (1 + e^{-2z})/2.
+    const cd e2 = std::exp(-2.0 * z);
+    j0 = (1.0 - e2) / z;
+    j1 = -(z * (1.0 + e2) - (1.0 - e2)) / (z * z);
   } else {
     const cd sh = std::sinh(z), ch = std::cosh(z);
     j0 = 2.0 * sh / z;
@@ -768,7 +782,7 @@ void CompressedTransform::evaluate(cd p, Eigen::MatrixXcd& Q, Eigen::MatrixXcd* 
   backward.clear();
   for (std::size_t b = 0; b < pieces_.size(); ++b) {
     const Piece& pc = pieces_[b];
-    moments_begin(p * pc.half, pc.degree, J.data() + pc.offset + b, moments[b]);
+    moments_begin(p * pc.half, pc.degree, J.data() + pc.offset + b, moments[b], true);
     if (moments[b].start > 0) backward.push_back(&moments[b]);
   }
   // Miller's recurrences three at a time (three chains fill the SSE2 registers).
@@ -781,7 +795,7 @@ void CompressedTransform::evaluate(cd p, Eigen::MatrixXcd& Q, Eigen::MatrixXcd* 
   // bits (fill_avx512, fill_avx2).
   for (std::size_t b = 0; b < pieces_.size(); ++b) {
     const Piece& pc = pieces_[b];
-    const cd e = pc.half * std::exp(-p * pc.mid);
+    const cd e = pc.half * std::exp(-p * (moments[b].scaled ? pc.mid - pc.half : pc.mid));
     double* n = N.data() + pc.offset;
     const Fill f{reinterpret_cast<const double*>(J.data() + pc.offset + b),
                  pc.norm.data(),
