@@ -1007,8 +1007,12 @@ bool Solver::refine_polynomial(const Sample& a0, const Sample& b0, CertifiedOnse
   Sample a = a0, b = b0;
   if (a.lambda == 0.0) {
     // From the structure (lambda = 0): down in powers of 1/16 first, to a stable lambda > 0.
+    // Below lambda_zero (1e-6 of the lowest stiffness omega_1^2) an onset is "at any flow": the
+    // growth rates there are of the order of the noise floor's.
+    const double w1 = P_.omega().size() ? P_.omega()(0) : 1.0;
+    const double lambda_zero = 1e-6 * std::max(1.0, w1 * w1);
     while (a.lambda == 0.0) {
-      if (b.lambda < 1e-9) {
+      if (b.lambda < lambda_zero) {
         // Unstable at every lambda > 0 tested: the onset is at lambda -> 0.
         Sample above = sample(b.lambda, &a, nullptr, true);
         const Root* crit = &above.roots.front();
@@ -1233,6 +1237,41 @@ CertifiedOnset Solver::run() {
       out.certificate.roots_counted = 2 * n_;
       out.certificate.floor = floor_;
       return finish();
+    }
+  }
+  // An undamped structure whose flow damping is negative at vanishing flow (supersonic piston
+  // theory below M = sqrt(2)): every mode's root leaves the axis to the right at first order,
+  // Re p ~ -phi_k^T Ca(lambda) phi_k / 2 > 0 for every lambda > 0 (phi M-orthonormal), so the
+  // onset is lambda -> 0 (a scan would only find where that growth passes the noise floor).
+  if (P_.polynomial() && o_.lambda_from == 0.0) {
+    std::vector<cd> p;
+    structure_roots(p);
+    bool undamped = true;
+    for (cd r : p) undamped = undamped && std::abs(r.real()) <= floor_;
+    if (undamped) {
+      Eigen::MatrixXd K1, C1;
+      P_.operators(1.0, K1, C1);
+      const Eigen::MatrixXd Ca = C1 - P_.damping();
+      const Eigen::VectorXd d = (P_.phi().transpose() * Ca * P_.phi()).diagonal();
+      Eigen::Index k = 0;
+      const double dmin = d.minCoeff(&k);
+      if (dmin < -1e-12 * std::max(1.0, d.cwiseAbs().maxCoeff())) {
+        out.found = true;
+        out.kind = InstabilityKind::Flutter;
+        out.lambda_crit = 0;
+        out.p = cd(0.0, P_.omega()(k));
+        out.frequency = P_.omega()(k);
+        out.branch = static_cast<int>(k);
+        out.mode = normalize_mode(P_.phi().col(k).cast<cd>());
+        out.notes.push_back(fmt::format(
+            "the flow's damping of mode {} is negative at vanishing flow and the structure is "
+            "undamped: unstable at every lambda > 0",
+            k + 1));
+        out.certificate.method = CertificateMethod::Companion;
+        out.certificate.roots_counted = 2 * n_;
+        out.certificate.floor = floor_;
+        return finish();
+      }
     }
   }
   const double start = o_.lambda_from > 0 ? o_.lambda_from : P_.first_lambda();
