@@ -1,7 +1,11 @@
 // The linear flutter boundary (taifun-boundary's library call), single core:
-//   - the p-method per boundary point: 2-D pinned, 8 modes, mu = 0.1, M = 1.05 ... 3, and the
-//     thesis appendix D case (12 clamped modes, a/b = 1, M = 1.35), the kernels and their
-//     (compressed) transform built in every call;
+//   - the p-method per boundary point, the certified onset (range(1) = 1, what
+//     taifun-boundary runs) and the continuation tracker (range(1) = 0,
+//     BoundaryOptions::certified = false) side by side: 2-D pinned, 8 modes, mu = 0.1,
+//     M = 1.05 ... 3, and the thesis appendix D case (12 clamped modes, a/b = 1, M = 1.35),
+//     the kernels and their (compressed) transform built in every call; piston theory with
+//     12 x 3 modes (BM_Piston12x3: a/b = 1, where the tracker fails on the coincident natural
+//     frequencies, and a/b = 0.5);
 //   - the p-method before issue 11 (damped fixed point per root, the exact-kernel Laplace
 //     transform recomputed at every iterate, geometric scan and bisection), copied here as it
 //     was, on the appendix C dip case (4 modes, M = 1.3) and 2-D clamped 8 modes at M = 1.2;
@@ -30,6 +34,7 @@
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential/compressed_transform.hpp"
+#include "core/error.hpp"
 #include "core/linalg.hpp"
 #include "core/log.hpp"
 #include "input/case.hpp"
@@ -161,8 +166,8 @@ stability::FlutterResult pmethod(const input::Case& c, bool exact) {
   const aero::KernelTransform Q(k);
   const stability::BoundaryOptions bo;
   stability::TrackOptions t;
-  t.lambda_start = bo.lambda_start;
-  t.onset_from = bo.lambda_start;
+  t.lambda_start = 1.0;  // the tracker's start
+  t.onset_from = 1.0;
   t.lambda_limit = bo.lambda_limit;
   t.rel_tolerance = bo.rel_tolerance;
   t.max_factor = bo.max_factor;
@@ -188,45 +193,79 @@ input::Case load(const std::string& file, const std::vector<std::string>& sets =
 
 }  // namespace
 
+// range(1): 1 the certified onset, 0 the continuation tracker.
+stability::BoundaryOptions method(const benchmark::State& state, int arg = 1) {
+  stability::BoundaryOptions o;
+  o.certified = state.range(arg) != 0;
+  return o;
+}
+
+void counters(benchmark::State& state, const stability::BoundaryPoint& b) {
+  state.counters["lambda_crit"] = b.lambda_crit;
+  state.counters["branch"] = b.branch + 1;
+  state.counters["steps"] = b.steps;
+  state.counters["failed"] = b.failed;
+  state.counters["certified_samples"] = b.certificate.samples;
+  state.counters["evaluations"] = static_cast<double>(b.certificate.evaluations);
+}
+
 // state.range(0) = 100 M.
 static void BM_PMethod_2DPinned8(benchmark::State& state) {
   const input::Case c = make_case(potential_2d("pinned", 8));
   const double mach = static_cast<double>(state.range(0)) / 100.0;
+  const stability::BoundaryOptions o = method(state);
   stability::BoundaryPoint b;
-  for (auto _ : state) b = stability::flutter_boundary(c, {mach}).front();
-  state.counters["lambda_crit"] = b.lambda_crit;
-  state.counters["branch"] = b.branch + 1;
-  state.counters["steps"] = b.steps;
+  for (auto _ : state) b = stability::flutter_boundary(c, {mach}, o).front();
+  counters(state, b);
 }
 BENCHMARK(BM_PMethod_2DPinned8)
-    ->Arg(105)
-    ->Arg(110)
-    ->Arg(120)
-    ->Arg(160)
-    ->Arg(200)
-    ->Arg(300)
+    ->ArgsProduct({{105, 110, 120, 160, 200, 300}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
 static void BM_PMethod_AppendixD(benchmark::State& state) {
   const input::Case c = load(kAppD);
+  const stability::BoundaryOptions o = method(state, 0);
   stability::BoundaryPoint b;
-  for (auto _ : state) b = stability::flutter_boundary(c, {1.35}).front();
-  state.counters["lambda_crit"] = b.lambda_crit;
-  state.counters["branch"] = b.branch + 1;
+  for (auto _ : state) b = stability::flutter_boundary(c, {1.35}, o).front();
+  counters(state, b);
 }
-BENCHMARK(BM_PMethod_AppendixD)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PMethod_AppendixD)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The same with the transform from a warm TransformCache (the time of the tracking alone, as
-// in BM_TimeMarchingSearch_AppendixD's search_over_pmethod): for profiling the per-p work.
+// The same with the transform from a warm TransformCache (the time of the root finding alone,
+// as in BM_TimeMarchingSearch_AppendixD's search_over_pmethod): for profiling the per-p work.
 static void BM_PMethod_AppendixD_Warm(benchmark::State& state) {
   const input::Case c = load(kAppD);
+  const stability::BoundaryOptions o = method(state, 0);
   stability::TransformCache cache;
-  stability::BoundaryPoint b = stability::flutter_point(c, 1.35, {}, &cache);
-  for (auto _ : state) b = stability::flutter_point(c, 1.35, {}, &cache);
-  state.counters["lambda_crit"] = b.lambda_crit;
-  state.counters["branch"] = b.branch + 1;
+  stability::BoundaryPoint b = stability::flutter_point(c, 1.35, o, &cache);
+  for (auto _ : state) b = stability::flutter_point(c, 1.35, o, &cache);
+  counters(state, b);
 }
-BENCHMARK(BM_PMethod_AppendixD_Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PMethod_AppendixD_Warm)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Piston theory, 12 x 3 modes, pinned, mu = 0.01, M = 2: a/b = 1 (range(0) = 100: modes (m, n)
+// and (n, m) have one frequency: the tracker fails, "modes 2 and 3 converged to the same
+// root") and a/b = 0.5 (50).
+static void BM_Piston12x3(benchmark::State& state) {
+  const double r = static_cast<double>(state.range(0)) / 100.0;
+  const input::Case c = make_case(
+      "Aerodynamic model = 'piston'\nBoundary constraints = 'pinned'\nAspect ratio = " +
+      std::to_string(r) +
+      "\nDensity ratio = 0.01\nNumber of modes = 12\nSpanwise modes = 3\nMach number = 2\n"
+      "Nonlinear = .false.\nOutput to file = .false.\n");
+  const stability::BoundaryOptions o = method(state);
+  stability::BoundaryPoint b;
+  for (auto _ : state) {
+    try {
+      b = stability::flutter_boundary(c, {2.0}, o).front();
+    } catch (const Error&) {  // the tracker: exit 6
+      b = stability::BoundaryPoint{};
+      b.failed = true;
+    }
+  }
+  counters(state, b);
+}
+BENCHMARK(BM_Piston12x3)->ArgsProduct({{100, 50}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // A new process's call with the transform cache warm: the forms from disk into an empty
 // TransformCache at every iteration (what a cold taifun-boundary run costs after the first).
@@ -316,10 +355,18 @@ BENCHMARK(BM_PMethodBeforeIssue11_2DClamped8_M12)->Unit(benchmark::kMillisecond)
 // (--benchmark_filter=Digest, compare the output before and after).
 static void BM_Digest(benchmark::State& state) {
   for (auto _ : state) {
+    // The certified onset (taifun-boundary's), then the tracker's (the digest before it).
     auto show = [](const char* name, const input::Case& c, double mach) {
+      stability::BoundaryOptions tracker;
+      tracker.certified = false;
       const stability::BoundaryPoint b = stability::flutter_boundary(c, {mach}).front();
+      const stability::BoundaryPoint t = stability::flutter_boundary(c, {mach}, tracker).front();
       std::fprintf(stderr, "%s M=%.2f lambda=%.17g freq=%.17g branch=%d failures=%d\n", name, mach,
                    b.lambda_crit, b.frequency, b.branch, b.root_failures);
+      std::fprintf(stderr, "%s M=%.2f tracker lambda=%.17g freq=%.17g branch=%d failures=%d "
+                   "(certified - tracker)/tracker = %.2e\n",
+                   name, mach, t.lambda_crit, t.frequency, t.branch, t.root_failures,
+                   (b.lambda_crit - t.lambda_crit) / t.lambda_crit);
     };
     for (double m : {1.05, 1.1, 1.2, 1.6, 2.0, 3.0})
       show("pinned8", make_case(potential_2d("pinned", 8)), m);
@@ -373,6 +420,11 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   stability::flutter_point(lc.c, lc.c.mach, {}, &cache);  // builds the transform, compressed
   const auto t_warm =
       best_of(10, [&] { warm = stability::flutter_point(lc.c, lc.c.mach, {}, &cache); });
+  stability::BoundaryOptions tracker;
+  tracker.certified = false;
+  stability::BoundaryPoint warm_tracker;
+  const auto t_warm_tracker = best_of(
+      10, [&] { warm_tracker = stability::flutter_point(lc.c, lc.c.mach, tracker, &cache); });
   // As taifun-boundary runs it in a new process with its transform cache warm (like the
   // search's admittance table cache): an empty in-memory cache, the forms read from disk.
   const std::string dir = scratch_cache_dir();
@@ -404,6 +456,9 @@ static void BM_TimeMarchingSearch_AppendixD(benchmark::State& state) {
   state.counters["pmethod_stored_rules_built"] = rules;
   state.counters["pmethod_stored_lambda_crit"] = stored.lambda_crit;
   state.counters["search_over_pmethod_stored"] = search_s / t_stored.first;
+  state.counters["tracker_pmethod_ms"] = 1e3 * t_warm_tracker.first;
+  state.counters["tracker_pmethod_cpu_ms"] = 1e3 * t_warm_tracker.second;
+  state.counters["tracker_pmethod_lambda_crit"] = warm_tracker.lambda_crit;
   state.counters["pmethod_ms"] = 1e3 * t_warm.first;
   state.counters["pmethod_cpu_ms"] = 1e3 * t_warm.second;
   state.counters["pmethod_lambda_crit"] = warm.lambda_crit;

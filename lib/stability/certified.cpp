@@ -360,8 +360,10 @@ class Solver {
  private:
   // One lambda: every root (polynomial) or every root of Omega (transcendental), labelled
   // against `ref` (nullptr: against the natural modes); `ref2` for the secant predictor.
-  Sample sample(double lambda, const Sample* ref, const Sample* ref2, bool vectors = false);
-  Sample polynomial_sample(double lambda, const Sample* ref, bool vectors);
+  // labels = false (the polynomial refinement): eigenvalues only, no labels.
+  Sample sample(double lambda, const Sample* ref, const Sample* ref2, bool vectors = false,
+                bool labels = true);
+  Sample polynomial_sample(double lambda, const Sample* ref, bool vectors, bool labels);
   Sample transcendental_sample(double lambda, const Sample* ref, const Sample* ref2);
   // Newton's method on [T x; v^H x - 1] = 0 at lambda. Iterations used, -1 if not converged.
   int newton(double lambda, Root& r, int max_it);
@@ -414,13 +416,14 @@ class Solver {
 
 // ---- one lambda ----
 
-Sample Solver::sample(double lambda, const Sample* ref, const Sample* ref2, bool vectors) {
+Sample Solver::sample(double lambda, const Sample* ref, const Sample* ref2, bool vectors,
+                      bool labels) {
   ++samples_;
-  return P_.polynomial() ? polynomial_sample(lambda, ref, vectors)
+  return P_.polynomial() ? polynomial_sample(lambda, ref, vectors, labels)
                          : transcendental_sample(lambda, ref, ref2);
 }
 
-Sample Solver::polynomial_sample(double lambda, const Sample* ref, bool vectors) {
+Sample Solver::polynomial_sample(double lambda, const Sample* ref, bool vectors, bool labels) {
   Sample s;
   s.lambda = lambda;
   std::vector<cd> p;
@@ -428,13 +431,19 @@ Sample Solver::polynomial_sample(double lambda, const Sample* ref, bool vectors)
   ++evaluations_;
   polynomial_roots(P_, lambda, p, vectors ? &x : nullptr);
   // A cluster (roots closer than 5 % of their size: a degenerate pair, a coalescence) is told
-  // apart by its eigenvectors: computed then, here and (label) in the reference.
+  // apart by its eigenvectors: computed then, here and (label) in the reference. A reference
+  // with vectors (it had a cluster) usually means one here too: then at once.
+  if (!vectors && labels && ref && !ref->roots.empty() && ref->roots.front().x.size()) {
+    x.clear();
+    polynomial_roots(P_, lambda, p, &x);
+    vectors = true;
+  }
   bool cluster = false;
   for (std::size_t i = 0; i < p.size() && !cluster; ++i)
     for (std::size_t j = 0; j < i && !cluster; ++j)
       if (std::abs(p[i] - p[j]) <= 0.05 * std::max({1.0, std::abs(p[i]), std::abs(p[j])}))
         cluster = true;
-  if (!vectors && (cluster || !ref)) {
+  if (!vectors && labels && (cluster || !ref)) {
     ++evaluations_;
     polynomial_roots(P_, lambda, p, &x);
   }
@@ -442,7 +451,7 @@ Sample Solver::polynomial_sample(double lambda, const Sample* ref, bool vectors)
     s.roots.push_back(Root{p[i], x.empty() ? Eigen::VectorXcd() : x[i], -1, -1, 1});
   s.counted = 2 * n_;
   count_unstable(s);
-  label(s, ref);
+  if (labels) label(s, ref);
   return s;
 }
 
@@ -973,13 +982,15 @@ void Solver::finish_onset(const Sample& below, const Sample& above, const Root& 
   out.kind = is_real(crit.p) || std::abs(crit.p.imag()) <= 1e-9 * std::max(1.0, P_.omega()(0))
                  ? InstabilityKind::Divergence
                  : InstabilityKind::Flutter;
-  // An exact coalescence (the critical root's partner within 1e-3 of it, with nearly its mode):
-  // which of the two is "the" branch depends on how the meeting point was sampled; the lower
-  // label is reported.
+  // Coalescence flutter: the critical root's partner (the other root of the merging pair, within
+  // 15 % of it and sharing its mode shape, MAC >= 0.5). Which of the two roots "is" which mode
+  // after they have met is a matter of how the meeting was sampled (exactly at an exceptional
+  // point, to the last bits near one), so the pair's lower label is reported: the same answer
+  // whatever the sampling (with or without a root locus, CSV or HDF5).
   for (const Root& r : above.roots)
     if (r.label >= 0 && r.label != crit.label &&
-        std::abs(r.p - crit.p) <= 1e-3 * std::max(1.0, std::abs(crit.p)) &&
-        (r.x.size() == 0 || crit.x.size() == 0 || mac_of(r.x, crit.x) > 0.5))
+        std::abs(r.p - crit.p) <= 0.15 * std::max(1.0, std::abs(crit.p)) &&
+        (r.x.size() == 0 || crit.x.size() == 0 || mac_of(r.x, crit.x) >= 0.5))
       out.branch = std::min(out.branch, r.label);
   Certificate& c = out.certificate;
   c.method = P_.polynomial() ? CertificateMethod::Companion : CertificateMethod::ArgumentPrinciple;
@@ -1035,14 +1046,18 @@ bool Solver::refine_polynomial(const Sample& a0, const Sample& b0, CertifiedOnse
   }
   double fa = growth(a), fb = growth(b);
   int side = 0;
+  double width2 = 1e300, width1 = 1e300;  // the bracket two and one iterations ago
   for (int it = 0; it < 200 && b.lambda - a.lambda > o_.rel_tolerance * b.lambda; ++it) {
     double m = b.lambda - fb * (b.lambda - a.lambda) / (fb - fa);
     const double width = b.lambda - a.lambda;
-    // Regula falsi only while it shrinks the bracket well; else bisection (a coalescence: the
-    // growth is flat, 0, below it and grows like a square root above).
-    if (!(m > a.lambda + 0.01 * width && m < b.lambda - 0.01 * width) || it % 3 == 2)
+    // Regula falsi while it shrinks the bracket (by half in two iterations at least); else
+    // bisection (a coalescence: the growth is flat, 0, below it and grows like a square root
+    // above, where the regula falsi crawls).
+    if (!(m > a.lambda + 1e-3 * width && m < b.lambda - 1e-3 * width) || width > 0.5 * width2)
       m = 0.5 * (a.lambda + b.lambda);
-    Sample s = sample(m, &a, nullptr);
+    width2 = width1;
+    width1 = width;
+    Sample s = sample(m, &a, nullptr, false, false);
     const double fm = growth(s);
     if (s.unstable > 0) {
       b = std::move(s);
@@ -1056,8 +1071,8 @@ bool Solver::refine_polynomial(const Sample& a0, const Sample& b0, CertifiedOnse
       side = -1;
     }
   }
-  // The flutter point with the eigenvectors, labelled against the stable side.
-  Sample above = sample(b.lambda, &a, nullptr, true);
+  // The flutter point with the eigenvectors, labelled against the scan's stable side.
+  Sample above = sample(b.lambda, &a0, nullptr, true);
   if (above.unstable == 0) {
     out.failed = true;
     out.reason = fmt::format("the onset near lambda = {} could not be confirmed", b.lambda);
