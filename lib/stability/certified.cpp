@@ -734,30 +734,51 @@ Sample Solver::transcendental_sample(double lambda, const Sample* ref, const Sam
       if (newton(lambda, r, 50) >= 0) dedupe_add(r);
     }
   }
-  // The count (count_unknown); missing roots are searched for until it is 0.
-  const double sigma = s.sigma, R = s.radius;
-  for (int attempt = 0;; ++attempt) {
-    const Count c = count_unknown(lambda, sigma, R, roots);
-    if (!c.ok) {
-      s.ok = false;
-      s.why = fmt::format("lambda = {}: the root count in Omega failed: {}", lambda, c.why);
-      return s;
-    }
-    if (c.unknown == 0) break;
-    if (c.unknown < 0 || attempt >= 6) {
-      s.ok = false;
-      s.why = fmt::format(
-          "lambda = {}: {} roots of Omega (Re p > {:.4g}, |p + {:.4g}| < {:.4g}) could not be "
-          "found",
-          lambda, c.unknown, -sigma, sigma, R);
-      return s;
-    }
-    if (!find_missing(lambda, s, roots, c.unknown)) {
-      s.ok = false;
-      s.why = fmt::format("lambda = {}: the search for {} missing roots of Omega failed", lambda,
+  // The count (count_unknown); missing roots are searched for until it is 0. A root (known or
+  // not) on the line Re p = -sigma, or entering Omega through it at this very lambda, makes the
+  // count or the search of its boxes fail: then Omega's edge is moved (sigma x 0.83, 1.21,
+  // 0.69), the roots found so far kept.
+  const double sigma0 = s.sigma;
+  double sigma = sigma0, R = s.radius;
+  std::string why;
+  bool certified = false;
+  for (double f : {1.0, 0.83, 1.21, 0.69}) {
+    sigma = f * sigma0;
+    R = P_.region_radius(lambda, sigma);
+    why.clear();
+    for (int attempt = 0;; ++attempt) {
+      const Count c = count_unknown(lambda, sigma, R, roots);
+      if (!c.ok) {
+        why = fmt::format("lambda = {}: the root count in Omega failed: {}", lambda, c.why);
+        break;
+      }
+      if (c.unknown == 0) {
+        certified = true;
+        break;
+      }
+      if (c.unknown < 0 || attempt >= 6) {
+        why = fmt::format(
+            "lambda = {}: {} roots of Omega (Re p > {:.4g}, |p + {:.4g}| < {:.4g}) could not be "
+            "found",
+            lambda, c.unknown, -sigma, sigma, R);
+        break;
+      }
+      s.sigma = sigma;
+      s.radius = R;
+      if (!find_missing(lambda, s, roots, c.unknown)) {
+        why = fmt::format("lambda = {}: the search for {} missing roots of Omega failed", lambda,
                           c.unknown);
-      return s;
+        break;
+      }
     }
+    if (certified) break;
+  }
+  s.sigma = sigma;
+  s.radius = R;
+  if (!certified) {
+    s.ok = false;
+    s.why = why;
+    return s;
   }
   // Every root of Omega is known. Keep those, and the structural branches outside it while
   // Newton follows them (the root locus), and drop the memory's roots that left.
