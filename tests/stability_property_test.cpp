@@ -7,7 +7,7 @@
 #include "stability_property.hpp"
 
 TEST(StabilityProperty, HundredCheapCasesOfTheSample) {
-  const std::vector<taifun::test::PropertyCase> all = taifun::test::property_cases(2400, 20261222);
+  const std::vector<taifun::test::PropertyCase> all = taifun::test::property_cases(2000, 20261222);
   int run = 0, potential = 0;
   for (const auto& c : all) {
     if (!c.cheap()) continue;

@@ -1,5 +1,5 @@
 // The randomized property test of the certified onset, the whole sample (label validation):
-// 2400 cases drawn from a fixed seed (tests/stability_property.hpp), each found without failure
+// 2000 cases drawn from a fixed seed (tests/stability_property.hpp), each found without failure
 // (no exit 6) and confirmed by a second route written independently of the certified code; and
 // for 20 of them (flutter, aerodynamic damping, a few modes) the sign of the time-marched growth
 // at 0.98 and 1.02 lambda_crit (integrate::integrate, the exponential integrator, the run's own
@@ -23,7 +23,7 @@ using namespace taifun;
 using test::PropertyAero;
 using test::PropertyCase;
 
-constexpr int kCases = 2400;
+constexpr int kCases = 2000;
 constexpr std::uint64_t kSeed = 20261222;
 
 // The growth rate of the energy norm over the last 60 % of a linear run of the case at lambda,

@@ -7,8 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <cstdio>
-#include <cstdlib>
 
 #include "aero/potential/admittance.hpp"
 #include "aero/potential/compressed_transform.hpp"
@@ -358,6 +356,10 @@ class Solver {
   CertifiedOnset run();
 
  private:
+  bool without_flow(CertifiedOnset& out);
+  bool negative_flow_damping(CertifiedOnset& out);
+  bool descend(Sample& first, CertifiedOnset& out);
+  bool scan(std::vector<Sample>& accepted, bool searching, CertifiedOnset& out);
   // One lambda: every root (polynomial) or every root of Omega (transcendental), labelled
   // against `ref` (nullptr: against the natural modes); `ref2` for the secant predictor.
   // labels = false (the polynomial refinement): eigenvalues only, no labels.
@@ -1216,33 +1218,8 @@ bool Solver::refine_transcendental(const Sample& a0, const Sample& b0, Certified
   return false;
 }
 
-CertifiedOnset Solver::run() {
-  CertifiedOnset out;
-  o_.validate();
-  const double hmax = std::log(o_.max_factor), hmin = 1e-7;
-  const double end_locus = o_.locus.empty() ? 0.0 : o_.locus.back();
-  auto finish = [&]() {
-    out.certificate.samples = samples_;
-    out.certificate.evaluations = evaluations_;
-    out.labels = next_label_;
-    for (auto& row : out.locus.p) row.resize(static_cast<std::size_t>(next_label_), cd(kNaN, kNaN));
-    if (!out.roots.empty()) out.roots.resize(static_cast<std::size_t>(next_label_), cd(kNaN, kNaN));
-    const std::string note = P_.note(out.lambda_crit);
-    if (!note.empty()) out.notes.push_back(note);
-    return out;
-  };
-  auto fail = [&](const std::string& why) {
-    out = CertifiedOnset{};
-    out.failed = true;
-    out.reason = why;
-    return finish();
-  };
-  auto largest = [](const Sample& s) {
-    const Root* c = &s.roots.front();
-    for (const Root& r : s.roots)
-      if (r.p.real() > c->p.real()) c = &r;
-    return *c;
-  };
+// The stages of run(): true when they settled the point (out holds it).
+bool Solver::without_flow(CertifiedOnset& out) {
   // The structure alone (lambda = 0), whatever the aerodynamics: unstable there, the panel is
   // unstable without flow.
   {
@@ -1272,9 +1249,13 @@ CertifiedOnset Solver::run() {
       out.certificate.unstable_above = growing;
       out.certificate.roots_counted = 2 * n_;
       out.certificate.floor = floor_;
-      return finish();
+      return true;
     }
   }
+  return false;
+}
+
+bool Solver::negative_flow_damping(CertifiedOnset& out) {
   // An undamped structure whose flow damping is negative at vanishing flow (supersonic piston
   // theory below M = sqrt(2)): every mode's root leaves the axis to the right at first order,
   // Re p ~ -phi_k^T Ca(lambda) phi_k / 2 > 0 for every lambda > 0 (phi M-orthonormal), so the
@@ -1306,62 +1287,76 @@ CertifiedOnset Solver::run() {
         out.certificate.method = CertificateMethod::Companion;
         out.certificate.roots_counted = 2 * n_;
         out.certificate.floor = floor_;
-        return finish();
+        return true;
       }
     }
   }
-  const double start = o_.lambda_from > 0 ? o_.lambda_from : P_.first_lambda();
-  Sample first = sample(start, nullptr, nullptr);
-  if (!first.ok) return fail(first.why);
-  bool searching = true;
-  if (first.unstable > 0) {
-    // Unstable where the scan starts (lambda_from, or the first lambda of potential flow): down
-    // by growth_factor to a stable lambda; the onset is between the two.
-    Sample up = first;
-    for (;;) {
-      const double l = up.lambda / o_.growth_factor;
-      if (l < 1e-6 * std::max(start, 1.0)) {
-        // Unstable at every lambda down to here, stable without flow: the onset is lambda -> 0.
-        const Root crit = largest(up);
-        out.found = true;
-        out.lambda_crit = 0;
-        out.p = crit.p;
-        out.frequency = std::abs(crit.p.imag());
-        out.branch = crit.label;
-        out.mode = crit.x.size() ? normalize_mode(crit.x) : Eigen::VectorXcd();
-        out.kind = is_real(crit.p) ? InstabilityKind::Divergence : InstabilityKind::Flutter;
-        out.notes.push_back(fmt::format(
-            "unstable at every lambda down to {:.3g}, though stable without flow: the flow "
-            "destabilizes the panel at any speed (negative aerodynamic damping or stiffness)",
-            up.lambda));
-        out.certificate.method =
-            P_.polynomial() ? CertificateMethod::Companion : CertificateMethod::ArgumentPrinciple;
-        out.certificate.lambda_above = up.lambda;
-        out.certificate.unstable_above = up.unstable;
-        out.certificate.roots_counted = up.counted;
-        out.certificate.floor = floor_;
-        out.roots = by_label(up);
-        return finish();
-      }
-      Sample down = sample(l, &up, nullptr);
-      if (!down.ok) return fail(down.why);
-      if (down.unstable == 0) {
-        if (!refine(down, up, out)) return fail(out.reason);
-        if (o_.locus.empty()) {
-          record(down, out.locus);
-          out.locus.lambda.push_back(out.lambda_crit);
-          out.locus.p.push_back(out.roots);
-        }
-        first = std::move(down);
-        searching = false;
-        break;
-      }
-      up = std::move(down);
+  return false;
+}
+
+// Unstable where the scan starts (lambda_from, or the potential flow's first lambda): down by
+// growth_factor to a stable lambda; the onset is between the two. `first` becomes that stable
+// sample (for a root locus from there). False when a sample failed (out.reason says why).
+bool Solver::descend(Sample& first, CertifiedOnset& out) {
+  auto largest = [](const Sample& s) {
+    const Root* c = &s.roots.front();
+    for (const Root& r : s.roots)
+      if (r.p.real() > c->p.real()) c = &r;
+    return *c;
+  };
+  const double start = first.lambda;
+  Sample up = first;
+  for (;;) {
+    const double l = up.lambda / o_.growth_factor;
+    if (l < 1e-6 * std::max(start, 1.0)) {
+      // Unstable at every lambda down to here, stable without flow: the onset is lambda -> 0.
+      const Root crit = largest(up);
+      out.found = true;
+      out.lambda_crit = 0;
+      out.p = crit.p;
+      out.frequency = std::abs(crit.p.imag());
+      out.branch = crit.label;
+      out.mode = crit.x.size() ? normalize_mode(crit.x) : Eigen::VectorXcd();
+      out.kind = is_real(crit.p) ? InstabilityKind::Divergence : InstabilityKind::Flutter;
+      out.notes.push_back(fmt::format(
+          "unstable at every lambda down to {:.3g}, though stable without flow: the flow "
+          "destabilizes the panel at any speed (negative aerodynamic damping or stiffness)",
+          up.lambda));
+      out.certificate.method =
+          P_.polynomial() ? CertificateMethod::Companion : CertificateMethod::ArgumentPrinciple;
+      out.certificate.lambda_above = up.lambda;
+      out.certificate.unstable_above = up.unstable;
+      out.certificate.roots_counted = up.counted;
+      out.certificate.floor = floor_;
+      out.roots = by_label(up);
+      return true;
     }
-    if (o_.locus.empty()) return finish();
+    Sample down = sample(l, &up, nullptr);
+    if (!down.ok) {
+      out.reason = down.why;
+      return false;
+    }
+    if (down.unstable == 0) {
+      if (!refine(down, up, out)) return false;
+      if (o_.locus.empty()) {
+        record(down, out.locus);
+        out.locus.lambda.push_back(out.lambda_crit);
+        out.locus.p.push_back(out.roots);
+      }
+      first = std::move(down);
+      return true;
+    }
+    up = std::move(down);
   }
-  std::vector<Sample> accepted{first};
-  if (o_.locus.empty() && searching) record(first, out.locus);
+}
+
+// From `first` (stable, every root known) up to the onset (searching; refined there) and on to
+// the last locus lambda. The accepted samples are returned for the root locus. False when a
+// sample failed at the smallest step (out.reason says why).
+bool Solver::scan(std::vector<Sample>& accepted, bool searching, CertifiedOnset& out) {
+  const double hmax = std::log(o_.max_factor), hmin = 1e-7;
+  const double end_locus = o_.locus.empty() ? 0.0 : o_.locus.back();
+  if (o_.locus.empty() && searching) record(accepted.front(), out.locus);
   double h = 0.25 * hmax;          // the next log-lambda step
   double first_step = std::min(1.0, o_.lambda_limit);  // the step from lambda = 0
   while (true) {
@@ -1381,15 +1376,16 @@ CertifiedOnset Solver::run() {
     };
     const Sample* ref2 = accepted.size() >= 2 ? &accepted[accepted.size() - 2] : nullptr;
     Sample s = sample(next, &cur, ref2);
-    if (std::getenv("TAIFUN_CERT_DEBUG"))
-      std::fprintf(stderr, "scan %.9g -> %.9g ok=%d unstable=%d roots=%zu counted=%d\n", cur.lambda, next, s.ok, s.unstable, s.roots.size(), s.counted);
     if (!s.ok) {
-      if (!can_shrink) return fail(s.why);
+      if (!can_shrink) {
+        out.reason = s.why;
+        return false;
+      }
       shrink();
       continue;
     }
     if (searching && s.unstable > 0) {
-      if (!refine(cur, s, out)) return fail(out.reason);
+      if (!refine(cur, s, out)) return false;
       searching = false;
       if (o_.locus.empty()) {
         out.locus.lambda.push_back(out.lambda_crit);
@@ -1399,7 +1395,6 @@ CertifiedOnset Solver::run() {
     }
     double usage = 0;
     const bool rules_ok = step_ok(ref2, cur, s, usage);
-    if (std::getenv("TAIFUN_CERT_DEBUG")) std::fprintf(stderr, "   usage %.3g ok %d\n", usage, rules_ok);
     if (!rules_ok && can_shrink) {
       shrink();
       continue;
@@ -1428,6 +1423,40 @@ CertifiedOnset Solver::run() {
       h = std::max(step, hmin);
     }
   }
+  return true;
+}
+
+CertifiedOnset Solver::run() {
+  CertifiedOnset out;
+  o_.validate();
+  auto finish = [&]() {
+    out.certificate.samples = samples_;
+    out.certificate.evaluations = evaluations_;
+    out.labels = next_label_;
+    for (auto& row : out.locus.p) row.resize(static_cast<std::size_t>(next_label_), cd(kNaN, kNaN));
+    if (!out.roots.empty()) out.roots.resize(static_cast<std::size_t>(next_label_), cd(kNaN, kNaN));
+    const std::string note = P_.note(out.lambda_crit);
+    if (!note.empty()) out.notes.push_back(note);
+    return out;
+  };
+  auto fail = [&](const std::string& why) {
+    out = CertifiedOnset{};
+    out.failed = true;
+    out.reason = why;
+    return finish();
+  };
+  if (without_flow(out) || negative_flow_damping(out)) return finish();
+  const double start = o_.lambda_from > 0 ? o_.lambda_from : P_.first_lambda();
+  Sample first = sample(start, nullptr, nullptr);
+  if (!first.ok) return fail(first.why);
+  bool searching = true;
+  if (first.unstable > 0) {
+    if (!descend(first, out)) return fail(out.reason);
+    if (o_.locus.empty() || out.lambda_crit == 0.0) return finish();
+    searching = false;
+  }
+  std::vector<Sample> accepted{first};
+  if (!scan(accepted, searching, out)) return fail(out.reason);
   // The root locus at the asked lambdas, each from the nearest accepted lambda below it (the
   // scan itself does not depend on them: the same onset and labels with and without a locus).
   for (double l : o_.locus) {

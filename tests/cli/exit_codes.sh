@@ -18,14 +18,21 @@ for tool in taifun-run taifun-boundary taifun-admittance taifun-analyze taifun-s
     fail "$tool: $(wc -l <err.txt) lines of usage error"
 done
 
-# The p-method started far above the boundary loses its roots: a numerical failure, exit 6,
-# named as the point and the procedure.
+# Started far above the boundary the continuation tracker lost its roots (exit 6); the certified
+# onset finds the start of the unstable range that contains the start: the dip's 22.199.
 cp "$SRC/examples/appendix-c-dip.inp" .
 "$BUILD/taifun-boundary" appendix-c-dip.inp --set "Compute trajectory = .false." --mach 1.3 \
   --lambda-start 1e5 --lambda-limit 1e7 -q -o out.csv 2>err.txt
-expect_rc "p-method failure is a numerical failure" 6 $?
-expect_grep "names the point and the procedure" "^taifun-boundary: M = 1.3: p-method: " err.txt
-expect_no_file "no output on a numerical failure" out.csv
+expect_rc "started far above the boundary" 0 $?
+expect_grep "the onset of the unstable range" "^1\.3,22\.19898" out.csv
+# A point the p-method cannot compute (a Mach number too close to 1): a numerical failure, exit
+# 6, named as the point and why, after every other point is written.
+"$BUILD/taifun-boundary" appendix-c-dip.inp --set "Compute trajectory = .false." --mach 1.3,1.0001 \
+  -q -o out6.csv 2>err.txt
+expect_rc "a point that cannot be computed is a numerical failure" 6 $?
+expect_grep "names the point and why" "^taifun-boundary: M = 1.0001: not computed: Mach number: " err.txt
+expect_grep "the other point is written" "^1\.3,22\.19898" out6.csv
+expect_grep "the failed one with its status" "^1\.0001,nan,nan,0,nan,none,failed," out6.csv
 
 # One mode limit (lib/modes/limits.hpp) for the input file and taifun-admittance's options.
 "$BUILD/taifun-admittance" --mach 2 --aspect-ratio 0 --modes 65 --print-key >out.txt 2>err.txt
