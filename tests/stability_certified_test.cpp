@@ -13,7 +13,7 @@
 #include <random>
 
 #include "aero/potential/admittance.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "stability/assignment.hpp"
 #include "stability/boundary.hpp"
@@ -43,8 +43,8 @@ structure::PlateModel plate(modes::Edge e, double r, int nx, int ny = 1, double 
   return structure::PlateModel(ps);
 }
 
-input::Case make_case(const std::string& text) {
-  return input::build_case(input::ParameterSet::parse(text, "test.inp"));
+input::Configuration make_case(const std::string& text) {
+  return input::configure(input::ParameterSet::parse(text, "test.inp"));
 }
 
 // The largest growth rate of a polynomial panel at lambda (every root, dense eigen-solve).
@@ -325,7 +325,7 @@ TEST(CertifiedOnset, PotentialFlowEqualsTheTrackerWhereItAnswers) {
   const std::string pinned =
       "Aerodynamic model = 'potential'\nBoundary constraints = 'pinned'\nAspect ratio = 0\n"
       "Density ratio = 0.1\nNumber of modes = 6\nNonlinear = .false.\nOutput to file = .false.\n";
-  const input::Case c = make_case(pinned);
+  const input::Configuration c = make_case(pinned);
   TransformCache cache;
   for (double mach : {1.2, 1.6, 2.0}) {
     BoundaryOptions certified, tracker;
@@ -347,10 +347,10 @@ TEST(CertifiedOnset, PotentialFlowEqualsTheTrackerWhereItAnswers) {
 // (M = 1.0001, s_max = 10001) records that point as failed with its reason and computes the
 // others; before, the first failure stopped the map and nothing was returned.
 TEST(StabilityBoundaryMap, AFailedPointIsRecordedAndTheRestComputed) {
-  const input::Case c = make_case(
+  const input::Configuration c = make_case(
       "Aerodynamic model = 'potential'\nBoundary constraints = 'pinned'\nAspect ratio = 0\n"
       "Density ratio = 0.1\nNumber of modes = 4\nNonlinear = .false.\nOutput to file = .false.\n");
-  const std::vector<input::Case> cases(3, c);
+  const std::vector<input::Configuration> cases(3, c);
   const std::vector<double> machs{1.5, 1.0001, 2.0};
   const std::vector<BoundaryPoint> r = flutter_map(cases, machs, {}, 2);
   ASSERT_EQ(r.size(), 3u);

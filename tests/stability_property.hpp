@@ -31,8 +31,8 @@
 #include "aero/aero_model.hpp"
 #include "aero/potential/admittance.hpp"
 #include "core/linalg.hpp"
-#include "input/case.hpp"
-#include "input/model_specs.hpp"
+#include "aero/kinds.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "stability/boundary.hpp"
 #include "stability/linear.hpp"
@@ -141,11 +141,11 @@ inline std::vector<PropertyCase> property_cases(int count, std::uint64_t seed) {
 
 // The largest growth rate of the first-order system with the piston model's own linearized
 // operators at lambda (stability::eigenvalues: linear.cpp's companion, not certified.cpp's).
-inline double piston_growth(const structure::PlateModel& plate, const input::Case& c,
+inline double piston_growth(const structure::PlateModel& plate, const input::Configuration& c,
                             double lambda) {
-  auto model = aero::make_piston(plate, input::piston_options(c));
+  auto model = aero::make_piston(plate, c.aero.piston);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(plate.size());
-  model->init({c.mach, lambda, c.mu}, 0.0, z, z);
+  model->init({c.aero.flow.mach, lambda, c.aero.flow.mu}, 0.0, z, z);
   Eigen::MatrixXd Ka, Ca;
   model->linearization(Ka, Ca);
   return stability::eigenvalues(plate, Ka, Ca).real().maxCoeff();
@@ -244,9 +244,9 @@ inline PropertyOutcome check_property(const PropertyCase& pc) {
     out.message = pc.name() + ": " + why;
     return out;
   };
-  input::Case c;
+  input::Configuration c;
   try {
-    c = input::build_case(input::ParameterSet::parse(pc.text(), "property.inp"));
+    c = input::configure(input::ParameterSet::parse(pc.text(), "property.inp"));
   } catch (const std::exception& e) {
     return fail(std::string("the case does not build: ") + e.what());
   }
@@ -254,7 +254,7 @@ inline PropertyOutcome check_property(const PropertyCase& pc) {
   auto capture = std::make_shared<CaptureStore>();
   stability::TransformCache cache(capture);
   try {
-    b = stability::flutter_point(c, c.mach, {}, &cache);
+    b = stability::flutter_point(c, c.aero.flow.mach, {}, &cache);
   } catch (const std::exception& e) {
     return fail(std::string("error (exit ") +
                 (dynamic_cast<const Error*>(&e) &&
@@ -264,7 +264,7 @@ inline PropertyOutcome check_property(const PropertyCase& pc) {
                 "): " + e.what());
   }
   if (b.failed) return fail("failed (exit 6): " + b.reason);
-  structure::PlateSpec ps = input::plate_spec(c);
+  structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;
   const structure::PlateModel plate(ps);
@@ -281,7 +281,7 @@ inline PropertyOutcome check_property(const PropertyCase& pc) {
   if (!b.found) {
     // Not found below the limit: stable on a grid up to it (piston theory only; the potential
     // flow's limit is far beyond the sample's onsets).
-    if (c.aero == input::AeroModelKind::Piston)
+    if (c.aero.kind == aero::ModelKind::Piston)
       for (int k = 0; k <= 40; ++k) {
         const double l = std::pow(1e5, k / 40.0);
         if (piston_growth(plate, c, l) > floor)
@@ -292,7 +292,7 @@ inline PropertyOutcome check_property(const PropertyCase& pc) {
   // Just below and just above: 1e-5 relative, or 1e-4, 1e-3 where a second route cannot decide
   // that close (a root whose growth rate crosses the floor very slowly).
   const double lc = b.lambda_crit;
-  if (c.aero == input::AeroModelKind::Piston) {
+  if (c.aero.kind == aero::ModelKind::Piston) {
     if (lc == 0.0) {
       // "At any flow": stable without flow, unstable already at 1e-5 of omega_1^2.
       const double l = 1e-5 * std::max(1.0, w.minCoeff() * w.minCoeff());
@@ -317,7 +317,7 @@ inline PropertyOutcome check_property(const PropertyCase& pc) {
   // Potential flow: the root count in Re p > floor just below (0) and just above (>= 1).
   if (!capture->last) return fail("no kernel transform was built");
   const stability::Characteristic T =
-      stability::potential_characteristic(plate, *capture->last, c.mu);
+      stability::potential_characteristic(plate, *capture->last, c.aero.flow.mu);
   const double R = 4.0 * std::max(b.certificate.radius, 1.0) + 2.0 * w.maxCoeff();
   if (lc == 0.0) return fail("lambda_crit = 0 with potential flow");
   for (double delta : {1e-5, 1e-4, 1e-3}) {

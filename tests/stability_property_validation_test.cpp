@@ -29,17 +29,18 @@ constexpr std::uint64_t kSeed = 20261222;
 // The growth rate of the energy norm over the last 60 % of a linear run of the case at lambda,
 // from a small initial velocity of every mode.
 double marched_growth(const PropertyCase& pc, double lambda, double tau_end) {
-  input::Case c = input::build_case(input::ParameterSet::parse(pc.text(), "property.inp"));
-  structure::PlateSpec ps = input::plate_spec(c);
+  const input::Configuration c =
+      input::configure(input::ParameterSet::parse(pc.text(), "property.inp"));
+  structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;
   const structure::PlateModel plate(ps);
-  const aero::FlowState f{c.mach, lambda, c.mu};
+  const aero::FlowState f{c.aero.flow.mach, lambda, c.aero.flow.mu};
   const double w = stability::natural_frequencies(plate).maxCoeff();
   // 0.2 / omega_n per step; for potential flow also ds = dtau sqrt(lambda/mu) <= 0.01 (the
   // admittance table's step: one per time step; docs/potential-flow.md measured ds = 0.01).
   double dtau = std::min(2e-3, 0.2 / w);
-  if (pc.aero == PropertyAero::Potential) dtau = std::min(dtau, 0.01 / std::sqrt(lambda / c.mu));
+  if (pc.aero == PropertyAero::Potential) dtau = std::min(dtau, 0.01 / std::sqrt(lambda / c.aero.flow.mu));
   std::unique_ptr<aero::AeroModel> a;
   if (pc.aero == PropertyAero::Potential) {
     aero::AdmittanceSpec s = input::admittance_spec(c);
@@ -50,7 +51,7 @@ double marched_growth(const PropertyCase& pc, double lambda, double tau_end) {
     po.dtau = dtau;
     a = aero::make_potential(table, po);
   } else {
-    a = aero::make_piston(plate, input::piston_options(c));
+    a = aero::make_piston(plate, c.aero.piston);
   }
   integrate::IntegratorOptions o;
   o.dtau = dtau;

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "stability/linear.hpp"
 #include "structure/plate.hpp"
@@ -47,6 +47,7 @@ std::string search_case(const std::string& edges, double r, int modes, double lo
 
 double eigen_onset_lambda(modes::Edge f, double r, int modes, double mach, double mu) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = f;
   s.aspect_ratio = r;
   s.modes_x = modes;
@@ -73,7 +74,7 @@ TEST(StudySearch, CriticalLambdaMatchesEigenvalues) {
     // A bracket that does not contain the boundary: the search must expand it first.
     const std::string text = search_case(c.edges, c.r, c.modes, 0.85 * eig, 0.97 * eig, c.dtau);
     const input::ParameterSet p = input::ParameterSet::parse(text, "search.inp");
-    const input::Case cs = input::build_case(p);
+    const input::Configuration cs = input::configure(p);
     Log log("test", false);
     study::StudyOptions so;
     so.run.progress = false;

@@ -12,12 +12,10 @@
 #include <map>
 #include <mutex>
 #include <thread>
-#include <tuple>
 
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
-#include "input/model_specs.hpp"
 #include "stability/linear.hpp"
 #include "stability/potential.hpp"
 #include "structure/plate.hpp"
@@ -71,7 +69,9 @@ BoundaryPoint track(const std::function<FlutterResult(const TrackOptions&)>& run
 }  // namespace
 
 struct TransformCache::Impl {
-  using Key = std::tuple<double, double, int, int, int>;  // M, r, edges, nx, ny
+  // aero::admittance_identity of the transform's spec: mach and the basis, from the spec's one
+  // field list (a field added there is part of the key).
+  using Key = std::string;
   mutable std::mutex m;
   std::map<Key, std::shared_future<std::shared_ptr<const aero::KernelTransform>>> entries;
   std::shared_ptr<TransformStore> store;
@@ -100,26 +100,32 @@ int TransformCache::rules_built() const {
 
 namespace {
 
-void check_case(const input::Case& c) {
-  if (c.aero == input::AeroModelKind::None)
+void check_case(const input::Configuration& c) {
+  if (c.aero.kind == aero::ModelKind::None)
     throw Error(ErrorKind::Input, "Aerodynamic model",
                 "'none' has no flutter boundary; use 'piston' or 'potential'");
 }
 
-structure::PlateModel linear_plate(const input::Case& c) {
-  structure::PlateSpec ps = input::plate_spec(c);
+structure::PlateModel linear_plate(const input::Configuration& c) {
+  structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;  // the static load does not enter the linear stability of the flat panel
   return structure::PlateModel(ps);
 }
 
-std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c, double m,
-                                                            TransformStore* store = nullptr) {
-  input::Case cm = c;
-  cm.mach = m;
+// The spec of the kernel transform of the case at Mach number m.
+aero::AdmittanceSpec transform_spec(const input::Configuration& c, double m) {
+  input::Configuration cm = c;
+  cm.aero.flow.mach = m;
   aero::AdmittanceSpec s = input::admittance_spec(cm);
   s.ds = 0.01;  // the p-method uses the exact kernels; ds only sets the breakpoints' table
   s.nsteps = 0;
+  return s;
+}
+
+std::shared_ptr<const aero::KernelTransform> make_transform(const input::Configuration& c, double m,
+                                                            TransformStore* store = nullptr) {
+  const aero::AdmittanceSpec s = transform_spec(c, m);
   // The kernels are made, and evaluated once at the Gauss nodes, on the first need.
   auto q = std::make_shared<const aero::KernelTransform>(s);
   if (store && !store->load(s, *q)) {
@@ -134,13 +140,13 @@ std::shared_ptr<const aero::KernelTransform> make_transform(const input::Case& c
 
 // The Mach number's rule for the case's aerodynamic model (Error(Input)): checked for every
 // point before any work.
-void check_mach(const input::Case& c, double m) {
-  if (c.aero == input::AeroModelKind::Piston) {
+void check_mach(const input::Configuration& c, double m) {
+  if (c.aero.kind == aero::ModelKind::Piston) {
     if (!(m >= 1.0))
       throw Error(ErrorKind::Input, "Mach number",
                   fmt::format("piston theory needs M >= 1 (got {})", m));
     double ks = 0, cs = 0;
-    aero::piston_coefficients(input::piston_options(c), {m, 1.0, c.mu}, ks, cs);
+    aero::piston_coefficients(c.aero.piston, {m, 1.0, c.aero.flow.mu}, ks, cs);
     return;
   }
   if (!(m > 1.0))
@@ -170,7 +176,7 @@ BoundaryPoint from_certified(const CertifiedOnset& r, double mach, int modes) {
   return b;
 }
 
-BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate, double m,
+BoundaryPoint point_of(const input::Configuration& c, const structure::PlateModel& plate, double m,
                        const BoundaryOptions& options,
                        const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q) {
   check_mach(c, m);
@@ -182,9 +188,10 @@ BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate,
     co.rel_tolerance = options.rel_tolerance;
     co.max_factor = options.max_factor;
     co.locus = options.locus;
-    if (c.aero == input::AeroModelKind::Piston) {
+    const double mu = c.aero.flow.mu;
+    if (c.aero.kind == aero::ModelKind::Piston) {
       // Piston theory: the run's own linearized operators, every root by a dense eigen-solve.
-      const auto panel = piston_panel(plate, m, c.mu, input::piston_options(c));
+      const auto panel = piston_panel(plate, m, mu, c.aero.piston);
       return from_certified(certified_onset(*panel, co), m, plate.size());
     }
     // The memory s_max = M/(M - 1) chord lengths: its roots crowd towards the imaginary axis
@@ -200,19 +207,20 @@ BoundaryPoint point_of(const input::Case& c, const structure::PlateModel& plate,
                               m, s_max, kMaxMemoryLength,
                               kMaxMemoryLength / (kMaxMemoryLength - 1.0)));
     const std::shared_ptr<const aero::KernelTransform> q = Q();
-    const auto panel = potential_panel(plate, *q, c.mu);
+    const auto panel = potential_panel(plate, *q, mu);
     return from_certified(certified_onset(*panel, co), m, plate.size());
   }
   // The continuation tracker as it was (from lambda_start, default 1).
   BoundaryOptions t = options;
   if (!(t.lambda_start > 0)) t.lambda_start = 1.0;
   BoundaryPoint b;
-  if (c.aero == input::AeroModelKind::Piston) {
-    const aero::PistonOptions po = input::piston_options(c);
-    b = track([&](const TrackOptions& o) { return piston_flutter(plate, m, c.mu, o, po); }, m, t);
+  const double mu = c.aero.flow.mu;
+  if (c.aero.kind == aero::ModelKind::Piston) {
+    const aero::PistonOptions& po = c.aero.piston;
+    b = track([&](const TrackOptions& o) { return piston_flutter(plate, m, mu, o, po); }, m, t);
   } else {
     const std::shared_ptr<const aero::KernelTransform> q = Q();
-    b = track([&](const TrackOptions& o) { return potential_flutter(plate, *q, c.mu, o); }, m, t);
+    b = track([&](const TrackOptions& o) { return potential_flutter(plate, *q, mu, o); }, m, t);
   }
   b.modes = plate.size();
   if (b.found)
@@ -248,7 +256,7 @@ void BoundaryOptions::validate() const {
     bad("check_modes", fmt::format("must lie in [0, 64] (got {})", check_modes));
 }
 
-std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vector<double>& machs,
+std::vector<BoundaryPoint> flutter_boundary(const input::Configuration& c, const std::vector<double>& machs,
                                             const BoundaryOptions& options) {
   options.validate();
   check_case(c);
@@ -259,7 +267,7 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Case& c, const std::vec
   return out;
 }
 
-BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOptions& options,
+BoundaryPoint flutter_point(const input::Configuration& c, double m, const BoundaryOptions& options,
                             TransformCache* cache) {
   options.validate();
   check_case(c);
@@ -269,11 +277,11 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
     o.check_modes = 0;
     BoundaryPoint b = flutter_point(c, m, o, cache);
     if (b.failed) return b;
-    input::Case more = c;
-    more.modes_x = c.modes_x + options.check_modes;
+    input::Configuration more = c;
+    more.plate.modes_x = c.plate.modes_x + options.check_modes;
     o.locus.clear();
     const BoundaryPoint m2 = flutter_point(more, m, o, cache);
-    b.check_modes = more.modes_x * more.modes_y;
+    b.check_modes = more.plate.size();
     b.check_lambda_crit = m2.found ? m2.lambda_crit : std::numeric_limits<double>::quiet_NaN();
     return b;
   }
@@ -281,8 +289,7 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
   using Ptr = std::shared_ptr<const aero::KernelTransform>;
   return point_of(c, plate, m, options, [&]() -> Ptr {
     if (!cache) return make_transform(c, m);
-    const TransformCache::Impl::Key key{m, c.aspect_ratio, static_cast<int>(c.bc), c.modes_x,
-                                        c.modes_y};
+    const TransformCache::Impl::Key key = aero::admittance_identity(transform_spec(c, m));
     std::promise<Ptr> mine;
     std::shared_future<Ptr> f;
     bool build = false;
@@ -304,7 +311,7 @@ BoundaryPoint flutter_point(const input::Case& c, double m, const BoundaryOption
   });
 }
 
-std::vector<BoundaryPoint> flutter_map(const std::vector<input::Case>& cases,
+std::vector<BoundaryPoint> flutter_map(const std::vector<input::Configuration>& cases,
                                        const std::vector<double>& machs,
                                        const BoundaryOptions& options, int threads,
                                        const std::function<void(std::size_t)>& done,
