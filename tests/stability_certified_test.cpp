@@ -215,6 +215,53 @@ TEST(CertifiedOnset, CoalescingAndDegenerateModesNeedNoStart) {
   }
 }
 
+// Each structural label's root keeps its spanwise family all along the locus (the flow couples
+// streamwise modes only: an eigenvector lies in the modes of one n), through the frequency
+// crossings of two families: at every locus lambda below the onset, the eigenvector of the root
+// carrying label k lies in the family of natural mode k. Returns the roots checked; crossings:
+// how often the frequency order of two labels of different families changed between lambdas.
+int labels_keep_their_family(const structure::PlateModel& pl, const RootLocus& locus,
+                             int* crossings = nullptr) {
+  const auto panel = piston_panel(pl, 2.0, 0.01);
+  const Eigen::Index n = panel->size();
+  auto family = [&](Eigen::Index k) {  // n of the natural mode k (pinned: the products)
+    Eigen::Index i = 0;
+    panel->phi().col(k).cwiseAbs().maxCoeff(&i);
+    return pl.index()[static_cast<std::size_t>(i)].n;
+  };
+  auto im = [&](std::size_t l, Eigen::Index k) {
+    return locus.p[l][static_cast<std::size_t>(k)].imag();
+  };
+  const double crit = certified_onset(*panel, {}).lambda_crit;
+  int checked = 0;
+  if (crossings) *crossings = 0;
+  for (std::size_t l = 0; l < locus.lambda.size() && locus.lambda[l] < crit; ++l) {
+    std::vector<cd> roots;
+    std::vector<Eigen::VectorXcd> x;
+    polynomial_roots(*panel, locus.lambda[l], roots, &x);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const cd q = locus.p[l][static_cast<std::size_t>(k)];
+      std::size_t j = 0;
+      for (std::size_t i = 1; i < roots.size(); ++i)
+        if (std::abs(roots[i] - q) < std::abs(roots[j] - q)) j = i;
+      double in = 0, all = 0;
+      for (Eigen::Index i = 0; i < x[j].size(); ++i) {
+        all += std::norm(x[j](i));
+        if (pl.index()[static_cast<std::size_t>(i)].n == family(k)) in += std::norm(x[j](i));
+      }
+      EXPECT_GT(in, 0.999 * all) << "label " << k << " at lambda " << locus.lambda[l];
+      ++checked;
+    }
+    if (crossings && l > 0)
+      for (Eigen::Index k1 = 0; k1 < n; ++k1)
+        for (Eigen::Index k2 = 0; k2 < k1; ++k2)
+          if (family(k1) != family(k2) &&
+              (im(l, k1) - im(l, k2)) * (im(l - 1, k1) - im(l - 1, k2)) < 0)
+            ++*crossings;
+  }
+  return checked;
+}
+
 // Branch labels follow the eigenvectors: on a square plate the modes (1, 2) and (2, 1) have the
 // same frequency and different spanwise numbers (no coupling by the flow, which acts
 // streamwise): they keep two labels, and each label keeps its mode shape along the root locus
@@ -245,6 +292,14 @@ TEST(CertifiedOnset, LabelsFollowTheEigenvectors) {
       EXPECT_LT(std::abs(a.imag() - b.imag()), 0.01 * a.imag());
     }
   EXPECT_GE(pairs, 1) << "the square plate has degenerate natural frequencies";
+  EXPECT_GT(labels_keep_their_family(pl, c.locus), 100);
+  // A 2:1 plate whose families' frequencies cross below the onset (a/b = 0.5, 4 x 2 modes).
+  const structure::PlateModel pl2 = plate(modes::Edge::Pinned, 0.5, 4, 2);
+  const CertifiedOnset c2 = certified_onset(*piston_panel(pl2, 2.0, 0.01), o);
+  ASSERT_TRUE(c2.found && !c2.failed) << c2.reason;
+  int crossings = 0;
+  EXPECT_GT(labels_keep_their_family(pl2, c2.locus, &crossings), 100);
+  EXPECT_GE(crossings, 1) << "the locus passes a frequency crossing of the two families";
 }
 
 // What goes unstable: beyond buckling the flat panel is unstable without flow (lambda_crit 0,

@@ -251,10 +251,6 @@ void quadratic_roots(double b, cd z, cd& p1, cd& p2) {
   p2 = p1 != cd(0.0) ? z / p1 : cd(0.0);
 }
 
-}  // namespace
-
-namespace {
-
 // Every root of p^2 M + p C + K in the upper half-plane (and the real ones).
 void roots_of(const Eigen::MatrixXd& M, const Eigen::MatrixXd& K, const Eigen::MatrixXd& C,
               std::vector<cd>& p, std::vector<Eigen::VectorXcd>* x) {
@@ -1222,37 +1218,34 @@ bool Solver::refine_transcendental(const Sample& a0, const Sample& b0, Certified
 bool Solver::without_flow(CertifiedOnset& out) {
   // The structure alone (lambda = 0), whatever the aerodynamics: unstable there, the panel is
   // unstable without flow.
-  {
-    std::vector<cd> p;
-    structure_roots(p);
-    ++evaluations_;
-    int growing = 0;
-    cd worst(-1e300, 0.0);
-    for (cd r : p)
-      if (r.real() > floor_) {
-        ++growing;
-        if (r.real() > worst.real()) worst = r;
-      }
-    if (growing > 0 && o_.lambda_from == 0.0) {
-      out.found = true;
-      out.kind = InstabilityKind::UnstableWithoutFlow;
-      out.lambda_crit = 0;
-      out.p = worst;
-      out.frequency = std::abs(worst.imag());
-      const double w2 = P_.stiffness_eigenvalues().minCoeff();
-      out.notes.push_back(
-          w2 < 0 ? fmt::format("the stiffness has a negative eigenvalue (omega^2 = {:.6g}): the "
-                               "flat panel buckles without flow",
-                               w2)
-                 : fmt::format("the structure alone has a growing root p = {}", to_text(worst)));
-      out.certificate.method = CertificateMethod::Companion;
-      out.certificate.unstable_above = growing;
-      out.certificate.roots_counted = 2 * n_;
-      out.certificate.floor = floor_;
-      return true;
+  if (o_.lambda_from != 0.0) return false;
+  std::vector<cd> p;
+  structure_roots(p);
+  ++evaluations_;
+  int growing = 0;
+  cd worst(-1e300, 0.0);
+  for (cd r : p)
+    if (r.real() > floor_) {
+      ++growing;
+      if (r.real() > worst.real()) worst = r;
     }
-  }
-  return false;
+  if (growing == 0) return false;
+  out.found = true;
+  out.kind = InstabilityKind::UnstableWithoutFlow;
+  out.lambda_crit = 0;
+  out.p = worst;
+  out.frequency = std::abs(worst.imag());
+  const double w2 = P_.stiffness_eigenvalues().minCoeff();
+  out.notes.push_back(
+      w2 < 0 ? fmt::format("the stiffness has a negative eigenvalue (omega^2 = {:.6g}): the flat "
+                           "panel buckles without flow",
+                           w2)
+             : fmt::format("the structure alone has a growing root p = {}", to_text(worst)));
+  out.certificate.method = CertificateMethod::Companion;
+  out.certificate.unstable_above = growing;
+  out.certificate.roots_counted = 2 * n_;
+  out.certificate.floor = floor_;
+  return true;
 }
 
 bool Solver::negative_flow_damping(CertifiedOnset& out) {
