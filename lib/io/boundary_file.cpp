@@ -2,11 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <limits>
 #include <span>
 
 #include "core/error.hpp"
+#include "core/json.hpp"
 #include "io/detail/layout_check.hpp"
 #include "io/history.hpp"
 
@@ -101,6 +104,22 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
   point_var(
       "root_imag", [](const P& p) { return p.found ? p.root.imag() : kNaN; }, "1",
       "Im p of the critical root at lambda_crit");
+  if (!d.q_crit.empty()) {
+    if (d.q_crit.size() != np || d.velocity_crit.size() != np || d.frequency_hz.size() != np)
+      throw Error(ErrorKind::Internal, "write_boundary_map", "SI values do not match the points");
+    const std::pair<const char*, std::tuple<const std::vector<double>*, const char*, const char*>>
+        si[] = {{"q_crit", {&d.q_crit, "Pa", "critical dynamic pressure q = lambda_crit D / (2 a^3)"}},
+                {"velocity_crit",
+                 {&d.velocity_crit, "m/s", "critical flow speed sqrt(2 q_crit / rho)"}},
+                {"frequency_hz",
+                 {&d.frequency_hz, "Hz", "flutter frequency omega / (2 pi t0) of the critical root"}}};
+    for (const auto& [name, v] : si) {
+      const auto& [values, units, ln] = v;
+      std::size_t k = 0;
+      point_var(
+          name, [&](const P&) { return (*values)[k++]; }, units, ln);
+    }
+  }
   Dataset found = point_int(
       "found", [](const P& p) -> std::int64_t { return p.found ? 1 : 0; },
       "1 when a boundary was found below the lambda limit");
@@ -178,21 +197,16 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
   }
   // Reasons of failed points and notes, as JSON (one entry per point that has any).
   {
-    std::string json = "[";
-    bool first = true;
+    Json list = Json::array();
     for (std::uint64_t i = 0; i < np; ++i) {
       const P& p = d.points[i];
       if (p.reason.empty() && p.notes.empty()) continue;
-      json += fmt::format("{}\n  {{\"point\": {}, \"status\": {}, \"reason\": {}, \"notes\": [",
-                          first ? "" : ",", i,
-                          json_quote(p.failed ? "failed" : p.found ? "found" : "not_found"),
-                          json_quote(p.reason));
-      for (std::size_t k = 0; k < p.notes.size(); ++k)
-        json += (k ? ", " : "") + json_quote(p.notes[k]);
-      json += "]}";
-      first = false;
+      list.push_back({{"point", i},
+                      {"status", p.failed ? "failed" : p.found ? "found" : "not_found"},
+                      {"reason", p.reason},
+                      {"notes", p.notes}});
     }
-    json += first ? "]" : "\n]";
+    const std::string json = taifun::json_text(list, 2);
     root.write_text("point_messages", json,
                     "JSON list of {point (row-major index), status, reason, notes} for the points "
                     "with a reason (failed) or notes");

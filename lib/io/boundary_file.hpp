@@ -37,6 +37,10 @@ struct BoundaryMapData {
   std::vector<double> x, y;
   bool two_d = false;  // every point a 2-D panel: [..., x] (y holds the one eta = 1/2)
   std::vector<std::vector<double>> shape_abs, shape_phase;
+  // A dimensioned case (empty otherwise): the onset in SI per point, NaN where not found:
+  // q_crit = lambda_crit D / (2 a^3) [Pa], velocity_crit = sqrt(2 q_crit / rho) [m/s],
+  // frequency_hz = omega / (2 pi t0) [Hz].
+  std::vector<double> q_crit, velocity_crit, frequency_hz;
   // Root attributes describing the case.
   std::string aerodynamics, edges;
 };

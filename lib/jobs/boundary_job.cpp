@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -280,8 +282,12 @@ std::string boundary_csv(const BoundaryRequest& q, const input::Configuration& c
   // flutter, divergence, unstable_without_flow or none; status: found, not_found (below the
   // limit) or failed (reason: why); certified_roots: the roots counted just below the onset.
   const bool checked = q.options.check_modes > 0;
-  csv << axis_header(pts)
-      << "mach,lambda_crit,frequency,root_failures,branch,kind,status,certified_roots";
+  // A dimensioned case: the onset in SI beside lambda_crit and omega (each point's scales).
+  const bool si = std::all_of(pts.cases.begin(), pts.cases.end(),
+                              [](const auto& ci) { return ci.si.available; });
+  csv << axis_header(pts) << "mach,lambda_crit,omega";
+  if (si) csv << ",q_crit_pa,velocity_crit_m_s,frequency_hz";
+  csv << ",root_failures,branch,kind,status,certified_roots";
   if (checked) csv << ",check_lambda_crit,check_modes";
   if (q.with_mode)
     for (int k = 1; k <= nmodes; ++k) csv << ",mode_real_" << k << ",mode_imag_" << k;
@@ -290,9 +296,16 @@ std::string boundary_csv(const BoundaryRequest& q, const input::Configuration& c
     const st::BoundaryPoint& b = curve[i];
     const char* status = b.failed ? "failed" : b.found ? "found" : "not_found";
     csv << axis_cells(pts, i)
-        << fmt::format("{:.10g},{},{},{},{},{},{},{}", pts.mach[i],
+        << fmt::format("{:.10g},{},{}", pts.mach[i],
                        b.found ? fmt::format("{:.8g}", b.lambda_crit) : "nan",
-                       b.found ? fmt::format("{:.8g}", b.frequency) : "nan", b.root_failures,
+                       b.found ? fmt::format("{:.8g}", b.frequency) : "nan");
+    if (si) {
+      const input::PhysicalScales& s = pts.cases[i].si;
+      csv << (b.found ? fmt::format(",{:.10g},{:.10g},{:.10g}", s.dynamic_pressure(b.lambda_crit),
+                                    s.flow_speed(b.lambda_crit), s.hertz(b.frequency))
+                      : std::string(",nan,nan,nan"));
+    }
+    csv << fmt::format(",{},{},{},{},{}", b.root_failures,
                        b.found && b.branch >= 0 ? std::to_string(b.branch + 1) : "nan",
                        b.found ? st::to_string(b.kind) : "none", status,
                        b.certificate.roots_counted);
@@ -368,6 +381,16 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
     }
   }
   d.locus_lambda = locus;
+  if (std::all_of(pts.cases.begin(), pts.cases.end(),
+                  [](const auto& ci) { return ci.si.available; }))
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const input::PhysicalScales& s = pts.cases[i].si;
+      const st::BoundaryPoint& b = curve[i];
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      d.q_crit.push_back(b.found ? s.dynamic_pressure(b.lambda_crit) : nan);
+      d.velocity_crit.push_back(b.found ? s.flow_speed(b.lambda_crit) : nan);
+      d.frequency_hz.push_back(b.found ? s.hertz(b.frequency) : nan);
+    }
   d.aerodynamics = aero::to_string(c.aero.kind);
   d.edges = modes::to_string(c.plate.edges);
   if (shape_grid.first > 0) add_mode_shapes(d, pts, curve, shape_grid.first, shape_grid.second);

@@ -125,7 +125,7 @@ expect_grep "unstable_without_flow in the CSV" "^3,0,0,0,nan,unstable_without_fl
 potential p6p.inp pinned 0 6 1 0.1
 "$BND" p6p.inp --mach 1.6 --check-modes 4 -o chk.csv 2>err.txt
 expect_rc "--check-modes 4" 0 $?
-expect_grep "the check columns" "^mach,lambda_crit,frequency,root_failures,branch,kind,status,certified_roots,check_lambda_crit,check_modes,reason$" chk.csv
+expect_grep "the check columns" "^mach,lambda_crit,omega,root_failures,branch,kind,status,certified_roots,check_lambda_crit,check_modes,reason$" chk.csv
 expect_grep "194.3 with 6 and with 10 modes" "^1\.6,194\.3[0-9]*,[0-9.]+,0,5,flutter,found,[0-9]+,194\.3[0-9]*,10," chk.csv
 expect_grep "warns that mode 5 of 6 is one of the highest" "M = 1\.6 \(mode 5 of 6\).*--check-modes" err.txt
 expect_no_grep "the onset did not move" "moves by more than 1 %" err.txt

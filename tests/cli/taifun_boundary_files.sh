@@ -27,7 +27,7 @@ for m in 1.5 2; do
 done
 "$BND" pist.inp "${G[@]}" -j 2 -q -o g.csv
 expect_rc "map as CSV" 0 $?
-expect_grep "CSV: axis columns first" "^mach_number,density_ratio,mach,lambda_crit,frequency,root_failures,branch,kind,status,certified_roots,reason$" g.csv
+expect_grep "CSV: axis columns first" "^mach_number,density_ratio,mach,lambda_crit,omega,root_failures,branch,kind,status,certified_roots,reason$" g.csv
 expect_grep "CSV: the validated piston onset at M = 2, mu = 0.01" "^2,0.01,2,687\.2[0-9]*," g.csv
 rows=$(grep -c '^[12]' g.csv)
 if [[ "$rows" == 4 ]]; then pass "CSV: one row per point"; else fail "CSV rows: $rows"; fi
@@ -123,7 +123,7 @@ schema_check "potential map matches schemas/boundary.json" pot.h5
 # certificate's root count and the reason); as HDF5 its one dimension is mach_number.
 "$BND" pist.inp --mach 1.5,2 -j 2 -q -o list.csv
 expect_rc "Mach list as CSV" 0 $?
-expect_grep "Mach list: the header" "^mach,lambda_crit,frequency,root_failures,branch,kind,status,certified_roots,reason$" list.csv
+expect_grep "Mach list: the header" "^mach,lambda_crit,omega,root_failures,branch,kind,status,certified_roots,reason$" list.csv
 expect_grep "Mach list: flutter, found, 2n roots certified" "^2,687\.2[0-9]*,[^,]*,0,[12],flutter,found,12,\"\"$" list.csv
 rows=$(grep -c '^[12]' list.csv)
 if [[ "$rows" == 2 ]]; then pass "Mach list: one row per Mach number"; else fail "Mach list rows: $rows"; fi
