@@ -12,6 +12,7 @@
 #include <string_view>
 
 namespace taifun::structure {
+class ModalSystem;
 class PlateModel;
 }
 
@@ -46,8 +47,8 @@ class AeroModel {
   virtual std::string summary() const { return {}; }
 };
 
-// No aerodynamic load ('none').
-std::unique_ptr<AeroModel> make_no_aero(const structure::PlateModel& plate);
+// No aerodynamic load ('none'), for a system of system.size() modes.
+std::unique_ptr<AeroModel> make_no_aero(const structure::ModalSystem& system);
 
 // Piston theory, three forms (docs/piston.md). With V = W_xi + sqrt(mu/lambda) W_tau
 // (= (a/h) (w_x + w_t/U)) and beta = sqrt(M^2 - 1):

@@ -136,8 +136,8 @@ class Piston final : public AeroModel {
 
 }  // namespace
 
-std::unique_ptr<AeroModel> make_no_aero(const structure::PlateModel& plate) {
-  return std::make_unique<NoAero>(plate.size());
+std::unique_ptr<AeroModel> make_no_aero(const structure::ModalSystem& system) {
+  return std::make_unique<NoAero>(system.size());
 }
 
 void piston_coefficients(const PistonOptions& o, const FlowState& flow, double& ks, double& cs) {

@@ -92,15 +92,18 @@ void imply_admittance_interpolation(Case& c) {
   adm.interpolate = adm.interpolate || adm.set_ds || adm.set_nsteps;
 }
 
+// The Mach rule of the model (its descriptor, aero/kinds.hpp) and of the piston theory form
+// when the model reads the piston options.
 void check_mach_for_aero_model(const Case& c) {
-  if (c.aero == aero::ModelKind::Piston && c.piston_theory != aero::PistonTheory::Classical &&
-      !(c.mach > 1)) {
+  const aero::ModelDescriptor& d = aero::descriptor(c.aero);
+  if (d.options == aero::OptionsUsed::Piston &&
+      c.piston_theory != aero::PistonTheory::Classical && !(c.mach > 1)) {
     violate("Piston theory", fmt::format("'{}' needs Mach number > 1 (got {})",
                                          aero::to_string(c.piston_theory), num(c.mach)));
   }
-  if (c.aero == aero::ModelKind::Potential && !(c.mach > 1)) {
-    violate("Mach number",
-            fmt::format("must be > 1 with Aerodynamic model = 'potential' (got {})", num(c.mach)));
+  if (!d.mach_allowed(c.mach)) {
+    violate("Mach number", fmt::format("must be {} with Aerodynamic model = '{}' (got {})",
+                                       d.mach_words(), aero::to_string(c.aero), num(c.mach)));
   }
 }
 
@@ -138,7 +141,8 @@ void convert_dimensioned_values(Case& c, const ParameterSet& p) {
   }
   DerivedValues& x = c.derived;
   const double h = d.thickness, a = d.edge_a;
-  x.bending_stiffness = structure::bending_stiffness(d.youngs_modulus, h, c.poisson);
+  const structure::ModelDescriptor& model = structure::descriptor(c.plate_model);
+  x.bending_stiffness = model.bending_stiffness(d.youngs_modulus, h, c.poisson);
   x.mass_per_area = d.structure_density * h;
   x.speed_of_sound = std::sqrt(d.isentropic_exponent * d.gas_constant * d.fluid_temperature);
   x.velocity = c.mach * x.speed_of_sound;
@@ -188,7 +192,8 @@ void apply_thermal_load(Case& c) {
               fmt::format("must be > 0 with a Temperature difference (got {})", num(alpha)));
     } else {
       const double aoh = d.edge_a / d.thickness;
-      c.thermal_load = 12.0 * (1.0 + c.poisson) * alpha * dT * aoh * aoh;
+      c.thermal_load =
+          structure::descriptor(c.plate_model).thermal_load(alpha, dT, aoh, c.poisson);
     }
   } else if (alpha < 0.0) {
     violate("Thermal expansion", fmt::format("must be >= 0 (got {})", num(alpha)));
@@ -206,9 +211,9 @@ void check_panel_ratios(const Case& c) {
   }
   at_least("Lambda", c.lambda, 0);
   at_least("Density ratio", c.mu, 0);
-  if (c.aero == aero::ModelKind::Potential && !(c.mu > 0)) {
-    violate("Density ratio",
-            fmt::format("must be > 0 with Aerodynamic model = 'potential' (got {})", num(c.mu)));
+  if (aero::descriptor(c.aero).needs_density_ratio == aero::Capability::Yes && !(c.mu > 0)) {
+    violate("Density ratio", fmt::format("must be > 0 with Aerodynamic model = '{}' (got {})",
+                                         aero::to_string(c.aero), num(c.mu)));
   }
 }
 
@@ -217,7 +222,8 @@ void check_panel_ratios(const Case& c) {
 void set_third_order_piston(Case& c) {
   const DimensionalInput& d = c.dimensional;
   c.piston_gamma = d.isentropic_exponent;
-  if (c.aero != aero::ModelKind::Piston || c.piston_theory != aero::PistonTheory::ThirdOrder)
+  if (aero::descriptor(c.aero).options != aero::OptionsUsed::Piston ||
+      c.piston_theory != aero::PistonTheory::ThirdOrder)
     return;
   if (c.thickness_ratio == 0 && c.dimensioned && d.edge_a > 0)
     c.thickness_ratio = d.thickness / d.edge_a;

@@ -23,27 +23,6 @@
 
 namespace taifun::input {
 
-// The admittance table a potential-flow run asks for (Set delta s, Set nr. of time steps):
-// otherwise ds = the run's own dtau sqrt(lambda/mu) (eq. 4.1), up to s_max.
-struct AdmittanceTableRequest {
-  bool set_ds = false;      // Set delta s
-  double ds = 0;            // Delta s (used when set_ds)
-  bool set_nsteps = false;  // Set nr. of time steps
-  int nsteps = 0;           // Number of time steps (used when set_nsteps)
-};
-
-// The flow and the aerodynamic model.
-struct AeroConfig {
-  aero::ModelKind kind = aero::ModelKind::Potential;  // Aerodynamic model
-  aero::FlowState flow;                  // Mach number, Lambda, Density ratio (constant flow)
-  aero::PistonOptions piston;            // Piston theory, Isentropic exponent, Thickness ratio
-  aero::PotentialFlowOptions potential;  // Interpolation type and degree; dtau = the run's
-  AdmittanceTableRequest table;
-  // Error(Input, "<field>", "<rule>"): the options of the kind's model, M > 1 and mu > 0 for
-  // potential flow, lambda and mu >= 0.
-  void validate() const;
-};
-
 struct AnalysisConfig {
   bool enabled = false;                // Analyse solution
   int point = 0;                       // Analyse sol. at point (1-based plot point)
@@ -135,7 +114,7 @@ struct NamedValue {
 
 struct Configuration {
   structure::PlateSpec plate;               // the panel and its modes (plate.basis())
-  AeroConfig aero;                          // the flow and the aerodynamic model
+  aero::AeroSpec aero;                      // the flow and the aerodynamic model (aero/kinds.hpp)
   integrate::IntegratorOptions integrator;  // Delta tau, Max tau, order, method
   InitialState initial;
   AnalysisConfig analysis;

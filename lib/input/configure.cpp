@@ -21,6 +21,7 @@ namespace {
 
 structure::PlateSpec plate_of(const Case& c) {
   structure::PlateSpec s;
+  s.model = c.plate_model;
   s.edges = c.bc;
   s.aspect_ratio = c.aspect_ratio;
   s.modes_x = c.modes_x;
@@ -36,8 +37,8 @@ structure::PlateSpec plate_of(const Case& c) {
   return s;
 }
 
-AeroConfig aero_of(const Case& c) {
-  AeroConfig a;
+aero::AeroSpec aero_of(const Case& c) {
+  aero::AeroSpec a;
   a.kind = c.aero;
   a.flow = {c.mach, c.lambda, c.mu};
   a.piston.theory = c.piston_theory;
@@ -80,10 +81,10 @@ OutputConfig output_of(const Case& c) {
   return o;
 }
 
-TrajectoryOptions trajectory_of(const Case& c) {
+TrajectoryOptions trajectory_of(const Case& c, const structure::PlateSpec& plate) {
   TrajectoryOptions t = c.trajectory;
   if (t.dimensional)
-    t.bending_stiffness = structure::bending_stiffness(t.youngs_modulus, t.thickness, c.poisson);
+    t.bending_stiffness = structure::bending_stiffness(plate, t.youngs_modulus, t.thickness);
   return t;
 }
 
@@ -115,7 +116,7 @@ Configuration configure(const Case& c) {
   cfg.analysis = c.analysis;
   cfg.output = output_of(c);
   cfg.study = {c.iteration, c.adjustment};
-  cfg.trajectory = trajectory_of(c);
+  cfg.trajectory = trajectory_of(c, cfg.plate);
   cfg.derived = c.derived_values();
   try {
     cfg.validate();
@@ -152,30 +153,6 @@ aero::AdmittanceSpec admittance_spec(const Configuration& c) {
 
 // ---- The configurations' own rules (the input's identifiers already checked them; these
 // hold for a configuration made in code too).
-
-void AeroConfig::validate() const {
-  if (!(std::isfinite(flow.lambda) && flow.lambda >= 0))
-    bad("lambda", fmt::format("must be finite and >= 0 (got {})", flow.lambda));
-  if (!(std::isfinite(flow.mu) && flow.mu >= 0))
-    bad("mu", fmt::format("must be finite and >= 0 (got {})", flow.mu));
-  switch (kind) {
-    case aero::ModelKind::None:
-      break;
-    case aero::ModelKind::Piston:
-      piston.validate();
-      break;
-    case aero::ModelKind::Potential:
-      if (!(flow.mach > 1))
-        bad("mach", fmt::format("must be > 1 for potential flow (got {})", flow.mach));
-      if (!(flow.mu > 0)) bad("mu", fmt::format("must be > 0 for potential flow (got {})", flow.mu));
-      potential.validate();
-      if (table.set_ds && !(table.ds > 0))
-        bad("table.ds", fmt::format("must be > 0 (got {})", table.ds));
-      if (table.set_nsteps && table.nsteps < 1)
-        bad("table.nsteps", fmt::format("must be >= 1 (got {})", table.nsteps));
-      break;
-  }
-}
 
 void AnalysisConfig::validate() const {
   if (!enabled) return;

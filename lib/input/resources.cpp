@@ -136,7 +136,8 @@ ResourceEstimate estimate_resources(const Configuration& c, int output_every) {
   // tensor (N^2 rows x N(N+1)/2 pairs); the plot-point shapes and their two work vectors.
   e.memory_bytes = 8 * n * n * kDouble + P * n * kDouble + 3 * P * kDouble;
   if (c.plate.nonlinear) e.memory_bytes += n * n * n * (n + 1) / 2 * kDouble;
-  if (c.aero.kind == aero::ModelKind::Potential && c.aero.flow.mach > 1 && c.aero.flow.lambda > 0 && c.aero.flow.mu > 0 &&
+  if (aero::descriptor(c.aero.kind).tables == aero::TablesNeeded::Admittance &&
+      c.aero.flow.mach > 1 && c.aero.flow.lambda > 0 && c.aero.flow.mu > 0 &&
       !c.trajectory.enabled) {
     const double ds_run = c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu);
     const double ds_table = c.aero.table.set_ds ? c.aero.table.ds : ds_run;

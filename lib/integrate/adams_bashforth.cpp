@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "integrate/detail/exponential.hpp"
-#include "structure/plate.hpp"
+#include "structure/modal_system.hpp"
 
 namespace taifun::integrate {
 
@@ -44,12 +44,12 @@ std::string to_string(Method m) {
 }
 
 namespace detail {
-bool accept_state(const structure::PlateModel& plate, const IntegratorOptions& o, std::size_t n,
+bool accept_state(const structure::ModalSystem& system, const IntegratorOptions& o, std::size_t n,
                   double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                   const StepObserver& observer, RunSummary& summary) {
   summary.steps = n;
   summary.tau_end = tau;
-  const double bound = plate.deflection_bound(q);
+  const double bound = system.deflection_bound(q);
   if (!q.allFinite() || !v.allFinite() || bound > o.divergence_bound) {
     summary.status = Status::Diverged;
     summary.message = !q.allFinite() || !v.allFinite()
@@ -101,22 +101,22 @@ void IntegratorOptions::validate() const {
                 fmt::format("must be > 0 (got {})", divergence_bound));
 }
 
-RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
+RunSummary integrate(const structure::ModalSystem& system, aero::AeroModel& aero,
                      const aero::FlowState& flow, const IntegratorOptions& o,
                      const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
                      const StepObserver& observer, const FlowSchedule& schedule) {
   if (o.method == Method::Exponential)
-    return integrate_exponential(plate, aero, flow, o, q0, qdot0, observer, schedule);
-  const int N = plate.size();
+    return integrate_exponential(system, aero, flow, o, q0, qdot0, observer, schedule);
+  const int N = system.size();
   o.validate();
   if (q0.size() != N || qdot0.size() != N)
     throw Error(ErrorKind::Internal, "integrate", "initial state has the wrong size");
 
   // Pre-multiplied operators: the step loop does matrix-vector products only.
-  const Eigen::MatrixXd Minv = plate.mass().llt().solve(Eigen::MatrixXd::Identity(N, N));
-  const Eigen::MatrixXd aK = Minv * plate.stiffness();
-  const Eigen::MatrixXd aC = Minv * plate.damping();
-  const Eigen::VectorXd aF = Minv * plate.load();
+  const Eigen::MatrixXd Minv = system.mass().llt().solve(Eigen::MatrixXd::Identity(N, N));
+  const Eigen::MatrixXd aK = Minv * system.stiffness();
+  const Eigen::MatrixXd aC = Minv * system.damping();
+  const Eigen::VectorXd aF = Minv * system.load();
 
   Eigen::VectorXd q = q0, v = qdot0, fnl(N), fa(N), rhs(N);
   std::array<Eigen::VectorXd, 4> dq, dv;  // ring of past derivatives
@@ -127,7 +127,7 @@ RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
   // v' at (t, x, y): no allocation (all buffers preallocated).
   auto acceleration = [&](double t, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
                           Eigen::VectorXd& out) {
-    plate.nonlinear_force(x, fnl);
+    system.nonlinear_force(x, fnl);
     aero.force(t, x, y, fa);
     rhs = fnl + fa;
     out.noalias() = aF - aK * x;
@@ -180,7 +180,7 @@ RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
       }
     }
     tau = o.tau0 + static_cast<double>(n + 1) * o.dtau;
-    if (!detail::accept_state(plate, o, n + 1, tau, q, v, observer, summary)) return summary;
+    if (!detail::accept_state(system, o, n + 1, tau, q, v, observer, summary)) return summary;
   }
   summary.message = "reached Max tau = " + std::to_string(tau);
   return summary;

@@ -17,7 +17,7 @@
 #include "aero/aero_model.hpp"
 
 namespace taifun::structure {
-class PlateModel;
+class ModalSystem;
 }
 
 namespace taifun::integrate {
@@ -75,13 +75,14 @@ double stability_limit(int order);
 namespace detail {
 // End of a step: divergence check (status Diverged), then the observer (status Stopped).
 // Returns false when the run ends here; fills `summary`.
-bool accept_state(const structure::PlateModel& plate, const IntegratorOptions& o, std::size_t n,
+bool accept_state(const structure::ModalSystem& system, const IntegratorOptions& o, std::size_t n,
                   double tau, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                   const StepObserver& observer, RunSummary& summary);
 }  // namespace detail
 
-// Marches with options.method.
-RunSummary integrate(const structure::PlateModel& plate, aero::AeroModel& aero,
+// Marches the modal system (structure/modal_system.hpp: a PlateModel, or any other structural
+// model) with the aerodynamic model, by options.method.
+RunSummary integrate(const structure::ModalSystem& system, aero::AeroModel& aero,
                      const aero::FlowState& flow, const IntegratorOptions& options,
                      const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
                      const StepObserver& observer, const FlowSchedule& schedule = {});

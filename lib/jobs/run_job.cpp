@@ -13,7 +13,8 @@ namespace {
 
 // Output options that have no effect in the combination asked for.
 void note_studies(const input::Configuration& c, Log& log) {
-  if (c.output.plot_admittance && c.aero.kind != aero::ModelKind::Potential)
+  if (c.output.plot_admittance &&
+      aero::descriptor(c.aero.kind).tables != aero::TablesNeeded::Admittance)
     log.warning("Plot adm. fcn.: there is no admittance table without 'potential' aerodynamics");
   if (c.output.plot_amplitudes && !c.analysis.enabled)
     log.warning("Plot amplitudes: the extrema table needs 'Analyse solution = .true.'");

@@ -185,13 +185,14 @@ void CaseRun::load_resources() {
                             c_.trajectory.a3_over_d_factor, c_.trajectory.a3_over_d_factor,
                             1.0 / std::sqrt(c_.trajectory.a3_over_d_factor)));
   }
-  if (c_.aero.kind == aero::ModelKind::Potential && c_.trajectory.enabled) {
+  const bool tables = aero::descriptor(c_.aero.kind).tables == aero::TablesNeeded::Admittance;
+  if (tables && c_.trajectory.enabled) {
     if (options_.admittance)
       throw Error(ErrorKind::Input, "--admittance",
                   "a potential-flow trajectory run needs tables at several Mach numbers; they "
                   "come from the cache (drop --admittance)");
     res_.mach_nodes = trajectory_tables(c_, *res_.trajectory, options_, log_);
-  } else if (c_.aero.kind == aero::ModelKind::Potential) {
+  } else if (tables) {
     res_.table = admittance_for(c_, options_.admittance, options_.cache, log_, options_.verbose);
   }
 }

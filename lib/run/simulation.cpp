@@ -114,60 +114,41 @@ std::vector<aero::AdmittanceSpec> trajectory_admittance_specs(const input::Confi
 Simulation assemble(const input::Configuration& c, const AeroResources& resources) {
   Simulation sim;
   sim.config = c;
-  sim.plate = std::make_unique<structure::PlateModel>(c.plate);
+  sim.plate = structure::descriptor(c.plate.model).make(c.plate);
   const structure::PlateModel& p = *sim.plate;
 
-  switch (c.aero.kind) {
-    case aero::ModelKind::None:
-      sim.aero = aero::make_no_aero(p);
-      break;
-    case aero::ModelKind::Piston:
-      sim.aero = aero::make_piston(p, c.aero.piston);
-      break;
-    case aero::ModelKind::Potential: {
-      if (c.trajectory.enabled) {
-        if (resources.mach_nodes.tables.empty())
-          throw Error(ErrorKind::Internal, "assemble",
-                      "potential flow along a trajectory without Mach node tables");
-        aero::TrajectoryFlowOptions to;
-        to.moment_order = resources.moment_order;
-        sim.aero = aero::make_potential_trajectory(resources.mach_nodes, to);
-        sim.mach_nodes = resources.mach_nodes.mach;
-        sim.trajectory_grid_ds = resources.mach_nodes.tables.front()->spec.ds;
-        sim.trajectory_moment_order = resources.moment_order;
-        break;
-      }
-      if (!resources.table)
-        throw Error(ErrorKind::Internal, "assemble", "potential flow without an admittance table");
-      const aero::PotentialFlowOptions& po = c.aero.potential;
-      sim.aero = aero::make_potential(resources.table, po);
-      const aero::AdmittanceTable& t = *resources.table;
-      const double ds = aero::aerodynamic_step(c.integrator.dtau, c.aero.flow);
-      if (t.n_steps() * t.spec.ds < t.s_max * (1 - 1e-12))
-        sim.warnings.push_back(fmt::format(
-            "Number of time steps: the admittance table ends at s = {:.4g} before the memory "
-            "length s_max = {:.4g}: the memory is truncated",
-            t.n_steps() * t.spec.ds, t.s_max));
-      if (std::abs(t.spec.ds - ds) > 1e-12 * ds)
-        sim.warnings.push_back(fmt::format(
-            "Delta s: the admittance table has ds = {:.6g}, the run ds = dtau sqrt(lambda/mu) = "
-            "{:.6g}: kernels are interpolated ({})",
-            t.spec.ds, ds,
-            po.interpolation == aero::KernelInterpolation::Linear
-                ? std::string("linear")
-                : fmt::format("Lagrange, {} nodes", po.interpolation_nodes)));
-      break;
-    }
+  // The aerodynamic model from its descriptor (aero/kinds.hpp): the tables it needs, its factory.
+  const aero::ModelDescriptor& d = aero::descriptor(c.aero.kind);
+  if (c.trajectory.enabled && d.trajectories != aero::Capability::Yes)
+    throw Error(ErrorKind::Input, "Compute trajectory",
+                fmt::format("{} does not follow a trajectory", d.title));
+  aero::AeroTables tables{resources.table, {}, resources.moment_order};
+  if (c.trajectory.enabled) tables.mach_nodes = resources.mach_nodes;
+  if (d.tables == aero::TablesNeeded::Admittance) {
+    if (c.trajectory.enabled && tables.mach_nodes.tables.empty())
+      throw Error(ErrorKind::Internal, "assemble",
+                  fmt::format("{} along a trajectory without Mach node tables", d.title));
+    if (!c.trajectory.enabled && !tables.table)
+      throw Error(ErrorKind::Internal, "assemble",
+                  fmt::format("{} without an admittance table", d.title));
+  }
+  sim.aero = d.make(p, c.aero, tables, sim.warnings);
+  if (!tables.mach_nodes.tables.empty()) {
+    sim.mach_nodes = tables.mach_nodes.mach;
+    sim.trajectory_grid_ds = tables.mach_nodes.tables.front()->spec.ds;
+    sim.trajectory_moment_order = tables.moment_order;
   }
   sim.flow = c.aero.flow;
   if (c.trajectory.enabled) {
     if (!resources.trajectory)
       throw Error(ErrorKind::Internal, "assemble", "Compute trajectory without a trajectory");
     const trajectory::Trajectory& t = *resources.trajectory;
-    for (std::size_t i = 0; i < t.tau.size(); ++i)
-      if (c.aero.kind == aero::ModelKind::Piston && t.mach[i] < 1.0)
+    // Every row against the model's Mach rule; a model with tables had its run's window
+    // checked row by row when they were made (trajectory_admittance_specs).
+    for (std::size_t i = 0; i < t.tau.size() && d.tables != aero::TablesNeeded::Admittance; ++i)
+      if (!d.mach_allowed(t.mach[i]))
         throw Error(ErrorKind::Input, "",
-                    fmt::format("M = {} < 1: piston theory needs supersonic flow", t.mach[i]),
+                    fmt::format("M = {}: {} needs M {}", t.mach[i], d.title, d.mach_words()),
                     SourceLocation{t.file, static_cast<int>(t.line[i])});
     if (c.integrator.max_tau > t.tau.back())
       sim.warnings.push_back(fmt::format(

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aero/aero_model.hpp"
+#include "aero/kinds.hpp"
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_trajectory.hpp"
 #include "input/config.hpp"

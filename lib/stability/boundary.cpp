@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "aero/kinds.hpp"
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
@@ -97,17 +98,27 @@ int TransformCache::rules_built() const {
 
 namespace {
 
-void check_case(const input::Configuration& c) {
-  if (c.aero.kind == aero::ModelKind::None)
-    throw Error(ErrorKind::Input, "Aerodynamic model",
-                "'none' has no flutter boundary; use 'piston' or 'potential'");
+bool has_boundary(aero::ModelKind kind) {
+  const aero::FrequencyDomain f = aero::descriptor(kind).frequency_domain;
+  return f != aero::FrequencyDomain::NoBoundary && f != aero::FrequencyDomain::Undeclared;
 }
 
-structure::PlateModel linear_plate(const input::Configuration& c) {
+void check_case(const input::Configuration& c) {
+  if (has_boundary(c.aero.kind)) return;
+  std::string with;
+  for (const aero::ModelKind k : aero::kModelKinds)
+    if (has_boundary(k))
+      with += fmt::format("{}'{}'", with.empty() ? "" : " or ", aero::to_string(k));
+  throw Error(ErrorKind::Input, "Aerodynamic model",
+              fmt::format("'{}' has no flutter boundary; use {}", aero::to_string(c.aero.kind),
+                          with));
+}
+
+std::unique_ptr<structure::PlateModel> linear_plate(const input::Configuration& c) {
   structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;  // the static load does not enter the linear stability of the flat panel
-  return structure::PlateModel(ps);
+  return structure::descriptor(ps.model).make(ps);
 }
 
 // The spec of the kernel transform of the case at Mach number m.
@@ -138,23 +149,32 @@ std::shared_ptr<const aero::KernelTransform> make_transform(const input::Configu
 BoundaryPoint point_of(const input::Configuration& c, const structure::PlateModel& plate, double m,
                        const BoundaryOptions& options,
                        const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q) {
-  if (c.aero.kind == aero::ModelKind::Piston) {
-    if (!(m >= 1.0))
-      throw Error(ErrorKind::Input, "Mach number",
-                  fmt::format("piston theory needs M >= 1 (got {})", m));
-    // Piston theory: the run's own linearized operators, through the same tracker.
-    const aero::PistonOptions& po = c.aero.piston;
-    const double mu = c.aero.flow.mu;
-    return track([&](const TrackOptions& t) { return piston_flutter(plate, m, mu, t, po); }, m,
-                 options);
-  }
-  if (!(m > 1.0))
+  // The model's frequency-domain form (its descriptor, aero/kinds.hpp).
+  const aero::ModelDescriptor& d = aero::descriptor(c.aero.kind);
+  if (!d.mach_allowed(m))
     throw Error(ErrorKind::Input, "Mach number",
-                fmt::format("potential flow needs M > 1 (got {})", m));
-  const std::shared_ptr<const aero::KernelTransform> q = Q();
+                fmt::format("{} needs M {} (got {})", d.title, d.mach_words(), m));
   const double mu = c.aero.flow.mu;
-  return track([&](const TrackOptions& t) { return potential_flutter(plate, *q, mu, t); }, m,
-               options);
+  switch (d.frequency_domain) {
+    case aero::FrequencyDomain::Undeclared:
+    case aero::FrequencyDomain::NoBoundary:
+      check_case(c);  // throws: names the kinds that have one
+      break;
+    case aero::FrequencyDomain::LinearOperators: {
+      // The model's own exact linearized operators (piston theory: the run's), through the
+      // same tracker.
+      std::vector<std::string> warnings;
+      const std::unique_ptr<aero::AeroModel> model = d.make(plate, c.aero, {}, warnings);
+      return track([&](const TrackOptions& t) { return linear_flutter(plate, *model, m, mu, t); },
+                   m, options);
+    }
+    case aero::FrequencyDomain::KernelTransform: {
+      const std::shared_ptr<const aero::KernelTransform> q = Q();
+      return track([&](const TrackOptions& t) { return potential_flutter(plate, *q, mu, t); }, m,
+                   options);
+    }
+  }
+  throw Error(ErrorKind::Internal, "flutter_point", "no frequency-domain form");
 }
 
 }  // namespace
@@ -185,7 +205,8 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Configuration& c, const
                                             const BoundaryOptions& options) {
   options.validate();
   check_case(c);
-  const structure::PlateModel plate = linear_plate(c);
+  const std::unique_ptr<structure::PlateModel> model = linear_plate(c);
+  const structure::PlateModel& plate = *model;
   std::vector<BoundaryPoint> out;
   for (double m : machs)
     out.push_back(point_of(c, plate, m, options, [&] { return make_transform(c, m); }));
@@ -196,7 +217,8 @@ BoundaryPoint flutter_point(const input::Configuration& c, double m, const Bound
                             TransformCache* cache) {
   options.validate();
   check_case(c);
-  const structure::PlateModel plate = linear_plate(c);
+  const std::unique_ptr<structure::PlateModel> model = linear_plate(c);
+  const structure::PlateModel& plate = *model;
   using Ptr = std::shared_ptr<const aero::KernelTransform>;
   return point_of(c, plate, m, options, [&]() -> Ptr {
     if (!cache) return make_transform(c, m);

@@ -9,37 +9,39 @@
 #include "aero/aero_model.hpp"
 #include "core/error.hpp"
 #include "core/linalg.hpp"
+#include "structure/modal_system.hpp"
 #include "structure/plate.hpp"
 
 namespace taifun::stability {
 
-Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate) {
-  return linalg::generalized_symmetric_eigen(plate.stiffness(), plate.mass())
+Eigen::VectorXd natural_frequencies(const structure::ModalSystem& system) {
+  return linalg::generalized_symmetric_eigen(system.stiffness(), system.mass())
       .values.cwiseMax(0.0)
       .cwiseSqrt();
 }
 
-void natural_modes(const structure::PlateModel& plate, Eigen::VectorXd& omega,
+void natural_modes(const structure::ModalSystem& system, Eigen::VectorXd& omega,
                    Eigen::MatrixXd& phi) {
-  linalg::SymmetricEigen es = linalg::generalized_symmetric_eigen(plate.stiffness(), plate.mass());
+  linalg::SymmetricEigen es =
+      linalg::generalized_symmetric_eigen(system.stiffness(), system.mass());
   omega = es.values.cwiseMax(0.0).cwiseSqrt();
   phi = std::move(es.vectors);
 }
 
-Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+Eigen::VectorXcd eigenvalues(const structure::ModalSystem& system, const Eigen::MatrixXd& Ka,
                              const Eigen::MatrixXd& Ca) {
-  const int N = plate.size();
-  const auto llt = plate.mass().llt();
+  const int N = system.size();
+  const auto llt = system.mass().llt();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * N, 2 * N);
   A.topRightCorner(N, N).setIdentity();
-  A.bottomLeftCorner(N, N) = -llt.solve(plate.stiffness() + Ka);
-  A.bottomRightCorner(N, N) = -llt.solve(plate.damping() + Ca);
+  A.bottomLeftCorner(N, N) = -llt.solve(system.stiffness() + Ka);
+  A.bottomRightCorner(N, N) = -llt.solve(system.damping() + Ca);
   return linalg::eigenvalues(A);
 }
 
-double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+double growth_rate(const structure::ModalSystem& system, const Eigen::MatrixXd& Ka,
                    const Eigen::MatrixXd& Ca) {
-  return eigenvalues(plate, Ka, Ca).real().maxCoeff();
+  return eigenvalues(system, Ka, Ca).real().maxCoeff();
 }
 
 // The scan must advance (step > 0) and end (finite limit), the bisection must be able to meet
@@ -91,8 +93,12 @@ OnsetResult find_onset(const std::function<double(double, double*)>& growth,
 
 OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_over_mach,
                                  const OnsetOptions& options) {
-  const Eigen::MatrixXd& S = plate.slope();
-  const Eigen::MatrixXd& D = plate.mass();
+  return piston_flutter_onset(plate, plate.slope(), plate.mass(), mu_over_mach, options);
+}
+
+OnsetResult piston_flutter_onset(const structure::ModalSystem& plate, const Eigen::MatrixXd& S,
+                                 const Eigen::MatrixXd& D, double mu_over_mach,
+                                 const OnsetOptions& options) {
   // Real parts of a neutrally stable system are zero to round-off; eigenvalues are
   // O(omega_max), so "positive" means beyond a relative noise floor.
   const double wmax = natural_frequencies(plate).maxCoeff();
@@ -116,16 +122,22 @@ namespace taifun::stability {
 
 FlutterResult piston_flutter(const structure::PlateModel& plate, double mach, double mu,
                              const TrackOptions& options, const aero::PistonOptions& piston) {
+  const std::unique_ptr<aero::AeroModel> model = aero::make_piston(plate, piston);
+  return linear_flutter(plate, *model, mach, mu, options);
+}
+
+FlutterResult linear_flutter(const structure::ModalSystem& plate, aero::AeroModel& aero,
+                             double mach, double mu, const TrackOptions& options) {
   using cd = std::complex<double>;
   // The operators depend on lambda only: computed once per lambda (the tracker asks for
   // T at many p of the same lambda in a row).
   struct State {
-    std::unique_ptr<aero::AeroModel> piston;
+    aero::AeroModel* piston = nullptr;
     double lambda = -1;
     Eigen::MatrixXcd K, C;
   };
   auto st = std::make_shared<State>();
-  st->piston = aero::make_piston(plate, piston);
+  st->piston = &aero;
   const Eigen::MatrixXcd M = plate.mass().cast<cd>(), K = plate.stiffness().cast<cd>(),
                          C = plate.damping().cast<cd>();
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(plate.size());

@@ -9,24 +9,25 @@
 #include "stability/tracking.hpp"
 
 namespace taifun::structure {
+class ModalSystem;
 class PlateModel;
 }
 
 namespace taifun::stability {
 
 // Natural circular frequencies omega_k (per unit tau), ascending: K phi = omega^2 M phi.
-Eigen::VectorXd natural_frequencies(const structure::PlateModel& plate);
+Eigen::VectorXd natural_frequencies(const structure::ModalSystem& system);
 
 // The same with the modes: K phi_k = omega_k^2 M phi_k, phi M-orthonormal, columns ascending.
-void natural_modes(const structure::PlateModel& plate, Eigen::VectorXd& omega,
+void natural_modes(const structure::ModalSystem& system, Eigen::VectorXd& omega,
                    Eigen::MatrixXd& phi);
 
 // Eigenvalues s of the first-order system for given aerodynamic operators Ka, Ca.
-Eigen::VectorXcd eigenvalues(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+Eigen::VectorXcd eigenvalues(const structure::ModalSystem& system, const Eigen::MatrixXd& Ka,
                              const Eigen::MatrixXd& Ca);
 
 // Largest real part of the eigenvalues: > 0 means the linear system is unstable.
-double growth_rate(const structure::PlateModel& plate, const Eigen::MatrixXd& Ka,
+double growth_rate(const structure::ModalSystem& system, const Eigen::MatrixXd& Ka,
                    const Eigen::MatrixXd& Ca);
 
 struct OnsetOptions {
@@ -56,6 +57,11 @@ OnsetResult find_onset(const std::function<double(double p, double* freq)>& grow
 // With mu = 0 the onset is the coalescence of two frequencies.
 OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_over_mach,
                                  const OnsetOptions& options = {});
+// The same for any modal system with the piston operators S (slope, int psi_j psi_k,xi) and
+// D (int psi_j psi_k) of its modes.
+OnsetResult piston_flutter_onset(const structure::ModalSystem& system, const Eigen::MatrixXd& S,
+                                 const Eigen::MatrixXd& D, double mu_over_mach,
+                                 const OnsetOptions& options = {});
 
 // Piston theory through the root tracker (the interface of the p-method, stability/
 // potential.hpp): T(p; lambda) = p^2 M + p (C + Ca) + K + Ka with the run's own linearized
@@ -65,5 +71,10 @@ OnsetResult piston_flutter_onset(const structure::PlateModel& plate, double mu_o
 // linearization, the classical operators.
 FlutterResult piston_flutter(const structure::PlateModel& plate, double mach, double mu,
                              const TrackOptions& options, const aero::PistonOptions& piston = {});
+// Any modal system and any aerodynamic model whose linearization is exact (the eigenvalue path
+// of aero::FrequencyDomain::LinearOperators, aero/kinds.hpp): T(p; lambda) = p^2 M + p (C + Ca)
+// + K + Ka with (Ka, Ca) = aero.linearization() at (mach, lambda, mu).
+FlutterResult linear_flutter(const structure::ModalSystem& system, aero::AeroModel& aero,
+                             double mach, double mu, const TrackOptions& options);
 
 }  // namespace taifun::stability

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "aero/potential/compressed_transform.hpp"
-#include "structure/plate.hpp"
+#include "structure/modal_system.hpp"
 
 namespace taifun::stability {
 
@@ -15,7 +15,7 @@ namespace {
 constexpr double kExactAccuracy = 1e-8;
 }  // namespace
 
-Characteristic potential_characteristic(const structure::PlateModel& plate,
+Characteristic potential_characteristic(const structure::ModalSystem& plate,
                                         const aero::KernelTransform& Q, double mu,
                                         TransformForm form) {
   // Real structural matrices: complex scalar x real matrix costs half of complex x complex.
@@ -54,7 +54,7 @@ Characteristic potential_characteristic(const structure::PlateModel& plate,
   };
 }
 
-FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
+FlutterResult potential_flutter(const structure::ModalSystem& plate, const aero::KernelTransform& Q,
                                 double mu, const TrackOptions& options, TransformForm form) {
   Eigen::VectorXd w;
   Eigen::MatrixXd phi;
@@ -77,7 +77,7 @@ FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::
   return track_roots(potential_characteristic(plate, Q, mu, form), w, phi, o);
 }
 
-std::vector<cd> potential_roots(const structure::PlateModel& plate,
+std::vector<cd> potential_roots(const structure::ModalSystem& plate,
                                 const aero::AdmittanceKernels& kernels, double lambda, double mu) {
   const aero::KernelTransform Q(kernels);
   TrackOptions o;
@@ -89,7 +89,7 @@ std::vector<cd> potential_roots(const structure::PlateModel& plate,
   return r.locus.p.back();
 }
 
-OnsetResult potential_flutter_onset(const structure::PlateModel& plate,
+OnsetResult potential_flutter_onset(const structure::ModalSystem& plate,
                                     const aero::AdmittanceKernels& kernels, double mu,
                                     const OnsetOptions& options) {
   options.validate();

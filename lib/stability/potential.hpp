@@ -15,7 +15,7 @@
 #include "stability/tracking.hpp"
 
 namespace taifun::structure {
-class PlateModel;
+class ModalSystem;
 }
 
 namespace taifun::stability {
@@ -27,24 +27,25 @@ enum class TransformForm { Compressed, Exact };
 
 // T(p; lambda) = p^2 M + p C + K + lambda Q^(p c), c = sqrt(mu/lambda), and dT/dp. The
 // plate and the transform must outlive the returned function.
-Characteristic potential_characteristic(const structure::PlateModel& plate,
+Characteristic potential_characteristic(const structure::ModalSystem& system,
                                         const aero::KernelTransform& Q, double mu,
                                         TransformForm form = TransformForm::Compressed);
 
 // All branches tracked from options.lambda_start; the first onset above options.onset_from.
-FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
-                                double mu, const TrackOptions& options,
+FlutterResult potential_flutter(const structure::ModalSystem& system,
+                                const aero::KernelTransform& Q, double mu,
+                                const TrackOptions& options,
                                 TransformForm form = TransformForm::Compressed);
 
 // One root per structural mode at lambda, ordered like the natural frequencies (branch k
 // started from i omega_k, tracked from lambda = min(1, lambda/2) up to lambda).
-std::vector<std::complex<double>> potential_roots(const structure::PlateModel& plate,
+std::vector<std::complex<double>> potential_roots(const structure::ModalSystem& system,
                                                   const aero::AdmittanceKernels& kernels,
                                                   double lambda, double mu);
 
 // Smallest lambda >= options.start where the largest real part of the roots turns positive
 // (options.start itself when it is unstable there).
-OnsetResult potential_flutter_onset(const structure::PlateModel& plate,
+OnsetResult potential_flutter_onset(const structure::ModalSystem& system,
                                     const aero::AdmittanceKernels& kernels, double mu,
                                     const OnsetOptions& options);
 

@@ -1,5 +1,7 @@
 #include "structure/plate.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,6 +54,10 @@ Triple integral3(const SampledFamily& A, int da, const SampledFamily& B, int db,
 }  // namespace
 
 PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
+  if (spec.model != ModelKind::Isotropic)
+    throw Error(ErrorKind::Internal, "PlateModel",
+                fmt::format("is the isotropic plate, not '{}' (structure::descriptor(kind).make)",
+                            to_string(spec.model)));
   if (spec.modes_x < 1) throw Error(ErrorKind::Input, "Number of modes", "must be >= 1");
   if (spec.aspect_ratio < 0) throw Error(ErrorKind::Input, "Aspect ratio", "must be >= 0");
   if (spec.aspect_ratio == 0.0 && spec.modes_y != 1)

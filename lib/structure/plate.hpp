@@ -14,6 +14,8 @@
 
 #include "modes/basis.hpp"
 #include "modes/beam_functions.hpp"
+#include "structure/modal_system.hpp"
+#include "structure/models.hpp"
 
 namespace taifun::structure {
 
@@ -21,6 +23,7 @@ namespace taifun::structure {
 // by default 6 pinned streamwise modes of the 2-D panel, and the plate's own data.
 struct PlateSpec : modes::Basis {
   PlateSpec() : modes::Basis{modes::Edge::Pinned, 0.0, 6, 1} {}
+  ModelKind model = ModelKind::Isotropic;   // the material law (structure/models.hpp)
   double poisson = 0.33;                    // nu [-] (thesis appendix D)
   bool nonlinear = true;                    // von Kármán membrane forces
   bool immovable_edges = true;              // in-plane edge displacement zero in the mean
@@ -36,13 +39,10 @@ struct PlateSpec : modes::Basis {
   void validate() const;
 };
 
-// The bending stiffness D = E h^3 / (12 (1 - nu^2)) [N m] of the isotropic plate (eq. 3.5),
-// from Young's modulus E [Pa], the thickness h [m] and Poisson's ratio nu.
-double bending_stiffness(double youngs_modulus, double thickness, double poisson);
-
-// A bound of the plate's longest natural period without pre-stress, per unit tau: 2 pi over
-// the lowest pinned bending frequency pi^2 (1 + r^2) of the isotropic plate (clamped edges
-// only raise it). The analysed run's cap counts its `Stop analysis at` cycles in it.
+// The model's formulas (its descriptor, structure/models.hpp): the bending stiffness D [N m]
+// from E [Pa], h [m] and nu, and a bound of the longest natural period without pre-stress, per
+// unit tau (the analysed run's cap counts its `Stop analysis at` cycles in it).
+double bending_stiffness(const PlateSpec& spec, double youngs_modulus, double thickness);
 double longest_period_bound(const PlateSpec& spec);
 
 struct ModeIndex {
@@ -50,26 +50,26 @@ struct ModeIndex {
   int n;  // spanwise index (1-based)
 };
 
-class PlateModel {
+// The isotropic plate (ModelKind::Isotropic; another model: structure/models.hpp).
+class PlateModel : public ModalSystem {
  public:
   explicit PlateModel(const PlateSpec& spec);
 
   const PlateSpec& spec() const { return spec_; }
-  int size() const { return static_cast<int>(index_.size()); }
+  int size() const override { return static_cast<int>(index_.size()); }
   // Global ordering: k = (n-1) * modes_x + (m-1), streamwise index fastest.
   const std::vector<ModeIndex>& index() const { return index_; }
   modes::Family family_x() const { return fx_; }
   modes::Family family_y() const { return fy_; }
 
   // Linear operators (row = test function j, column = mode k).
-  const Eigen::MatrixXd& mass() const { return M_; }  // int psi_j psi_k       (eq. 3.22)
-  const Eigen::MatrixXd& stiffness() const {
-    return K_;
-  }  // int psi_j del^4 psi_k (eq. 3.23)
-     //   + pre-stress terms
+  const Eigen::MatrixXd& mass() const override { return M_; }  // int psi_j psi_k (eq. 3.22)
+  // int psi_j del^4 psi_k (eq. 3.23) + pre-stress terms
+  const Eigen::MatrixXd& stiffness() const override { return K_; }
   const Eigen::MatrixXd& bending_stiffness() const { return Kb_; }  // without pre-stress
-  const Eigen::MatrixXd& damping() const { return C_; }             // g M
-  const Eigen::VectorXd& load() const { return F_; }                // P int psi_j
+  const Eigen::MatrixXd& reference_stiffness() const override { return Kb_; }
+  const Eigen::MatrixXd& damping() const override { return C_; }  // g M
+  const Eigen::VectorXd& load() const override { return F_; }     // P int psi_j
   // int psi_j d(psi_k)/dxi: the slope operator of piston theory (eq. 3.37 without 1/M).
   const Eigen::MatrixXd& slope() const { return A_; }
   // int psi_j,xi psi_k,xi and int psi_j,eta psi_k,eta (membrane stretching, pre-stress).
@@ -78,7 +78,7 @@ class PlateModel {
 
   // Cubic membrane force f_j = sum_{m, k<=l} T(j*N+m, pair(k,l)) q_m q_k q_l.
   bool has_nonlinear() const { return spec_.nonlinear && T_.size() > 0; }
-  void nonlinear_force(const Eigen::VectorXd& q, Eigen::VectorXd& f) const;
+  void nonlinear_force(const Eigen::VectorXd& q, Eigen::VectorXd& f) const override;
   const Eigen::MatrixXd& nonlinear_tensor() const { return T_; }
   const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
   int stress_terms_x() const { return sx_; }
@@ -89,7 +89,7 @@ class PlateModel {
   // Row vector phi with w/h = phi . q at (xi, eta).
   Eigen::RowVectorXd shape_row(double xi, double eta) const;
   // sum_k |q_k| max|psi_k|: an upper bound of max |w/h| over the panel.
-  double deflection_bound(const Eigen::VectorXd& q) const;
+  double deflection_bound(const Eigen::VectorXd& q) const override;
 
  private:
   void build_linear();

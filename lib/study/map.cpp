@@ -128,7 +128,7 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
     throw Error(ErrorKind::Input, point.loaded.file,
                 "Compute trajectory is on: a map needs constant flow (a motion after the "
                 "transient)");
-  if (c.aero.kind == aero::ModelKind::Potential) {
+  if (aero::descriptor(c.aero.kind).tables == aero::TablesNeeded::Admittance) {
     res.table = integrate::admittance_for(c, nullptr, options.cache, log, false);
   }
   integrate::Simulation sim = integrate::assemble(c, res);
@@ -180,7 +180,7 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
   };
 
   // Part 1: the transient, one continuous run to the start of the window (or to Max tau).
-  const bool lyapunov_possible = c.aero.kind != aero::ModelKind::Potential;
+  const bool lyapunov_possible = aero::descriptor(c.aero.kind).lyapunov == aero::Capability::Yes;
   const bool with_lyapunov = options.lyapunov && lyapunov_possible && skip < c.integrator.max_tau;
   Eigen::VectorXd q = sim.q0, v = sim.qdot0;
   const double steps_per_interval = std::max(1.0, std::round(options.lyapunov_interval / c.integrator.dtau));

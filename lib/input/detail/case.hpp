@@ -79,6 +79,8 @@ struct Case {
   double lambda = 0;
   double mu = 0;  // Density ratio
   double poisson = structure::PlateSpec{}.poisson;  // its default: the plate's (registry)
+  // The structural model (structure/models.hpp; one so far, no identifier chooses it yet).
+  structure::ModelKind plate_model = structure::ModelKind::Isotropic;
   int modes_x = 0;  // Number of modes
   int modes_y = 0;  // Spanwise modes
   double static_pressure = 0;

@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/linalg.hpp"
-#include "structure/plate.hpp"
+#include "structure/modal_system.hpp"
 
 namespace taifun::integrate {
 
@@ -30,14 +30,14 @@ std::vector<Eigen::MatrixXd> phi_functions(const Eigen::MatrixXd& Z, const Eigen
   return out;
 }
 
-Eigen::MatrixXd first_order_matrix(const structure::PlateModel& plate, const Eigen::MatrixXd& Ks,
+Eigen::MatrixXd first_order_matrix(const structure::ModalSystem& system, const Eigen::MatrixXd& Ks,
                                    const Eigen::MatrixXd& Cs) {
-  const Eigen::Index n = plate.size();
-  const Eigen::MatrixXd Minv = plate.mass().llt().solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::Index n = system.size();
+  const Eigen::MatrixXd Minv = system.mass().llt().solve(Eigen::MatrixXd::Identity(n, n));
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   A.topRightCorner(n, n).setIdentity();
-  A.bottomLeftCorner(n, n) = -Minv * (plate.stiffness() + Ks);
-  A.bottomRightCorner(n, n) = -Minv * (plate.damping() + Cs);
+  A.bottomLeftCorner(n, n) = -Minv * (system.stiffness() + Ks);
+  A.bottomRightCorner(n, n) = -Minv * (system.damping() + Cs);
   return A;
 }
 
@@ -77,11 +77,11 @@ std::vector<Eigen::MatrixXd> balanced_phi_functions(const Eigen::MatrixXd& Z,
 
 }  // namespace
 
-RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroModel& aero,
+RunSummary integrate_exponential(const structure::ModalSystem& system, aero::AeroModel& aero,
                                  const aero::FlowState& flow, const IntegratorOptions& o,
                                  const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
                                  const StepObserver& observer, const FlowSchedule& schedule) {
-  const int N = plate.size();
+  const int N = system.size();
   o.validate();
   const int k = o.order;
   if (q0.size() != N || qdot0.size() != N)
@@ -89,13 +89,14 @@ RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroM
   const Eigen::Index n2 = 2 * N;
   const double h = o.dtau;
 
-  const Eigen::MatrixXd Minv = plate.mass().llt().solve(Eigen::MatrixXd::Identity(N, N));
-  const Eigen::VectorXd aF = Minv * plate.load();
+  const Eigen::MatrixXd Minv = system.mass().llt().solve(Eigen::MatrixXd::Identity(N, N));
+  const Eigen::VectorXd aF = Minv * system.load();
   // Floors of the flow-drift measure: aerodynamic operators small against the lowest
   // structural stiffness and frequency do not ask for a new linear part.
   const double w1 = std::sqrt(std::max(
-      0.0, linalg::generalized_symmetric_eigen(plate.bending_stiffness(), plate.mass()).values(0)));
-  const double floor_k = w1 * w1 * plate.mass().norm(), floor_c = w1 * plate.mass().norm();
+      0.0,
+      linalg::generalized_symmetric_eigen(system.reference_stiffness(), system.mass()).values(0)));
+  const double floor_k = w1 * w1 * system.mass().norm(), floor_c = w1 * system.mass().norm();
 
   // The linear part and its operators (rebuilt when the flow moves, trajectories only).
   Eigen::MatrixXd Ks_ref, Cs_ref, Ks_now, Cs_now, E, E2, P2, R1, R2, R4;
@@ -104,7 +105,7 @@ RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroM
   B.bottomRows(N).setIdentity();  // N acts on v' only
   RunSummary summary;
   auto build = [&](bool startup) {
-    const Eigen::MatrixXd hA = h * first_order_matrix(plate, Ks_ref, Cs_ref);
+    const Eigen::MatrixXd hA = h * first_order_matrix(system, Ks_ref, Cs_ref);
     std::vector<Eigen::MatrixXd> ph = balanced_phi_functions(hA, B, std::max(k, 3));
     E = ph[0];
     // gamma_j(hA): int_0^1 e^{(1-t)hA} binom(t+j-1, j) dt, expanded in phi_1..phi_4.
@@ -144,7 +145,7 @@ RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroM
   auto nonlinear = [&](double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                        const Eigen::Ref<const Eigen::VectorXd>& xd, Eigen::VectorXd& out) {
     tmp = x;  // force() takes VectorXd
-    plate.nonlinear_force(tmp, fnl);
+    system.nonlinear_force(tmp, fnl);
     rhs = xd;
     aero.force(t, tmp, rhs, fa);
     fnl += fa;
@@ -215,7 +216,7 @@ RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroM
     q = ynew.head(N);
     v = ynew.tail(N);
     tau = o.tau0 + static_cast<double>(n + 1) * o.dtau;
-    if (!detail::accept_state(plate, o, n + 1, tau, q, v, observer, summary)) return summary;
+    if (!detail::accept_state(system, o, n + 1, tau, q, v, observer, summary)) return summary;
   }
   summary.message = "reached Max tau = " + std::to_string(tau);
   return summary;

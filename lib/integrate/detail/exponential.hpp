@@ -26,13 +26,13 @@ namespace taifun::integrate {
 std::vector<Eigen::MatrixXd> phi_functions(const Eigen::MatrixXd& Z, const Eigen::MatrixXd& B,
                                            int p);
 
-// The first-order matrix A (2n x 2n) of the plate with the instantaneous aerodynamic operators
+// The first-order matrix A (2n x 2n) of the system with the instantaneous aerodynamic operators
 // Ks, Cs: q' = v, v' = -M^-1 (K + Ks) q - M^-1 (C + Cs) v.
-Eigen::MatrixXd first_order_matrix(const structure::PlateModel& plate, const Eigen::MatrixXd& Ks,
+Eigen::MatrixXd first_order_matrix(const structure::ModalSystem& system, const Eigen::MatrixXd& Ks,
                                    const Eigen::MatrixXd& Cs);
 
 // ETD-AB-k run; the same contract as integrate() (which calls it for Method::Exponential).
-RunSummary integrate_exponential(const structure::PlateModel& plate, aero::AeroModel& aero,
+RunSummary integrate_exponential(const structure::ModalSystem& system, aero::AeroModel& aero,
                                  const aero::FlowState& flow, const IntegratorOptions& options,
                                  const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
                                  const StepObserver& observer, const FlowSchedule& schedule);

@@ -1,0 +1,83 @@
+// The structural models as descriptors (structure/models.hpp): every model declares every
+// formula, builds its own modal system, and its formulas hold for the system it builds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "modes/edge.hpp"
+#include "stability/linear.hpp"
+#include "structure/models.hpp"
+#include "structure/plate.hpp"
+
+namespace {
+
+using namespace taifun;
+
+TEST(StructureModels, EveryModelDeclaresEveryFormula) {
+  for (const structure::ModelKind k : structure::kModelKinds) {
+    const structure::ModelDescriptor& d = structure::descriptor(k);
+    SCOPED_TRACE(std::string(structure::to_string(k)));
+    EXPECT_EQ(d.kind, k);
+    EXPECT_FALSE(d.title.empty());
+    EXPECT_FALSE(structure::to_string(k).empty());
+    EXPECT_NE(d.bending_stiffness, nullptr);
+    EXPECT_NE(d.thermal_load, nullptr);
+    EXPECT_NE(d.longest_period_bound, nullptr);
+    EXPECT_NE(d.make, nullptr);
+  }
+}
+
+TEST(StructureModels, EveryModelBuildsItsOwnSystemAndItsPeriodBoundHolds) {
+  constexpr double kTwoPi = 6.283185307179586;
+  for (const structure::ModelKind k : structure::kModelKinds) {
+    const structure::ModelDescriptor& d = structure::descriptor(k);
+    SCOPED_TRACE(std::string(structure::to_string(k)));
+    for (const modes::Edge e : modes::kEdges)
+      for (const double r : {0.0, 0.5, 1.0, 2.0}) {
+        structure::PlateSpec s;
+        s.model = k;
+        s.edges = e;
+        s.aspect_ratio = r;
+        s.modes_x = 6;
+        s.modes_y = r == 0.0 ? 1 : 3;
+        s.nonlinear = false;
+        const auto plate = d.make(s);
+        ASSERT_TRUE(plate);
+        EXPECT_EQ(plate->spec().model, k);
+        // The analysed run's cap counts cycles of this bound: the system's longest period
+        // (its lowest frequency, no pre-stress) must not exceed it.
+        const double w1 = stability::natural_frequencies(*plate).minCoeff();
+        EXPECT_LE(kTwoPi / w1, d.longest_period_bound(s) * (1 + 1e-12))
+            << modes::to_string(e) << " r = " << r;
+      }
+  }
+}
+
+TEST(StructureModels, TheFormulasScaleAsPlatesDo) {
+  for (const structure::ModelKind k : structure::kModelKinds) {
+    const structure::ModelDescriptor& d = structure::descriptor(k);
+    SCOPED_TRACE(std::string(structure::to_string(k)));
+    // D grows with h^3 and E; R_T with Delta T and (a/h)^2.
+    const double D = d.bending_stiffness(7e10, 1e-3, 0.3);
+    EXPECT_GT(D, 0);
+    EXPECT_NEAR(d.bending_stiffness(7e10, 2e-3, 0.3), 8 * D, 1e-12 * D);
+    EXPECT_NEAR(d.bending_stiffness(14e10, 1e-3, 0.3), 2 * D, 1e-12 * D);
+    const double R = d.thermal_load(2.3e-5, 10, 500, 0.3);
+    EXPECT_GT(R, 0);
+    EXPECT_NEAR(d.thermal_load(2.3e-5, 20, 500, 0.3), 2 * R, 1e-12 * R);
+    EXPECT_NEAR(d.thermal_load(2.3e-5, 10, 1000, 0.3), 4 * R, 1e-12 * R);
+  }
+  // The isotropic plate's own (thesis eq. 3.5 and docs/input.md "Thermal loads").
+  const structure::ModelDescriptor& iso = structure::descriptor(structure::ModelKind::Isotropic);
+  EXPECT_NEAR(iso.bending_stiffness(7e10, 1e-3, 0.3), 7e10 * 1e-9 / (12 * (1 - 0.09)), 1e-12);
+  EXPECT_NEAR(iso.thermal_load(2e-5, 10, 100, 0.3), 12 * 1.3 * 2e-5 * 10 * 1e4, 1e-12);
+}
+
+TEST(StructureModels, ThePlateModelIsTheIsotropicOne) {
+  structure::PlateSpec s;
+  EXPECT_EQ(s.model, structure::ModelKind::Isotropic);
+  EXPECT_NO_THROW(structure::PlateModel{s});
+}
+
+}  // namespace
