@@ -46,13 +46,15 @@ expect_grep() { if grep -qE -- "$2" "$3"; then pass "$1"; else fail "$1: /$2/ no
 # expect_no_grep NAME PATTERN FILE
 expect_no_grep() { if ! grep -qE -- "$2" "$3"; then pass "$1"; else fail "$1: /$2/ in $3:"; grep -E -- "$2" "$3" | sed 's/^/    /' >&2; fi; }
 expect_no_file() { if [[ ! -e "$2" ]]; then pass "$1"; else fail "$1: $2 exists"; fi; }
-# h5check NAME PYTHON-EXPR-ON-f  (skipped without h5py)
+# h5check NAME FILE PYTHON-EXPR-ON-f  (skipped without h5py). A failure prints the expression
+# and the value of each side of its comparisons (tests/cli/h5check.py).
 h5check() {
   need "$1" h5py || return
-  if $PY -c "import h5py,sys; f=h5py.File(sys.argv[1]); assert ($3), 'assertion failed'" "$2" 2>"$WORK/py.err"; then
+  if $PY "$SRC/tests/cli/h5check.py" "$2" "$3" >"$WORK/py.err" 2>&1; then
     pass "$1"
   else
-    fail "$1: $(tail -1 "$WORK/py.err")"
+    fail "$1"
+    sed 's/^/    /' "$WORK/py.err" >&2
   fi
 }
 schema_check() {

@@ -1,0 +1,69 @@
+"""h5check's evaluator (tests/cli/lib.sh): opens FILE as `f` (h5py) and evaluates EXPR.
+
+Exit 0 when EXPR is true. Otherwise exit 1 and print the expression, then the value of every
+operand of every comparison in it (through `and`, `or`, `not`), so a failing check shows what
+the file held, not only that an assertion failed.
+Usage: h5check.py FILE EXPR
+"""
+import ast
+import sys
+
+import h5py
+import numpy
+import numpy as np  # noqa: F401 (expressions may say np.)
+
+
+def operands(node):
+    """The nodes whose values explain EXPR: the sides of each comparison, the terms of and/or."""
+    if isinstance(node, ast.BoolOp):
+        for v in node.values:
+            yield from operands(v)
+    elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
+        yield from operands(node.operand)
+    elif isinstance(node, ast.Compare):
+        for side in [node.left] + list(node.comparators):
+            if not isinstance(side, ast.Constant):
+                yield side
+    elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and isinstance(
+        node.func.value, ast.Compare
+    ):
+        # (x == y).all(): the sides of the comparison it reduces.
+        yield from operands(node.func.value)
+    elif not isinstance(node, ast.Constant):
+        yield node
+
+
+def shown(value):
+    text = repr(value)
+    if isinstance(value, numpy.ndarray):
+        with numpy.printoptions(precision=17, threshold=40, linewidth=200):
+            text = f"array(shape={value.shape}, dtype={value.dtype}) {value!r}"
+    return text if len(text) <= 2000 else text[:2000] + " ..."
+
+
+def main():
+    path, expr = sys.argv[1], sys.argv[2]
+    scope = {"h5py": h5py, "numpy": numpy, "np": numpy}
+    with h5py.File(path, "r") as f:
+        scope["f"] = f
+        try:
+            ok = eval(compile(expr, "<h5check>", "eval"), scope)
+        except Exception as e:  # a missing dataset is a failed check, named as such
+            print(f"{path}: {expr}\n    raised {type(e).__name__}: {e}")
+            return 1
+        if ok:
+            return 0
+        print(f"{path}: false: {expr}")
+        tree = ast.parse(expr, mode="eval").body
+        for node in operands(tree):
+            source = ast.get_source_segment(expr, node)
+            try:
+                value = eval(compile(ast.Expression(node), "<h5check>", "eval"), scope)
+                print(f"    {source} = {shown(value)}")
+            except Exception as e:
+                print(f"    {source} raised {type(e).__name__}: {e}")
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
