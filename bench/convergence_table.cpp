@@ -1,4 +1,4 @@
-// Convergence table of issue 10 (not a unit test, not a Google Benchmark: a program that
+// Convergence table of the time marching (not a unit test, not a Google Benchmark: a program that
 // prints a markdown table). For the table 5.4 cases (2-D and a/b = 1, M = 1.6 and 1.8, 4
 // pinned modes, mu = 0.1, linear) and M = 1.2: lambda_crit from time marching (zero of the
 // growth rate of linear runs, secant on lambda) and the growth rate at 1.05 lambda_crit (of the

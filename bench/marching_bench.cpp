@@ -1,4 +1,4 @@
-// Cost of potential-flow time marching (issue 10): 2-D pinned panel, 12 modes, M = 1.2,
+// Cost of potential-flow time marching: 2-D pinned panel, 12 modes, M = 1.2,
 // lambda = 30, mu = 0.1, tau = 10, membrane forces on (the nonlinear runs a user makes; the
 // linear panel with --benchmark_filter=Linear).
 //  (a) BM_OldScheme: Adams-Bashforth 4 with the direct convolution at its largest stable step;

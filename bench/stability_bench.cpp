@@ -2,10 +2,10 @@
 //   - the p-method per boundary point: 2-D pinned, 8 modes, mu = 0.1, M = 1.05 ... 3, and the
 //     thesis appendix D case (12 clamped modes, a/b = 1, M = 1.35), the kernels and their
 //     (compressed) transform built in every call;
-//   - the p-method before issue 11 (damped fixed point per root, the exact-kernel Laplace
+//   - the earlier p-method (damped fixed point per root, the exact-kernel Laplace
 //     transform recomputed at every iterate, geometric scan and bisection), copied here as it
 //     was, on the appendix C dip case (4 modes, M = 1.3) and 2-D clamped 8 modes at M = 1.2;
-//   - BM_TimeMarchingSearch_AppendixD, the 100x criterion of issue 11 in one run: the
+//   - BM_TimeMarchingSearch_AppendixD, the 100x criterion (boundary search against time marching) in one run: the
 //     time-marching critical-value search on the appendix D case (taifun-run's study: the
 //     file's range, ETD integrator, Max tau = 60, admittance table cache warm, 1 thread), the
 //     p-method with the exact transform as it was before the compressed one (node sums,

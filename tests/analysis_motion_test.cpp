@@ -1,4 +1,4 @@
-// Motion classification (issue 12 item 1, lib/analysis/motion.hpp): signals with known
+// Motion classification (lib/analysis/motion.hpp): signals with known
 // answers, then the 2-D pinned panel itself (piston theory, marched in the test).
 #include <gtest/gtest.h>
 

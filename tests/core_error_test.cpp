@@ -1,4 +1,4 @@
-// The structured error (issue 13 item 2): what() composed from location, subject and reason;
+// The structured error: what() composed from location, subject and reason;
 // located() keeps the innermost location; within() names a larger subject; every ErrorKind has
 // its exit code; and the tool skeleton (core/tool.hpp) maps what a tool throws to those codes.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Atomic text output (issue 13 item 3): every text output of the tools (CSV, JSON, keys, the
+// Atomic text output: every text output of the tools (CSV, JSON, keys, the
 // Tecplot export) goes through io::AtomicTextOutput: a temporary beside the target, fsynced and
 // renamed on commit. A failure at any point, an exception thrown while the text is being
 // produced included, leaves no temporary behind and an existing target untouched.

@@ -1,4 +1,4 @@
-// Every value of every Choice enumeration through every conversion (issue 13, item 1): the
+// Every value of every Choice enumeration through every conversion: the
 // edge condition (modes::Edge) and the input's AeroModelKind, Interpolation and
 // IntegrationMethod, PistonTheory. A value added to an enumeration and to its array but missed by
 // one of the conversions fails here; one missed in a to_string switch fails to compile (-Wswitch

@@ -1,4 +1,4 @@
-// input::load_case, the one path every tool loads a case by (issue 14): the diagnostics policy
+// input::load_case, the one path every tool loads a case by: the diagnostics policy
 // (rejected values are errors, --lenient, --strict), files that are not input files, echo caps,
 // resource estimates before any work; and the trajectory column rule.
 #include <gtest/gtest.h>

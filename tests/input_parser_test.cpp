@@ -119,7 +119,7 @@ TEST(InputParser, Booleans) {
   for (const char* v : truthy) {
     const auto p = ParameterSet::parse(std::string("Nonlinear = .false.\nNonlinear = ") + v, "c");
     EXPECT_TRUE(p.flag("Nonlinear")) << v;
-    // Only the note that line 2 repeats line 1 (issue 14: duplicates are noted).
+    // Only the note that line 2 repeats line 1 (duplicates are noted).
     ASSERT_EQ(p.diagnostics().size(), 1u) << v;
     EXPECT_EQ(p.diagnostics()[0].kind, taifun::input::Kind::Duplicate) << v;
   }

@@ -1,4 +1,4 @@
-// The atomic-output helpers (issue 14): exclusive unpredictable temporaries, planted symlinks
+// The atomic-output helpers: exclusive unpredictable temporaries, planted symlinks
 // never followed, devices written in place, every write checked, stale temporaries of dead
 // processes removed, signals, HDF5's clean-up after a failed close, the cache directory's
 // permissions and symlinked entries, valid UTF-8 in HDF5 strings.

@@ -1,4 +1,4 @@
-// The HDF5 readers against hostile and damaged files (issue 14): every dimension of every
+// The HDF5 readers against hostile and damaged files: every dimension of every
 // dataset of every file kind is checked against its dimensions before anything is indexed;
 // admittance tables carry checksums of their values (a damaged cache entry is recomputed, a
 // damaged table file is an error); a history that diverged to NaN is analysed up to the

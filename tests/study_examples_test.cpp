@@ -1,4 +1,4 @@
-// The thesis's own examples with the default integrator (issue 10): validation label (tens of
+// The thesis's own examples with the default integrator: validation label (tens of
 // seconds each).
 //  * appendix D as given (only `Analyse solution` and an initial velocity changed): the
 //    critical-value search converges, and lambda_crit agrees with the frequency-domain

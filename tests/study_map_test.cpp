@@ -1,4 +1,4 @@
-// taifun-map's library (issue 12): Benettin's largest Lyapunov exponent on systems with known
+// taifun-map's library: Benettin's largest Lyapunov exponent on systems with known
 // exponents (Lorenz, a damped oscillator), the keys of a plan (stable, sensitive to the case,
 // kept by an extended axis), refused points and studies, the point and map files, and the
 // classification of the 2-D pinned panel's points (flat, buckled vs the closed form, lco,

@@ -1,4 +1,4 @@
-// Studies honour every run option (issue 14, item 2): a run of a parameter iteration or of a
+// Studies honour every run option: a run of a parameter iteration or of a
 // critical-value search behaves exactly as the single run with the same options. Each test
 // makes a one-point study (study::evaluate, the core of both studies) and the single run with
 // one option changed, and compares the kept interim history with the single run's history.

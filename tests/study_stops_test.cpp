@@ -1,4 +1,4 @@
-// The critical-value search cannot walk into nonsense (issue 10, item 2): it never expands
+// The critical-value search cannot walk into nonsense: it never expands
 // Lambda, Density ratio or Aspect ratio below 0, and it stops when every run so far diverged
 // before one period of the lowest mode (numerical instability) instead of expanding further.
 // The warnings of a study's runs are given once per study. An analysed run ends when the

@@ -1,4 +1,4 @@
-// Motion classification (issue 12). See motion.hpp and docs/analysis.md.
+// Motion classification. See motion.hpp and docs/analysis.md.
 #include "analysis/motion.hpp"
 
 #include <fmt/format.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Motion classification of a panel-flutter time history (issue 12): flat, buckled, limit
+// Motion classification of a panel-flutter time history: flat, buckled, limit
 // cycle (lco), quasi-periodic, chaotic, diverged or undetermined, from the signal w(tau) at
 // one plate point after the transient. Pure computation, no I/O. Methods, thresholds and why
 // they are what they are: docs/analysis.md, "Motion classification".

@@ -1,5 +1,5 @@
 #pragma once
-// The skeleton every tool's main runs in (issue 13 item 3): the command line (CLI11 errors in
+// The skeleton every tool's main runs in: the command line (CLI11 errors in
 // the one-line form of cli_error.hpp, exit 1), --version, the log, the signal handlers and the
 // one catch that maps an error to the exit code of README.md "Exit status". A tool's main only
 // declares its options on app() and calls the library in the body:

@@ -4,7 +4,7 @@
 // the frequency-domain counterpart of the admittance table) with every parameter that defines
 // them (layout: schemas/kernel-transform.json, docs/boundary.md "The transform cache"). Written
 // and read by the transform cache below, which keeps them next to the admittance tables so
-// that a taifun-boundary run in a new process evaluates no kernel (issue 11: the cold start).
+// that a taifun-boundary run in a new process evaluates no kernel (the cold start).
 //
 // Layout (self-describing, opens in h5py, xarray and ncdump), one group per form, /coarse and
 // /fine, each with

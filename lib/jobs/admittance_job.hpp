@@ -1,5 +1,5 @@
 #pragma once
-// The work of taifun-admittance (issue 13 item 3: the tool's main only declares options): the
+// The work of taifun-admittance (the tool's main only declares options): the
 // table's parameters resolved from an input file and the options (an option overrides the
 // file), every rule checked before any work (errors name the option, or the file, line and
 // identifier the value came from), then the table served from the cache or computed (thesis

@@ -1,5 +1,5 @@
 #pragma once
-// The work of taifun-analyze (issue 13 item 3: the tool's main only declares options): the
+// The work of taifun-analyze (the tool's main only declares options): the
 // oscillation analysis of one plot point of a history (thesis 4.4: extrema, amplitudes,
 // logarithmic decrements, damped | sustained | excited | undetermined) and the motion after the
 // transient (analysis/motion.hpp), written as an analysis file (schemas/analysis.json) and/or a

@@ -1,5 +1,5 @@
 #pragma once
-// The work of taifun-boundary (issue 13 item 3: the tool's main only declares options): the
+// The work of taifun-boundary (the tool's main only declares options): the
 // linear flutter boundary lambda_crit(M) of a case for a list of Mach numbers, a range, the
 // Mach range of the case's trajectory or a grid of input values (a boundary map), written as
 // CSV (with the root locus in its own CSV) or as an HDF5 boundary file (schemas/boundary.json)

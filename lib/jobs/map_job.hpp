@@ -1,5 +1,5 @@
 #pragma once
-// The work of taifun-map (issue 13 item 3: the tool's main only declares options): its four
+// The work of taifun-map (the tool's main only declares options): its four
 // subcommands over the points of a map (docs/maps.md, study/map.hpp):
 //   Plan    the points' keys and values on stdout, one line each
 //   Point   compute one point (by key) into its point file

@@ -1,5 +1,5 @@
 #pragma once
-// The work of taifun-run (issue 13 item 3: the tool's main only declares options): one case
+// The work of taifun-run (the tool's main only declares options): one case
 // file loaded (input::load_case, with the resource checks), its outputs checked against its
 // inputs, the log file opened beside the output, the input reported, an admittance table read
 // when given, and the case driven (a single run or a study, study::drive).

@@ -1,5 +1,5 @@
 #pragma once
-// The most modes of a panel, stated once (issue 13 item 2): the input layer (Number of modes,
+// The most modes of a panel, stated once: the input layer (Number of modes,
 // Spanwise modes), taifun-admittance's options and the admittance file reader all refuse more.
 //
 // Why these values: the validated cases use at most 12 streamwise modes (the default of Number

@@ -1,6 +1,5 @@
 #pragma once
-// Parameter grids of maps (taifun-map, issue 12) and boundary maps (taifun-boundary --grid,
-// issue 11): one axis per input identifier, the points their Cartesian product. The axis
+// Parameter grids of maps (taifun-map) and boundary maps (taifun-boundary --grid): one axis per input identifier, the points their Cartesian product. The axis
 // syntax is stated here once, for every tool and the Snakemake workflow:
 //   "Identifier=a:b:step"   a, a + step, ... up to b inclusive (b is hit when (b - a)/step is
 //                           an integer to 1e-9; a range that does not reach b ends before it)

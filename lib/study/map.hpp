@@ -1,5 +1,5 @@
 #pragma once
-// Post-flutter maps (issue 12, taifun-map, docs/maps.md): a case run at every point of a grid
+// Post-flutter maps (taifun-map, docs/maps.md): a case run at every point of a grid
 // of input values (study/grid.hpp), each point's motion after the transient classified
 // (analysis/motion.hpp) and its largest Lyapunov exponent estimated (analysis/lyapunov.hpp).
 //
