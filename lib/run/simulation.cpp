@@ -148,7 +148,9 @@ Simulation assemble(const input::Configuration& c, const AeroResources& resource
     for (std::size_t i = 0; i < t.tau.size() && d.tables != aero::TablesNeeded::Admittance; ++i)
       if (!d.mach_allowed(t.mach[i]))
         throw Error(ErrorKind::Input, "",
-                    fmt::format("M = {}: {} needs M {}", t.mach[i], d.title, d.mach_words()),
+                    fmt::format("M = {} {}: {} needs M {}", t.mach[i],
+                                d.mach == aero::MachRule::Supersonic ? "<= 1" : "< 1", d.title,
+                                d.mach_words()),
                     SourceLocation{t.file, static_cast<int>(t.line[i])});
     if (c.integrator.max_tau > t.tau.back())
       sim.warnings.push_back(fmt::format(
