@@ -212,13 +212,14 @@ void CaseRun::load_resources() {
   }
   // Delta tau = 'auto': chosen for this run (its flow, or every flow state of its trajectory).
   if (c_.dtau_auto && !c_.dtau_resolved()) log_.info(resolve_auto_step(c_, res_.trajectory));
-  if (c_.aero.kind == aero::ModelKind::Potential && c_.trajectory.enabled) {
+  const bool tables = aero::descriptor(c_.aero.kind).tables == aero::TablesNeeded::Admittance;
+  if (tables && c_.trajectory.enabled) {
     if (options_.admittance)
       throw Error(ErrorKind::Input, "--admittance",
                   "a potential-flow trajectory run needs tables at several Mach numbers; they "
                   "come from the cache (drop --admittance)");
     res_.mach_nodes = trajectory_tables(c_, *res_.trajectory, options_, log_);
-  } else if (c_.aero.kind == aero::ModelKind::Potential) {
+  } else if (tables) {
     res_.table = admittance_for(c_, options_.admittance, options_.cache, log_, options_.verbose);
   }
 }

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "aero/kinds.hpp"
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
@@ -100,17 +101,27 @@ int TransformCache::rules_built() const {
 
 namespace {
 
-void check_case(const input::Configuration& c) {
-  if (c.aero.kind == aero::ModelKind::None)
-    throw Error(ErrorKind::Input, "Aerodynamic model",
-                "'none' has no flutter boundary; use 'piston' or 'potential'");
+bool has_boundary(aero::ModelKind kind) {
+  const aero::FrequencyDomain f = aero::descriptor(kind).frequency_domain;
+  return f != aero::FrequencyDomain::NoBoundary && f != aero::FrequencyDomain::Undeclared;
 }
 
-structure::PlateModel linear_plate(const input::Configuration& c) {
+void check_case(const input::Configuration& c) {
+  if (has_boundary(c.aero.kind)) return;
+  std::string with;
+  for (const aero::ModelKind k : aero::kModelKinds)
+    if (has_boundary(k))
+      with += fmt::format("{}'{}'", with.empty() ? "" : " or ", aero::to_string(k));
+  throw Error(ErrorKind::Input, "Aerodynamic model",
+              fmt::format("'{}' has no flutter boundary; use {}", aero::to_string(c.aero.kind),
+                          with));
+}
+
+std::unique_ptr<structure::PlateModel> linear_plate(const input::Configuration& c) {
   structure::PlateSpec ps = c.plate;
   ps.nonlinear = false;
   ps.pressure = 0;  // the static load does not enter the linear stability of the flat panel
-  return structure::PlateModel(ps);
+  return structure::descriptor(ps.model).make(ps);
 }
 
 // The spec of the kernel transform of the case at Mach number m.
@@ -138,20 +149,17 @@ std::shared_ptr<const aero::KernelTransform> make_transform(const input::Configu
   return q;
 }
 
-// The Mach number's rule for the case's aerodynamic model (Error(Input)): checked for every
-// point before any work.
+// The Mach number's rule for the case's aerodynamic model (its descriptor, aero/kinds.hpp;
+// Error(Input)): checked for every point before any work.
 void check_mach(const input::Configuration& c, double m) {
-  if (c.aero.kind == aero::ModelKind::Piston) {
-    if (!(m >= 1.0))
-      throw Error(ErrorKind::Input, "Mach number",
-                  fmt::format("piston theory needs M >= 1 (got {})", m));
-    double ks = 0, cs = 0;
-    aero::piston_coefficients(c.aero.piston, {m, 1.0, c.aero.flow.mu}, ks, cs);
-    return;
-  }
-  if (!(m > 1.0))
+  const aero::ModelDescriptor& d = aero::descriptor(c.aero.kind);
+  if (!d.mach_allowed(m))
     throw Error(ErrorKind::Input, "Mach number",
-                fmt::format("potential flow needs M > 1 (got {})", m));
+                fmt::format("{} needs M {} (got {})", d.title, d.mach_words(), m));
+  if (d.options == aero::OptionsUsed::Piston) {
+    double ks = 0, cs = 0;  // the form's own rule (Error(Input) for M <= 1 where due)
+    aero::piston_coefficients(c.aero.piston, {m, 1.0, c.aero.flow.mu}, ks, cs);
+  }
 }
 
 BoundaryPoint from_certified(const CertifiedOnset& r, double mach, int modes) {
@@ -176,10 +184,52 @@ BoundaryPoint from_certified(const CertifiedOnset& r, double mach, int modes) {
   return b;
 }
 
+// The linearized panel of the certified onset for the model's frequency-domain form.
+std::unique_ptr<LinearPanel> certified_panel(
+    const input::Configuration& c, const aero::ModelDescriptor& d,
+    const structure::PlateModel& plate, double m,
+    const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q,
+    std::shared_ptr<const aero::KernelTransform>& keep) {
+  const double mu = c.aero.flow.mu;
+  switch (d.frequency_domain) {
+    case aero::FrequencyDomain::Undeclared:
+    case aero::FrequencyDomain::NoBoundary:
+      break;
+    case aero::FrequencyDomain::LinearOperators:
+      // Piston theory: the run's own linearized operators, every root by a dense eigen-solve.
+      // Another model with exact linear operators needs its panel here (the AeroKinds tests
+      // compute a flutter point of every kind).
+      if (d.options != aero::OptionsUsed::Piston)
+        throw Error(ErrorKind::Internal, "flutter_point",
+                    fmt::format("no certified panel for {}", d.title));
+      return piston_panel(plate, m, mu, c.aero.piston);
+    case aero::FrequencyDomain::KernelTransform:
+      // The memory s_max = M/(M - 1) chord lengths: its roots crowd towards the imaginary axis
+      // as M -> 1 (about c s_max / 2 pi per unit of Im p, c = sqrt(mu/lambda)), and counting
+      // them costs in proportion; M = 1.0001 (s_max = 10^4) would take hours. Linear potential
+      // flow does not describe the transonic flow there anyway. A point of the sweep, not the
+      // whole run.
+      if (const double s_max = aero::admittance_memory_length(m); s_max > kMaxMemoryLength)
+        throw Error(ErrorKind::Numeric, "Mach number",
+                    fmt::format("{}: the aerodynamic memory s_max = M/(M - 1) = {:.6g} chord "
+                                "lengths is beyond what the p-method resolves (s_max <= {}, "
+                                "M >= {:.4g}); linear potential flow does not hold that close "
+                                "to M = 1 (transonic flow)",
+                                m, s_max, kMaxMemoryLength,
+                                kMaxMemoryLength / (kMaxMemoryLength - 1.0)));
+      keep = Q();
+      return potential_panel(plate, *keep, mu);
+  }
+  check_case(c);  // throws: names the kinds that have a boundary
+  throw Error(ErrorKind::Internal, "flutter_point", "no frequency-domain form");
+}
+
 BoundaryPoint point_of(const input::Configuration& c, const structure::PlateModel& plate, double m,
                        const BoundaryOptions& options,
                        const std::function<std::shared_ptr<const aero::KernelTransform>()>& Q) {
   check_mach(c, m);
+  // The model's frequency-domain form (its descriptor, aero/kinds.hpp).
+  const aero::ModelDescriptor& d = aero::descriptor(c.aero.kind);
   if (options.certified) {
     CertifiedOptions co;
     co.lambda_from = options.lambda_start;
@@ -188,26 +238,8 @@ BoundaryPoint point_of(const input::Configuration& c, const structure::PlateMode
     co.rel_tolerance = options.rel_tolerance;
     co.max_factor = options.max_factor;
     co.locus = options.locus;
-    const double mu = c.aero.flow.mu;
-    if (c.aero.kind == aero::ModelKind::Piston) {
-      // Piston theory: the run's own linearized operators, every root by a dense eigen-solve.
-      const auto panel = piston_panel(plate, m, mu, c.aero.piston);
-      return from_certified(certified_onset(*panel, co), m, plate.size());
-    }
-    // The memory s_max = M/(M - 1) chord lengths: its roots crowd towards the imaginary axis
-    // as M -> 1 (about c s_max / 2 pi per unit of Im p, c = sqrt(mu/lambda)), and counting them
-    // costs in proportion; M = 1.0001 (s_max = 10^4) would take hours. Linear potential flow does
-    // not describe the transonic flow there anyway. A point of the sweep, not the whole run.
-    if (const double s_max = aero::admittance_memory_length(m); s_max > kMaxMemoryLength)
-      throw Error(ErrorKind::Numeric, "Mach number",
-                  fmt::format("{}: the aerodynamic memory s_max = M/(M - 1) = {:.6g} chord "
-                              "lengths is beyond what the p-method resolves (s_max <= {}, "
-                              "M >= {:.4g}); linear potential flow does not hold that close to "
-                              "M = 1 (transonic flow)",
-                              m, s_max, kMaxMemoryLength,
-                              kMaxMemoryLength / (kMaxMemoryLength - 1.0)));
-    const std::shared_ptr<const aero::KernelTransform> q = Q();
-    const auto panel = potential_panel(plate, *q, mu);
+    std::shared_ptr<const aero::KernelTransform> q;  // outlives the panel's use
+    const auto panel = certified_panel(c, d, plate, m, Q, q);
     return from_certified(certified_onset(*panel, co), m, plate.size());
   }
   // The continuation tracker as it was (from lambda_start, default 1).
@@ -215,12 +247,24 @@ BoundaryPoint point_of(const input::Configuration& c, const structure::PlateMode
   if (!(t.lambda_start > 0)) t.lambda_start = 1.0;
   BoundaryPoint b;
   const double mu = c.aero.flow.mu;
-  if (c.aero.kind == aero::ModelKind::Piston) {
-    const aero::PistonOptions& po = c.aero.piston;
-    b = track([&](const TrackOptions& o) { return piston_flutter(plate, m, mu, o, po); }, m, t);
-  } else {
-    const std::shared_ptr<const aero::KernelTransform> q = Q();
-    b = track([&](const TrackOptions& o) { return potential_flutter(plate, *q, mu, o); }, m, t);
+  switch (d.frequency_domain) {
+    case aero::FrequencyDomain::Undeclared:
+    case aero::FrequencyDomain::NoBoundary:
+      check_case(c);  // throws: names the kinds that have a boundary
+      throw Error(ErrorKind::Internal, "flutter_point", "no frequency-domain form");
+    case aero::FrequencyDomain::LinearOperators: {
+      // The model's own exact linearized operators (piston theory: the run's).
+      std::vector<std::string> warnings;
+      const std::unique_ptr<aero::AeroModel> model = d.make(plate, c.aero, {}, warnings);
+      b = track([&](const TrackOptions& o) { return linear_flutter(plate, *model, m, mu, o); }, m,
+                t);
+      break;
+    }
+    case aero::FrequencyDomain::KernelTransform: {
+      const std::shared_ptr<const aero::KernelTransform> q = Q();
+      b = track([&](const TrackOptions& o) { return potential_flutter(plate, *q, mu, o); }, m, t);
+      break;
+    }
   }
   b.modes = plate.size();
   if (b.found)
@@ -260,7 +304,8 @@ std::vector<BoundaryPoint> flutter_boundary(const input::Configuration& c, const
                                             const BoundaryOptions& options) {
   options.validate();
   check_case(c);
-  const structure::PlateModel plate = linear_plate(c);
+  const std::unique_ptr<structure::PlateModel> model = linear_plate(c);
+  const structure::PlateModel& plate = *model;
   std::vector<BoundaryPoint> out;
   for (double m : machs)
     out.push_back(point_of(c, plate, m, options, [&] { return make_transform(c, m); }));
@@ -285,7 +330,8 @@ BoundaryPoint flutter_point(const input::Configuration& c, double m, const Bound
     b.check_lambda_crit = m2.found ? m2.lambda_crit : std::numeric_limits<double>::quiet_NaN();
     return b;
   }
-  const structure::PlateModel plate = linear_plate(c);
+  const std::unique_ptr<structure::PlateModel> model = linear_plate(c);
+  const structure::PlateModel& plate = *model;
   using Ptr = std::shared_ptr<const aero::KernelTransform>;
   return point_of(c, plate, m, options, [&]() -> Ptr {
     if (!cache) return make_transform(c, m);

@@ -3,14 +3,14 @@
 #include <cmath>
 
 #include "aero/potential/compressed_transform.hpp"
-#include "structure/plate.hpp"
+#include "structure/modal_system.hpp"
 
 namespace taifun::stability {
 
 using cd = std::complex<double>;
 
 
-Characteristic potential_characteristic(const structure::PlateModel& plate,
+Characteristic potential_characteristic(const structure::ModalSystem& plate,
                                         const aero::KernelTransform& Q, double mu,
                                         TransformForm form, double accuracy) {
   // Real structural matrices: complex scalar x real matrix costs half of complex x complex.
@@ -50,7 +50,7 @@ Characteristic potential_characteristic(const structure::PlateModel& plate,
   };
 }
 
-FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::KernelTransform& Q,
+FlutterResult potential_flutter(const structure::ModalSystem& plate, const aero::KernelTransform& Q,
                                 double mu, const TrackOptions& options, TransformForm form) {
   Eigen::VectorXd w;
   Eigen::MatrixXd phi;
@@ -73,7 +73,7 @@ FlutterResult potential_flutter(const structure::PlateModel& plate, const aero::
   return track_roots(potential_characteristic(plate, Q, mu, form), w, phi, o);
 }
 
-std::vector<cd> potential_roots(const structure::PlateModel& plate,
+std::vector<cd> potential_roots(const structure::ModalSystem& plate,
                                 const aero::AdmittanceKernels& kernels, double lambda, double mu) {
   const aero::KernelTransform Q(kernels);
   TrackOptions o;
@@ -85,7 +85,7 @@ std::vector<cd> potential_roots(const structure::PlateModel& plate,
   return r.locus.p.back();
 }
 
-OnsetResult potential_flutter_onset(const structure::PlateModel& plate,
+OnsetResult potential_flutter_onset(const structure::ModalSystem& plate,
                                     const aero::AdmittanceKernels& kernels, double mu,
                                     const OnsetOptions& options) {
   options.validate();

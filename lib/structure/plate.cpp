@@ -1,11 +1,12 @@
 #include "structure/plate.hpp"
 
-#include "structure/modal_damping.hpp"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "structure/modal_damping.hpp"
 #include "structure/detail/membrane_tensor.hpp"
 #include "structure/detail/modal_integrals.hpp"
 
@@ -42,6 +43,10 @@ std::size_t membrane_bytes(const PlateSpec& spec) {
 }
 
 PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
+  if (spec.model != ModelKind::Isotropic)
+    throw Error(ErrorKind::Internal, "PlateModel",
+                fmt::format("is the isotropic plate, not '{}' (structure::descriptor(kind).make)",
+                            to_string(spec.model)));
   if (spec.modes_x < 1) throw Error(ErrorKind::Input, "Number of modes", "must be >= 1");
   if (spec.aspect_ratio < 0) throw Error(ErrorKind::Input, "Aspect ratio", "must be >= 0");
   if (spec.aspect_ratio == 0.0 && spec.modes_y != 1)
