@@ -19,6 +19,7 @@
 # existing point files are never recomputed. docs/workflows.md has the details.
 
 import base64
+import json
 import os
 import shlex
 import shutil
@@ -78,13 +79,61 @@ def _find_tool(name):
     )
 
 
-CASE = str(Path(str(_required("case"))).expanduser().resolve())
-AXES = _items("axes", _required("axes"))
-SETS = _items("set", config.get("set"))
-OUT = str(Path(str(_required("out"))).expanduser().resolve())
-if not AXES:
-    _fail("config key 'axes' has no axis (expected 'ID=a:b:step;ID=v1,v2')")
-TAIFUN_MAP = _find_tool("taifun-map")
+# Characters that Snakemake 7 itself cannot pass through its own cluster job scripts and submit
+# commands: it writes paths and `--config` values there with Python's repr() (inside a job
+# script that /bin/sh runs) and the job script's path in double quotes. Only text free of these
+# reaches a cluster shell intact; map.smk sends its own values encoded (below), so this rule is
+# left for what Snakemake writes itself: the working directory, the Snakefile's path, --directory.
+_SHELL_UNSAFE = set("'\"$`\\")
+
+
+def _shell_safe(text):
+    return text.isprintable() and not (_SHELL_UNSAFE & set(text))
+
+
+def _no_wildcards(key, path):
+    # Snakemake reads {name} in a file name as a wildcard: such an out or case path would not
+    # name one file.
+    if "{" in path or "}" in path:
+        _fail(f"config key '{key}': '{{' and '}}' are not allowed in the path (Snakemake "
+              f"takes them for wildcards; got '{path}')")
+    return path
+
+
+# Inside a cluster job the settings come from one key that the submitting Snakemake wrote into
+# the job script (encoded: letters, digits, '-', '_', '='); the user's own --config values and
+# --configfile paths never appear there (see _hide_values_from_job_scripts).
+_ENCODED = "taifun_map"
+_ENCODING = "m1-"  # version of the encoding
+
+
+def _decode(value):
+    text = str(value)
+    try:
+        if not text.startswith(_ENCODING):
+            raise ValueError("unknown version")
+        return json.loads(base64.urlsafe_b64decode(text[len(_ENCODING):].encode("ascii")))
+    except (ValueError, UnicodeError) as e:
+        _fail(f"config key '{_ENCODED}': not a value written by map.smk ({e})")
+
+
+def _settings():
+    """The workflow's settings: resolved from the config keys on the submitting side, or decoded
+    from the one key a cluster job gets."""
+    if _ENCODED in config:
+        return _decode(config[_ENCODED])
+    s = {
+        "case": _no_wildcards("case", str(Path(str(_required("case"))).expanduser().resolve())),
+        "axes": _items("axes", _required("axes")),
+        "sets": _items("set", config.get("set")),
+        "out": _no_wildcards("out", str(Path(str(_required("out"))).expanduser().resolve())),
+    }
+    if not s["axes"]:
+        _fail("config key 'axes' has no axis (expected 'ID=a:b:step;ID=v1,v2')")
+    s["taifun_map"] = _find_tool("taifun-map")
+    s["point_mem_mb"] = _positive_int("point_mem_mb", 1000)  # MB
+    s["point_runtime"] = _positive_int("point_runtime", 30)  # minutes (Slurm's --time)
+    return s
 
 
 def _positive_int(key, default):
@@ -98,12 +147,45 @@ def _positive_int(key, default):
     return number
 
 
-POINT_MEM_MB = _positive_int("point_mem_mb", 1000)  # MB
-POINT_RUNTIME = _positive_int("point_runtime", 30)  # minutes (Slurm's --time)
+def _hide_values_from_job_scripts(settings):
+    """Snakemake 7 copies the --config values (repr-quoted) and the --configfile paths into every
+    cluster job script, which /bin/sh runs on the node: a value holding a ' is put in double
+    quotes there, so $(...), backticks and $VAR in it expand (a TAIFUN string or choice in
+    single quotes is such a value). So the job scripts get the resolved settings as one encoded
+    key instead (urlsafe base64 of JSON: no character a shell interprets), on every executor."""
+    if not hasattr(workflow, "config_args"):
+        if not workflow.run_local:
+            _fail("this Snakemake has no config_args: map.smk cannot keep its values out of the "
+                  "cluster job scripts (tested with Snakemake 7.21); run with --cores")
+        return
+    blob = base64.urlsafe_b64encode(json.dumps(settings, sort_keys=True).encode()).decode()
+    workflow.config_args = [f"{_ENCODED}={_ENCODING}{blob}"]
+    workflow.overwrite_configfiles = []
+    if not workflow.run_local:
+        for what, text in (
+            ("the working directory", os.getcwd()),
+            ("the path of map.smk", str(workflow.main_snakefile)),
+        ):
+            if not _shell_safe(text):
+                _fail(f"{what} '{text}' holds a character (' \" $ ` \\ or a control character) "
+                      "that Snakemake 7 writes unquoted into its cluster job scripts; run from "
+                      "(or install into) a directory without them")
 
-# The arguments every subcommand shares, quoted once for the shell. They are used in the rules
-# through this global and not through `params`: Snakemake 7 reruns a job whose params changed,
-# and an extended axis changes this string while the old points (same keys) stay valid.
+
+SETTINGS = _settings()
+_hide_values_from_job_scripts(SETTINGS)
+CASE = SETTINGS["case"]
+AXES = SETTINGS["axes"]
+SETS = SETTINGS["sets"]
+OUT = SETTINGS["out"]
+TAIFUN_MAP = SETTINGS["taifun_map"]
+POINT_MEM_MB = SETTINGS["point_mem_mb"]
+POINT_RUNTIME = SETTINGS["point_runtime"]
+
+# The arguments every subcommand shares, quoted once for the shell of the rules (shlex.quote:
+# single quotes, a ' as '"'"', so every byte reaches the tool as written). They are used in the
+# rules through this global and not through `params`: Snakemake 7 reruns a job whose params
+# changed, and an extended axis changes this string while the old points (same keys) stay valid.
 MAP_ARGS = " ".join(
     [shlex.quote(CASE)]
     + [f"--axis {shlex.quote(a)}" for a in AXES]
@@ -188,13 +270,15 @@ rule point:
     leaves no file; Snakemake removes the output of a failed job)."""
     output:
         f"{OUT}/points/{{key}}.h5",
-    input:
-        # ancient: the key already stands for the case's content; an edit that changes nothing
-        # (a comment) must not recompute the map.
-        ancient(CASE),
+    # No input: the key already stands for the case's content (an edit that changes nothing,
+    # a comment, must not recompute the map), and an input's path would be written into the
+    # cluster job script by Snakemake itself (its --wait-for-files, repr-quoted).
     params:
         # Constant per key (shown in the log; changes neither with extended axes).
         point=lambda wildcards: POINTS.get(wildcards.key, "?"),
+        # The job's own output file for the Slurm profile (sbatch --output): sbatch expands
+        # %j, %x, ... in it, so a literal % is written %%.
+        slurm_log=lambda wildcards: f"{OUT}/logs/{wildcards.key}.log.slurm".replace("%", "%%"),
     log:
         f"{OUT}/logs/{{key}}.log",
     threads: 1

@@ -8,7 +8,7 @@
 cluster: >-
   sbatch --parsable --job-name=taifun-{rule}-{jobid}
   --cpus-per-task={threads} --mem={resources.mem_mb} --time={resources.runtime}
-  --output={log:q}.slurm --open-mode=append
+  --output={params.slurm_log:q} --open-mode=append
 cluster-status: status.sh
 cluster-cancel: scancel
 cluster-cancel-nargs: 100
