@@ -1,16 +1,25 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz (clang, ASan + UBSan, in build-fuzz/) and runs
-# each for SECONDS (default 60), seeded from tests/fuzz/corpus/<harness>/. New inputs go to
-# build-fuzz/corpus/<harness>/, crashing inputs to build-fuzz/artifacts/<harness>/; a summary
-# line per harness gives executions, coverage and crashes. Exit 1 if any harness found one:
-# keep the input under tests/fuzz/regressions/<harness>/ (replayed by ctest) and fix it.
-# Usage: scripts/fuzz.sh [SECONDS] [HARNESS...]     (harnesses: input trajectory hdf5)
+# each for SECONDS (default 60), one after the other, seeded from tests/fuzz/corpus/<harness>/
+# and tests/fuzz/regressions/<harness>/. New inputs go to build-fuzz/corpus/<harness>/ (kept
+# across runs), crashing inputs to build-fuzz/artifacts/<harness>/; a summary line per harness
+# gives executions and executions per second, coverage (cov, ft) and corpus size at the start
+# (after the seeds) and at the end, and crashes. Exit 1 if any harness found one: keep the
+# input under tests/fuzz/regressions/<harness>/ (replayed by ctest) and fix it.
+# Usage: scripts/fuzz.sh [SECONDS] [HARNESS...]   (default: every tests/fuzz/fuzz_*.cpp:
+#        input trajectory hdf5 transform map_point boundary)
+# On a shared machine: nice -n 10 scripts/fuzz.sh 600
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 harnesses=("$@")
-((${#harnesses[@]})) || harnesses=(input trajectory hdf5)
+if ((${#harnesses[@]} == 0)); then
+  for f in "$here"/tests/fuzz/fuzz_*.cpp; do
+    f=${f##*/fuzz_}
+    harnesses+=("${f%.cpp}")
+  done
+fi
 build="$here/build-fuzz"
 
 "$here/scripts/bootstrap.sh" --fuzz
@@ -19,9 +28,11 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILE
   -DTAIFUN_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 
-# Longest input per harness: input files are a few KB of text, trajectories less, the HDF5
-# seeds (whole histories as taifun-run writes them) are below 256 KB.
-declare -A max_len=([input]=16384 [trajectory]=4096 [hdf5]=262144)
+# Longest input per harness: input files are a few KB of text (4 KiB holds every seed but the
+# appendix-D file's comments; longer text only repeats lines), trajectories less; the HDF5
+# seeds are short histories and the files of each kind as the tools write them (below 160 KB).
+declare -A max_len=([input]=8192 [trajectory]=4096 [hdf5]=163840 [transform]=98304
+  [map_point]=32768 [boundary]=65536)
 # Full stacks at malloc: HDF5 is built without frame pointers, and the suppressions name its frames.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:fast_unwind_on_malloc=0"
 export LSAN_OPTIONS="suppressions=$here/tests/fuzz/lsan.supp:print_suppressions=0"
@@ -39,12 +50,19 @@ for h in "${harnesses[@]}"; do
     -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "$corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
-  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  # "#N INITED cov: C ft: F corp: K/SIZE": after the seeds; the last status line: the end.
+  init=$(grep -m1 'INITED' "$log" || true)
+  last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
+  field() { grep -o "$1: [0-9]*" <<<"$2" | head -1 | cut -d' ' -f2; }
+  corp0=$(grep -o 'corp: [0-9]*' <<<"$init" | cut -d' ' -f2)
+  corp1=$(grep -o 'corp: [0-9]*' <<<"$last" | cut -d' ' -f2)
   # slow-unit-* files are kept for a look but are no findings; crash/leak/timeout/oom are.
   crashes=$(find "$artifacts" -type f ! -name "slow-unit-*" | wc -l)
-  echo "fuzz $h: ${seconds}s, ${execs:-?} executions, cov ${cov:-?}, ft ${ft:-?}," \
-    "corpus $(find "$corpus" -type f | wc -l), crashes $crashes (exit $rc; log $log)"
+  echo "fuzz $h: ${seconds}s, ${execs:-?} executions (${rate:-?}/s)," \
+    "cov $(field cov "$init") -> $(field cov "$last"), ft $(field ft "$init") -> $(field ft "$last")," \
+    "corpus ${corp0:-?} -> ${corp1:-?} ($(find "$corpus" -type f | wc -l) files kept)," \
+    "crashes $crashes (exit $rc; log $log)"
   if ((rc != 0 || crashes > 0)); then
     status=1
     find "$artifacts" -type f ! -name "slow-unit-*" -printf '  %p\n'

@@ -364,6 +364,7 @@ TEST(AdmittanceCache, MissThenHitThenDamagedEntry) {
   // An entry holding another table (e.g. copied by hand): not used.
   const AdmittanceTable other = aero::compute_admittance(small_3d(), acc);
   write_file(path, other, acc);
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);  // private, as written
   ::testing::internal::CaptureStderr();
   const AdmittanceTable fourth = integrate::load_or_compute(sp, acc, co, &origin);
   err = ::testing::internal::GetCapturedStderr();

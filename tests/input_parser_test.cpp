@@ -352,7 +352,7 @@ TEST(InputParser, EntriesAndReport) {
 
 TEST(InputParser, MissingFileIsAnIoError) {
   EXPECT_EQ(error_of([] { ParameterSet::parse_file("/nonexistent/x.inp"); }, ErrorKind::Io),
-            "/nonexistent/x.inp: cannot open the input file");
+            "/nonexistent/x.inp: cannot open the input file (No such file or directory)");
 }
 
 TEST(InputParser, AppendixDExampleParsesCleanly) {

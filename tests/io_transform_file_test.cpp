@@ -411,6 +411,8 @@ TEST(TransformCache, EntryOfOtherParametersOrDamagedIsAMissWithAWarning) {
   aero::AdmittanceSpec other = small_spec();
   other.mach = 1.35;
   write_file(e.path, small_forms(), other);
+  std::filesystem::permissions(e.path, std::filesystem::perms::owner_read |
+                                           std::filesystem::perms::owner_write);
   ::testing::internal::CaptureStderr();
   EXPECT_FALSE(io::transform_cache_load(e, co));
   std::string err = ::testing::internal::GetCapturedStderr();

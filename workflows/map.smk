@@ -186,10 +186,14 @@ POINT_RUNTIME = SETTINGS["point_runtime"]
 # single quotes, a ' as '"'"', so every byte reaches the tool as written). They are used in the
 # rules through this global and not through `params`: Snakemake 7 reruns a job whose params
 # changed, and an extended axis changes this string while the old points (same keys) stay valid.
+# --max-memory is the point job's memory (point_mem_mb): `plan` refuses at parse time a point
+# that would need more than its Slurm job may use, instead of a job killed for memory.
+MAX_MEMORY = str(POINT_MEM_MB * 1024 * 1024)
 MAP_ARGS = " ".join(
     [shlex.quote(CASE)]
     + [f"--axis {shlex.quote(a)}" for a in AXES]
     + [f"--set {shlex.quote(s)}" for s in SETS]
+    + [f"--max-memory {MAX_MEMORY}"]
 )
 
 
@@ -199,6 +203,7 @@ def _plan():
         command += ["--axis", a]
     for s in SETS:
         command += ["--set", s]
+    command += ["--max-memory", MAX_MEMORY]
     try:
         done = subprocess.run(command, capture_output=True, text=True)
     except OSError as e:

@@ -18,11 +18,13 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <new>
 #include <string>
 #include <utility>
 
 #include "core/cli_error.hpp"
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "core/log.hpp"
 #include "core/signals.hpp"
 #include "taifun/version.hpp"
@@ -32,7 +34,8 @@ namespace taifun {
 // The exit code of the exception being handled (call inside a catch block), after writing its
 // one line to `log`: Interrupted -> 128 + signal; Error -> exit_code(kind) (128 + signal when a
 // signal arrived meanwhile: the error is then a consequence of the interruption);
-// std::filesystem errors -> I/O; anything else is a bug -> "internal error", kExitInternal.
+// std::filesystem errors -> I/O; out of memory (std::bad_alloc) -> a resource error, kExitInput,
+// naming what to lower; anything else is a bug -> "internal error", kExitInternal.
 // `interrupted_note` is appended to the message of an interruption ("; the finished points are
 // kept").
 inline int report_current_exception(Log& log, const std::string& interrupted_note = "") {
@@ -44,6 +47,9 @@ inline int report_current_exception(Log& log, const std::string& interrupted_not
   } catch (const Error& e) {
     log.error(e.what());
     return interrupt_exit_code(exit_code(e.kind()));
+  } catch (const std::bad_alloc&) {
+    log.error(out_of_memory_message());
+    return interrupt_exit_code(kExitInput);
   } catch (const std::filesystem::filesystem_error& e) {
     // "<path>: <why>" (the message of std::filesystem repeats the operation in C++ words).
     const std::string p = e.path1().string();
@@ -79,6 +85,28 @@ class Tool {
     (where ? *where : app_).add_flag("-q,--quiet", quiet_, help);
   }
   bool quiet() const noexcept { return quiet_; }
+  // --max-steps, --max-memory, --max-output-bytes (and --max-runs with `runs`) on `where`
+  // (default: the tool's app); run() makes them the process's limits (core/limits.hpp) before
+  // the body, so every reader and estimate of the tool applies the same ones.
+  void add_resource_options(CLI::App* where = nullptr, bool runs = false) {
+    CLI::App& a = where ? *where : app_;
+    a.add_option("--max-steps", limits_.max_steps,
+                 "refuse a run of more time steps (default 1e9)")
+        ->check(CLI::PositiveNumber);
+    a.add_option("--max-memory", limits_.max_memory_bytes,
+                 "refuse work (a run, a table, a read) that needs more memory, in bytes "
+                 "(default 4 GiB = 4294967296)")
+        ->check(CLI::PositiveNumber);
+    a.add_option("--max-output-bytes", limits_.max_output_bytes,
+                 "refuse work that would write more (history, surface, tables, kept study runs; "
+                 "default 16 GiB = 17179869184)")
+        ->check(CLI::PositiveNumber);
+    if (runs)
+      a.add_option("--max-runs", limits_.max_runs,
+                   "refuse a parameter iteration of more runs (default 1000)")
+          ->check(CLI::PositiveNumber);
+  }
+  const ResourceLimits& limits() const noexcept { return limits_; }
   // Appended to the one-line message of an interruption (e.g. what was kept).
   void set_interrupted_note(std::string note) { interrupted_note_ = std::move(note); }
 
@@ -94,7 +122,8 @@ class Tool {
     }
     if (version_) return print_version();
     Log log(name_, !quiet_);
-    install_signal_handlers();
+    install_signal_handlers(name_);
+    set_process_limits(limits_);
     try {
       return body(log);
     } catch (...) {
@@ -111,6 +140,7 @@ class Tool {
   std::string name_;
   CLI::App app_;
   bool version_ = false, quiet_ = false;
+  ResourceLimits limits_;
   std::string interrupted_note_;
 };
 

@@ -304,10 +304,12 @@ void set_initial_conditions(Case& c, const ParameterSet& p) {
       if (e->index <= total) {
         (*target)[static_cast<std::size_t>(e->index - 1)] = std::get<double>(e->value);
       } else {
-        c.diagnostics.push_back(
-            {Level::Warning, e->file, e->line, e->identifier,
-             fmt::format("mode {} does not exist (Number of modes x Spanwise modes = {}); ignored",
-                         e->index, total)});
+        Diagnostic d{Level::Warning, e->file, e->line, e->identifier,
+                     fmt::format("mode {} does not exist (Number of modes x Spanwise modes = {}); "
+                                 "ignored",
+                                 e->index, total)};
+        d.kind = Kind::Ignored;
+        c.diagnostics.push_back(std::move(d));
       }
     }
   }

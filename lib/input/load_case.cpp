@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
+#include "input/registry.hpp"
 
 namespace taifun::input {
 
@@ -24,6 +24,7 @@ Level policy_level(const Diagnostic& d, const LoadOptions& o) {
       return o.strict ? Level::Error : Level::Warning;
     case Kind::Duplicate:
       return Level::Note;
+    case Kind::Ignored:
     case Kind::Other:
       break;
   }
@@ -43,15 +44,7 @@ std::string ignored_value(const ParameterSet& p, const Diagnostic& d) {
 }  // namespace
 
 std::string read_input_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorKind::Io, path, "is a directory, not an input file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, path, "cannot open the input file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw Error(ErrorKind::Io, path, "cannot read the input file");
-  return buf.str();
+  return read_text_file(path, "input file");
 }
 
 // The output estimate divides by output_every (>= 1, taifun-run --output-every); a limit
@@ -117,6 +110,17 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
     throw Error(ErrorKind::Input, last.identifier, last.message, {last.file, last.line});
   }
   for (const std::string& s : o.sets) p.apply_override(s);
+  // A file (with its --set lines) that gives only output settings would run the all-default
+  // panel in place of a case nobody wrote: refused, like a file with no identifier at all.
+  bool physics = false;
+  for (const Entry* e : p.entries())
+    if ((e->source == Source::File || e->source == Source::Override) && !output_only(*e->spec))
+      physics = true;
+  if (!physics)
+    throw Error(ErrorKind::Input, file,
+                "only output settings are given (Output ..., Plot ..., surface settings): no "
+                "identifier of the case itself, which would run on every default; give the "
+                "case's values (docs/input.md)");
   out.c = build_case_located(p, file);
   if (o.check_resources) check_resources(p, out.c, o.limits, file, o.output_every);
   return out;
@@ -137,7 +141,12 @@ void report_input(const LoadedCase& loaded, const LoadOptions& o, Log& log, bool
         break;
     }
   }
-  for (const Diagnostic& d : loaded.c.diagnostics) log.warning(d.located());
+  // A given value the case ignores changes the answer: an alert (survives -q), like a typo.
+  for (const Diagnostic& d : loaded.c.diagnostics)
+    if (d.kind == Kind::Ignored)
+      log.alert(d.located());
+    else
+      log.warning(d.located());
 }
 
 Case build_stored_case(const ParameterSet& parameters, const std::string& where) {

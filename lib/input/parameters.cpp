@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 
 namespace taifun::input {
 
@@ -403,12 +404,7 @@ ParameterSet ParameterSet::parse(std::string_view text, std::string file) {
 }
 
 ParameterSet ParameterSet::parse_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, path, "cannot open the input file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw Error(ErrorKind::Io, path, "cannot read the input file");
-  return parse(buf.str(), path);
+  return parse(read_text_file(path, "input file"), path);
 }
 
 void ParameterSet::apply_override(std::string_view line) { accept_line(line, "--set", 0, true); }

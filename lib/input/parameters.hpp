@@ -30,6 +30,8 @@ enum class Kind {
   UnknownIdentifier,  // an assignment to an unknown identifier close to a known one (Warning)
   NoSeparator,        // a known identifier and a value without '=' or ':' (Warning)
   Duplicate,          // an identifier given again; the later line wins (Note)
+  Ignored,            // a value given for something that does not exist in the case (Warning;
+                      // an alert: it changes the answer, so -q never hides it)
   Other               // anything else (case-building warnings)
 };
 

@@ -617,6 +617,11 @@ std::string indexed_identifier(const ParameterSpec& s, int k) {
   return s.identifier.substr(0, s.identifier.size() - 2) + std::to_string(k) + ")";
 }
 
+bool output_only(const ParameterSpec& s) {
+  if (s.section == kSectionOutput || s.section == kSectionSurface) return true;
+  return s.section == kSectionPlot && s.identifier != "Plot points";
+}
+
 bool is_study_parameter(const ParameterSpec& s) {
   return !s.indexed && (s.type == ValueType::Real || s.type == ValueType::Int) &&
          (s.section == kSectionNonDimensional || s.section == kSectionDimensioned ||

@@ -105,6 +105,12 @@ std::string indexed_identifier(const ParameterSpec& spec, int k);
 // the numeric (real or int), non-indexed identifiers of the two parameter-definition sections.
 bool is_study_parameter(const ParameterSpec& spec);
 
+// True for the settings that change only what is written or shown, never a result: the
+// Output settings, the Surface deformations and the Plot options other than Plot points (the
+// analysis point). A map's point key leaves them out; a file that sets nothing else is refused
+// (load_case: it would run the all-default case).
+bool output_only(const ParameterSpec& spec);
+
 // The identifier table of docs/input.md (Markdown), generated from the registry.
 std::string registry_markdown_table();
 

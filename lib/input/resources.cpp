@@ -208,16 +208,4 @@ void check_resources(const ParameterSet& p, const Case& c, const ResourceLimits&
   }
 }
 
-std::string format_bytes(double b) {
-  if (!std::isfinite(b)) return "more than 1e308 B";
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-  int u = 0;
-  while (b >= 1024 && u < 6) {
-    b /= 1024;
-    ++u;
-  }
-  if (u == 6 && b >= 1024) return fmt::format("{:.3g} EiB", b);
-  return u == 0 ? fmt::format("{:.0f} B", b) : fmt::format("{:.3g} {}", b, units[u]);
-}
-
 }  // namespace taifun::input

@@ -9,17 +9,14 @@
 // (the largest thesis run: 12 modes, Delta tau = 2e-5, Max tau = 10, 5e5 steps, ~0.2 GB).
 #include <string>
 
+#include "core/limits.hpp"
 #include "input/case.hpp"
 #include "input/parameters.hpp"
 
 namespace taifun::input {
 
-struct ResourceLimits {
-  double max_steps = 1e9;                               // time steps of one run
-  double max_output_bytes = 16.0 * 1024 * 1024 * 1024;  // history + surface, all runs
-  double max_memory_bytes = 4.0 * 1024 * 1024 * 1024;   // of one run
-  double max_runs = 1000;                               // runs of a parameter iteration
-};
+// The limits themselves are the process's resource rule (core/limits.hpp).
+using taifun::ResourceLimits;
 
 struct ResourceEstimate {
   double steps = 0;          // Max tau / Delta tau
@@ -43,7 +40,6 @@ ResourceEstimate estimate_resources(const Case& c, int output_every = 1);
 void check_resources(const ParameterSet& parameters, const Case& c, const ResourceLimits& limits,
                      const std::string& file, int output_every = 1);
 
-// "1.5 GiB", "312 MiB", "640 B".
-std::string format_bytes(double bytes);
+using taifun::format_bytes;
 
 }  // namespace taifun::input

@@ -120,12 +120,31 @@ CacheEntry make_entry(std::string text, std::string key, const CacheOptions& o,
 bool regular_entry_present(const CacheEntry& e, const CacheOptions& o, const CacheNames& n) {
   struct stat st {};
   if (::lstat(e.path.c_str(), &st) != 0) return false;
-  if (S_ISREG(st.st_mode)) return true;
-  // Never followed: a link could point at an entry the user did not compute. The entry is
-  // recomputed and the link replaced by a regular entry (rename does not follow it).
-  warn(o, fmt::format("{}: {} is {}, not a regular file; not used, {}", n.noun, e.path,
-                      S_ISLNK(st.st_mode) ? "a symbolic link" : "special", n.redo));
-  return false;
+  if (!S_ISREG(st.st_mode)) {
+    // Never followed or opened: a link could point at an entry the user did not compute, a FIFO
+    // would block the open. The entry is recomputed and replaced by a regular entry (rename
+    // does not follow a link and replaces a FIFO).
+    warn(o, fmt::format("{}: {} is {}, not a regular file; not used, {}", n.noun, e.path,
+                        S_ISLNK(st.st_mode)    ? "a symbolic link"
+                        : S_ISFIFO(st.st_mode) ? "a FIFO"
+                                               : "special",
+                        n.redo));
+    return false;
+  }
+  // Entries are written 0600 by this user; another owner or mode means someone else wrote or
+  // changed it (as ssh treats a key file): not used, recomputed and replaced by a private one.
+  if (st.st_uid != ::geteuid() || (st.st_mode & 077) != 0) {
+    warn(o, fmt::format("{}: {} is {} (mode {:04o}); entries are private to their owner (0600): "
+                        "not used, {}",
+                        n.noun, e.path,
+                        st.st_uid != ::geteuid()
+                            ? fmt::format("owned by uid {}, not by you (uid {})", st.st_uid,
+                                          ::geteuid())
+                            : std::string("readable or writable by others"),
+                        st.st_mode & 07777, n.redo));
+    return false;
+  }
+  return true;
 }
 
 void warn_unusable(const CacheOptions& o, const CacheNames& n, const std::exception& why) {
@@ -137,6 +156,7 @@ bool store_entry(const CacheEntry& e, const CacheOptions& o, const CacheNames& n
   try {
     OutputOptions oo;
     oo.private_file = true;
+    oo.replace_special = true;  // a FIFO at the entry is replaced, never written into
     AtomicOutput out(e.path, oo);
     const std::vector<std::string> args = own_command_line();
     std::vector<const char*> argv;
@@ -163,7 +183,14 @@ bool cache_store(const CacheEntry& entry, const aero::AdmittanceTable& t,
 
 std::string cache_dir(const CacheOptions& o) {
   if (!o.dir.empty()) return o.dir;
-  if (std::string d = env("TAIFUN_CACHE_DIR"); !d.empty()) return d;
+  if (std::string d = env("TAIFUN_CACHE_DIR"); !d.empty()) {
+    // Relative, it would name another directory in every working directory (as XDG says of
+    // its own variables); the user means one place.
+    if (d.front() != '/')
+      throw Error(ErrorKind::Usage, "TAIFUN_CACHE_DIR",
+                  fmt::format("must be an absolute path (got '{}')", d));
+    return d;
+  }
   if (std::string x = env("XDG_CACHE_HOME"); !x.empty() && x.front() == '/')
     return (fs::path(x) / "taifun").string();
   if (std::string h = env("HOME"); !h.empty()) return (fs::path(h) / ".cache" / "taifun").string();
@@ -193,7 +220,7 @@ std::optional<aero::AdmittanceTable> cache_load(const CacheEntry& entry, const C
         AdmittanceFileInfo info;
         aero::AdmittanceTable t;
         {
-          File f = File::open_read(path);
+          File f = File::open_read(path, "", false);
           t = read_admittance(f, &info);
         }
         // An entry written before checksums (admittance schema version 1) cannot be verified:

@@ -33,7 +33,8 @@ struct CacheOptions {
 };
 
 // The directory used for `o` (not created). Empty variables count as unset; XDG_CACHE_HOME is
-// used only when absolute. Throws Error(Io, "cache", ...) when none of dir, TAIFUN_CACHE_DIR,
+// used only when absolute; a relative TAIFUN_CACHE_DIR is Error(Usage). Throws Error(Io,
+// "cache", ...) when none of dir, TAIFUN_CACHE_DIR,
 // XDG_CACHE_HOME and HOME is set.
 std::string cache_dir(const CacheOptions& o);
 

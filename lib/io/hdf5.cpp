@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "taifun::io assumes 64-bit hid_t (HDF5 1.10+)");
 static_assert(sizeof(hsize_t) == sizeof(std::uint64_t));
@@ -176,9 +178,13 @@ std::string valid_utf8(std::string_view s) {
   return out;
 }
 
+// Saturates at 2^64 - 1 (a damaged file may declare dims whose product overflows).
 std::uint64_t product(const Dims& d) {
   std::uint64_t n = 1;
-  for (auto x : d) n *= x;
+  for (auto x : d) {
+    if (x == 0) return 0;
+    n = n > ~std::uint64_t{0} / x ? ~std::uint64_t{0} : n * x;
+  }
   return n;
 }
 
@@ -519,6 +525,38 @@ void Attribute::fail(std::string_view action) const {
   throw_hdf5(ctx_->name, where_, fmt::format("attribute '{}': {}", name_, action));
 }
 
+namespace {
+// The memory rule of every read (core/limits.hpp): `elements` values of `bytes_each` in memory
+// must fit --max-memory, checked before anything is allocated. Error(Input): the file is what
+// it is, the limit is what the user can raise.
+void check_memory(std::uint64_t elements, std::size_t bytes_each, const std::string& file,
+                  std::string_view path, std::string_view what) {
+  const double need = static_cast<double>(elements) * static_cast<double>(bytes_each);
+  const double limit = process_limits().max_memory_bytes;
+  if (need > limit)
+    throw_plain(ErrorKind::Input, file, path,
+                fmt::format("{} of {} values needs {} in memory (limit {}, --max-memory)", what,
+                            elements, format_bytes(need), format_bytes(limit)));
+}
+
+// An attribute's data are stored in full in its object header (or dense storage): a damaged
+// header whose dataspace or type claims more than is stored is refused before the buffer of
+// the claimed size is allocated.
+void check_attribute_size(hid_t attr, hid_t file_type, std::uint64_t elements,
+                          std::size_t bytes_each, const std::string& file, const std::string& where,
+                          const std::string& name) {
+  if (elements == 0) return;
+  check_memory(elements, bytes_each, file, where, fmt::format("attribute '{}'", name));
+  const std::size_t type_size = H5Tget_size(file_type);
+  const double need = static_cast<double>(elements) * static_cast<double>(type_size);
+  const double have = static_cast<double>(H5Aget_storage_size(attr));
+  if (type_size == 0 || have < need)
+    throw_plain(ErrorKind::Io, file, where,
+                fmt::format("attribute '{}': damaged: {} bytes stored for {} values of {} bytes",
+                            name, have, elements, type_size));
+}
+}  // namespace
+
 Dataspace Attribute::space() const {
   const Hdf5Lock lock;
   hid_t s = H5Aget_space(id());
@@ -540,6 +578,7 @@ std::string Attribute::read_string() const {
   if (num_elements() != 1)
     throw_plain(ErrorKind::Io, ctx_->name, where_,
                 fmt::format("attribute '{}': expected one string", name_));
+  if (H5Tis_variable_str(t) <= 0) check_attribute_size(id(), t, 1, H5Tget_size(t), ctx_->name, where_, name_);
   std::string out;
   hid_t a = id();
   if (!read_one_string(
@@ -557,7 +596,9 @@ std::vector<double> Attribute::read_doubles() const {
   if (c != H5T_FLOAT && c != H5T_INTEGER)
     throw_plain(ErrorKind::Io, ctx_->name, where_,
                 fmt::format("attribute '{}': not numeric", name_));
-  std::vector<double> v(num_elements());
+  const std::uint64_t n = num_elements();
+  check_attribute_size(id(), t, n, sizeof(double), ctx_->name, where_, name_);
+  std::vector<double> v(n);
   if (!v.empty() && H5Aread(id(), H5T_NATIVE_DOUBLE, v.data()) < 0) fail("cannot read");
   return v;
 }
@@ -570,7 +611,9 @@ std::vector<std::int64_t> Attribute::read_ints() const {
   if (H5Tget_class(t) != H5T_INTEGER)
     throw_plain(ErrorKind::Io, ctx_->name, where_,
                 fmt::format("attribute '{}': not an integer", name_));
-  std::vector<std::int64_t> v(num_elements());
+  const std::uint64_t n = num_elements();
+  check_attribute_size(id(), t, n, sizeof(std::int64_t), ctx_->name, where_, name_);
+  std::vector<std::int64_t> v(n);
   if (!v.empty() && H5Aread(id(), H5T_NATIVE_INT64, v.data()) < 0) fail("cannot read");
   return v;
 }
@@ -1004,21 +1047,63 @@ namespace {
 // HDF5 1.10 trusts a damaged file's layout and fill-value messages: a dataset whose data were
 // never stored (read through the fill-value path) or whose compact/contiguous storage is smaller
 // than its dataspace makes H5Dread copy past the end of HDF5's own buffer (heap-buffer-overflow
-// found by tests/fuzz/fuzz_hdf5). Every TAIFUN writer stores the data of every dataset it
-// creates, so numeric reads refuse both first. Empty when the storage is plausible.
-std::string storage_shortfall(hid_t dset, hid_t file_type, std::uint64_t elements) {
+// found by tests/fuzz/fuzz_hdf5), and a chunked dataset may declare any extent (1e10 rows)
+// over chunks never written, which H5Dread fills in with the fill value after we allocated the
+// declared size. Every TAIFUN writer stores the data of every dataset (every chunk) it creates,
+// so numeric reads refuse all of these first, before any buffer of the declared size exists.
+// Empty when the storage is plausible.
+std::string storage_shortfall(hid_t dset, hid_t file_type, const Dims& dims) {
+  const std::uint64_t elements = product(dims);
   if (elements == 0) return {};
   const std::uint64_t have = H5Dget_storage_size(dset);
   if (have == 0) return "damaged dataset: no data stored";
   const hid_t dcpl = H5Dget_create_plist(dset);
   if (dcpl < 0) return "cannot get the dataset's creation properties";
+  Handle dcpl_h(dcpl, HandleKind::PropList);
   const H5D_layout_t layout = H5Pget_layout(dcpl);
-  H5Pclose(dcpl);
-  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return {};  // chunks: filtered sizes
-  const std::uint64_t need = elements * H5Tget_size(file_type);
-  if (have >= need) return {};
-  return fmt::format("damaged dataset: {} bytes stored for {} elements of {} bytes", have, elements,
-                     H5Tget_size(file_type));
+  const std::size_t type_size = H5Tget_size(file_type);
+  const double need = static_cast<double>(elements) * static_cast<double>(type_size);
+  if (layout == H5D_COMPACT || layout == H5D_CONTIGUOUS) {
+    if (static_cast<double>(have) >= need) return {};
+    return fmt::format("damaged dataset: {} bytes stored for {} elements of {} bytes", have,
+                       elements, type_size);
+  }
+  if (layout != H5D_CHUNKED) return "unsupported storage layout";
+  const int rank = static_cast<int>(dims.size());
+  std::vector<hsize_t> chunk(dims.size(), 0);
+  if (rank == 0 || H5Pget_chunk(dcpl, rank, chunk.data()) != rank)
+    return "damaged dataset: no chunk dimensions";
+  double needed = 1, chunk_elements = 1;
+  for (int k = 0; k < rank; ++k) {
+    if (chunk[k] == 0) return "damaged dataset: a chunk dimension is 0";
+    needed *= std::ceil(static_cast<double>(dims[k]) / static_cast<double>(chunk[k]));
+    chunk_elements *= static_cast<double>(chunk[k]);
+  }
+  hsize_t stored = 0;
+  // HDF5 1.10 takes the dataset's own dataspace here (H5S_ALL is refused).
+  const hid_t space = H5Dget_space(dset);
+  if (space < 0) return "cannot get the dataspace";
+  const Handle space_h(space, HandleKind::Dataspace);
+  if (H5Dget_num_chunks(dset, space, &stored) < 0) return "cannot count the stored chunks";
+  if (static_cast<double>(stored) < needed)
+    return fmt::format("damaged dataset: {} of its {} chunks stored (its extent was declared "
+                       "beyond the data written)",
+                       stored, needed);
+  // Unfiltered chunks are stored at full size; filtered ones may be smaller (compression).
+  if (H5Pget_nfilters(dcpl) == 0 &&
+      static_cast<double>(have) < needed * chunk_elements * static_cast<double>(type_size))
+    return fmt::format("damaged dataset: {} bytes stored for {} chunks of {} elements", have,
+                       needed, chunk_elements);
+  return {};
+}
+
+// Both rules of a numeric read of `dims` before the buffer exists: storage first (a damaged
+// file is what it is, whatever the limit), then memory (what the user may raise).
+void check_dataset_read(hid_t dset, hid_t file_type, const Dims& dims, std::size_t bytes_each,
+                        const Dims& wanted, const std::string& file, const std::string& path) {
+  if (const std::string why = storage_shortfall(dset, file_type, dims); !why.empty())
+    throw_plain(ErrorKind::Io, file, path, why);
+  check_memory(product(wanted), bytes_each, file, path, "dataset");
 }
 }  // namespace
 
@@ -1030,9 +1115,9 @@ std::vector<double> Dataset::read_doubles() const {
   H5T_class_t c = H5Tget_class(t);
   if (c != H5T_FLOAT && c != H5T_INTEGER)
     throw_plain(ErrorKind::Io, file_name(), path_, "dataset is not numeric");
-  std::vector<double> v(num_elements());
-  if (const std::string why = storage_shortfall(id(), t, v.size()); !why.empty())
-    throw_plain(ErrorKind::Io, file_name(), path_, why);
+  const Dims d = dims();
+  check_dataset_read(id(), t, d, sizeof(double), d, file_name(), path_);
+  std::vector<double> v(product(d));
   if (!v.empty() && H5Dread(id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail("cannot read dataset");
   return v;
@@ -1045,9 +1130,9 @@ std::vector<std::int64_t> Dataset::read_ints() const {
   Datatype th = Datatype::adopt(t);
   if (H5Tget_class(t) != H5T_INTEGER)
     throw_plain(ErrorKind::Io, file_name(), path_, "dataset is not of integer type");
-  std::vector<std::int64_t> v(num_elements());
-  if (const std::string why = storage_shortfall(id(), t, v.size()); !why.empty())
-    throw_plain(ErrorKind::Io, file_name(), path_, why);
+  const Dims d = dims();
+  check_dataset_read(id(), t, d, sizeof(std::int64_t), d, file_name(), path_);
+  std::vector<std::int64_t> v(product(d));
   if (!v.empty() && H5Dread(id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail("cannot read dataset");
   return v;
@@ -1082,10 +1167,9 @@ std::vector<double> Dataset::read_rows(std::uint64_t first, std::uint64_t count)
     throw_plain(ErrorKind::Io, file_name(), path_, "dataset is not numeric");
   Dims cnt = d;
   cnt[0] = count;
+  if (product(cnt) == 0) return {};
+  check_dataset_read(id(), t, d, sizeof(double), cnt, file_name(), path_);
   std::vector<double> v(product(cnt));
-  if (v.empty()) return v;
-  if (const std::string why = storage_shortfall(id(), t, product(d)); !why.empty())
-    throw_plain(ErrorKind::Io, file_name(), path_, why);
   std::vector<hsize_t> start(d.size(), 0), hc(cnt.begin(), cnt.end());
   start[0] = first;
   if (H5Sselect_hyperslab(fs.id(), H5S_SELECT_SET, start.data(), nullptr, hc.data(), nullptr) < 0)
@@ -1105,6 +1189,8 @@ std::string Dataset::read_text() const {
     throw_plain(ErrorKind::Io, file_name(), path_, "dataset is not a string");
   if (num_elements() != 1)
     throw_plain(ErrorKind::Io, file_name(), path_, "expected a scalar string dataset");
+  if (H5Tis_variable_str(t) <= 0)
+    check_dataset_read(id(), t, dims(), H5Tget_size(t), dims(), file_name(), path_);
   std::string out;
   hid_t d = id();
   if (!read_one_string(
@@ -1258,14 +1344,61 @@ detail::ContextPtr new_context(const std::string& name) {
   throw Error(ErrorKind::Io, name, "not an HDF5 file or truncated");
 }
 
-void check_readable(const std::string& path, const std::string& name) {
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0)
-    throw Error(ErrorKind::Io, name, std::string("cannot open (") + std::strerror(errno) + ")");
-  if (S_ISDIR(st.st_mode)) throw Error(ErrorKind::Io, name, "cannot open (Is a directory)");
-  if (::access(path.c_str(), R_OK) != 0)
-    throw Error(ErrorKind::Io, name, std::string("cannot open (") + std::strerror(errno) + ")");
-}
+// An input file opened for HDF5: opened here first without blocking (O_NONBLOCK: a FIFO without
+// a writer does not hang the open; O_NOFOLLOW when `follow` is false) and checked to be a
+// regular file, since HDF5 reads by offset and a FIFO, device or socket is never one. HDF5 then
+// opens the very file checked, through /proc/self/fd/N, so nothing can be swapped in between.
+// The descriptor closes with this object, after H5Fopen.
+class CheckedInput {
+ public:
+  CheckedInput(const std::string& path, const std::string& name, bool follow, bool write) {
+    const int flags = (write ? O_RDWR : O_RDONLY) | O_NONBLOCK | O_CLOEXEC | O_NOCTTY |
+                      (follow ? 0 : O_NOFOLLOW);
+    fd_ = ::open(path.c_str(), flags);
+    if (fd_ < 0) {
+      const int e = errno;
+      struct stat st {};
+      if (e == EISDIR || (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)))
+        throw Error(ErrorKind::Io, name, "cannot open (Is a directory)");
+      if (e == ELOOP && !follow)
+        throw Error(ErrorKind::Io, name, "cannot open (a symbolic link; not followed)");
+      throw Error(ErrorKind::Io, name, std::string("cannot open (") + std::strerror(e) + ")");
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      throw Error(ErrorKind::Io, name, std::string("cannot open (") + std::strerror(e) + ")");
+    }
+    if (S_ISDIR(st.st_mode)) {
+      ::close(fd_);
+      throw Error(ErrorKind::Io, name, "cannot open (Is a directory)");
+    }
+    if (!S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw Error(ErrorKind::Io, name,
+                  fmt::format("cannot open: a {}, not a regular file (HDF5 reads files by "
+                              "offset; send a stream through '-' instead)",
+                              S_ISFIFO(st.st_mode)   ? "FIFO"
+                              : S_ISSOCK(st.st_mode) ? "socket"
+                                                     : "device"));
+    }
+    path_ = fmt::format("/proc/self/fd/{}", fd_);
+    struct stat again {};
+    // Without /proc (a chroot), the path itself (checked just now).
+    if (::stat(path_.c_str(), &again) != 0 || again.st_ino != st.st_ino ||
+        again.st_dev != st.st_dev)
+      path_ = path;
+  }
+  CheckedInput(const CheckedInput&) = delete;
+  CheckedInput& operator=(const CheckedInput&) = delete;
+  ~CheckedInput() { ::close(fd_); }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+};
 }  // namespace
 
 File File::create(const std::string& path, const std::string& display_name) {
@@ -1336,13 +1469,13 @@ bool File::disk_identity(std::uint64_t* dev, std::uint64_t* ino) const {
   return true;
 }
 
-File File::open_read(const std::string& path, const std::string& display_name) {
+File File::open_read(const std::string& path, const std::string& display_name, bool follow) {
   const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name.empty() ? path : display_name);
-  check_readable(path, ctx->name);
+  const CheckedInput in(path, ctx->name, follow, false);
   Handle fapl = make_fapl(ctx->name);
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id());
+  hid_t f = H5Fopen(in.path().c_str(), H5F_ACC_RDONLY, fapl.id());
   if (f < 0) throw_open_failure(ctx->name);
   Handle fh(f, HandleKind::File);
   Handle root = open_root(f, ctx->name);
@@ -1353,9 +1486,9 @@ File File::open_rw(const std::string& path, const std::string& display_name) {
   const Hdf5Lock lock;
   ensure_init();
   auto ctx = new_context(display_name.empty() ? path : display_name);
-  check_readable(path, ctx->name);
+  const CheckedInput in(path, ctx->name, true, true);
   Handle fapl = make_fapl(ctx->name);
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id());
+  hid_t f = H5Fopen(in.path().c_str(), H5F_ACC_RDWR, fapl.id());
   if (f < 0) throw_open_failure(ctx->name);
   Handle fh(f, HandleKind::File);
   Handle root = open_root(f, ctx->name);

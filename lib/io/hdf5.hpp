@@ -352,7 +352,11 @@ class File : public Group {
   // taken, *name_taken is set and an empty File returned (nullptr: an Error instead).
   static File create_new(const std::string& path, const std::string& display_name,
                          bool private_file, bool* name_taken);
-  static File open_read(const std::string& path, const std::string& display_name = "");
+  // Opens an existing file read-only. Only a regular file is opened (a FIFO, device or socket is
+  // refused without blocking: HDF5 reads by offset); with `follow` false a symbolic link is
+  // refused too (cache entries, point files).
+  static File open_read(const std::string& path, const std::string& display_name = "",
+                        bool follow = true);
   static File open_rw(const std::string& path, const std::string& display_name = "");
   // In-memory file (core driver, no backing store); take its bytes with close_to_image().
   static File create_in_memory(const std::string& display_name = "<memory>",

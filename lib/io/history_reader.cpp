@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "input/registry.hpp"
+#include "io/history_check.hpp"
 #include "io/layout_check.hpp"
 #include "io/output.hpp"
 
@@ -42,9 +43,9 @@ HistoryData read_history(const File& f) {
     if (!f.exists(name))
       throw Error(ErrorKind::Io, f.file_name(),
                   fmt::format("not a TAIFUN history: no dataset '{}'", name));
-  // Every dataset against its dimensions (w of [time, x], q of [time, mode], ...), before
+  // The one validation of every reader (kind, version, dimensions, time, x, modes), before
   // anything is indexed.
-  check_dimensions(f, history_layout());
+  check_history(f);
   h.time = f.open_dataset("time").read_doubles();
   h.x = f.open_dataset("x").read_doubles();
   h.w = f.open_dataset("w").read_matrix();
@@ -76,15 +77,9 @@ HistoryData read_history(const std::string& path) {
 
 HistoryModel read_history_model(const File& h) {
   const std::string file = h.file_name();
-  const std::string kind = h.has_attr("taifun_file_kind") ? h.string_attr("taifun_file_kind") : "";
-  if (kind != "history")
-    throw Error(ErrorKind::Input, file,
-                kind.empty()
-                    ? std::string("not a TAIFUN history file (no taifun_file_kind)")
-                    : fmt::format("not a TAIFUN history file (taifun_file_kind = '{}')", kind));
+  check_history(h);  // kind, version, dimensions, time, x, mode indices
   for (const char* p : {"model", "derived", "input", "mode_m", "mode_n", "q", "time"})
     if (!h.exists(p)) throw Error(ErrorKind::Input, file + ":/" + p, "missing in the history file");
-  check_dimensions(h, history_layout());  // q of [time, mode], mode_m/mode_n of [mode]
   HistoryModel m;
   m.edges = h.open_group("model").string_attr("edges");
   m.edges_where = file + ":/model";

@@ -70,7 +70,11 @@ int status_code(const std::string& status) {
 
 void write_point_file(const std::string& path, const PointResult& r, std::string_view tool,
                       int argc, const char* const* argv) {
-  AtomicOutput out(path);
+  // A point file is a member of the map's point folder: a FIFO planted there is replaced,
+  // never opened (a writer into it would wait forever).
+  OutputOptions oo;
+  oo.replace_special = true;
+  AtomicOutput out(path, oo);
   File& f = out.file();
   write_provenance(f, tool, argc, argv, "TAIFUN map point");
   f.set_string_attr("taifun_file_kind", "map-point");

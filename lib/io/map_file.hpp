@@ -61,7 +61,8 @@ struct MapAxis {
   std::vector<double> values;
 };
 
-// Writes a point file atomically (temporary + rename; an interrupted tool never publishes it).
+// Writes a point file atomically (temporary + rename; an interrupted tool never publishes it); a
+// FIFO or socket at `path` is replaced, a device refused (OutputOptions::replace_special).
 void write_point_file(const std::string& path, const PointResult& r, std::string_view tool,
                       int argc, const char* const* argv);
 // Reads a point file. Error(Io) when it cannot be read, Error(Input) when it is no point file

@@ -18,6 +18,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include "core/error.hpp"
@@ -42,6 +43,11 @@ int write_all(int fd, const void* data, std::size_t size) {
   const char* p = static_cast<const char*>(data);
   std::size_t off = 0;
   int err = 0;
+  // A pipe, FIFO or terminal whose reader does not read blocks the write: a blocking wait
+  // (a regular file, e.g. a text temporary, is written under the cooperative rule).
+  struct stat st {};
+  std::optional<BlockingWait> wait;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) wait.emplace();
   while (off < size) {
     ssize_t n = ::write(fd, p + off, size - off);
     if (n < 0) {
@@ -96,7 +102,7 @@ std::string temp_name(const std::string& target) {
 enum class Target { Stdout, Replace, InPlace };
 
 // What kind of target `path` is. Checks that it does not name a directory.
-Target classify(const std::string& path, bool binary) {
+Target classify(const std::string& path, bool binary, bool replace_special) {
   if (path.empty()) throw Error(ErrorKind::Usage, "output", "empty output path");
   if (path == "-") {
     if (binary && ::isatty(1))
@@ -107,7 +113,12 @@ Target classify(const std::string& path, bool binary) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw Error(ErrorKind::Io, path, "output path is a directory");
-    if (!S_ISREG(st.st_mode)) {
+    if (!S_ISREG(st.st_mode) && replace_special) {
+      struct stat lst {};
+      // lstat: a link is replaced like a regular file (rename does not follow it).
+      if (::lstat(path.c_str(), &lst) == 0 && (S_ISCHR(lst.st_mode) || S_ISBLK(lst.st_mode)))
+        throw Error(ErrorKind::Io, path, "is a device, not a regular file; not replaced");
+    } else if (!S_ISREG(st.st_mode)) {
       if (binary && S_ISCHR(st.st_mode)) {
         // A terminal is recognised by opening it (isatty needs a descriptor).
         int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
@@ -133,9 +144,14 @@ Target classify(const std::string& path, bool binary) {
   return Target::Replace;
 }
 
-// Opens an existing device or FIFO for writing in place (no creation, no truncation).
+// Opens an existing device or FIFO for writing in place (no creation, no truncation). A FIFO's
+// open waits for a reader: a blocking wait (the first signal ends the tool).
 int open_in_place(const std::string& path) {
-  int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  int fd = -1;
+  {
+    const BlockingWait wait;
+    fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  }
   if (fd < 0) {
     const int e = errno;
     throw Error(ErrorKind::Io, path, "cannot open for writing (" + errno_text(e) + ")");
@@ -246,7 +262,7 @@ void refuse_output_overwriting_input(const std::string& output,
 // ---------------------------------------------------------------------------------------------
 AtomicOutput::AtomicOutput(std::string path, OutputOptions options)
     : path_(std::move(path)), options_(options) {
-  const Target kind = classify(path_, true);
+  const Target kind = classify(path_, true, options_.replace_special);
   if (kind == Target::Stdout) {
     file_ = File::create_in_memory("-");
     return;
@@ -265,10 +281,12 @@ AtomicOutput::AtomicOutput(std::string path, OutputOptions options)
     if (attempt >= 100)
       throw Error(ErrorKind::Io, path_, "cannot create a temporary file (every name taken)");
   }
+  temp_slot_ = register_temporary(temp_);
   file_.disk_identity(&dev_, &ino_);
 }
 
 AtomicOutput::~AtomicOutput() {
+  unregister_temporary(temp_slot_);
   if (committed_) return;
   file_.abandon();  // close and release the ids (errors ignored: the file is abandoned)
   if (!temp_.empty()) ::unlink(temp_.c_str());
@@ -299,6 +317,8 @@ void AtomicOutput::commit(Commit how) {
   if (check) throw_if_interrupted();
   rename_onto(temp_, path_);
   committed_ = true;
+  unregister_temporary(temp_slot_);
+  temp_slot_ = -1;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -333,7 +353,7 @@ class AtomicTextOutput::Buf : public std::streambuf {
 
 AtomicTextOutput::AtomicTextOutput(std::string path, OutputOptions options)
     : path_(std::move(path)) {
-  const Target kind = classify(path_, false);
+  const Target kind = classify(path_, false, options.replace_special);
   if (kind == Target::Stdout) {
     std::cout.flush();  // anything already written to std::cout comes first
     fd_ = 1;
@@ -353,6 +373,7 @@ AtomicTextOutput::AtomicTextOutput(std::string path, OutputOptions options)
         throw Error(ErrorKind::Io, path_, "cannot create a temporary file (" + errno_text(e) + ")");
       }
     }
+    temp_slot_ = register_temporary(temp_);
     own_fd_ = true;
   }
   buf_ = std::make_unique<Buf>(fd_);
@@ -360,6 +381,7 @@ AtomicTextOutput::AtomicTextOutput(std::string path, OutputOptions options)
 }
 
 AtomicTextOutput::~AtomicTextOutput() {
+  unregister_temporary(temp_slot_);
   if (own_fd_ && fd_ >= 0) ::close(fd_);
   if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
 }
@@ -393,6 +415,8 @@ void AtomicTextOutput::commit() {
   throw_if_interrupted();
   rename_onto(temp_, path_);
   committed_ = true;
+  unregister_temporary(temp_slot_);
+  temp_slot_ = -1;
 }
 
 void write_text_output(const std::string& path, std::string_view text) {
@@ -435,7 +459,11 @@ File open_input(const std::string& path) {
       bytes.resize(static_cast<std::size_t>(std::min<std::uint64_t>(used + chunk, cap + 1)));
       if (chunk < (std::size_t{64} << 20)) chunk *= 2;
     }
-    ssize_t n = ::read(0, bytes.data() + used, bytes.size() - used);
+    ssize_t n = 0;
+    {
+      const BlockingWait wait;  // a pipe waits for its writer
+      n = ::read(0, bytes.data() + used, bytes.size() - used);
+    }
     if (n < 0) {
       if (errno == EINTR) continue;
       throw Error(ErrorKind::Io, "-", "cannot read stdin (" + errno_text(errno) + ")");

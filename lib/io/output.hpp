@@ -28,8 +28,11 @@ namespace taifun::io {
 //    is left untouched. Temporaries of dead processes (the pid in the name no longer exists;
 //    the file is ours and regular) found beside the target are removed when a new output is
 //    created there.
-//  * commit() refuses with taifun::Interrupted when a SIGINT/SIGTERM/SIGHUP was received (see
-//    core/signals.hpp), so an interrupted tool never publishes a partial output.
+//  * commit() refuses with taifun::Interrupted when a stop signal was received (see
+//    core/signals.hpp), so an interrupted tool never publishes a partial output. A temporary is
+//    registered with core/signals.hpp while it exists, so that a stop during a blocking wait
+//    (writing to a pipe nobody reads) removes it too; writes to stdout and in-place targets,
+//    and reads of stdin, are such waits.
 // Every write is checked: a lost byte is Error(Io, "<target>", "cannot write (<why>)").
 // EvenIfInterrupted: the caller has made the output a complete file that says it was
 // interrupted (a history with status "interrupted"), so it is published after a signal too.
@@ -37,6 +40,10 @@ enum class Commit { UnlessInterrupted, EvenIfInterrupted };
 
 struct OutputOptions {
   bool private_file = false;  // mode 0600 (cache entries)
+  // A member of a folder the tool owns (a cache entry, a map's point file) is always a regular
+  // file: a FIFO or socket found in its place is never opened but replaced by the new file
+  // (renamed over), and a device there is an error (a device node is never renamed over).
+  bool replace_special = false;
 };
 
 // Writes an HDF5 file atomically. With "-" and in-place targets the file is built in memory
@@ -65,6 +72,7 @@ class AtomicOutput {
   OutputOptions options_;
   bool in_place_ = false;
   std::uint64_t dev_ = 0, ino_ = 0;  // identity of the temporary
+  int temp_slot_ = -1;               // core/signals.hpp register_temporary
   File file_;
   bool committed_ = false;
 };
@@ -89,6 +97,7 @@ class AtomicTextOutput {
   class Buf;
   std::string path_;
   std::string temp_;
+  int temp_slot_ = -1;
   int fd_ = -1;
   bool own_fd_ = false;
   bool committed_ = false;

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/signals.hpp"
+#include "io/history_check.hpp"
 #include "io/layout_check.hpp"
 #include "io/output.hpp"
 
@@ -28,7 +29,7 @@ void require(const File& f, std::initializer_list<const char*> names) {
 
 std::uint64_t export_history(const File& f, std::ostream& out, bool header, int digits) {
   require(f, {"time", "x", "w", "wdot"});
-  check_dimensions(f, history_layout());
+  check_history(f);  // the validation of every history reader
   const Dataset time = f.open_dataset("time"), w = f.open_dataset("w"), wd = f.open_dataset("wdot");
   const std::vector<double> x = f.open_dataset("x").read_doubles();
   const std::uint64_t rows = time.dims().at(0), P = x.size();
@@ -117,8 +118,9 @@ std::string file_kind(const File& f) {
   if (kind != "history" && kind != "surface")
     throw Error(ErrorKind::Input, f.file_name(),
                 kind.empty()
-                    ? std::string("not a TAIFUN history or surface file")
-                    : fmt::format("cannot export a '{}' file (history or surface only)", kind));
+                    ? std::string("not a TAIFUN history or surface file (no taifun_file_kind)")
+                    : fmt::format("not a TAIFUN history or surface file (taifun_file_kind = '{}')",
+                                  kind));
   return kind;
 }
 

@@ -393,7 +393,7 @@ std::optional<TransformForms> transform_cache_load(const CacheEntry& entry, cons
         std::string text;
         TransformForms forms;
         {
-          File f = File::open_read(path);
+          File f = File::open_read(path, "", false);
           forms = read_transform(f, &text);
         }
         // A verified file of other parameters (copied by hand, or a hash collision).

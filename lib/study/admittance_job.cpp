@@ -8,6 +8,7 @@
 
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "core/ticker.hpp"
 #include "input/case.hpp"
 #include "integrate/admittance_tables.hpp"
@@ -165,6 +166,21 @@ void check_values(const Values& v, AdmittanceJob& job) {
   v.ds.require(job.rows <= aero::kMaxAdmittanceRows,
                fmt::format("ds = {} needs {:.0f} steps up to s_max = {:.6g} (limit {:g})",
                            v.ds.value, job.rows, job.s_max, aero::kMaxAdmittanceRows));
+  // The resource rule (core/limits.hpp): the table (H and I, n x n per row) is held in memory
+  // and written whole.
+  const double n = static_cast<double>(v.nx.value) * v.ny.value;
+  const double bytes = (job.rows + 1) * 2 * n * n * sizeof(double);
+  const ResourceLimits lim = process_limits();
+  v.ds.require(bytes <= lim.max_memory_bytes,
+               fmt::format("ds = {}: {:.0f} rows of {} x {} modes need about {} of memory (limit "
+                           "{}, --max-memory)",
+                           v.ds.value, job.rows, v.nx.value, v.ny.value, format_bytes(bytes),
+                           format_bytes(lim.max_memory_bytes)));
+  v.ds.require(bytes <= lim.max_output_bytes,
+               fmt::format("ds = {}: the table of {:.0f} rows is about {} (limit {}, "
+                           "--max-output-bytes)",
+                           v.ds.value, job.rows, format_bytes(bytes),
+                           format_bytes(lim.max_output_bytes)));
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
+#include "modes/limits.hpp"
 #include "input/case.hpp"
 #include "integrate/admittance_tables.hpp"
 #include "integrate/simulation.hpp"
@@ -93,6 +95,9 @@ std::vector<double> mach_list(const BoundaryRequest& q, const input::Case& c) {
     if (!(to > from) || n < 2)
       throw Error(ErrorKind::Usage, "--from/--to/--points",
                   fmt::format("need from < to and points >= 2 (got {}, {}, {})", from, to, n));
+    if (static_cast<std::size_t>(n) > kMaxGridPoints)
+      throw Error(ErrorKind::Usage, "--points",
+                  fmt::format("at most {} Mach numbers (got {})", kMaxGridPoints, n));
     for (int i = 0; i < n; ++i) machs.push_back(from + (to - from) * i / (n - 1));
   }
   if (q.grids.empty() && machs.empty()) machs.push_back(c.mach);
@@ -116,6 +121,18 @@ std::vector<double> locus_grid(const BoundaryRequest& q, bool h5) {
     throw Error(
         ErrorKind::Usage, "--locus",
         fmt::format("need FROM:TO:N with 0 < FROM < TO and N >= 2 (got '{}')", q.locus_range));
+  // Every lambda of the locus is a p-method solve and a row of roots in the file: bounded like
+  // a grid's points, and by the memory rule (all roots of every row are kept until written).
+  if (static_cast<std::size_t>(nl) > kMaxLocusPoints)
+    throw Error(ErrorKind::Usage, "--locus",
+                fmt::format("at most {} lambda values (got N = {})", kMaxLocusPoints, nl));
+  const double per_row = 2.0 * modes::kMaxStreamwiseModes * modes::kMaxSpanwiseModes * 32;
+  const double limit = process_limits().max_memory_bytes;
+  if (nl * per_row > limit)
+    throw Error(ErrorKind::Usage, "--locus",
+                fmt::format("{} lambda values may keep up to {} of roots (limit {}, --max-memory)",
+                            nl, format_bytes(nl * per_row), format_bytes(limit)));
+  grid.reserve(static_cast<std::size_t>(nl));
   for (int i = 0; i < nl; ++i) grid.push_back(a + (b - a) * i / (nl - 1));
   if (!q.locus_output.empty()) io::refuse_output_overwriting_input(q.locus_output, {q.case_file});
   return grid;
@@ -136,6 +153,7 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
     return pts;
   }
   pts.axes = parse_axes(q.grids, "--grid");
+  refuse_sets_on_axes(q.load.sets, pts.axes, "--grid");
   const std::size_t np = point_count(pts.axes);
   Log silent("taifun-boundary", false);
   for (std::size_t i = 0; i < np; ++i) {

@@ -15,6 +15,9 @@
 
 namespace taifun::study {
 
+// Most lambda values of a root locus (--locus FROM:TO:N): each is a p-method solve.
+inline constexpr std::size_t kMaxLocusPoints = 100000;
+
 // The options of taifun-boundary (names as on its command line).
 struct BoundaryRequest {
   std::string case_file;  // required

@@ -200,6 +200,22 @@ Error point_error(const Error& e, const std::vector<Axis>& axes, const std::stri
   return (from_point ? Error(e.kind(), e.subject(), e.reason()) : e).within(where);
 }
 
+void refuse_sets_on_axes(const std::vector<std::string>& sets, const std::vector<Axis>& axes,
+                         std::string_view option) {
+  for (const std::string& line : sets) {
+    const std::size_t sep = line.find_first_of("=:");
+    if (sep == std::string::npos) continue;
+    const input::Lookup l = input::find_identifier(std::string_view(line).substr(0, sep));
+    if (l.spec == nullptr) continue;
+    for (const Axis& a : axes)
+      if (a.spec == l.spec)
+        throw Error(ErrorKind::Usage, fmt::format("--set '{}'", line),
+                    fmt::format("{} is also the axis {} '{}': the axis value would override it "
+                                "at every point; drop one of them",
+                                a.identifier, option, a.given));
+  }
+}
+
 input::LoadOptions with_point_lines(input::LoadOptions base,
                                     const std::vector<std::string>& point_lines) {
   base.sets.insert(base.sets.end(), point_lines.begin(), point_lines.end());

@@ -48,6 +48,11 @@ Axis parse_axis(std::string_view given);
 std::vector<Axis> parse_axes(const std::vector<std::string>& given,
                              std::string_view option = "--axis");
 
+// Refuses a --set line of an identifier that is also an axis: the axis value would override it
+// at every point, silently (Error(Usage, "--set 'line'", ...)). A line that is no assignment is
+// left to the input parser.
+void refuse_sets_on_axes(const std::vector<std::string>& sets, const std::vector<Axis>& axes,
+                         std::string_view option = "--axis");
 // Splits the workflow's one-string form "ID=a:b:step;ID=v1,v2" at ';' (blank parts dropped).
 std::vector<std::string> split_axes(std::string_view list);
 

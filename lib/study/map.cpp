@@ -18,21 +18,11 @@
 
 namespace taifun::study {
 
-namespace {
-
-// Settings that change only what is written or shown, never a result: not part of the key.
-bool output_only(const input::ParameterSpec& s) {
-  if (s.section == input::kSectionOutput || s.section == input::kSectionSurface) return true;
-  return s.section == input::kSectionPlot && s.identifier != "Plot points";
-}
-
-}  // namespace
-
 std::string case_text(const input::ParameterSet& parameters) {
   static const input::ParameterSet defaults;
   std::string text;
   for (const input::Entry* e : parameters.entries()) {
-    if (output_only(*e->spec)) continue;
+    if (input::output_only(*e->spec)) continue;
     const std::string v = e->value_text();
     if (v == defaults.get(e->identifier).value_text()) continue;
     text += e->identifier + " = " + v + "\n";
@@ -80,9 +70,38 @@ MapPoint load_point(const MapSpec& spec, std::size_t flat, Log& log) {
     throw Error(ErrorKind::Input, where,
                 fmt::format("Analyse sol. at point: must be 1..Plot points = {} (got {})",
                             c.plot_points, c.analysis.point));
+  // The motion is classified from Skip until tau to Max tau: an empty window has none.
+  if (!(c.analysis.skip_until_tau < c.max_tau))
+    throw Error(ErrorKind::Input, where,
+                fmt::format("Skip until tau = {} >= Max tau = {}: the analysis window is empty "
+                            "(nothing after the transient to classify); lower Skip until tau or "
+                            "raise Max tau",
+                            c.analysis.skip_until_tau, c.max_tau));
+  try {
+    check_point_resources(p.loaded, spec.limits);
+  } catch (const Error& e) {
+    throw point_error(e, spec.axes, where);
+  }
   p.case_text = case_text(p.loaded.parameters);
   p.key = point_key(p.case_text);
   return p;
+}
+
+void check_point_resources(const input::LoadedCase& loaded, const ResourceLimits& limits) {
+  input::Case c = loaded.c;
+  c.plot_solution = false;     // a point writes no history
+  c.plot_surface = false;      // nor a surface
+  c.analysis.enabled = false;  // nor goes on past Max tau (compute_point: a fixed window)
+  input::check_resources(loaded.parameters, c, limits, loaded.file);
+  const double window = std::max(0.0, (c.max_tau - c.analysis.skip_until_tau) / c.dtau) + 2;
+  const double need = input::estimate_resources(c).memory_bytes + window * 2 * sizeof(double);
+  if (!(need <= limits.max_memory_bytes))
+    throw Error(ErrorKind::Input, "Max tau",
+                fmt::format("the analysis window (Skip until tau = {} to Max tau = {}) records {:.6g} "
+                            "steps: a point needs about {} of memory (limit {}, --max-memory)",
+                            c.analysis.skip_until_tau, c.max_tau, window, format_bytes(need),
+                            format_bytes(limits.max_memory_bytes)),
+                input::value_location(loaded.parameters, "Max tau", loaded.file));
 }
 
 std::vector<MapPoint> plan(const MapSpec& spec, Log& log) {
@@ -282,7 +301,8 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
 
 void run_points(const std::vector<const MapPoint*>& points, const PointOptions& options,
                 int threads, Log& log,
-                const std::function<void(const MapPoint&, const PointResult&)>& done) {
+                const std::function<void(const MapPoint&, const PointResult&)>& done,
+                const std::function<bool(const MapPoint&)>& claim) {
   options.validate();
   if (threads < 0)
     throw Error(ErrorKind::Input, "threads", fmt::format("must be >= 0 (got {})", threads));
@@ -298,6 +318,7 @@ void run_points(const std::vector<const MapPoint*>& points, const PointOptions& 
       const std::size_t i = next++;
       if (i >= points.size()) return;
       try {
+        if (claim && !claim(*points[i])) continue;
         PointResult r = compute_point(*points[i], options, log);
         std::lock_guard<std::mutex> g(m);
         if (!first_error) done(*points[i], r);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "analysis/motion.hpp"
+#include "core/limits.hpp"
 #include "core/log.hpp"
 #include "input/load_case.hpp"
 #include "io/admittance_cache.hpp"
@@ -41,6 +42,7 @@ struct MapSpec {
   std::string raw;          // the case file's text
   std::vector<Axis> axes;   // parse_axes
   input::LoadOptions load;  // the tool's input policy and its --set lines (load.sets)
+  ResourceLimits limits;    // every point is refused above them (load_point)
 };
 
 // One point of the grid: its case, ready to run.
@@ -63,10 +65,18 @@ std::string point_key(const std::string& case_text);
 
 // Loads the case of point `flat` (file, sets, axis lines; every input rule applies). A bad value
 // or an unrunnable point is Error(Input) naming the point ("point 3 (Lambda=-5): ..."). Studies
-// (Iteration status, Automatic adjustment) are refused.
+// (Iteration status, Automatic adjustment) are refused, and so are a point whose analysis window
+// is empty (Skip until tau >= Max tau: no motion to classify) and a point above spec.limits
+// (check_point_resources), so that `plan` (and the workflow at parse time) stops on them.
 MapPoint load_point(const MapSpec& spec, std::size_t flat, Log& log);
 // Every point (grid order), each checked as above.
 std::vector<MapPoint> plan(const MapSpec& spec, Log& log);
+
+// The resource rule of one point (core/limits.hpp): taifun-run's estimate of the case without
+// its history (a point writes none) and with Max tau as the end (a map never extends a run),
+// plus the window's recorded signal (tau and w of every step from Skip until tau to Max tau).
+// Error(Input) naming the identifier, the estimate and the limit.
+void check_point_resources(const input::LoadedCase& loaded, const ResourceLimits& limits);
 
 struct PointOptions {
   bool lyapunov = true;            // estimate the exponent (doubles the cost of the window)
@@ -95,8 +105,11 @@ std::vector<io::MapAxis> map_axes(const std::vector<Axis>& axes);
 // results in the order of `points`. The first error stops the pool (the points finished are passed
 // to `done` before) and is rethrown; a signal stops it after the points running (their results are
 // still delivered).
+// `claim` (if given) is asked first for every point, by the worker about to compute it: false
+// skips the point (another process computes it; study/point_claims.hpp).
 void run_points(const std::vector<const MapPoint*>& points, const PointOptions& options,
                 int threads, Log& log,
-                const std::function<void(const MapPoint&, const PointResult&)>& done);
+                const std::function<void(const MapPoint&, const PointResult&)>& done,
+                const std::function<bool(const MapPoint&)>& claim = {});
 
 }  // namespace taifun::study

@@ -11,7 +11,10 @@
 #include "core/error.hpp"
 #include "io/map_file.hpp"
 #include "io/output.hpp"
+#include "core/limits.hpp"
+#include "core/signals.hpp"
 #include "study/grid.hpp"
+#include "study/point_claims.hpp"
 
 namespace taifun::study {
 
@@ -22,9 +25,11 @@ namespace {
 MapSpec make_spec(const MapRequest& c) {
   study::MapSpec s;
   s.axes = study::parse_axes(c.axes, "--axis");
+  refuse_sets_on_axes(c.load.sets, s.axes, "--axis");
   s.case_file = c.case_file;
   s.raw = input::read_input_file(c.case_file);
   s.load = c.load;
+  s.limits = process_limits();
   return s;
 }
 
@@ -115,7 +120,9 @@ void refuse_incomplete(const std::string& dir, const std::vector<std::string>& s
 }
 
 // run: the missing and stale points computed (each written as it finishes, so that an
-// interrupted run keeps them) into `results`.
+// interrupted run keeps them) into `results`. A point claimed by another `taifun-map run` of the
+// same folder (study/point_claims.hpp) is left to it: once its claim is released, its file is
+// read, or the point computed here when the other run failed or died without writing it.
 void compute_missing(const MapRequest& q, const MapSpec& spec, PointOptions popt,
                      const std::string& dir, const std::vector<MapPoint>& points,
                      const std::vector<const MapPoint*>& todo,
@@ -128,32 +135,88 @@ void compute_missing(const MapRequest& q, const MapSpec& spec, PointOptions popt
   for (std::size_t i = 0; i < points.size(); ++i) where[&points[i]] = i;
   Progress progress("taifun-map", static_cast<double>(todo.size()),
                     q.progress && isatty(STDERR_FILENO));
-  std::size_t finished = 0;
+  std::size_t finished = 0, shared = 0;
   const std::size_t reused = points.size() - todo.size();
   log.info(fmt::format("{} points: {} to compute, {} reused from {}", points.size(), todo.size(),
                        reused, dir));
+  PointClaims claims(dir);
+  std::mutex elsewhere_mutex;
+  std::vector<const MapPoint*> elsewhere;  // claimed by another run
+  // A worker about to compute a point: claimed by another run, it is left to it; claimed here
+  // but written meanwhile by another run (which finished it after this run's plan), it is read.
+  auto claim = [&](const MapPoint& p) {
+    if (!claims.try_claim(p.key)) {
+      const std::lock_guard<std::mutex> g(elsewhere_mutex);
+      elsewhere.push_back(&p);
+      return false;
+    }
+    std::string why;
+    PointResult r;
+    if (!usable_point(point_path(dir, p.key), p, r, why)) return true;
+    claims.release(p.key);
+    const std::lock_guard<std::mutex> g(elsewhere_mutex);
+    results[where.at(&p)] = std::move(r);
+    progress.update(static_cast<double>(finished + ++shared));
+    return false;
+  };
+  auto done = [&](const MapPoint& p, const PointResult& r0) {
+    PointResult r = r0;
+    fill_identity(r, spec);
+    io::write_point_file(point_path(dir, p.key), r, "taifun-map", q.argc, q.argv);
+    claims.release(p.key);
+    const std::lock_guard<std::mutex> g(elsewhere_mutex);
+    results[where.at(&p)] = r;
+    progress.update(static_cast<double>(++finished + shared));
+  };
   std::exception_ptr pending;
   try {
-    run_points(todo, popt, q.threads, log, [&](const MapPoint& p, const PointResult& r0) {
-      PointResult r = r0;
-      fill_identity(r, spec);
-      io::write_point_file(point_path(dir, p.key), r, "taifun-map", q.argc, q.argv);
-      results[where[&p]] = r;
-      progress.update(static_cast<double>(++finished));
-    });
+    run_points(todo, popt, q.threads, log, done, claim);
+    while (!elsewhere.empty()) {
+      std::vector<const MapPoint*> mine, waiting;
+      for (const MapPoint* p : elsewhere) {
+        if (!claims.try_claim(p->key)) {
+          waiting.push_back(p);
+          continue;
+        }
+        std::string why;
+        if (usable_point(point_path(dir, p->key), *p, results[where.at(p)], why)) {
+          claims.release(p->key);
+          progress.update(static_cast<double>(finished + ++shared));
+        } else {
+          mine.push_back(p);  // the other run stopped without it
+        }
+      }
+      if (!mine.empty()) run_points(mine, popt, q.threads, log, done);
+      if (!waiting.empty() && waiting.size() == elsewhere.size())
+        log.info(fmt::format("{} point(s) are being computed by another taifun-map run (pid "
+                             "{}); waiting for them",
+                             waiting.size(), claims.holder(waiting.front()->key)));
+      elsewhere = std::move(waiting);
+      // Poll (a blocking lock would not see a signal): the other run's points take seconds.
+      for (int k = 0; k < 20 && !elsewhere.empty(); ++k) {
+        throw_if_interrupted();
+        ::usleep(10000);
+      }
+    }
   } catch (...) {
     pending = std::current_exception();
   }
   progress.finish();
-  log.info(fmt::format("computed {} points ({} reused)", finished, reused));
+  log.info(fmt::format("computed {} points ({} reused{})", finished, reused,
+                       shared ? fmt::format(", {} computed by another run", shared) : ""));
   if (pending) std::rethrow_exception(pending);
 }
 
 // gather and run: the usable point files, the others computed (run) or refused (gather), then
 // the map.
 void map_command(const MapRequest& q, const PointOptions& popt, Log& log) {
-  const MapSpec spec = make_spec(q);
   std::string dir = q.points_dir;
+  // A device or FIFO as the map (-o /dev/null, -o /dev/stdout) has no folder beside it for the
+  // point files: they would go to /dev/null.points.
+  if (dir.empty() && io::is_special_target(q.output))
+    throw Error(ErrorKind::Usage, "-o " + q.output,
+                "is a device or FIFO: give --points DIR for the point files");
+  const MapSpec spec = make_spec(q);
   if (dir.empty()) {
     const fs::path m(q.output);
     dir = (m.parent_path() / (m.stem().string() + ".points")).string();

@@ -19,6 +19,25 @@ namespace {
 double tol(double v) { return 1e-9 * std::max(1.0, std::abs(v)); }
 }  // namespace
 
+void SurfaceSpec::check_resources(std::uint64_t samples, const ResourceLimits& lim) const {
+  const double points = static_cast<double>(nx) * ny;
+  const double memory = points * (modes() + static_cast<double>(block)) * sizeof(double) * 2;
+  if (!(memory <= lim.max_memory_bytes))
+    throw Error(ErrorKind::Input, "No. of elements in x",
+                fmt::format("a grid of {} x {} points over {} modes needs about {} of memory "
+                            "(limit {}, --max-memory)",
+                            nx, ny, modes(), format_bytes(memory),
+                            format_bytes(lim.max_memory_bytes)));
+  const double frames = std::floor(static_cast<double>(samples) / std::max(1, every)) + 1;
+  const double output = frames * (points + 1) * sizeof(double);
+  if (!(output <= lim.max_output_bytes))
+    throw Error(ErrorKind::Input, "Surface plot period",
+                fmt::format("up to {:.6g} frames of {} x {} points: about {} of output (limit {}, "
+                            "--max-output-bytes; or choose windows)",
+                            frames, nx, ny, format_bytes(output),
+                            format_bytes(lim.max_output_bytes)));
+}
+
 void SurfaceSpec::validate() const {
   auto bad = [](const std::string& what, const std::string& why) {
     throw Error(ErrorKind::Input, what, why);

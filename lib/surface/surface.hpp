@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "core/limits.hpp"
+
 #include "io/hdf5.hpp"
 #include "io/surface_file.hpp"
 #include "modes/beam_functions.hpp"
@@ -52,6 +54,10 @@ struct SurfaceSpec {
 
   int modes() const { return static_cast<int>(mode_m.size()); }
   void validate() const;  // throws Error(Input, ...) on nx/ny < 1, every < 1, bad windows, ...
+  // The resource rule (core/limits.hpp) for a surface of at most `samples` time samples: the
+  // grid's shape matrix and a block of frames in memory (--max-memory), every selectable frame
+  // written uncompressed (--max-output-bytes). Error(Input) naming the setting to lower.
+  void check_resources(std::uint64_t samples, const ResourceLimits& limits) const;
 };
 
 // Grid coordinates in [0, 1]: i/(n-1), i = 0..n-1 (n = 1: {0.5}).

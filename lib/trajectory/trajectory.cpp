@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "input/parameters.hpp"
 
 namespace taifun::trajectory {
@@ -77,11 +78,7 @@ Trajectory parse(std::string_view text, const std::string& file, int first_data_
 }
 
 Trajectory read(const std::string& path, int first_data_line, int columns) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, path, "cannot read the trajectory file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, first_data_line, columns);
+  return parse(read_text_file(path, "trajectory file"), path, first_data_line, columns);
 }
 
 void apply(Trajectory& t, const Scaling& s) {

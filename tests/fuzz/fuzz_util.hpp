@@ -8,8 +8,22 @@
 #include <exception>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 
 namespace taifun::fuzz {
+
+// The readers' memory rule at 256 MiB (the tools' default is 4 GiB; scripts/fuzz.sh gives
+// libFuzzer -malloc_limit_mb=1024): a file that declares more is refused as the tools refuse it
+// above --max-memory, and is no finding.
+inline void bound_reads() {
+  static const bool once = [] {
+    ResourceLimits l;
+    l.max_memory_bytes = 256.0 * 1024 * 1024;
+    set_process_limits(l);
+    return true;
+  }();
+  (void)once;
+}
 
 template <class Fn>
 void expect_clean(Fn&& fn) {

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   app.add_flag("--print-key", r.print_key, "print the cache key of the table on stdout");
   tool.add_quiet_flag();
   taifun::input::add_input_policy_flags(app, r.load);
+  tool.add_resource_options();
   app.footer(
       "At least one of -o, --cache, --print-key. Without an input file --mach, --modes and "
       "--aspect-ratio are required.\n"

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--outlier-fraction", r.outlier_fraction,
                  "direct method: keep an extremum only above this fraction of the last");
   tool.add_quiet_flag(nullptr, "no log on stderr");
+  tool.add_resource_options();
   app.footer(
       "Exit status: 0 analysed, 1 usage/input error, 2 I/O error (also a full disk or a closed "
       "pipe), 4 internal error, 128+N killed by signal N.");

@@ -61,11 +61,12 @@ int main(int argc, char** argv) {
       ->excludes(no_cache_flag);
   tool.add_quiet_flag();
   taifun::input::add_input_policy_flags(app, r.load);
+  tool.add_resource_options();
   app.footer(
       "Exit status: 0 done (a Mach number without a boundary below --lambda-limit is written "
       "with lambda_crit = nan), 1 usage/input error, 2 I/O error (also a full disk or a closed "
       "pipe), 4 internal error, 6 numerical failure (the p-method lost a root), 128+N killed by "
-      "signal N (SIGINT, SIGTERM, SIGHUP).");
+      "signal N (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGXCPU, SIGALRM, SIGUSR1).");
   return tool.run(argc, argv, [&](taifun::Log& log) {
     r.progress = !tool.quiet();
     r.cache.enabled = !no_cache;

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-tecplot-header", no_header, "plain columns only");
   app.add_option("--digits", opt.digits, "digits after the decimal point (scientific), 1..17")
       ->check(CLI::Range(1, 17));
+  tool.add_resource_options();
   app.footer(
       "Default header: the file's /input attribute 'Write tecplot header'. history: tau, w/h at "
       "each plot point, d(w/h)/dtau at each plot point; surface: one ordered zone (x, y, w) per "

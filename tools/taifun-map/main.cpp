@@ -68,11 +68,15 @@ int main(int argc, char** argv) {
                     "renormalization interval of Benettin's method, in tau")
         ->check(CLI::PositiveNumber);
   }
-  for (CLI::App* sub : {plan, point, gather, run})
+  for (CLI::App* sub : {plan, point, gather, run}) {
     tool.add_quiet_flag(sub, "no log on stderr (errors are still shown)");
+    // Every point is checked against them (plan too: the workflow stops at parse time).
+    tool.add_resource_options(sub);
+  }
   app.footer(
       "Exit status: 0 completed (a diverged point is a result), 1 input or usage error (also "
-      "gather with missing points), 2 I/O error, 4 internal error, 6 numerical failure, 128+N "
+      "gather with missing points, and a point above --max-steps/--max-memory/"
+      "--max-output-bytes), 2 I/O error, 4 internal error, 6 numerical failure, 128+N "
       "stopped by signal N "
       "(run: the finished points are kept; run again to resume).");
   tool.set_interrupted_note("; the finished points are kept (run again to resume)");

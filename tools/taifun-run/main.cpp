@@ -45,30 +45,20 @@ int main(int argc, char** argv) {
                       "no log on stderr (overrides Output to shell); errors and warnings about "
                       "ignored input are still shown");
   taifun::input::add_input_policy_flags(app, r.load);
-  taifun::input::ResourceLimits& lim = r.load.limits;
-  app.add_option("--max-steps", lim.max_steps, "refuse a run of more time steps (default 1e9)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-output-bytes", lim.max_output_bytes,
-                 "refuse a case that would write more (history, surface, kept study runs; "
-                 "default 16 GiB = 17179869184)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-memory", lim.max_memory_bytes,
-                 "refuse a run that needs more memory, in bytes (default 4 GiB = 4294967296)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-runs", lim.max_runs,
-                 "refuse a parameter iteration of more runs (default 1000)")
-      ->check(CLI::PositiveNumber);
+  tool.add_resource_options(nullptr, true);
   app.footer(
       "Studies: with 'Iteration status' or 'Automatic adjustment' the output (-o) is the study "
       "file; interim histories go to <study>_runs/ when 'Keep interim solutions'.\n"
       "Exit status: 0 completed, 1 input or usage error, 2 I/O error, 3 diverged (the history up "
       "to the divergence is kept), 4 internal error, 5 critical-value search not converged, 6 "
       "numerical failure, "
-      "128+N interrupted by signal N (SIGINT, SIGTERM, SIGHUP; a single run's history is kept "
+      "128+N interrupted by signal N (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGXCPU, SIGALRM, SIGUSR1; "
+      "a single run's history is kept "
       "with status 'interrupted').");
   return tool.run(argc, argv, [&](taifun::Log& log) {
     r.use_cache = !no_cache;
     r.quiet = tool.quiet();
+    r.load.limits = tool.limits();
     r.argc = argc;
     r.argv = argv;
     return taifun::study::run_from_file(r, log);

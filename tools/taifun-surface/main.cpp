@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--deflate", deflate, "gzip level of w, 0..9 (default 1)")
       ->check(CLI::Range(0, 9));
   tool.add_quiet_flag(nullptr, "no summary on stderr");
+  tool.add_resource_options();
   app.footer(
       "Grid: N points per direction, xi_i = i/(N-1) (edges included). Defaults come from the "
       "/input parameters stored in the history. Exit status: 0 ok, 1 input or usage error, 2 I/O "
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
 
     const taifun::io::HistoryStates states(h, spec.modes());
     const std::uint64_t rows = states.rows();
+    spec.check_resources(rows, tool.limits());
 
     taifun::io::AtomicOutput out(output);
     taifun::io::write_provenance(out.file(), "taifun-surface", argc, argv,
