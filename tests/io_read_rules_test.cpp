@@ -1,4 +1,4 @@
-// The rules every HDF5 read follows (lib/io/hdf5.cpp): a read of more than the memory limit is
+// The rules every HDF5 read follows (lib/h5/hdf5.cpp): a read of more than the memory limit is
 // refused before its buffer exists (Error(Input), naming --max-memory), and an input must be a
 // regular file: a FIFO is refused without blocking the open.
 #include <sys/stat.h>
@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/limits.hpp"
-#include "io/hdf5.hpp"
-#include "io/output.hpp"
+#include "h5/hdf5.hpp"
+#include "h5/output.hpp"
 #include "test_util.hpp"
 
 namespace {

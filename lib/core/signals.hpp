@@ -6,7 +6,7 @@
 // interrupted() and stop cleanly: temporaries are removed, a single run's history is closed with
 // status "interrupted", and the tool exits 128 + signal. The handler is installed with
 // SA_RESETHAND, so a second signal of the same kind terminates the process at once (a later run
-// removes the temporary it leaves, see io/output.hpp).
+// removes the temporary it leaves, see h5/output.hpp).
 //
 // A wait that only another process can end (opening a FIFO, reading a pipe or a terminal,
 // writing to a pipe nobody reads) cannot poll: while a BlockingWait is alive, the first signal

@@ -22,7 +22,7 @@
 #include <string>
 #include <utility>
 
-#include "core/cli_error.hpp"
+#include "core/detail/cli_error.hpp"
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "core/log.hpp"

@@ -4,9 +4,9 @@
 
 #include "core/error.hpp"
 #include "input/registry.hpp"
+#include "h5/output.hpp"
+#include "io/detail/layout_check.hpp"
 #include "io/history_check.hpp"
-#include "io/layout_check.hpp"
-#include "io/output.hpp"
 
 namespace taifun::io {
 

@@ -7,9 +7,9 @@
 
 #include "core/error.hpp"
 #include "core/signals.hpp"
+#include "h5/output.hpp"
+#include "io/detail/layout_check.hpp"
 #include "io/history_check.hpp"
-#include "io/layout_check.hpp"
-#include "io/output.hpp"
 
 namespace taifun::io {
 

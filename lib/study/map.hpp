@@ -106,7 +106,7 @@ std::vector<io::MapAxis> map_axes(const std::vector<Axis>& axes);
 // to `done` before) and is rethrown; a signal stops it after the points running (their results are
 // still delivered).
 // `claim` (if given) is asked first for every point, by the worker about to compute it: false
-// skips the point (another process computes it; study/point_claims.hpp).
+// skips the point (another process computes it; jobs/point_claims.hpp).
 void run_points(const std::vector<const MapPoint*>& points, const PointOptions& options,
                 int threads, Log& log,
                 const std::function<void(const MapPoint&, const PointResult&)>& done,

@@ -18,8 +18,7 @@
 #include <vector>
 
 #include "core/limits.hpp"
-
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/surface_file.hpp"
 #include "modes/beam_functions.hpp"
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two `taifun-map run` of the same map at once share the work (study/point_claims.hpp): every
+# Two `taifun-map run` of the same map at once share the work (lib/jobs/point_claims.hpp): every
 # point is computed once, by one of them, and both write the complete map; a run whose
 # partner is killed computes what the partner left.
 source "$(dirname "$0")/lib.sh"

@@ -7,7 +7,7 @@
 
 #include "fuzz_util.hpp"
 #include "io/boundary_file.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace io = taifun::io;

@@ -2,7 +2,7 @@
 // the cache). The bytes as an HDF5 image through io::read_transform (kind, schema version, the
 // key text and its hash, the descriptive attributes against the key, both forms with their
 // checksums and sizes) and, for the forms it accepts, what a cache hit then does with them
-// (integrate/admittance_tables.cpp): aero::CompressedTransform's constructor (its own
+// (cache/policy.cpp): aero::CompressedTransform's constructor (its own
 // consistency checks) and one evaluation of Q^(p) and dQ^/dp.
 #include <complex>
 #include <cstddef>
@@ -10,7 +10,7 @@
 
 #include "aero/potential/compressed_transform.hpp"
 #include "fuzz_util.hpp"
-#include "io/hdf5.hpp"
+#include "h5/hdf5.hpp"
 #include "io/transform_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

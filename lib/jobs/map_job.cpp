@@ -1,4 +1,4 @@
-#include "study/map_job.hpp"
+#include "jobs/map_job.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -10,11 +10,11 @@
 
 #include "core/error.hpp"
 #include "io/map_file.hpp"
-#include "io/output.hpp"
 #include "core/limits.hpp"
 #include "core/signals.hpp"
+#include "h5/output.hpp"
 #include "study/grid.hpp"
-#include "study/point_claims.hpp"
+#include "jobs/point_claims.hpp"
 
 namespace taifun::study {
 
@@ -121,7 +121,7 @@ void refuse_incomplete(const std::string& dir, const std::vector<std::string>& s
 
 // run: the missing and stale points computed (each written as it finishes, so that an
 // interrupted run keeps them) into `results`. A point claimed by another `taifun-map run` of the
-// same folder (study/point_claims.hpp) is left to it: once its claim is released, its file is
+// same folder (jobs/point_claims.hpp) is left to it: once its claim is released, its file is
 // read, or the point computed here when the other run failed or died without writing it.
 void compute_missing(const MapRequest& q, const MapSpec& spec, PointOptions popt,
                      const std::string& dir, const std::vector<MapPoint>& points,

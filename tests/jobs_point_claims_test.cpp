@@ -1,9 +1,9 @@
-// Claims on map points (study/point_claims.hpp): one holder at a time, released on release()
+// Claims on map points (jobs/point_claims.hpp): one holder at a time, released on release()
 // or with the holder (flock is per open file description, so two PointClaims of one process
 // contend like two processes).
 #include <unistd.h>
 
-#include "study/point_claims.hpp"
+#include "jobs/point_claims.hpp"
 #include "test_util.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "study/point_claims.hpp"
+#include "jobs/point_claims.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
