@@ -31,10 +31,21 @@ cmake --build "$build" -j"$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 # Longest input per harness: input files are a few KB of text (4 KiB holds every seed but the
 # appendix-D file's comments; longer text only repeats lines), trajectories less; the HDF5
 # seeds are short histories and the files of each kind as the tools write them (below 160 KB).
-declare -A max_len=([input]=8192 [trajectory]=4096 [hdf5]=163840 [transform]=98304
+declare -A max_len=([input]=4096 [trajectory]=4096 [hdf5]=163840 [transform]=98304
   [map_point]=32768 [boundary]=65536)
-# Full stacks at malloc: HDF5 is built without frame pointers, and the suppressions name its frames.
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:fast_unwind_on_malloc=0"
+# The harnesses of HDF5 files check for leaks at the end of the run, not after each input:
+# HDF5's caches and free lists make the mallocs and frees of nearly every input differ, so
+# libFuzzer's per-input leak check (a full LeakSanitizer scan) ran after almost every input,
+# 95 % of their time. A leak is still reported, with its allocation stack, when the run ends.
+declare -A extra=([hdf5]=-detect_leaks=0 [transform]=-detect_leaks=0 [map_point]=-detect_leaks=0
+  [boundary]=-detect_leaks=0)
+# The fast (frame-pointer) unwinder at malloc: the slow one (fast_unwind_on_malloc=0) was 45 %
+# of the input harness' time and 25 % of the HDF5 harness'. HDF5 has no frame pointers, so its
+# allocations show only their first frame in libhdf5 and tests/fuzz/lsan.supp names the module.
+# A 16 MiB quarantine (default 256 MiB): freed memory is reused sooner, so an input does not
+# page in fresh memory for its every allocation (a quarter of the input harness' time); a
+# use after free within the last 16 MiB of frees is still caught.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:quarantine_size_mb=16"
 export LSAN_OPTIONS="suppressions=$here/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 status=0
@@ -46,7 +57,7 @@ for h in "${harnesses[@]}"; do
     [[ -d $d ]] && seeds+=("$d")
   done
   rc=0
-  "$build/fuzz_$h" -max_total_time="$seconds" -max_len="${max_len[$h]:-4096}" \
+  "$build/fuzz_$h" -max_total_time="$seconds" -max_len="${max_len[$h]:-4096}" ${extra[$h]:-} \
     -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "$corpus" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

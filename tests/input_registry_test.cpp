@@ -143,6 +143,25 @@ TEST(InputRegistry, EditDistance) {
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
   EXPECT_EQ(edit_distance("mach nummber", "mach number"), 1u);
   EXPECT_EQ(edit_distance("abc", ""), 3u);
+  // Banded: exact up to the limit, limit + 1 beyond, on random-ish pairs as on named ones.
+  const char* words[] = {"",         "a",           "mach number", "mach nummber",
+                         "kitten",   "sitting",     "lambda",      "density ratio",
+                         "dens rat", "pre-stress rx", "max tau",   "delta tau"};
+  for (const char* x : words)
+    for (const char* y : words)
+      for (std::size_t limit : {0u, 1u, 2u, 3u, 5u, 8u}) {
+        const std::size_t full = edit_distance(x, y);
+        EXPECT_EQ(edit_distance_within(x, y, limit), std::min(full, limit + 1))
+            << "'" << x << "' / '" << y << "' limit " << limit;
+      }
+  // Longer than the stack rows (128): the heap path.
+  std::string long_a(300, 'a'), long_b = long_a;
+  long_b[10] = 'b';
+  long_b[150] = 'c';
+  long_b.insert(200, "x");
+  EXPECT_EQ(edit_distance(long_a, long_b), 3u);
+  EXPECT_EQ(edit_distance_within(long_a, long_b, 5), 3u);
+  EXPECT_EQ(edit_distance_within(long_a, long_b, 2), 3u) << "limit + 1";
 }
 
 TEST(InputRegistry, FindIdentifier) {

@@ -434,6 +434,13 @@ void trim_to_stored_eof(Bytes& b) {
 
 bool looks_like_hdf5(std::span<const std::uint8_t> bytes) { return find_superblock(bytes) >= 0; }
 
+void reuse_freed_memory() {
+  const Hdf5Lock lock;
+  ensure_init();
+  constexpr int kLimit = 64 << 20;
+  H5set_free_list_limits(kLimit, kLimit, kLimit, kLimit, kLimit, kLimit);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Dataspace, Datatype
 

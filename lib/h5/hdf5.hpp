@@ -392,4 +392,11 @@ class File : public Group {
 // True if `bytes` start with an HDF5 signature at offset 0, 512, 1024, ...
 bool looks_like_hdf5(std::span<const std::uint8_t> bytes);
 
+// HDF5 keeps up to 64 MiB of freed memory on its free lists from now on (H5set_free_list_limits;
+// its default is 1 MiB in all), so that the metadata cache every file open callocs (~0.6 MB)
+// comes back from the list. For the fuzz harnesses, which open a file per input: under ASan
+// every fresh block was an mmap with its page faults, 60 % of their time. The tools keep HDF5's
+// defaults.
+void reuse_freed_memory();
+
 }  // namespace taifun::io

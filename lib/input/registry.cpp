@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <string>
@@ -560,6 +561,63 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return prev[b.size()];
 }
 
+std::size_t edit_distance_within(std::string_view a, std::string_view b, std::size_t limit) {
+  const std::size_t over = limit + 1;
+  const std::size_t la = a.size(), lb = b.size();
+  if ((la > lb ? la - lb : lb - la) > limit) return over;
+  // Two rows of the table in columns j = 0..lb; a cell outside the band |i - j| <= limit is
+  // "over". On the stack for identifiers (short), on the heap for anything longer.
+  constexpr std::size_t kStack = 128;
+  std::size_t stack_rows[2][kStack];
+  std::vector<std::size_t> heap;
+  std::size_t* prev = stack_rows[0];
+  std::size_t* cur = stack_rows[1];
+  if (lb + 1 > kStack) {
+    heap.assign(2 * (lb + 1), over);
+    prev = heap.data();
+    cur = heap.data() + lb + 1;
+  }
+  for (std::size_t j = 0; j <= lb; ++j) prev[j] = j <= limit ? j : over;
+  for (std::size_t i = 1; i <= la; ++i) {
+    const std::size_t lo = i > limit ? i - limit : 1, hi = std::min(lb, i + limit);
+    cur[0] = i <= limit ? i : over;
+    if (lo > 1) cur[lo - 1] = over;  // the band's left neighbour (read by cur[lo])
+    std::size_t row_min = cur[0];
+    for (std::size_t j = lo; j <= hi; ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      std::size_t v = std::min(prev[j] + 1, cur[j - 1] + 1);
+      v = std::min(std::min(v, sub), over);
+      cur[j] = v;
+      row_min = std::min(row_min, v);
+    }
+    if (hi < lb) cur[hi + 1] = over;  // the band's right neighbour (read as prev[j] next row)
+    if (row_min > limit) return over;
+    std::swap(prev, cur);
+  }
+  return std::min(prev[lb], over);
+}
+
+namespace {
+
+// Characters per bucket of a text (c & 31): the L1 distance of two texts' histograms, halved,
+// bounds their edit distance from below (an edit changes at most two counts by one), and
+// merging characters into buckets only lowers it. A cheap first test of the typo search.
+using Histogram = std::array<std::uint16_t, 32>;
+
+Histogram histogram(std::string_view s) {
+  Histogram h{};
+  for (unsigned char c : s) h[c & 31u] = static_cast<std::uint16_t>(std::min(h[c & 31u] + 1, 65535));
+  return h;
+}
+
+std::size_t histogram_bound(const Histogram& a, const Histogram& b) {
+  std::size_t l1 = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) l1 += a[k] > b[k] ? a[k] - b[k] : b[k] - a[k];
+  return (l1 + 1) / 2;
+}
+
+}  // namespace
+
 Lookup find_identifier(std::string_view text) {
   const std::string norm = normalize_identifier(text);
   const Index& idx = index();
@@ -590,8 +648,22 @@ Suggestion nearest_identifier(std::string_view text) {
   const bool has_index = split_index(norm, base, index_text);
   Suggestion best;
   std::size_t best_d = static_cast<std::size_t>(-1);
+  static const std::size_t band = [] {
+    std::size_t b = 2;
+    for (const auto& s : registry()) b = std::max<std::size_t>(b, s.key.size() / 4);
+    return b;
+  }();
+  static const std::vector<Histogram> keys = [] {
+    std::vector<Histogram> h;
+    for (const auto& s : registry()) h.push_back(histogram(s.key));
+    return h;
+  }();
+  const Histogram norm_h = histogram(norm), base_h = histogram(base);
+  std::size_t k = 0;
   for (const auto& s : registry()) {
-    const std::string& typed = s.indexed && has_index ? base : norm;
+    const Histogram& key_h = keys[k++];
+    const bool use_base = s.indexed && has_index;
+    const std::string& typed = use_base ? base : norm;
     // The length difference bounds the distance from below: a text too long (or short) to be
     // within this identifier's limit is skipped without the quadratic edit distance, so one
     // 10 MB line costs a length comparison per identifier.
@@ -599,7 +671,12 @@ Suggestion nearest_identifier(std::string_view text) {
     const std::size_t diff =
         typed.size() > s.key.size() ? typed.size() - s.key.size() : s.key.size() - typed.size();
     if (diff > own_limit) continue;
-    const std::size_t d = edit_distance(typed, s.key);
+    // A distance beyond the band can never be suggested (see below): skipped by its bound.
+    if (histogram_bound(use_base ? base_h : norm_h, key_h) > band) continue;
+    // Banded at the largest limit of any identifier: every distance that can be suggested is
+    // exact, every other one is above every limit (the nearest identifier and the answer are
+    // those of the full table; the fuzzed input harness spent a fifth of its time in them).
+    const std::size_t d = edit_distance_within(typed, s.key, band);
     if (d < best_d) {
       best_d = d;
       best.spec = &s;

@@ -75,6 +75,10 @@ std::string normalize_identifier(std::string_view text);
 
 // Levenshtein distance (insert, delete, substitute all cost 1).
 std::size_t edit_distance(std::string_view a, std::string_view b);
+// The same when it is <= limit, else limit + 1: only the band |i - j| <= limit of the table is
+// computed, and the computation stops at a row whose band is all above the limit (Ukkonen), so
+// a long or far text costs O(limit) per character instead of the whole table.
+std::size_t edit_distance_within(std::string_view a, std::string_view b, std::size_t limit);
 
 struct Lookup {
   const ParameterSpec* spec = nullptr;  // nullptr: unknown identifier

@@ -319,6 +319,29 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
   out.commit();
 }
 
+// The resource rule (core/limits.hpp) for what every point keeps until the file is written:
+// its root locus (2 modes branches of growth and frequency per lambda) and its mode shape
+// (|W| and arg W on the --mode-grid), held in memory and written.
+void check_output_size(std::size_t points, int modes, std::size_t locus,
+                       std::pair<int, int> shape_grid) {
+  const double per_point = static_cast<double>(locus) * 2.0 * modes * 2 * sizeof(double) +
+                           static_cast<double>(shape_grid.first) * shape_grid.second * 2 *
+                               sizeof(double) +
+                           4.0 * modes * sizeof(double) + 16 * sizeof(double);
+  const double total = per_point * static_cast<double>(points);
+  const ResourceLimits lim = process_limits();
+  const char* what = shape_grid.first > 0 ? "--mode-grid" : locus > 0 ? "--locus" : "--grid";
+  if (!(total <= lim.max_memory_bytes))
+    throw Error(ErrorKind::Usage, what,
+                fmt::format("{} points keep about {} of loci and mode shapes (limit {}, "
+                            "--max-memory)",
+                            points, format_bytes(total), format_bytes(lim.max_memory_bytes)));
+  if (!(total <= lim.max_output_bytes))
+    throw Error(ErrorKind::Usage, what,
+                fmt::format("{} points write about {} (limit {}, --max-output-bytes)", points,
+                            format_bytes(total), format_bytes(lim.max_output_bytes)));
+}
+
 }  // namespace
 
 int run_boundary(const BoundaryRequest& q, Log& log) {
@@ -336,6 +359,7 @@ int run_boundary(const BoundaryRequest& q, Log& log) {
   st::BoundaryOptions bo = q.options;
   bo.locus = locus_grid(q, h5);
   const Points pts = build_points(q, loaded, machs);
+  check_output_size(pts.size(), loaded.c.total_modes(), bo.locus.size(), shape_grid);
 
   // The compressed kernel transforms (potential flow) from the cache, else built and stored.
   io::CacheOptions cache = q.cache;

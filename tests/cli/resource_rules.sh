@@ -132,6 +132,9 @@ expect_rc "--locus above --max-memory" 1 $?
 expect_grep "--locus names --max-memory" "--locus: 100000 lambda values may keep .*--max-memory" err.txt
 timeout -s KILL 60 bash -c "ulimit -v $LIMIT_KB; exec \"$BND\" p.inp --from 1.2 --to 2 --points 2000000000 -o b.csv" >/dev/null 2>err.txt
 expect_rc "taifun-boundary --points 2e9" 1 $?
+timeout -s KILL 20 "$BND" p.inp --grid "Mach number=1.5:3:0.01" --mode --mode-grid 10000,10000 -o b.h5 2>err.txt
+expect_rc "taifun-boundary: 151 mode shapes of 10000 x 10000 points" 1 $?
+expect_grep "--mode-grid names the limit" "--mode-grid: 151 points keep about .* \(limit 4 GiB, --max-memory\)" err.txt
 "$BND" p.inp --locus 100:800:4 -o b.h5 -q
 expect_rc "a small locus still runs" 0 $?
 finish

@@ -1,9 +1,9 @@
 // libFuzzer harness: the bytes as an HDF5 file image (as open_input does for a pipe on stdin),
 // through every reader of the library, whatever the file's kind: history (read_history, the
 // case in /input, the oscillation analysis of taifun-analyze, the surface settings of
-// taifun-surface), admittance (read_admittance), boundary (read_boundary_map), map point files
-// (read_point_file of taifun-map), history and surface (file_kind, the text export of
-// taifun-export). Analysis and study files have no reader in the library (they are read by h5py
+// taifun-surface, the text export of taifun-export: one of these three per input, by its
+// size), admittance (read_admittance), boundary (read_boundary_map), map point files
+// (read_point_file of taifun-map), history and surface (file_kind). Analysis and study files have no reader in the library (they are read by h5py
 // and xarray); their seeds exercise the refusal of the wrong kind by every reader.
 #include <cstddef>
 #include <cstdint>
@@ -32,41 +32,76 @@ class NullBuffer : public std::streambuf {
   std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
 };
 
-// Histories longer than this are not analysed (the analysis is linear in the length; the
-// readers are what is fuzzed).
-constexpr std::size_t kMaxAnalysedSteps = 100000;
+// What one input may cost (>= 1000 executions per second; docs/contributing.md "Fuzzing"):
+// reads up to 4 MiB (the seeds' largest dataset is 20 KB), and files of more rows than this
+// are neither analysed nor exported (both linear in the rows; the readers are what is fuzzed,
+// and they have read and checked every row by then). The seeds have at most 245 rows.
+// The text export costs a formatted number per value (half of the harness' time went into
+// fmt for a mutated surface of many frames): files whose w holds more values than this are
+// not exported (the seeds' largest w, a 50 x 50 surface frame, has 2500).
+constexpr double kMaxReadBytes = 4.0 * 1024 * 1024;
+constexpr std::uint64_t kMaxRows = 5000;
+constexpr std::uint64_t kMaxExportValues = 10000;
+
+// Rows of the file's time series (0 without one).
+std::uint64_t rows_of(const taifun::io::File& f) {
+  if (!f.exists("time")) return 0;
+  const taifun::io::Dims d = f.open_dataset("time").dims();
+  return d.empty() ? 0 : d[0];
+}
+
+// Values of the file's w (0 without one; saturating).
+std::uint64_t values_of_w(const taifun::io::File& f) {
+  if (!f.exists("w")) return 0;
+  std::uint64_t n = 1;
+  for (std::uint64_t d : f.open_dataset("w").dims()) n = d && n > ~std::uint64_t{0} / d ? ~std::uint64_t{0} : n * d;
+  return n;
+}
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace io = taifun::io;
   using taifun::fuzz::expect_clean;
+  taifun::fuzz::bound_hdf5(kMaxReadBytes);
   expect_clean([&] {
     const io::File f = io::File::open_image(io::Bytes(data, data + size), "fuzz.h5");
-    expect_clean([&] { (void)taifun::io::file_kind(f); });
+    std::uint64_t rows = 0, values = 0;
     expect_clean([&] {
-      const io::HistoryData h = io::read_history(f);
-      const taifun::input::Case c = taifun::input::build_case(h.parameters);
-      if (h.x.empty() || h.time.size() > kMaxAnalysedSteps) return;
-      std::vector<double> w(h.time.size());
-      for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), 0);
-      (void)taifun::analysis::analyze(h.time, w, taifun::integrate::analysis_options(c));
+      rows = rows_of(f);
+      values = values_of_w(f);
     });
+    expect_clean([&] { (void)taifun::io::file_kind(f); });
+    // The three readers of a history (taifun-analyze, taifun-surface, taifun-export) each read
+    // the whole file and rebuild its case (~20 ms under ASan for a seed history): one of them
+    // per input, picked by the input's size, so that a history costs one tool's reading.
+    const std::size_t history_reader = size % 3;
+    if (history_reader == 0)
+      expect_clean([&] {
+        const io::HistoryData h = io::read_history(f);
+        const taifun::input::Case c = taifun::input::build_case(h.parameters);
+        if (h.x.empty() || h.time.size() > kMaxRows) return;
+        std::vector<double> w(h.time.size());
+        for (std::size_t i = 0; i < w.size(); ++i) w[i] = h.w(static_cast<Eigen::Index>(i), 0);
+        (void)taifun::analysis::analyze(h.time, w, taifun::integrate::analysis_options(c));
+      });
+    if (history_reader == 1)
+      expect_clean([&] {
+        const taifun::surface::SurfaceSpec spec = taifun::surface::spec_from_history(f);
+        spec.validate();
+      });
+    if (history_reader == 2 && rows <= kMaxRows && values <= kMaxExportValues)
+      expect_clean([&] {
+        NullBuffer buffer;
+        std::ostream out(&buffer);
+        (void)taifun::io::export_text(f, out, {});
+      });
     expect_clean([&] {
       io::AdmittanceFileInfo info;
       (void)io::read_admittance(f, &info);
     });
     expect_clean([&] { (void)io::read_boundary_map(f); });
-    expect_clean([&] {
-      const taifun::surface::SurfaceSpec spec = taifun::surface::spec_from_history(f);
-      spec.validate();
-    });
     expect_clean([&] { (void)io::read_point_file(f); });
-    expect_clean([&] {
-      NullBuffer buffer;
-      std::ostream out(&buffer);
-      (void)taifun::io::export_text(f, out, {});
-    });
   });
   return 0;
 }

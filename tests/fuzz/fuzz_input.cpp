@@ -1,21 +1,47 @@
-// libFuzzer harness: a legacy input file through the parser and the case builder, as every
-// tool loads a case (ParameterSet::parse, the report, build_case_located).
+// libFuzzer harness: a legacy input file loaded as every tool loads a case
+// (input::load_case_text: parse, the diagnostics policy, the output-only refusal, the case
+// builder, the resource estimate; then input::report_input, the report and every diagnostic),
+// under the policy the input's size picks: size % 3 = 0 default, 1 --lenient (a case built
+// despite rejected values), 2 --strict. The log goes nowhere (std::cerr muted: the tools'
+// alerts and errors reach stderr even with -q).
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
+#include <iostream>
+#include <streambuf>
+#include <string>
 
+#include "core/log.hpp"
 #include "fuzz_util.hpp"
 #include "input/case.hpp"
-#include "input/parameters.hpp"
+#include "input/load_case.hpp"
+
+namespace {
+
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c == traits_type::eof() ? 0 : c; }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  static NullBuffer null;
+  static std::streambuf* const muted = std::cerr.rdbuf(&null);
+  (void)muted;
+  namespace in = taifun::input;
   taifun::fuzz::expect_clean([&] {
-    const taifun::input::ParameterSet p = taifun::input::ParameterSet::parse(text, "fuzz.inp");
-    (void)p.report();
-    for (const auto& d : p.diagnostics()) (void)d.to_string();
-    const taifun::input::Case c = taifun::input::build_case_located(p, "fuzz.inp");
-    (void)c.derived_values();
+    in::LoadOptions o;
+    o.lenient = size % 3 == 1;
+    o.strict = size % 3 == 2;
+    o.check_resources = true;
+    taifun::Log log("fuzz", false);
+    const in::LoadedCase l =
+        in::load_case_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.inp", o,
+                           log);
+    in::report_input(l, o, log, true);
+    for (const auto& d : l.parameters.diagnostics()) (void)d.to_string();
+    (void)l.c.derived_values();
   });
   return 0;
 }

@@ -15,7 +15,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace io = taifun::io;
-  taifun::fuzz::bound_reads();
+  taifun::fuzz::bound_hdf5(4.0 * 1024 * 1024);
   taifun::fuzz::expect_clean([&] {
     const io::File f = io::File::open_image(io::Bytes(data, data + size), "fuzz.h5");
     std::string text;

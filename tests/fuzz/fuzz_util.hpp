@@ -9,17 +9,30 @@
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "h5/hdf5.hpp"
 
 namespace taifun::fuzz {
 
-// The readers' memory rule at 256 MiB (the tools' default is 4 GiB; scripts/fuzz.sh gives
-// libFuzzer -malloc_limit_mb=1024): a file that declares more is refused as the tools refuse it
-// above --max-memory, and is no finding.
-inline void bound_reads() {
-  static const bool once = [] {
+// What one input may cost is bounded so that every harness runs at >= 1000 executions per
+// second (docs/contributing.md "Fuzzing"): the readers' memory rule at `bytes` (the tools'
+// default is 4 GiB; a file that declares more is refused as the tools refuse it above
+// --max-memory, and is no finding), set once.
+inline void bound_reads(double bytes) {
+  static const bool once = [bytes] {
     ResourceLimits l;
-    l.max_memory_bytes = 256.0 * 1024 * 1024;
+    l.max_memory_bytes = bytes;
     set_process_limits(l);
+    return true;
+  }();
+  (void)once;
+}
+
+// An HDF5 harness: the read bound above, and HDF5 reusing its freed memory
+// (io::reuse_freed_memory: the metadata cache of every file opened was a fresh mmap).
+inline void bound_hdf5(double bytes) {
+  bound_reads(bytes);
+  static const bool once = [] {
+    io::reuse_freed_memory();
     return true;
   }();
   (void)once;

@@ -13,6 +13,7 @@
 
 #include "aero/potential/compressed_transform.hpp"
 #include "core/error.hpp"
+#include "core/signals.hpp"
 
 namespace taifun::aero {
 
@@ -560,8 +561,11 @@ AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOpt
   t.I.assign(static_cast<std::size_t>(N + 1) * n * n, 0.0);
   int nt = acc.threads > 0 ? acc.threads : static_cast<int>(std::thread::hardware_concurrency());
   nt = std::clamp(nt, 1, std::max(1, N + 1));
+  // A stop signal (core/signals.hpp) ends the table between two rows: a table of minutes is not
+  // finished first only to be thrown away.
   auto work = [&](int tid) {
     for (int i = tid; i <= N; i += nt) {
+      if (interrupted()) return;
       const std::size_t off = static_cast<std::size_t>(i) * n * n;
       K.evaluate(t.s[i], t.H.data() + off, t.I.data() + off);
     }
@@ -573,6 +577,7 @@ AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOpt
     for (int k = 0; k < nt; ++k) pool.emplace_back(work, k);
     for (auto& th : pool) th.join();
   }
+  throw_if_interrupted();
   return t;
 }
 
