@@ -14,7 +14,7 @@
 #include "aero/potential/admittance.hpp"
 #include "aero/potential_flow.hpp"
 #include "core/error.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/parameters.hpp"
 #include "integrate/integrate.hpp"
 #include "run/simulation.hpp"
@@ -30,6 +30,7 @@ namespace {
 
 structure::PlateModel panel(int n) {
   structure::PlateSpec s;
+  s.poisson = 0.3;  // the nu of the references (Dowell's panels)
   s.edges = modes::Edge::Pinned;
   s.modes_x = n;
   s.nonlinear = false;
@@ -39,7 +40,7 @@ structure::PlateModel panel(int n) {
 aero::AdmittanceSpec spec(double mach, int n, double ds) {
   aero::AdmittanceSpec a;
   a.mach = mach;
-  a.nx = n;
+  a.modes_x = n;
   a.ds = ds;
   return a;
 }
@@ -277,8 +278,8 @@ struct DipRun {
 };
 DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = -1) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
-  if (dtau > 0) c.dtau = dtau;
+  input::Configuration c = input::configure_located(input::ParameterSet::parse_file(file), file);
+  if (dtau > 0) c.integrator.dtau = dtau;
   integrate::AeroResources res;
   res.moment_order = moment_order;
   res.trajectory = std::make_shared<const trajectory::Trajectory>(trajectory::read(
@@ -317,11 +318,11 @@ DipRun run_dip(double dtau = 0, double node_spacing = 0.1, int moment_order = -1
 // 100 <= tau < 150 (settled: the same to 4 digits over 100..400 in a longer run).
 double steady_lco(double mach, double lambda) {
   const std::string file = test::source_dir() + "/examples/appendix-c-dip.inp";
-  input::Case c = input::build_case_located(input::ParameterSet::parse_file(file), file);
+  input::Configuration c = input::configure_located(input::ParameterSet::parse_file(file), file);
   c.trajectory.enabled = false;
-  c.mach = mach;
-  c.lambda = lambda;
-  c.max_tau = 150;
+  c.aero.flow.mach = mach;
+  c.aero.flow.lambda = lambda;
+  c.integrator.max_tau = 150;
   integrate::AeroResources res;
   res.table = std::make_shared<const aero::AdmittanceTable>(
       aero::compute_admittance(integrate::admittance_spec(c)));
@@ -354,6 +355,7 @@ TEST(PotentialTrajectory, AppendixCTransonicDip) {
            (d.tau[k + 2] - d.tau[k - 2]);
   };
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = 4;
   ps.nonlinear = false;
   const structure::PlateModel linear(ps);
@@ -476,6 +478,7 @@ struct RampResult {
 };
 RampResult potential_ramp(double lambda0, double lambda1, double T, double lambda_c, double probe) {
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = 4;
   ps.nonlinear = true;
   ps.immovable_edges = true;
@@ -519,6 +522,7 @@ RampResult potential_ramp(double lambda0, double lambda1, double T, double lambd
 // more so for a fast ramp; a slow ramp follows the steady LCO.
 TEST(PotentialTrajectory, SlowRampFollowsTheLcoFastRampLags) {
   structure::PlateSpec ps;
+  ps.poisson = 0.3;  // the nu of the references (Dowell's panels)
   ps.modes_x = 4;
   ps.nonlinear = false;
   const aero::AdmittanceKernels k(spec(1.8, 4, 0.01));

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "input/detail/case.hpp"
 #include "input/registry.hpp"
 
 namespace taifun::input {
@@ -83,9 +84,9 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
   }
   LoadedCase out;
   out.file = file;
-  out.raw = std::move(raw);
-  out.parameters = ParameterSet::parse(out.raw, file);
-  ParameterSet& p = out.parameters;
+  out.provenance.raw = std::move(raw);
+  out.provenance.parameters = ParameterSet::parse(out.provenance.raw, file);
+  ParameterSet& p = out.provenance.parameters;
 
   std::vector<Diagnostic> errors;
   for (const Diagnostic& d : p.diagnostics()) {
@@ -121,13 +122,20 @@ LoadedCase load_case_text(std::string raw, const std::string& file, const LoadOp
                 "only output settings are given (Output ..., Plot ..., surface settings): no "
                 "identifier of the case itself, which would run on every default; give the "
                 "case's values (docs/input.md)");
-  out.c = build_case_located(p, file);
-  if (o.check_resources) check_resources(p, out.c, o.limits, file, o.output_every);
+  const Case c = build_case_located(p, file);
+  out.warnings = c.diagnostics;
+  try {
+    out.config = configure(c);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Input) throw;
+    throw e.located(value_location(p, e.subject(), file));
+  }
+  if (o.check_resources) check_resources(p, out.config, o.limits, file, o.output_every);
   return out;
 }
 
 void report_input(const LoadedCase& loaded, const LoadOptions& o, Log& log, bool with_report) {
-  const ParameterSet& p = loaded.parameters;
+  const ParameterSet& p = loaded.provenance.parameters;
   if (with_report) log.block(p.report());
   for (const Diagnostic& d : p.diagnostics()) {
     switch (policy_level(d, o)) {
@@ -142,15 +150,15 @@ void report_input(const LoadedCase& loaded, const LoadOptions& o, Log& log, bool
     }
   }
   // A given value the case ignores changes the answer: an alert (survives -q), like a typo.
-  for (const Diagnostic& d : loaded.c.diagnostics)
+  for (const Diagnostic& d : loaded.warnings)
     if (d.kind == Kind::Ignored)
       log.alert(d.located());
     else
       log.warning(d.located());
 }
 
-Case build_stored_case(const ParameterSet& parameters, const std::string& where) {
-  return build_case_located(parameters, where);
+Configuration configure_stored(const ParameterSet& parameters, const std::string& where) {
+  return configure_located(parameters, where);
 }
 
 }  // namespace taifun::input

@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "core/ticker.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "cache/policy.hpp"
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
@@ -88,28 +88,28 @@ struct Values {
 void from_case_file(Values& v, const AdmittanceRequest& r, Log& log) {
   const input::LoadedCase loaded = input::load_case(r.case_file, r.load, log);
   input::report_input(loaded, r.load, log, false);
-  const input::ParameterSet& p = loaded.parameters;
-  const input::Case& c = loaded.c;
+  const input::ParameterSet& p = loaded.provenance.parameters;
+  const input::Configuration& c = loaded.config;
   const std::string& f = r.case_file;
-  assign_from(v.mach, c.mach, p, f, "Mach number");
-  assign_from(v.aspect, c.aspect_ratio, p, f, "Aspect ratio");
-  assign_from(v.nx, c.modes_x, p, f, "Number of modes");
-  assign_from(v.ny, c.modes_y, p, f, "Spanwise modes");
-  assign_from(v.edges, c.bc, p, f, "Boundary constraints");
-  if (c.admittance.set_ds) {
-    assign_from(v.ds, c.admittance.ds, p, f, "Delta s");
+  assign_from(v.mach, c.aero.flow.mach, p, f, "Mach number");
+  assign_from(v.aspect, c.plate.aspect_ratio, p, f, "Aspect ratio");
+  assign_from(v.nx, c.plate.modes_x, p, f, "Number of modes");
+  assign_from(v.ny, c.plate.modes_y, p, f, "Spanwise modes");
+  assign_from(v.edges, c.plate.edges, p, f, "Boundary constraints");
+  if (c.aero.table.set_ds) {
+    assign_from(v.ds, c.aero.table.ds, p, f, "Delta s");
   } else {
     // Thesis eq. (4.1): the run's step in s is ds = dtau sqrt(lambda / mu).
     const double natural =
-        c.mu > 0 ? aero::aerodynamic_step(c.dtau, {c.mach, c.lambda, c.mu}) : 0.0;
+        c.aero.flow.mu > 0 ? aero::aerodynamic_step(c.integrator.dtau, c.aero.flow) : 0.0;
     v.ds.assign(natural,
                 fmt::format("Delta s (Set delta s = .false.: natural ds = Delta tau "
                             "sqrt(Lambda / Density ratio) = {} sqrt({} / {}), eq. 4.1)",
-                            c.dtau, c.lambda, c.mu),
+                            c.integrator.dtau, c.aero.flow.lambda, c.aero.flow.mu),
                 {f});
   }
-  if (c.admittance.set_nsteps)
-    assign_from(v.steps, c.admittance.nsteps, p, f, "Number of time steps");
+  if (c.aero.table.set_nsteps)
+    assign_from(v.steps, c.aero.table.nsteps, p, f, "Number of time steps");
 }
 
 // The options override the file.
@@ -205,8 +205,8 @@ AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
   spec.mach = v.mach.value;
   spec.aspect_ratio = v.aspect.value;
   spec.edges = v.edges.value;
-  spec.nx = v.nx.value;
-  spec.ny = v.ny.value;
+  spec.modes_x = v.nx.value;
+  spec.modes_y = v.ny.value;
   spec.ds = v.ds.value;
   spec.nsteps = v.steps.value;
   return job;
@@ -230,7 +230,7 @@ int run_admittance(const AdmittanceRequest& r, Log& log) {
   std::string origin = "computed";
   {
     Ticker ticker(
-        fmt::format("taifun-admittance: computing {}x{} {}, M = {}, {} steps", spec.nx, spec.ny,
+        fmt::format("taifun-admittance: computing {}x{} {}, M = {}, {} steps", spec.modes_x, spec.modes_y,
                     modes::to_string(spec.edges), spec.mach, static_cast<long>(job.rows)),
         r.ticker);
     table = use_cache ? integrate::load_or_compute(spec, acc, co, &origin)
@@ -238,8 +238,8 @@ int run_admittance(const AdmittanceRequest& r, Log& log) {
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string what =
-      fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})", spec.nx,
-                  spec.ny, modes::to_string(spec.edges), spec.mach, spec.aspect_ratio, spec.ds,
+      fmt::format("{}x{} {} modes, M = {}, a/b = {}, ds = {}, {} steps (s_max = {:.6g})", spec.modes_x,
+                  spec.modes_y, modes::to_string(spec.edges), spec.mach, spec.aspect_ratio, spec.ds,
                   static_cast<long>(table.spec.nsteps), job.s_max);
   if (use_cache) {
     const std::string path = io::cache_path(spec, acc, co);

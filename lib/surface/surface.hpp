@@ -20,10 +20,11 @@
 #include "core/limits.hpp"
 #include "h5/hdf5.hpp"
 #include "io/surface_file.hpp"
+#include "modes/basis.hpp"
 #include "modes/beam_functions.hpp"
 
 namespace taifun::input {
-struct Case;
+struct Configuration;
 }
 
 namespace taifun::surface {
@@ -34,11 +35,10 @@ struct Window {
   double start = 0, end = 0;  // closed interval of tau
 };
 
-struct SurfaceSpec {
-  modes::Edge edges = modes::Edge::Pinned;
-  double aspect_ratio = 0;          // 0: 2-D panel, Y = 1
-  std::vector<int> mode_m, mode_n;  // indices of the modes (1-based), q order
-  int nx = 50, ny = 50;             // grid points (No. of elements in x / y)
+// The modes (the basis: edges, a/b with 0 the 2-D panel, Y = 1; modes_x, modes_y, in q order
+// k = (n-1) modes_x + m - 1) and the grid and frames written.
+struct SurfaceSpec : modes::Basis {
+  int points_x = 50, points_y = 50;  // grid points (No. of elements in x / y)
   double scale = 1;                 // Scaling
   // Selection of time samples (sample = index of the (tau, q) pair fed, 0-based):
   // written when sample % every == 0, tau >= start_tau and (windows empty or tau in a window).
@@ -51,7 +51,7 @@ struct SurfaceSpec {
   std::uint64_t block = 64;    // frames evaluated (and written) per block
   bool flush_file = true;      // H5Fflush after each written block (a killed run keeps it)
 
-  int modes() const { return static_cast<int>(mode_m.size()); }
+  int modes() const { return size(); }
   void validate() const;  // throws Error(Input, ...) on nx/ny < 1, every < 1, bad windows, ...
   // The resource rule (core/limits.hpp) for a surface of at most `samples` time samples: the
   // grid's shape matrix and a block of frames in memory (--max-memory), every selectable frame
@@ -129,8 +129,8 @@ class SurfaceRecorder {
   std::uint64_t samples_ = 0, frames_ = 0;
 };
 
-// The surface settings of a run: from the validated case (taifun-run) ...
-SurfaceSpec spec_from_case(const input::Case& c);
+// The surface settings of a run: from the validated case's configuration (taifun-run) ...
+SurfaceSpec spec_from_config(const input::Configuration& c);
 // ... or from a history file (schemas/history.json): /model edges, /derived aspect_ratio,
 // mode_m/mode_n and the /input identifiers (defaults of docs/input.md when absent).
 SurfaceSpec spec_from_history(const io::File& history);
@@ -138,7 +138,7 @@ SurfaceSpec spec_from_history(const io::File& history);
 // Where taifun-run writes the surface of a case: next to the history ("<dir>/<stem>.surface.h5"
 // for -o <dir>/<stem>.h5), and <Output folder>/surface.h5 when the history goes to stdout ("-") or
 // to its default <Output folder>/history.h5.
-std::string surface_output_path(const input::Case& c, const std::string& history_output);
+std::string surface_output_path(const input::Configuration& c, const std::string& history_output);
 
 modes::Edge parse_edges(const std::string& edges, const std::string& where);
 
@@ -149,6 +149,7 @@ struct ModeShape {
   std::vector<double> x, y;             // xi, eta of the grid
   std::vector<std::complex<double>> w;  // [j * nx + i] (row-major [y, x])
 };
-ModeShape flutter_mode_shape(const input::Case& c, const Eigen::VectorXcd& mode, int nx, int ny);
+ModeShape flutter_mode_shape(const modes::Basis& basis, const Eigen::VectorXcd& mode, int nx,
+                             int ny);
 
 }  // namespace taifun::surface

@@ -12,7 +12,7 @@
 
 #include "core/log.hpp"
 #include "fuzz_util.hpp"
-#include "input/case.hpp"
+#include "input/config.hpp"
 #include "input/load_case.hpp"
 
 namespace {
@@ -40,8 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         in::load_case_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.inp", o,
                            log);
     in::report_input(l, o, log, true);
-    for (const auto& d : l.parameters.diagnostics()) (void)d.to_string();
-    (void)l.c.derived_values();
+    for (const auto& d : l.provenance.parameters.diagnostics()) (void)d.to_string();
+    (void)l.config.derived.size();
   });
   return 0;
 }
