@@ -69,7 +69,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
   }
   for (CLI::App* sub : {plan, point, gather, run}) {
-    tool.add_quiet_flag(sub, "no log on stderr (errors are still shown)");
+    tool.add_quiet_flag(sub,
+                        "no log on stderr (errors and warnings about ignored input are still "
+                        "shown)");
     // Every point is checked against them (plan too: the workflow stops at parse time).
     tool.add_resource_options(sub);
   }
