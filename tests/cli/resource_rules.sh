@@ -79,7 +79,8 @@ expect_rc "taifun-map plan --max-steps 100 (a 10000-step point)" 1 $?
 "$MAP" plan p.inp --axis Lambda=100 --max-steps 20000 >/dev/null 2>err.txt
 expect_rc "taifun-map plan --max-steps 20000" 0 $?
 if command -v snakemake >/dev/null; then
-  snakemake -s "$SRC/workflows/map.smk" --cores 1 --config case=p.inp bin="$BUILD" \
+  # Bounded: without the plan-time check the workflow would compute a 1e12-step point.
+  timeout -k 10 120 snakemake -s "$SRC/workflows/map.smk" --cores 1 --config case=p.inp bin="$BUILD" \
     axes="Max tau=10,1e12" out=wf >wf.log 2>&1
   expect_rc "map.smk stops at parse time" 1 $?
   expect_grep "with the tool's message" "^map.smk: taifun-map: point 1 \(Max tau=(1e12|1000000000000)\): Max tau:.*--max-steps" wf.log
