@@ -142,7 +142,8 @@ schema_check "cache entry matches the schema" "$WORK/cache/admittance-$key.h5"
 expect_rc "--cache hit" 0 $?
 expect_grep "hit served from the cache" "from the cache $WORK/cache/admittance-$key.h5" err.txt
 h5check "served table equals the computed one" fromcache.h5 "__import__('numpy').array_equal(f['H'][...], __import__('h5py').File('t2d.h5')['H'][...])"
-head -c 5000 "$WORK/cache/admittance-$key.h5" > trunc.h5 && mv trunc.h5 "$WORK/cache/admittance-$key.h5"
+# Truncated, as private as the entry it replaces (a 0644 entry is refused for its mode first).
+head -c 5000 "$WORK/cache/admittance-$key.h5" > trunc.h5 && chmod 600 trunc.h5 && mv trunc.h5 "$WORK/cache/admittance-$key.h5"
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12x1 --bc pinned --ds 0.01 --cache 2>err.txt
 expect_rc "damaged cache entry" 0 $?
 expect_grep "damaged entry warned about" "warning: admittance cache: unusable entry: $WORK/cache/admittance-$key.h5" err.txt
