@@ -6,10 +6,11 @@
 //     the kernels and their (compressed) transform built in every call; piston theory with
 //     12 x 3 modes (BM_Piston12x3: a/b = 1, where the tracker fails on the coincident natural
 //     frequencies, and a/b = 0.5);
-//   - the p-method before issue 11 (damped fixed point per root, the exact-kernel Laplace
+//   - the earlier p-method (damped fixed point per root, the exact-kernel Laplace
 //     transform recomputed at every iterate, geometric scan and bisection), copied here as it
 //     was, on the appendix C dip case (4 modes, M = 1.3) and 2-D clamped 8 modes at M = 1.2;
-//   - BM_TimeMarchingSearch_AppendixD, the 100x criterion of issue 11 in one run: the
+//   - BM_TimeMarchingSearch_AppendixD, the 100x criterion (boundary search against time
+//     marching) in one run: the
 //     time-marching critical-value search on the appendix D case (taifun-run's study: the
 //     file's range, ETD integrator, Max tau = 60, admittance table cache warm, 1 thread), the
 //     p-method with the exact transform as it was before the compressed one (node sums,

@@ -175,7 +175,8 @@ ResourceEstimate estimate_resources(const Configuration& c, int output_every) {
   // exponential integrator's phi-functions.
   e.memory_bytes = 8 * n * n * kDouble + P * n * kDouble + 3 * P * kDouble;
   e.memory_bytes += membrane_estimate(c) + plot_b_estimate(c) + integrator_estimate(c);
-  if (c.aero.kind == aero::ModelKind::Potential && c.aero.flow.mach > 1 && c.aero.flow.lambda > 0 && c.aero.flow.mu > 0 &&
+  if (aero::descriptor(c.aero.kind).tables == aero::TablesNeeded::Admittance &&
+      c.aero.flow.mach > 1 && c.aero.flow.lambda > 0 && c.aero.flow.mu > 0 &&
       !c.trajectory.enabled) {
     const double ds_run = c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu);
     const double ds_table = c.aero.table.set_ds ? c.aero.table.ds : ds_run;
