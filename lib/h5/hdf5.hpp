@@ -353,7 +353,11 @@ class File : public Group {
   // taken, *name_taken is set and an empty File returned (nullptr: an Error instead).
   static File create_new(const std::string& path, const std::string& display_name,
                          bool private_file, bool* name_taken);
-  static File open_read(const std::string& path, const std::string& display_name = "");
+  // Opens an existing file read-only. Only a regular file is opened (a FIFO, device or socket is
+  // refused without blocking: HDF5 reads by offset); with `follow` false a symbolic link is
+  // refused too (cache entries, point files).
+  static File open_read(const std::string& path, const std::string& display_name = "",
+                        bool follow = true);
   static File open_rw(const std::string& path, const std::string& display_name = "");
   // In-memory file (core driver, no backing store); take its bytes with close_to_image().
   static File create_in_memory(const std::string& display_name = "<memory>",
@@ -388,5 +392,12 @@ class File : public Group {
 
 // True if `bytes` start with an HDF5 signature at offset 0, 512, 1024, ...
 bool looks_like_hdf5(std::span<const std::uint8_t> bytes);
+
+// HDF5 keeps up to 64 MiB of freed memory on its free lists from now on (H5set_free_list_limits;
+// its default is 1 MiB in all), so that the metadata cache every file open callocs (~0.6 MB)
+// comes back from the list. For the fuzz harnesses, which open a file per input: under ASan
+// every fresh block was an mmap with its page faults, 60 % of their time. The tools keep HDF5's
+// defaults.
+void reuse_freed_memory();
 
 }  // namespace taifun::io

@@ -78,6 +78,10 @@ std::string normalize_identifier(std::string_view text);
 
 // Levenshtein distance (insert, delete, substitute all cost 1).
 std::size_t edit_distance(std::string_view a, std::string_view b);
+// The same when it is <= limit, else limit + 1: only the band |i - j| <= limit of the table is
+// computed, and the computation stops at a row whose band is all above the limit (Ukkonen), so
+// a long or far text costs O(limit) per character instead of the whole table.
+std::size_t edit_distance_within(std::string_view a, std::string_view b, std::size_t limit);
 
 struct Lookup {
   const ParameterSpec* spec = nullptr;  // nullptr: unknown identifier
@@ -107,6 +111,12 @@ std::string indexed_identifier(const ParameterSpec& spec, int k);
 // True for the identifiers that "Iteration parameter" and "Adjustment parameter" may name:
 // the numeric (real or int), non-indexed identifiers of the two parameter-definition sections.
 bool is_study_parameter(const ParameterSpec& spec);
+
+// True for the settings that change only what is written or shown, never a result: the
+// Output settings, the Surface deformations and the Plot options other than Plot points (the
+// analysis point). A map's point key leaves them out; a file that sets nothing else is refused
+// (load_case: it would run the all-default case).
+bool output_only(const ParameterSpec& spec);
 
 // The identifier table of docs/input.md (Markdown), generated from the registry.
 std::string registry_markdown_table();

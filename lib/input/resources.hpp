@@ -10,17 +10,14 @@
 #include <functional>
 #include <string>
 
+#include "core/limits.hpp"
 #include "input/config.hpp"
 #include "input/parameters.hpp"
 
 namespace taifun::input {
 
-struct ResourceLimits {
-  double max_steps = 1e9;                               // time steps of one run
-  double max_output_bytes = 16.0 * 1024 * 1024 * 1024;  // history + surface, all runs
-  double max_memory_bytes = 4.0 * 1024 * 1024 * 1024;   // of one run
-  double max_runs = 1000;                               // runs of a parameter iteration
-};
+// The limits themselves are the process's resource rule (core/limits.hpp).
+using taifun::ResourceLimits;
 
 struct ResourceEstimate {
   double steps = 0;          // Max tau / Delta tau
@@ -50,7 +47,6 @@ void check_resources(const ParameterSet& parameters, const Configuration& c,
                      const std::string& file, int output_every = 1,
                      const StepChooser& choose_step = {});
 
-// "1.5 GiB", "312 MiB", "640 B".
-std::string format_bytes(double bytes);
+using taifun::format_bytes;
 
 }  // namespace taifun::input

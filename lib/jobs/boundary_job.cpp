@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "input/config.hpp"
+#include "modes/limits.hpp"
 #include "cache/policy.hpp"
 #include "run/simulation.hpp"
 #include "io/boundary_file.hpp"
@@ -97,6 +99,9 @@ std::vector<double> mach_list(const BoundaryRequest& q, const input::Configurati
     if (!(to > from) || n < 2)
       throw Error(ErrorKind::Usage, "--from/--to/--points",
                   fmt::format("need from < to and points >= 2 (got {}, {}, {})", from, to, n));
+    if (static_cast<std::size_t>(n) > kMaxGridPoints)
+      throw Error(ErrorKind::Usage, "--points",
+                  fmt::format("at most {} Mach numbers (got {})", kMaxGridPoints, n));
     for (int i = 0; i < n; ++i) machs.push_back(from + (to - from) * i / (n - 1));
   }
   if (q.grids.empty() && machs.empty()) machs.push_back(c.aero.flow.mach);
@@ -120,6 +125,18 @@ std::vector<double> locus_grid(const BoundaryRequest& q, bool h5) {
     throw Error(
         ErrorKind::Usage, "--locus",
         fmt::format("need FROM:TO:N with 0 < FROM < TO and N >= 2 (got '{}')", q.locus_range));
+  // Every lambda of the locus is a p-method solve and a row of roots in the file: bounded like
+  // a grid's points, and by the memory rule (all roots of every row are kept until written).
+  if (static_cast<std::size_t>(nl) > kMaxLocusPoints)
+    throw Error(ErrorKind::Usage, "--locus",
+                fmt::format("at most {} lambda values (got N = {})", kMaxLocusPoints, nl));
+  const double per_row = 2.0 * modes::kMaxStreamwiseModes * modes::kMaxSpanwiseModes * 32;
+  const double limit = process_limits().max_memory_bytes;
+  if (nl * per_row > limit)
+    throw Error(ErrorKind::Usage, "--locus",
+                fmt::format("{} lambda values may keep up to {} of roots (limit {}, --max-memory)",
+                            nl, format_bytes(nl * per_row), format_bytes(limit)));
+  grid.reserve(static_cast<std::size_t>(nl));
   for (int i = 0; i < nl; ++i) grid.push_back(a + (b - a) * i / (nl - 1));
   if (!q.locus_output.empty()) io::refuse_output_overwriting_input(q.locus_output, {q.case_file});
   return grid;
@@ -140,6 +157,7 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
     return pts;
   }
   pts.axes = parse_axes(q.grids, "--grid");
+  refuse_sets_on_axes(q.load.sets, pts.axes, "--grid");
   const std::size_t np = point_count(pts.axes);
   Log silent("taifun-boundary", false);
   for (std::size_t i = 0; i < np; ++i) {
@@ -402,6 +420,29 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
   out.commit();
 }
 
+// The resource rule (core/limits.hpp) for what every point keeps until the file is written:
+// its root locus (2 modes branches of growth and frequency per lambda) and its mode shape
+// (|W| and arg W on the --mode-grid), held in memory and written.
+void check_output_size(std::size_t points, int modes, std::size_t locus,
+                       std::pair<int, int> shape_grid) {
+  const double per_point = static_cast<double>(locus) * 2.0 * modes * 2 * sizeof(double) +
+                           static_cast<double>(shape_grid.first) * shape_grid.second * 2 *
+                               sizeof(double) +
+                           4.0 * modes * sizeof(double) + 16 * sizeof(double);
+  const double total = per_point * static_cast<double>(points);
+  const ResourceLimits lim = process_limits();
+  const char* what = shape_grid.first > 0 ? "--mode-grid" : locus > 0 ? "--locus" : "--grid";
+  if (!(total <= lim.max_memory_bytes))
+    throw Error(ErrorKind::Usage, what,
+                fmt::format("{} points keep about {} of loci and mode shapes (limit {}, "
+                            "--max-memory)",
+                            points, format_bytes(total), format_bytes(lim.max_memory_bytes)));
+  if (!(total <= lim.max_output_bytes))
+    throw Error(ErrorKind::Usage, what,
+                fmt::format("{} points write about {} (limit {}, --max-output-bytes)", points,
+                            format_bytes(total), format_bytes(lim.max_output_bytes)));
+}
+
 }  // namespace
 
 int run_boundary(const BoundaryRequest& q, Log& log) {
@@ -419,6 +460,7 @@ int run_boundary(const BoundaryRequest& q, Log& log) {
   st::BoundaryOptions bo = q.options;
   bo.locus = locus_grid(q, h5);
   const Points pts = build_points(q, loaded, machs);
+  check_output_size(pts.size(), loaded.config.total_modes(), bo.locus.size(), shape_grid);
 
   // The compressed kernel transforms (potential flow) from the cache, else built and stored.
   io::CacheOptions cache = q.cache;
