@@ -22,7 +22,7 @@ nb=$(sed -n 's/.*computed \([0-9]*\) points.*/\1/p' b.err)
 pycheck "both maps are complete and equal" h5py,numpy '
 import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
-for v in ("motion", "amplitude", "frequency"):
+for v in ("motion", "amplitude", "omega"):
     assert a[v].shape == (3, 3), (v, a[v].shape)
     assert np.array_equal(a[v][()], b[v][()], equal_nan=True), v
 ' a.h5 b.h5

@@ -90,10 +90,10 @@ map() {
     fail "$name: the keys do not depend on the Integration method: the check above proves nothing"
   # The map equals the tool's own run of the same values and stores them as given.
   "$BUILD/taifun-map" run "$case" --axis "$AXES" --set "$SET1" --set "$SET2" -o "$name-direct.h5" -q
-  pycheck "$name: the map equals taifun-map run's (motion, amplitude, frequency)" h5py,numpy '
+  pycheck "$name: the map equals taifun-map run's (motion, amplitude, omega)" h5py,numpy '
 import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
-for v in ("motion", "amplitude", "frequency", "max_deflection"):
+for v in ("motion", "amplitude", "omega", "max_deflection"):
     x, y = a[v][()], b[v][()]
     assert x.shape == y.shape == (2,), (v, x.shape, y.shape)
     assert np.array_equal(x, y, equal_nan=True), (v, x, y)
