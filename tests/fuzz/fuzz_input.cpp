@@ -26,7 +26,9 @@ class NullBuffer : public std::streambuf {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static NullBuffer null;
+  // Never destroyed: std::ios_base::Init's destructor flushes std::cerr after every
+  // function-local static is gone, so a destroyed buffer here is a use after destruction.
+  static NullBuffer& null = *new NullBuffer;
   static std::streambuf* const muted = std::cerr.rdbuf(&null);
   (void)muted;
   namespace in = taifun::input;
