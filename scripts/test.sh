@@ -21,8 +21,13 @@ if [[ ${1:-} == --sanitize ]]; then
   cmake -S "$here" -B "$build" $(cmake_generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DTAIFUN_SANITIZE=ON -DTAIFUN_BUILD_BENCH=OFF -DTAIFUN_WERROR=OFF >/dev/null
-  cmake --build "$build" -j"$jobs" --target taifun_tests fuzz_input_replay \
-    fuzz_trajectory_replay fuzz_hdf5_replay
+  # The unit label replays every harness's inputs: one replay program per tests/fuzz/fuzz_*.cpp.
+  replays=()
+  for f in "$here"/tests/fuzz/fuzz_*.cpp; do
+    f=${f##*/}
+    replays+=("${f%.cpp}_replay")
+  done
+  cmake --build "$build" -j"$jobs" --target taifun_tests "${replays[@]}"
   # Leaks are errors except the one inside HDF5 (tests/lsan.supp); UBSan stops at the first
   # finding (-fno-sanitize-recover=undefined); ASan aborts so that the test fails.
   # Full stacks at malloc: HDF5 has no frame pointers, and the suppression names its frame.
