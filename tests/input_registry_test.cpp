@@ -30,8 +30,8 @@ TEST(InputRegistry, SizeAndUniqueKeys) {
   // + Piston theory, Thickness ratio; + the SI front end: Modal damping ratio, Damping ratio
   // of mode (k), Flight condition, Speed of sound, Altitude, Dynamic pressure, Flow speed;
   // + the laminate: Plate model, Laminate D12 ... D26 and A11 ... A26 (11), Material ... (k)
-  // (7), Ply material/angle/thickness (k) (3).
-  EXPECT_EQ(registry().size(), 130u);
+  // (7), Ply material/angle/thickness (k) (3); + Flow angle (yawed flow).
+  EXPECT_EQ(registry().size(), 131u);
   std::set<std::string> keys;
   for (const auto& s : registry()) {
     EXPECT_TRUE(keys.insert(s.key + (s.indexed ? "(k)" : "")).second) << s.identifier;

@@ -72,6 +72,9 @@ struct PistonOptions {
   PistonTheory theory = PistonTheory::Classical;
   double gamma = 1.4;            // ratio of specific heats (ThirdOrder)
   double thickness_ratio = 0.0;  // h/a (ThirdOrder: the nonlinear terms scale with w/a)
+  // Flow angle Lambda, degrees in [-90, 90] from the x edge towards y (aero/flow_direction.hpp):
+  // every form differentiates along the flow, W_xi -> cos L W_xi + r sin L W_eta (eq. Y1).
+  double flow_angle = 0.0;
   // Throws Error(Input, "<field>", "<rule> (got <value>)") for a value the code cannot use.
   void validate() const;
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "aero/aero_model.hpp"
+#include "aero/flow_direction.hpp"
 #include "core/error.hpp"
 #include "modes/beam_functions.hpp"
 #include "structure/modal_system.hpp"
@@ -50,10 +51,12 @@ class NoAero final : public AeroModel {
 
 class Piston final : public AeroModel {
  public:
-  // The operators of the panel's modal basis: S = int psi_j dpsi_k/dxi, D = int psi_j psi_k.
+  // The operators of the panel's modal basis: S = int psi_j (cos L dpsi_k/dxi + r sin L
+  // dpsi_k/deta) along the flow (eq. Y2 of docs/piston.md; dpsi_k/dxi at L = 0),
+  // D = int psi_j psi_k.
   Piston(const modes::Basis& basis, const PistonOptions& o) : opt_(o) {
     structure::PanelOperators ops = structure::panel_operators(basis);
-    S_ = std::move(ops.slope);
+    S_ = flow_slope(ops.slope, ops.slope_eta, basis.aspect_ratio, o.flow_angle);
     D_ = std::move(ops.gram);
     if (opt_.theory == PistonTheory::ThirdOrder) build_quadrature(basis);
   }
@@ -68,7 +71,7 @@ class Piston final : public AeroModel {
     Ks_ = ks_ * S_;
     Cs_ = cs_ * D_;
     if (opt_.theory == PistonTheory::ThirdOrder) {
-      // V = W_xi + c W_tau with c = cs/ks = sqrt(mu/lambda) (0 at lambda = 0: no load then).
+      // V = W_L + c W_tau (W_L = cos L W_xi + r sin L W_eta, eq. Y3) with c = cs/ks = sqrt(mu/lambda) (0 at lambda = 0: no load then).
       c_ = flow.lambda > 0 ? std::sqrt(flow.mu / flow.lambda) : 0.0;
       const double eps = opt_.thickness_ratio, m = flow.mach, g1 = opt_.gamma + 1.0;
       a2_ = ks_ * g1 / 4.0 * m * eps;
@@ -97,9 +100,12 @@ class Piston final : public AeroModel {
   }
 
  private:
-  // psi_k and psi_k,xi at a tensor Gauss rule exact for the cubic's products of four
-  // functions (modes::rule_for), weights w.
+  // psi_k and its derivative along the flow, cos L psi_k,xi + r sin L psi_k,eta (eq. Y3), at a
+  // tensor Gauss rule exact for the cubic's products of four functions (modes::rule_for),
+  // weights w.
   void build_quadrature(const modes::Basis& basis) {
+    const FlowDirection dir = flow_direction(opt_.flow_angle);
+    const double along_eta = basis.aspect_ratio * dir.s;
     const int mx = basis.modes_x, my = basis.modes_y;
     const modes::Family fx = modes::family(basis.edges);
     const modes::Family fy = basis.aspect_ratio == 0.0 ? modes::Family::Unit : fx;
@@ -122,8 +128,12 @@ class Piston final : public AeroModel {
         w_(r) = qx.w[a] * qy.w[b];
         for (int k = 0; k < n; ++k) {
           const double y = modes::eval(fy, basis.n_of(k), qy.x[b]);
-          Phi_(r, k) = modes::eval(fx, basis.m_of(k), qx.x[a]) * y;
+          const double x = modes::eval(fx, basis.m_of(k), qx.x[a]);
+          Phi_(r, k) = x * y;
           Phix_(r, k) = modes::eval(fx, basis.m_of(k), qx.x[a], 1) * y;
+          if (!dir.streamwise())
+            Phix_(r, k) = dir.c * Phix_(r, k) +
+                          along_eta * x * modes::eval(fy, basis.n_of(k), qy.x[b], 1);
         }
       }
     V_.resize(nq);
@@ -173,6 +183,7 @@ void PistonOptions::validate() const {
   auto bad = [](const char* field, const std::string& rule) {
     throw Error(ErrorKind::Input, field, rule);
   };
+  flow_direction(flow_angle);  // Error(Input, "Flow angle") outside [-90, 90]
   if (!(std::isfinite(thickness_ratio) && thickness_ratio >= 0))
     bad("Thickness ratio", fmt::format("must be finite and >= 0 (got {})", thickness_ratio));
   if (theory != PistonTheory::ThirdOrder) return;

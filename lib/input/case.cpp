@@ -566,6 +566,18 @@ void set_third_order_piston(Case& c) {
                         num(c.piston_gamma)));
 }
 
+// Flow angle (its range [-90, 90] is the registry's rule): the models that honour it. Piston
+// theory differentiates along the flow (aero/flow_direction.hpp); on the 2-D panel (Aspect
+// ratio = 0, no variation along y) only the streamwise part cos(Lambda) W_xi remains.
+void check_flow_angle(const Case& c) {
+  if (c.flow_angle != 0 && aero::descriptor(c.aero).options == aero::OptionsUsed::PotentialFlow)
+    violate("Flow angle",
+            fmt::format("must be 0 with Aerodynamic model = 'potential' (got {}): the "
+                        "potential-flow kernels of a yawed flow are not implemented; piston "
+                        "theory takes it",
+                        num(c.flow_angle)));
+}
+
 // Initial displ. (k) / Initial velocity (k): k beyond the modes is ignored with a warning.
 void set_initial_conditions(Case& c, const ParameterSet& p) {
   const int total = c.total_modes();
@@ -740,6 +752,7 @@ Case build_case(const ParameterSet& p) {
   apply_thermal_load(c);
   check_panel_ratios(c);
   set_third_order_piston(c);
+  check_flow_angle(c);
   set_initial_conditions(c, p);
   set_modal_damping(c, p);
   check_iteration(c, p);

@@ -47,6 +47,7 @@ aero::AeroSpec aero_of(const Case& c) {
   a.piston.theory = c.piston_theory;
   a.piston.gamma = c.piston_gamma;
   a.piston.thickness_ratio = c.thickness_ratio;
+  a.piston.flow_angle = c.flow_angle;
   a.potential.dtau = c.dtau;
   a.potential.interpolation = c.admittance.interpolation;
   a.potential.interpolation_nodes = c.admittance.interpolation_degree;

@@ -301,6 +301,11 @@ std::vector<ParameterSpec> build_registry() {
             "Panel thickness over length h/a for 'third-order' piston theory (0: Thickness / "
             "Edge a when Dimensioned values = .true.) (TAIFUN extension)",
             F(thickness_ratio), "lib/aero/piston.cpp", at_least(0)},
+           {"Flow angle", VT::Real, "0", "deg",
+            "Yaw of the flow: angle Lambda from the streamwise edge a (x) towards y, in [-90, "
+            "90] (the mirror image x -> a - x covers the other directions); docs/piston.md "
+            "(TAIFUN extension)",
+            F(flow_angle), "lib/aero/flow_direction.cpp", between(-90, 90)},
            {"Interpolate adm. fcn.", VT::Bool, ".false.", "-",
             "Interpolate the admittance functions (implied by Set delta s / Set nr. of time "
             "steps)",

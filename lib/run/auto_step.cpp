@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "aero/flow_direction.hpp"
 #include "aero/potential/admittance.hpp"
 #include "core/error.hpp"
 #include "integrate/integrate.hpp"
@@ -26,7 +27,7 @@ double fastest(const input::Configuration& c, const structure::PlateModel& p,
   if (c.aero.kind == aero::ModelKind::Piston) {
     double ks = 0, cs = 0;
     aero::piston_coefficients(c.aero.piston, f, ks, cs);
-    Ks = ks * p.slope();
+    Ks = ks * aero::flow_slope(*p.panel_basis(), c.aero.piston.flow_angle);
     Cs = cs * p.mass();
   } else if (c.aero.kind == aero::ModelKind::Potential) {
     input::Configuration cm = c;

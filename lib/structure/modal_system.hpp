@@ -46,8 +46,10 @@ class ModalSystem {
 // int psi_j psi_k (the mass matrix of the isotropic plate, eq. 3.22) and the slope operator
 // int psi_j dpsi_k/dxi (piston theory's aerodynamic stiffness). The isotropic plate's own
 // mass() and slope() are these matrices (structure::PlateModel builds them here).
+// slope_eta = int psi_j dpsi_k/deta, the spanwise slope of yawed flow (aero/flow_direction.hpp;
+// zero for the 2-D panel, whose Y = 1).
 struct PanelOperators {
-  Eigen::MatrixXd gram, slope;
+  Eigen::MatrixXd gram, slope, slope_eta;
 };
 PanelOperators panel_operators(const modes::Basis& basis);
 

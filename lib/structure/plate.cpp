@@ -83,17 +83,19 @@ PanelOperators panel_operators(const modes::Basis& basis) {
   const SampledFamily X = modes::sample(fx, basis.modes_x, qx);
   const SampledFamily Y = modes::sample(fy, basis.modes_y, qy);
   const Eigen::MatrixXd x00 = integral2(X, 0, X, 0, qx), x01 = integral2(X, 0, X, 1, qx);
-  const Eigen::MatrixXd y00 = integral2(Y, 0, Y, 0, qy);
+  const Eigen::MatrixXd y00 = integral2(Y, 0, Y, 0, qy), y01 = integral2(Y, 0, Y, 1, qy);
   const int N = basis.size();
   PanelOperators o;
   o.gram.resize(N, N);
   o.slope.resize(N, N);
+  o.slope_eta.resize(N, N);
   for (int j = 0; j < N; ++j)
     for (int k = 0; k < N; ++k) {
       const int a = basis.m_of(j) - 1, b = basis.m_of(k) - 1, c = basis.n_of(j) - 1,
                 d = basis.n_of(k) - 1;
       o.gram(j, k) = x00(a, b) * y00(c, d);
       o.slope(j, k) = x01(a, b) * y00(c, d);  // int psi_j d psi_k / dxi
+      o.slope_eta(j, k) = x00(a, b) * y01(c, d);  // int psi_j d psi_k / deta
     }
   return o;
 }

@@ -128,6 +128,7 @@ struct Case {
   aero::PistonTheory piston_theory{};  // Piston theory
   double thickness_ratio = 0;  // h/a (Thickness ratio, or Thickness/Edge a when dimensioned)
   double piston_gamma = 0;     // ratio of specific heats (Isentropic exponent)
+  double flow_angle = 0;       // degrees from the x edge towards y, [-90, 90] (Flow angle)
   AdmittanceOptions admittance;
 
   // Initial conditions, size modes_x * modes_y, index k-1 for "(k)".
