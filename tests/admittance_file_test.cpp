@@ -163,12 +163,12 @@ TEST(AdmittanceFile, KeyIsStableAndCoversEveryParameter) {
   sp.ds = 0.01;
   const AccuracyOptions acc;
   EXPECT_EQ(io::cache_key_text(sp, acc),
-            "taifun admittance table\nalgorithm_version=1\nmach=1.2\naspect_ratio=0\n"
+            "taifun admittance table\nalgorithm_version=1\nmach=1.2\nflow_angle=0\naspect_ratio=0\n"
             "edges=pinned\nnx=12\nny=1\nds=0.01\nnsteps=600\nmin_points=20\n"
             "points_per_radian=0.59999999999999998\nmax_points=2000\n");
   // Fixed: a change of this value invalidates every cache (bump the algorithm version instead
-  // of changing the canonical text).
-  EXPECT_EQ(io::cache_key(sp, acc), "eb8ec1f75d48aaad");
+  // of changing the canonical text). A new field of the spec (flow_angle) adds its line.
+  EXPECT_EQ(io::cache_key(sp, acc), "80ffcb6737066aee");
   // FNV-1a 64 reference vectors.
   EXPECT_EQ(io::fnv1a64_hex(""), "cbf29ce484222325");
   EXPECT_EQ(io::fnv1a64_hex("a"), "af63dc4c8601ec8c");
@@ -251,7 +251,7 @@ TEST(AdmittanceFile, DamagedFilesAreRejectedNamingTheFile) {
   msg = read_error(altered("acc.h5", [](io::File& f) { f.set_int_attr("min_points", 21); }));
   EXPECT_NE(msg.find("does not match the stored parameters"), std::string::npos) << msg;
   msg = read_error(altered("mach.h5", [](io::File& f) { f.set_double_attr("mach", 2.5); }));
-  EXPECT_NE(msg.find("mach.h5: s_max = 2 does not equal M/(M-1)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("mach.h5: s_max = 2 does not equal the memory length of the spec"), std::string::npos) << msg;
   // nsteps changed consistently with the key: the dimensions no longer fit.
   msg = read_error(altered("steps.h5", [](io::File& f) {
     AdmittanceSpec s = small_2d();

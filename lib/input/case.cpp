@@ -568,13 +568,23 @@ void set_third_order_piston(Case& c) {
 
 // Flow angle (its range [-90, 90] is the registry's rule): the models that honour it. Piston
 // theory differentiates along the flow (aero/flow_direction.hpp); on the 2-D panel (Aspect
-// ratio = 0, no variation along y) only the streamwise part cos(Lambda) W_xi remains.
+// ratio = 0, no variation along y) only the streamwise part cos(Lambda) W_xi remains. The
+// potential-flow kernels of a yawed flow (docs/potential-flow.md section 6) need a 3-D panel,
+// and constant flow (the Mach-node tables of a trajectory are those of the flow along x).
 void check_flow_angle(const Case& c) {
-  if (c.flow_angle != 0 && aero::descriptor(c.aero).options == aero::OptionsUsed::PotentialFlow)
+  if (c.flow_angle == 0 || aero::descriptor(c.aero).options != aero::OptionsUsed::PotentialFlow)
+    return;
+  if (c.aspect_ratio == 0)
     violate("Flow angle",
-            fmt::format("must be 0 with Aerodynamic model = 'potential' (got {}): the "
-                        "potential-flow kernels of a yawed flow are not implemented; piston "
-                        "theory takes it",
+            fmt::format("must be 0 for the 2-D panel (Aspect ratio = 0) with Aerodynamic model "
+                        "= 'potential' (got {}): the yawed infinite strip is the 2-D flow of the "
+                        "normal Mach number M cos(Lambda), which the kernels do not model",
+                        num(c.flow_angle)));
+  if (c.trajectory.enabled)
+    violate("Flow angle",
+            fmt::format("must be 0 with Compute trajectory = .true. and Aerodynamic model = "
+                        "'potential' (got {}): the tables at the trajectory's Mach nodes are "
+                        "those of the flow along x",
                         num(c.flow_angle)));
 }
 

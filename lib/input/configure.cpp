@@ -177,6 +177,7 @@ aero::AdmittanceSpec admittance_spec(const Configuration& c) {
   aero::AdmittanceSpec s;
   static_cast<modes::Basis&>(s) = c.plate.basis();
   s.mach = c.aero.flow.mach;
+  s.flow_angle = c.aero.piston.flow_angle;  // Flow angle: one direction for every model
   // Delta tau = 'auto' before the run chose it: no grid (NaN; a table of it is refused, "ds must
   // be > 0"); the kernels' users (the p-method) set their own.
   s.ds = c.aero.table.set_ds      ? c.aero.table.ds

@@ -180,9 +180,14 @@ ResourceEstimate estimate_resources(const Configuration& c, int output_every) {
       !c.trajectory.enabled) {
     const double ds_run = c.integrator.dtau * std::sqrt(c.aero.flow.lambda / c.aero.flow.mu);
     const double ds_table = c.aero.table.set_ds ? c.aero.table.ds : ds_run;
-    e.table_rows =
-        aero::admittance_rows(c.aero.flow.mach, ds_table, c.aero.table.set_nsteps ? c.aero.table.nsteps : 0);
-    e.memory_states = aero::admittance_memory_length(c.aero.flow.mach) / ds_run;
+    aero::AdmittanceSpec spec;  // the table's memory length (longer in a yawed flow)
+    static_cast<modes::Basis&>(spec) = c.plate.basis();
+    spec.mach = c.aero.flow.mach;
+    spec.flow_angle = c.aero.piston.flow_angle;
+    spec.ds = ds_table;
+    spec.nsteps = c.aero.table.set_nsteps ? c.aero.table.nsteps : 0;
+    e.table_rows = aero::admittance_rows(spec);
+    e.memory_states = aero::admittance_memory_length(spec) / ds_run;
     // Table H, I (n x n per row); the convolution weights (n x 2n per state); the ring buffer
     // of past states, written twice (2 x 2n per state).
     e.memory_bytes +=

@@ -23,7 +23,7 @@ bool same_rel(double a, double b, double rel) {
 int resolved_steps(const aero::AdmittanceSpec& spec) {
   if (spec.nsteps != 0) return spec.nsteps;
   // Exactly the rule of aero::compute_admittance.
-  const double smax = aero::admittance_memory_length(spec.mach);
+  const double smax = aero::admittance_memory_length(spec);
   if (!(spec.ds > 0.0)) throw Error(ErrorKind::Input, "admittance", "ds must be > 0");
   return static_cast<int>(std::ceil(smax / spec.ds * (1.0 - 1e-14)));
 }
@@ -191,9 +191,9 @@ aero::AdmittanceTable read_admittance(const File& f, AdmittanceFileInfo* info) {
   } catch (const Error& e) {
     bad(f, fmt::format("invalid parameters: {}", e.what()));
   }
-  if (!same_rel(t.s_max, aero::admittance_memory_length(sp.mach), 1e-12))
-    bad(f, fmt::format("s_max = {} does not equal M/(M-1) = {}", t.s_max,
-                       aero::admittance_memory_length(sp.mach)));
+  if (!same_rel(t.s_max, aero::admittance_memory_length(sp), 1e-12))
+    bad(f, fmt::format("s_max = {} does not equal the memory length of the spec, {}", t.s_max,
+                       aero::admittance_memory_length(sp)));
 
   // The key, recomputed from the stored parameters with the stored algorithm version.
   const std::string stored_key = f.string_attr("cache_key");

@@ -80,7 +80,7 @@ MemoryCheck check_memory(const structure::PlateModel& plate, const aero::Admitta
   MemoryCheck c;
   c.dtau = dtau;
   c.ds = aero::aerodynamic_step(dtau, flow);
-  c.s_max = aero::admittance_memory_length(spec.mach);
+  c.s_max = aero::admittance_memory_length(spec);
   c.states = static_cast<int>(samples.H.size());
   const auto exact = exact_transform(spec);
   const Slopes d = slopes(spec);

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "aero/flow_direction.hpp"
 #include "aero/potential/compressed_transform.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
@@ -50,10 +51,38 @@ double admittance_rows(double mach, double ds, int nsteps) {
   return std::ceil(admittance_memory_length(mach) / ds * (1.0 - 1e-14));
 }
 
+// eq. (Y7) of docs/potential-flow.md: the ring (centre s e, e = (|cos L|, |sin L|) by the
+// panel's symmetry, radius s/M, lengths in units of a) leaves the rectangle R = [-1, 1] x
+// [-1/r, 1/r] of the offsets where both correlations are non-zero when dist(s e, R) = s/M.
+// The disc never holds the origin (s/M < s), so the circle misses R exactly when the disc
+// does; g(s) = dist(s e, R) - s/M is convex, < 0 just after s = 0 and > 0 beyond
+// s = sqrt(1 + 1/r^2) M/(M - 1): one root, found by bisection to round-off.
+double admittance_memory_length(const AdmittanceSpec& spec) {
+  const double m = spec.mach;
+  const double smax0 = admittance_memory_length(m);
+  const FlowDirection d = flow_direction(spec.flow_angle);
+  if (d.streamwise() || !(spec.aspect_ratio > 0.0)) return smax0;
+  const double ex = std::abs(d.c), ey = std::abs(d.s), hy = 1.0 / spec.aspect_ratio;
+  auto g = [&](double t) {
+    return std::hypot(std::max(0.0, t * ex - 1.0), std::max(0.0, t * ey - hy)) - t / m;
+  };
+  double lo = 0.0, hi = std::sqrt(1.0 + hy * hy) * smax0 * (1.0 + 1e-12);
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) < 0.0 ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+double admittance_rows(const AdmittanceSpec& spec) {
+  if (spec.nsteps > 0) return spec.nsteps;
+  return std::ceil(admittance_memory_length(spec) / spec.ds * (1.0 - 1e-14));
+}
+
 // Every member of the spec is in its field list (a new one must be added there): the basis,
 // mach, ds, nsteps; and of the accuracy options min_points, points_per_radian, max_points
 // (threads changes no value).
-static_assert(modes::field_count<AdmittanceSpec>() == 4, "a field of AdmittanceSpec is missing "
+static_assert(modes::field_count<AdmittanceSpec>() == 5, "a field of AdmittanceSpec is missing "
               "from admittance_fields()");
 static_assert(modes::field_count<modes::Basis>() == 4, "a field of modes::Basis is missing from "
               "modes::basis_fields()");
@@ -64,7 +93,8 @@ const std::vector<modes::SpecField<AdmittanceSpec>>& admittance_fields() {
   using modes::FieldRole;
   static const std::vector<modes::SpecField<AdmittanceSpec>> fields = [] {
     std::vector<modes::SpecField<AdmittanceSpec>> f = {
-        {"mach", "Mach number", FieldRole::Identity, &AdmittanceSpec::mach}};
+        {"mach", "Mach number", FieldRole::Identity, &AdmittanceSpec::mach},
+        {"flow_angle", "flow angle", FieldRole::Identity, &AdmittanceSpec::flow_angle}};
     for (const auto& b : modes::basis_fields<AdmittanceSpec>()) f.push_back(b);
     f.push_back({"ds", "ds", FieldRole::Resolution, &AdmittanceSpec::ds});
     f.push_back({"nsteps", "steps", FieldRole::Resolution, &AdmittanceSpec::nsteps});
@@ -88,7 +118,14 @@ std::string admittance_identity(const AdmittanceSpec& spec) {
 }
 
 void validate(const AdmittanceSpec& sp) {
-  const double smax = admittance_memory_length(sp.mach);
+  flow_direction(sp.flow_angle);  // Error(Input, "Flow angle") outside [-90, 90]
+  if (sp.flow_angle != 0.0 && sp.aspect_ratio == 0.0)
+    throw Error(ErrorKind::Input, "Flow angle",
+                fmt::format("must be 0 for the 2-D panel (aspect ratio 0) with potential flow "
+                            "(got {}): the yawed infinite strip is the 2-D flow of the normal "
+                            "Mach number M cos L, which these kernels do not model",
+                            sp.flow_angle));
+  const double smax = admittance_memory_length(sp);
   if (!(sp.aspect_ratio >= 0.0) || !std::isfinite(sp.aspect_ratio))
     throw Error(ErrorKind::Input, "admittance", "aspect ratio a/b must be >= 0");
   if (sp.modes_x < 1 || sp.modes_y < 1)
@@ -131,6 +168,22 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
   const int n = sp.modes_x * sp.modes_y;
   S.setZero(n, n);
   D.setZero(n, n);
+  const FlowDirection dir = flow_direction(sp.flow_angle);
+  if (!dir.streamwise()) {
+    // eq. (Y4): S_ji = (1/M) int psi_j (cos L psi_i,xi + r sin L psi_i,eta); validate refused
+    // the 2-D panel.
+    const Eigen::MatrixXd Ay = gram(sp.modes_y, true);  // Ay(i, j) = int Y_i' Y_j
+    const double ce = dir.c, se = sp.aspect_ratio * dir.s;
+    for (int nj = 0; nj < sp.modes_y; ++nj)
+      for (int mj = 0; mj < sp.modes_x; ++mj)
+        for (int ni = 0; ni < sp.modes_y; ++ni)
+          for (int mi = 0; mi < sp.modes_x; ++mi) {
+            const int J = nj * sp.modes_x + mj, I = ni * sp.modes_x + mi;
+            S(J, I) = (ce * Ax(mi, mj) * By(ni, nj) + se * Bx(mi, mj) * Ay(ni, nj)) / sp.mach;
+            D(J, I) = Bx(mi, mj) * By(ni, nj) / sp.mach;
+          }
+    return;
+  }
   for (int nj = 0; nj < sp.modes_y; ++nj)
     for (int mj = 0; mj < sp.modes_x; ++mj)
       for (int ni = 0; ni < sp.modes_y; ++ni)
@@ -162,7 +215,7 @@ namespace {
 // accuracy options, shared by AdmittanceKernels and a KernelTransform that makes its kernels
 // later. Returns s_max.
 double check_kernel_spec(const AdmittanceSpec& sp, const AccuracyOptions& acc) {
-  const double s_max = admittance_memory_length(sp.mach);
+  const double s_max = admittance_memory_length(sp);
   AdmittanceSpec v = sp;
   if (v.nsteps == 0) v.nsteps = 1 + static_cast<int>(std::ceil(s_max / v.ds));
   validate(v);
@@ -178,6 +231,9 @@ AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOpt
       ny_(sp.modes_y),
       s_max_(check_kernel_spec(sp, acc)),
       acc_(acc) {
+  const FlowDirection dir = flow_direction(sp.flow_angle);
+  cos_l_ = dir.c;
+  sin_l_ = dir.s;
   cx_ = FamilyCorrelation(sp.edges, nx_);
   if (r_ > 0.0) cy_ = FamilyCorrelation(sp.edges, ny_);
   piston_matrices(sp, S_, D_);
@@ -187,6 +243,7 @@ namespace {
 
 struct EvalCtx {
   double mach, r;
+  double cl, sl;  // the flow direction (cos L, sin L); sl = 0: the flow along x
   int nx, ny;
   double s_max;
   const AccuracyOptions* acc;
@@ -205,7 +262,10 @@ int acc_points(const AccuracyOptions& acc, double phase) {
 //   F(c,u)  = (1/2pi) int_0^2pi Cx(u - c cos th) Cy(r c sin th) dth
 // (docs/potential-flow.md, eq. (K1)-(K3)); folded onto th in [0, pi] with
 //   Sy = Cy_ij(w) + Cy_ji(w),  Ay = Cy'_ij(w) + Cy'_ji(w),  w = r c sin th >= 0.
+void eval_kernels_yawed(const EvalCtx& cx, double s, double* H, double* I, Workspace& ws);
+
 void eval_kernels(const EvalCtx& cx, double s, double* H, double* I, Workspace& ws) {
+  if (cx.sl != 0.0) return eval_kernels_yawed(cx, s, H, I, ws);
   const int nx = cx.nx, ny = cx.ny, n = nx * ny;
   const double c = s / cx.mach, r = cx.r;
   const bool three_d = r > 0.0;
@@ -288,6 +348,103 @@ void eval_kernels(const EvalCtx& cx, double s, double* H, double* I, Workspace& 
   }
 }
 
+// C_ij(v) of a family, the order-th derivative, for |v| < 1 (0 beyond): C_ij(-v) = C_ji(v),
+// so C'_ij(-v) = -C'_ji(v) and C''_ij(-v) = C''_ji(v). `out` is index i*n + j.
+void correlations(const FamilyCorrelation& f, double v, double* cs, double* sn, double* c0,
+                  double* c1, double* c2) {
+  const int n = f.n;
+  const bool neg = v < 0.0;
+  const double a = std::abs(v);
+  potential_detail::trig_table(a, f.kmax, cs, sn);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int ij = i * n + j, src = neg ? j * n + i : ij;
+      c0[ij] = f.c0[src].eval(a, cs, sn);
+      c1[ij] = (neg ? -1.0 : 1.0) * f.c1[src].eval(a, cs, sn);
+      c2[ij] = f.c2[src].eval(a, cs, sn);
+    }
+}
+
+// Kernels at s of a yawed flow (docs/potential-flow.md eq. (Y5), (Y6)), accumulated into zeroed
+// row-major buffers H, I (n x n), over the whole circle th in [0, 2 pi):
+//   v = cos L s - c cos th,  w = r (sin L s - c sin th),  c = s/M,
+//   I = (1/2pi M^2) int [-cos th Cx'(v) Cy(w) - r sin th Cx(v) Cy'(w)] dth,
+//   H = (1/2pi M^2) int [cos th (cos L Cx'' Cy + r sin L Cx' Cy')
+//                        + r sin th (cos L Cx' Cy' + r sin L Cx Cy'')] dth.
+// Split where v or w is -1, 0 or 1 (the correlations vanish beyond |v| = 1 and change branch
+// at 0, both now reachable), Gauss-Legendre on each piece.
+void eval_kernels_yawed(const EvalCtx& cx, double s, double* H, double* I, Workspace& ws) {
+  const int nx = cx.nx, ny = cx.ny, n = nx * ny;
+  const double c = s / cx.mach, r = cx.r, cl = cx.cl, sl = cx.sl;
+  const double two_pi = 2.0 * kPi;
+  std::vector<double> br = {0.0, two_pi};
+  auto wrap = [&](double t) {
+    t = std::fmod(t, two_pi);
+    if (t < 0.0) t += two_pi;
+    br.push_back(t);
+  };
+  for (const double t : {-1.0, 0.0, 1.0}) {
+    const double X = (cl * s - t) / c;  // v = t: cos th = X
+    if (X > -1.0 && X < 1.0) {
+      wrap(std::acos(X));
+      wrap(-std::acos(X));
+    }
+    const double Y = (sl * s - t / r) / c;  // w = t: sin th = Y
+    if (Y > -1.0 && Y < 1.0) {
+      wrap(std::asin(Y));
+      wrap(kPi - std::asin(Y));
+    }
+  }
+  std::sort(br.begin(), br.end());
+  const int kx = cx.cx->kmax, ky = cx.cy->kmax;
+  ws.csx.resize(kx + 1);
+  ws.snx.resize(kx + 1);
+  ws.csy.resize(ky + 1);
+  ws.sny.resize(ky + 1);
+  ws.cx0.resize(nx * nx);
+  ws.cx1.resize(nx * nx);
+  ws.cx2.resize(nx * nx);
+  std::vector<double> cy0(ny * ny), cy1(ny * ny), cy2(ny * ny);
+  const double pref = 1.0 / (2.0 * kPi * cx.mach * cx.mach);
+  for (std::size_t b = 0; b + 1 < br.size(); ++b) {
+    const double ta = br[b], tb = br[b + 1];
+    if (!(tb - ta > 1e-15)) continue;
+    const double tm = 0.5 * (ta + tb);
+    if (std::abs(cl * s - c * std::cos(tm)) >= 1.0) continue;     // beyond the x edges
+    if (std::abs(r * (sl * s - c * std::sin(tm))) >= 1.0) continue;  // beyond the y edges
+    const double span = std::min(2.0, tb - ta);
+    const double phase = kPi * (kx * c * span + ky * r * c * span) + (tb - ta);
+    const int np = acc_points(*cx.acc, phase);
+    const GaussRule& g = ws.rule(np);
+    const double half = 0.5 * (tb - ta);
+    for (int q = 0; q < np; ++q) {
+      const double th = tm + half * g.x[q];
+      const double W = half * g.w[q] * pref;
+      const double ct = std::cos(th), st = std::sin(th);
+      const double v = cl * s - c * ct, w = r * (sl * s - c * st);
+      correlations(*cx.cx, v, ws.csx.data(), ws.snx.data(), ws.cx0.data(), ws.cx1.data(),
+                   ws.cx2.data());
+      correlations(*cx.cy, w, ws.csy.data(), ws.sny.data(), cy0.data(), cy1.data(), cy2.data());
+      for (int nj = 0; nj < ny; ++nj)
+        for (int ni = 0; ni < ny; ++ni) {
+          const int py = ni * ny + nj;
+          const double y0 = cy0[py], y1 = cy1[py], y2 = cy2[py];
+          for (int mj = 0; mj < nx; ++mj) {
+            double* Hrow = H + static_cast<std::size_t>(nj * nx + mj) * n + ni * nx;
+            double* Irow = I + static_cast<std::size_t>(nj * nx + mj) * n + ni * nx;
+            for (int mi = 0; mi < nx; ++mi) {
+              const int p = mi * nx + mj;
+              const double x0 = ws.cx0[p], x1 = ws.cx1[p], x2 = ws.cx2[p];
+              Irow[mi] += W * (-ct * x1 * y0 - r * st * x0 * y1);
+              Hrow[mi] += W * (ct * (cl * x2 * y0 + r * sl * x1 * y1) +
+                               r * st * (cl * x1 * y1 + r * sl * x0 * y2));
+            }
+          }
+        }
+    }
+  }
+}
+
 }  // namespace
 
 void AdmittanceKernels::evaluate(double s, double* H, double* I) const {
@@ -296,7 +453,7 @@ void AdmittanceKernels::evaluate(double s, double* H, double* I) const {
   std::fill(I, I + n * n, 0.0);
   if (!(s > 0.0) || s >= s_max_) return;
   Workspace ws;
-  const EvalCtx ctx{mach_, r_, nx_, ny_, s_max_, &acc_, &cx_, &cy_};
+  const EvalCtx ctx{mach_, r_, cos_l_, sin_l_, nx_, ny_, s_max_, &acc_, &cx_, &cy_};
   eval_kernels(ctx, s, H, I, ws);
 }
 
@@ -316,11 +473,35 @@ void AdmittanceKernels::evaluate(double s, Eigen::MatrixXd& H, Eigen::MatrixXd& 
 namespace {
 // s values in (0, s_max) where the kernels of a panel of aspect ratio r at Mach number M are not
 // analytic (AdmittanceKernels::breakpoints).
-std::vector<double> kernel_breakpoints(double M, double r, double s_max) {
+std::vector<double> kernel_breakpoints(double M, double r, double s_max, double cl = 1.0,
+                                       double sl = 0.0) {
   std::vector<double> b;
   auto add = [&](double x) {
     if (x > 0.0 && x < s_max) b.push_back(x);
   };
+  if (sl != 0.0) {
+    // A yawed flow (eq. (Y8)): the ring (centre s (cl, sl), radius s/M, units of a) touches a
+    // line x = t (v = t) or y = t/r (w = t), t in {-1, 0, 1}, or passes through a point
+    // (t1, t2/r) where two of them cross.
+    const double k = 1.0 / M;
+    for (const double t : {-1.0, 1.0}) {
+      for (const double sg : {-1.0, 1.0}) {
+        if (cl + sg * k != 0.0) add(t / (cl + sg * k));
+        if (sl + sg * k != 0.0) add(t / r / (sl + sg * k));
+      }
+    }
+    const double A = 1.0 - k * k;
+    for (const double t1 : {-1.0, 0.0, 1.0})
+      for (const double t2 : {-1.0, 0.0, 1.0}) {
+        if (t1 == 0.0 && t2 == 0.0) continue;
+        const double y = t2 / r, B = -2.0 * (cl * t1 + sl * y), C = t1 * t1 + y * y;
+        const double disc = B * B - 4.0 * A * C;
+        if (disc >= 0.0) {
+          add((-B - std::sqrt(disc)) / (2.0 * A));
+          add((-B + std::sqrt(disc)) / (2.0 * A));
+        }
+      }
+  } else {
   add(M / (M + 1.0));  // s + c = 1: the rear of the ring reaches the trailing edge
   if (r > 0.0) {
     add(M / r);  // r c = 1: the ring reaches the side edges
@@ -331,6 +512,7 @@ std::vector<double> kernel_breakpoints(double M, double r, double s_max) {
       add((-B - std::sqrt(disc)) / (2.0 * A));
       add((-B + std::sqrt(disc)) / (2.0 * A));
     }
+  }
   }
   std::sort(b.begin(), b.end());
   // Coincident points are one: at r = M the side-edge point M/r and a corner root are both
@@ -347,7 +529,7 @@ std::vector<double> kernel_breakpoints(double M, double r, double s_max) {
 }  // namespace
 
 std::vector<double> AdmittanceKernels::breakpoints() const {
-  return kernel_breakpoints(mach_, r_, s_max_);
+  return kernel_breakpoints(mach_, r_, s_max_, cos_l_, sin_l_);
 }
 
 Eigen::MatrixXcd AdmittanceKernels::laplace(std::complex<double> p, int npp) const {
@@ -359,7 +541,7 @@ Eigen::MatrixXcd AdmittanceKernels::laplace(std::complex<double> p, int npp) con
   const GaussRule g = modes::gauss_legendre(npp);
   std::vector<double> h(n * n), ii(n * n);
   Workspace ws;
-  const EvalCtx ctx{mach_, r_, nx_, ny_, s_max_, &acc_, &cx_, &cy_};
+  const EvalCtx ctx{mach_, r_, cos_l_, sin_l_, nx_, ny_, s_max_, &acc_, &cx_, &cy_};
   for (std::size_t b = 0; b + 1 < pts.size(); ++b) {
     const double half = 0.5 * (pts[b + 1] - pts[b]), mid = 0.5 * (pts[b + 1] + pts[b]);
     for (int q = 0; q < npp; ++q) {
@@ -404,13 +586,20 @@ KernelTransform::KernelTransform(const AdmittanceSpec& spec, const AccuracyOptio
   const double s_max = check_kernel_spec(spec, acc_);
   piston_matrices(spec, S_, D_);  // what AdmittanceKernels computes
   pieces_.push_back(0.0);
-  for (double x : kernel_breakpoints(spec.mach, spec.aspect_ratio, s_max)) pieces_.push_back(x);
+  const FlowDirection dir = flow_direction(spec.flow_angle);
+  for (double x : kernel_breakpoints(spec.mach, spec.aspect_ratio, s_max, dir.c, dir.s))
+    pieces_.push_back(x);
   pieces_.push_back(s_max);
 }
 
 void KernelTransform::set_kernels(std::shared_ptr<const AdmittanceKernels> k) const {
   const int ky = k->r_ > 0.0 ? k->cy_.kmax : 0;
-  kernel_rate_ = kPi * (k->cx_.kmax * (1.0 + 1.0 / k->mach_) + ky * k->r_ / k->mach_);
+  kernel_rate_ =
+      k->sin_l_ == 0.0
+          ? kPi * (k->cx_.kmax * (1.0 + 1.0 / k->mach_) + ky * k->r_ / k->mach_)
+          // a yawed flow: v and w change at |cos L| + 1/M and r (|sin L| + 1/M) per unit s
+          : kPi * (k->cx_.kmax * (std::abs(k->cos_l_) + 1.0 / k->mach_) +
+                   ky * k->r_ * (std::abs(k->sin_l_) + 1.0 / k->mach_));
   kernels_ = std::move(k);
 }
 
@@ -462,7 +651,7 @@ const KernelTransform::Rule& KernelTransform::rule_locked(double w) const {
   rule->wt.resize(nq);
   rule->HI.setZero(nn, 2 * nq);
   Workspace ws;
-  const EvalCtx ctx{k.mach_, k.r_, k.nx_, k.ny_, k.s_max_, &k.acc_, &k.cx_, &k.cy_};
+  const EvalCtx ctx{k.mach_, k.r_, k.cos_l_, k.sin_l_, k.nx_, k.ny_, k.s_max_, &k.acc_, &k.cx_, &k.cy_};
   int q = 0;
   for (std::size_t b = 0; b + 1 < pieces_.size(); ++b) {
     const int np = points(W, b);
@@ -593,7 +782,7 @@ AdmittanceTable compute_admittance(const AdmittanceSpec& spec, const AccuracyOpt
   acc.validate();
   AdmittanceTable t;
   t.spec = spec;
-  t.s_max = admittance_memory_length(spec.mach);
+  t.s_max = admittance_memory_length(spec);
   if (t.spec.nsteps == 0) {
     if (!(spec.ds > 0.0)) throw Error(ErrorKind::Input, "admittance", "ds must be > 0");
     t.spec.nsteps = static_cast<int>(std::ceil(t.s_max / spec.ds * (1.0 - 1e-14)));

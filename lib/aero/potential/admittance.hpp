@@ -31,6 +31,10 @@ class CompressedTransform;  // aero/potential/compressed_transform.hpp
 // r == 0) and the flow and time grid of the table.
 struct AdmittanceSpec : modes::Basis {
   double mach = 2.0;  // M > 1
+  // Flow angle Lambda, degrees in [-90, 90] from the x edge towards y (aero/flow_direction.hpp;
+  // docs/potential-flow.md section 6): the ring's centre moves along (cos L, r sin L) in
+  // (xi, eta). 0: the flow along x (section 2). A yawed flow needs a 3-D panel (r > 0).
+  double flow_angle = 0.0;
   double ds = 0.01;
   // number of steps; 0 = automatic, ceil(s_max/ds) (the last row, s >= s_max, is exactly
   // zero).  A positive value must satisfy nsteps*ds >= s_max, otherwise Error(Input).
@@ -100,11 +104,16 @@ struct AdmittanceTable {
 
 // M/(M-1); throws Error(Input) for M <= 1.
 double admittance_memory_length(double mach);
+// The memory length of a spec: M/(M-1) for the flow along x; for a yawed flow the s where the
+// ring of radius s/M around s (cos L, sin L) (in units of a) leaves the rectangle
+// [-1, 1] x [-b/a, b/a] of panel offsets for good (docs/potential-flow.md eq. (Y7)).
+double admittance_memory_length(const AdmittanceSpec& spec);
 
 // Rows of the table of a spec before it is computed: nsteps when given, else ceil(s_max/ds).
 // The one size estimate of a table: taifun-admittance and the run's resource check
 // (input/resources.hpp) refuse a table above kMaxAdmittanceRows before any work.
 double admittance_rows(double mach, double ds, int nsteps);
+double admittance_rows(const AdmittanceSpec& spec);  // the same with the spec's s_max
 inline constexpr double kMaxAdmittanceRows = 2e7;
 
 // Validates the spec (M > 1, r >= 0, r == 0 => ny == 1, nx, ny >= 1, ds > 0, nsteps rule).
@@ -132,6 +141,7 @@ class AdmittanceKernels {
  private:
   friend class KernelTransform;
   double mach_, r_;
+  double cos_l_ = 1.0, sin_l_ = 0.0;  // the flow direction (cos L, sin L); sin_l_ = 0: along x
   int nx_, ny_;
   double s_max_;
   AccuracyOptions acc_;
