@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/json.hpp"
 #include "io/detail/layout_check.hpp"
+#include "io/detail/metre_axes.hpp"
 #include "io/history.hpp"
 
 namespace taifun::io {
@@ -329,18 +330,11 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
                                    "streamwise position xi = x/a of the grid columns");
     xv.make_scale("x");
     if (d.edge_a_m > 0) {
-      std::vector<double> xm(d.x);
-      for (double& v : xm) v *= d.edge_a_m;
-      root.write_vector("x_m", std::span<const double>(xm), "m",
-                        "streamwise position x = xi a of the grid columns")
-          .attach_scale(xv, 0);
-      if (!d.two_d && d.edge_b_m > 0) {
-        std::vector<double> ym(d.y);
-        for (double& v : ym) v *= d.edge_b_m;
-        root.write_vector("y_m", std::span<const double>(ym), "m",
-                          "spanwise position y = eta b of the grid rows")
-            .attach_scale(yv, 0);
-      }
+      detail::write_metre_axis(root, "x_m", d.x, d.edge_a_m,
+                               "streamwise position x = xi a of the mode-shape grid", xv);
+      if (!d.two_d && d.edge_b_m > 0)
+        detail::write_metre_axis(root, "y_m", d.y, d.edge_b_m,
+                                 "spanwise position y = eta b of the mode-shape grid", yv);
     }
     Dims ds = map_dims;
     if (!d.two_d) ds.push_back(ny);

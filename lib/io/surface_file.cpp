@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/detail/metre_axes.hpp"
 
 namespace taifun::io {
 
@@ -54,15 +55,11 @@ SurfaceWriter::SurfaceWriter(const Group& root, const SurfaceLayout& layout) {
   thickness_ = layout.thickness;
   time_scale_ = layout.time_scale;
   if (layout.edge_a > 0) {
-    std::vector<double> xm(layout.x), ym(layout.y);
-    for (double& v : xm) v *= layout.edge_a;
-    root.write_vector("x_m", std::span<const double>(xm), "m", "streamwise position x = xi a")
-        .attach_scale(x, 0);
-    if (layout.edge_b > 0) {
-      for (double& v : ym) v *= layout.edge_b;
-      root.write_vector("y_m", std::span<const double>(ym), "m", "spanwise position y = eta b")
-          .attach_scale(y, 0);
-    }
+    detail::write_metre_axis(root, "x_m", layout.x, layout.edge_a, "streamwise position x = xi a",
+                             x);
+    if (layout.edge_b > 0)
+      detail::write_metre_axis(root, "y_m", layout.y, layout.edge_b, "spanwise position y = eta b",
+                               y);
   }
   if (time_scale_ > 0) {
     time_s_ = root.create_appendable("time_s", {}, "s", "time t = tau sqrt(m a^4 / D)", topt);
