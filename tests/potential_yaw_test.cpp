@@ -160,7 +160,8 @@ TEST(PotentialYaw, TransformsMatchTheWavenumberIntegral) {
     const Eigen::MatrixXcd Q = K.laplace(p);
     const double err = (Q - ref).cwiseAbs().maxCoeff();
     EXPECT_LT(err, tol) << "M " << sp.mach << ", a/b " << sp.aspect_ratio << ", Lambda "
-                        << sp.flow_angle << ": max |Q - Q_ref| / max |Q_ref| = " << err / scale;
+                        << sp.flow_angle << ": max |Q - Q_ref| / max |Q_ref| = " << err / scale
+                        << "\nQ - Q_ref:\n" << (Q - ref);
     const KernelTransform T(K);
     const double errc = (T.compressed()(p) - ref).cwiseAbs().maxCoeff();
     EXPECT_LT(errc, tol) << "compressed, Lambda " << sp.flow_angle << ": " << errc / scale;

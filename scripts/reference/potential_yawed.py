@@ -9,7 +9,9 @@ independently of TAIFUN's ring/correlation kernels (docs/potential-flow.md secti
 for Re p > 0, where the root is the principal one (M^2 nu^2 + kappa^2 is never real and
 negative there: its imaginary part 2 M^2 Re(p) Im(nu) vanishes only with Im(nu) = 0, and then
 it is M^2 Re(p)^2 + kappa^2 > 0), so the integrand is smooth. Tensor Gauss-Legendre on
-[-A, A]^2 (panels of width 2, 10 nodes: the mode transforms oscillate with period 2 pi); the
+[-A, A]^2 (panels of width 1, 10 nodes: besides the mode transforms' period 2 pi, the root is
+smallest on strips of width ~ Re p along the Mach cone; width-2 panels left 1.8e-6 there at
+Lambda = 30, width 1 differs from width 0.5 by 2e-11); the
 truncation error decays as A^-1.5 (measured), removed by Richardson extrapolation
 (`extrapolated`; est_rel_err is the size of its last correction relative to max |Q|).
 
@@ -29,7 +31,7 @@ from potential_freq_domain import mode_transform  # noqa: E402  (Xhat_m, closed 
 PI = math.pi
 
 
-def nodes(A, h=2.0, n=10):
+def nodes(A, h=1.0, n=10):
     x, w = np.polynomial.legendre.leggauss(n)
     edges = np.arange(-A, A + 1e-9, h)
     a, b = edges[:-1, None], edges[1:, None]
@@ -85,7 +87,7 @@ CASES = [  # M, a/b, edges, nx, ny, Lambda (deg), p
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--json", default=None)
-    ap.add_argument("--A", type=float, default=200.0)
+    ap.add_argument("--A", type=float, default=100.0)
     args = ap.parse_args()
     out = []
     for M, r, e, nx, ny, ang, p in CASES:
