@@ -303,9 +303,10 @@ std::vector<ParameterSpec> build_registry() {
             F(thickness_ratio), "lib/aero/piston.cpp", at_least(0)},
            {"Flow angle", VT::Real, "0", "deg",
             "Yaw of the flow: angle Lambda from the streamwise edge a (x) towards y, in [-90, "
-            "90] (the mirror image x -> a - x covers the other directions); docs/piston.md "
-            "(TAIFUN extension)",
-            F(flow_angle), "lib/aero/flow_direction.cpp", between(-90, 90)},
+            "90] (the mirror image x -> a - x covers the other directions); piston theory and "
+            "potential flow (3-D panels): docs/piston.md, docs/potential-flow.md (TAIFUN "
+            "extension)",
+            F(flow_angle), "lib/aero/flow_direction.cpp, lib/aero/potential", between(-90, 90)},
            {"Interpolate adm. fcn.", VT::Bool, ".false.", "-",
             "Interpolate the admittance functions (implied by Set delta s / Set nr. of time "
             "steps)",

@@ -145,7 +145,7 @@ if group cache; then
 key=$("$ADM" --mach 1.2 --aspect-ratio 0 --modes 12x1 --bc pinned --ds 0.01 --print-key)
 expect_rc "--print-key" 0 $?
 h5check "--print-key equals the file's cache_key" t2d.h5 "f.attrs['cache_key'] == b'$key'"
-if [[ $key == eb8ec1f75d48aaad ]]; then pass "key of the reference spec is stable"; else fail "key $key, expected eb8ec1f75d48aaad"; fi
+if [[ $key == 80ffcb6737066aee ]]; then pass "key of the reference spec is stable"; else fail "key $key, expected 80ffcb6737066aee"; fi
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12x1 --bc pinned --ds 0.01 --cache 2>err.txt
 expect_rc "--cache miss" 0 $?
 expect_grep "miss computed and cached" "computed in .* s, cached as $WORK/cache/admittance-$key.h5" err.txt
