@@ -440,7 +440,8 @@ def read_boundary(path):
             raise PlotError(f"{path}: no map_dimensions attribute")
         d = {"path": path, "dims": dims,
              "axes": [(n, text(need(f, n).attrs.get("taifun_identifier", n)), need(f, n)[:])
-                      for n in dims]}
+                      for n in dims],
+             "axis_units": [text(need(f, n).attrs.get("units", b"1")) for n in dims]}
         for v in ("lambda_crit", "branch", "found", "mode_real", "mode_imag", "mode_m", "mode_n"):
             d[v] = need(f, v)[()]
         # omega (rad per unit tau); files of schema version 1 call it frequency.
@@ -477,6 +478,22 @@ def select_point(d, at):
     return tuple(idx)
 
 
+def axis_label(d, k):
+    """The identifier of axis k with its units ("Ply angle (2,15) [deg]"; none when '1')."""
+    units = d.get("axis_units", ["1"] * len(d["axes"]))[k]
+    return d["axes"][k][1] + (f" [{units}]" if units not in ("1", "") else "")
+
+
+def per_point_scale(lam, q):
+    """True when q_crit / lambda_crit differs between the points (beyond round-off): the points'
+    reference D or edge a differ, so a single q axis beside lambda would be wrong."""
+    ok = np.isfinite(lam) & np.isfinite(q) & (lam != 0)
+    if ok.sum() < 2:
+        return False
+    r = q[ok] / lam[ok]
+    return bool(np.ptp(r) > 1e-9 * np.abs(r).max())
+
+
 def point_label(d, idx):
     return ", ".join(f"{ident} = {vals[i]:.6g}" for (_, ident, vals), i in zip(d["axes"], idx))
 
@@ -499,18 +516,35 @@ def cmd_boundary_file(d, a):
         if nf.any():
             ax.plot(x[nf], np.full(nf.sum(), np.nanmax(y) if np.isfinite(y).any() else 1.0),
                     "x", color="tab:red", label="not found")
-        ax.set_xlabel(d["axes"][k][1])
+        ax.set_xlabel(axis_label(d, k))
         ax.set_ylabel("critical lambda")
         si = d.get("si")
-        if si is not None:  # q_crit = lambda D / (2 a^3), in kPa
-            kq = si["D"] / (2 * si["a"] ** 3) / 1e3
-            sec = ax.secondary_yaxis("right", functions=(lambda v: v * kq, lambda v: v / kq))
-            sec.set_ylabel("critical dynamic pressure q_crit [kPa]")
-        ax.legend(fontsize=8)
+        q = d["q_crit"][sl] if d.get("q_crit") is not None else None
+        if si is not None and q is not None and per_point_scale(y, q):
+            # lambda is made non-dimensional with each point's own D (a ply angle, a thickness, an
+            # edge length on the axis): q_crit is not one scale of lambda, so it is its own curve.
+            axq = ax.twinx()
+            axq.plot(x, q / 1e3, "-s", ms=3, color="tab:blue", label="q_crit (right)")
+            axq.set_ylabel("critical dynamic pressure q_crit [kPa]", color="tab:blue")
+            axq.tick_params(axis="y", colors="tab:blue")
+            h1, l1 = ax.get_legend_handles_labels()
+            h2, l2 = axq.get_legend_handles_labels()
+            ax.legend(h1 + h2, l1 + l2, fontsize=8)
+        else:
+            if si is not None:  # q_crit = lambda D / (2 a^3), in kPa
+                kq = si["D"] / (2 * si["a"] ** 3) / 1e3
+                sec = ax.secondary_yaxis("right", functions=(lambda v: v * kq, lambda v: v / kq))
+                sec.set_ylabel("critical dynamic pressure q_crit [kPa]")
+            ax.legend(fontsize=8)
     else:
         k0, k1 = free
         sl = tuple(slice(None) if i in (k0, k1) else fixed[i] for i in range(lam.ndim))
         z = lam[sl]  # [k0, k1] in file order
+        zlabel = "critical lambda"
+        q = d["q_crit"][sl] if d.get("q_crit") is not None else None
+        if d.get("si") is not None and q is not None and per_point_scale(z.ravel(), q.ravel()):
+            # lambda's reference D or edge a changes over the map: only q_crit compares points.
+            z, zlabel = q / 1e3, "critical dynamic pressure q_crit [kPa]"
         x, y = d["axes"][k0][2], d["axes"][k1][2]
         fig, ax = plt.subplots(figsize=(7.5, 5))
         Z = np.ma.masked_invalid(z.T)
@@ -519,15 +553,15 @@ def cmd_boundary_file(d, a):
             ax.contour(x, y, Z, levels=cs.levels, colors="k", linewidths=0.4)
         else:
             cs = ax.pcolormesh(x, y, Z, shading="nearest", cmap="viridis")
-        fig.colorbar(cs, ax=ax, label="critical lambda")
+        fig.colorbar(cs, ax=ax, label=zlabel)
         X, Y = np.meshgrid(x, y)
         ax.plot(X.ravel(), Y.ravel(), ".", color="w", ms=2)
         nf = ~np.isfinite(z.T)
         if nf.any():
             ax.plot(X[nf], Y[nf], "x", color="tab:red", label="not found")
             ax.legend(fontsize=8)
-        ax.set_xlabel(d["axes"][k0][1])
-        ax.set_ylabel(d["axes"][k1][1])
+        ax.set_xlabel(axis_label(d, k0))
+        ax.set_ylabel(axis_label(d, k1))
     ax.set_title(f"flutter boundary ({d['aerodynamics']}, {d['edges']})")
     ax.grid(alpha=0.3)
     save(fig, a.output or "boundary.png")

@@ -32,7 +32,7 @@ TEST(StudyGrid, RangeIsInclusiveAndSnapsToTheDecimalValues) {
   EXPECT_EQ(a.identifier, "Pre-stress Rx");
   EXPECT_EQ(a.name, "pre_stress_rx");
   EXPECT_EQ(a.values, (std::vector<double>{-40, -30, -20, -10, 0}));
-  EXPECT_EQ(a.set_line(1), "Pre-stress Rx = -30");
+  EXPECT_EQ(a.set_lines(1), (std::vector<std::string>{"Pre-stress Rx = -30"}));
   // 0.1 steps: 0.3 is the double nearest 0.3, not 0.1 + 0.1 + 0.1.
   const Axis m = study::parse_axis("mach  NUMBER = 1.1:1.5:0.1");
   EXPECT_EQ(m.identifier, "Mach number");
@@ -89,7 +89,7 @@ TEST(StudyGrid, RefusesEveryBrokenRuleByName) {
       {{"Lamda=0:600:10"}, "did you mean 'Lambda'"},
       {{"Frobnication=1"}, "unknown identifier"},
       {{"Boundary constraints=1,2"}, "not numeric"},
-      {{"Initial displ. (1)=0.1"}, "indexed"},
+      {{"Initial displ.=0.1"}, "indexed identifier: give its index"},
       {{"Lambda="}, "no values"},
       {{"Lambda=0:600"}, "a:b:step"},
       {{"Lambda=0:600:0"}, "must not be 0"},

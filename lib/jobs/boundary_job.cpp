@@ -149,6 +149,7 @@ Points build_points(const BoundaryRequest& q, const input::LoadedCase& loaded,
   }
   pts.axes = parse_axes(q.grids, "--grid");
   refuse_sets_on_axes(q.load.sets, pts.axes, "--grid");
+  refuse_missing_indices(pts.axes, loaded.provenance.parameters, "--grid");
   const std::size_t np = point_count(pts.axes);
   Log silent("taifun-boundary", false);
   for (std::size_t i = 0; i < np; ++i) {
@@ -667,7 +668,11 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
   } else if (pts.axes.empty()) {
     d.axes.push_back({"mach_number", "Mach number", pts.mach});
   } else {
-    for (const auto& a : pts.axes) d.axes.push_back({a.name, a.identifier, a.values});
+    // Units from the registry, as a map file's axes ('deg' for a ply angle, '1' for a
+    // non-dimensional identifier).
+    for (const auto& a : pts.axes)
+      d.axes.push_back({a.name, a.identifier, a.values,
+                        a.spec->unit == "-" || a.spec->unit.empty() ? "1" : a.spec->unit});
   }
   d.points = curve;
   {

@@ -29,6 +29,7 @@ MapSpec make_spec(const MapRequest& c) {
   s.case_file = c.case_file;
   s.raw = input::read_input_file(c.case_file);
   s.load = c.load;
+  refuse_missing_indices(s.axes, base_parameters(s.raw, s.case_file, s.load), "--axis");
   s.limits = process_limits();
   return s;
 }
@@ -36,6 +37,7 @@ MapSpec make_spec(const MapRequest& c) {
 // The first point loaded with its diagnostics reported once (not once per point).
 void report_once(const study::MapSpec& spec, const study::MapPoint& p, Log& log) {
   input::report_input(p.loaded, study::with_point_lines(spec.load, p.set_lines), log, false);
+  if (!p.step_note.empty()) log.info(fmt::format("point {} ({}): {}", p.index, p.label, p.step_note));
 }
 
 std::string point_path(const std::string& dir, const std::string& key) {

@@ -13,6 +13,7 @@
 #include "analysis/lyapunov.hpp"
 #include "core/error.hpp"
 #include "core/signals.hpp"
+#include "run/auto_step.hpp"
 #include "run/case_run.hpp"
 #include "run/simulation.hpp"
 
@@ -78,6 +79,11 @@ MapPoint load_point(const MapSpec& spec, std::size_t flat, Log& log) {
                             "(nothing after the transient to classify); lower Skip until tau or "
                             "raise Max tau",
                             skip, max_tau));
+  // Delta tau = 'auto': the step of the point's own case (run/auto_step.hpp), chosen as
+  // taifun-run chooses it, before the resource check and the run need it (a trajectory case is
+  // refused by compute_point: a map needs constant flow).
+  if (p.loaded.config.dtau_auto && !p.loaded.config.trajectory.enabled)
+    p.step_note = integrate::resolve_auto_step(p.loaded.config);
   try {
     check_point_resources(p.loaded, spec.limits);
   } catch (const Error& e) {
@@ -259,6 +265,9 @@ PointResult compute_point(const MapPoint& point, const PointOptions& options, Lo
         q = lr.x_end.head(nq);
         v = lr.x_end.tail(nq);
         if (end < c.integrator.max_tau - 0.5 * c.integrator.dtau) {  // the rest of the window (part of an interval)
+          // Its first sample is the state at `end`, the last one recorded: not again (the
+          // window's tau must increase strictly).
+          first_sample_of_segment = true;
           const integrate::RunSummary s = march(q, v, end, c.integrator.max_tau);
           total.steps += s.steps;
           total.status = s.status;

@@ -53,7 +53,8 @@ struct MapPoint {
   std::string label;                   // "Id=value;Id=value" (plan output)
   std::string case_text;               // canonical effective case (see above)
   std::string key;                     // 16 hex digits
-  input::LoadedCase loaded;
+  input::LoadedCase loaded;            // Delta tau = 'auto' resolved (loaded.config)
+  std::string step_note;               // Delta tau = 'auto': the chosen step, for the log
 };
 
 // The canonical text of a loaded case: "Identifier = value" lines of every value that differs
