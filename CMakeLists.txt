@@ -229,6 +229,11 @@ if(TAIFUN_BUILD_TESTS)
   if(TEST cli.workflow_slurm)
     set_tests_properties(cli.workflow_slurm PROPERTIES TIMEOUT 300)
   endif()
+  # The laminate's limit-cycle onset against its boundary marches potential flow five times
+  # (~6 s of CPU): a physics validation.
+  if(TEST cli.laminate_lco_onset)
+    set_tests_properties(cli.laminate_lco_onset PROPERTIES LABELS "cli;validation")
+  endif()
 endif()
 
 # Fuzz harnesses (tests/fuzz/fuzz_<name>.cpp): with TAIFUN_FUZZ the libFuzzer programs
