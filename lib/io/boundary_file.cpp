@@ -163,6 +163,29 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
           name, [&](const P&) { return (*column)[k++]; }, units, ln);
     }
   }
+  if (!d.bending_ratios.empty()) {
+    if (d.bending_ratios.size() != np * 6 ||
+        (!d.reference_bending_stiffness.empty() && d.reference_bending_stiffness.size() != np))
+      throw Error(ErrorKind::Internal, "write_boundary_map",
+                  "laminate stiffnesses do not match the points");
+    const std::int64_t ij[6] = {11, 12, 22, 66, 16, 26};
+    Dataset stiffness = root.write_vector(
+        "stiffness", std::span<const std::int64_t>(ij, 6), "1",
+        "index ij of the bending stiffness D_ij (11, 12, 22, 66, 16, 26; 6 = xy)");
+    stiffness.make_scale("stiffness");
+    std::vector<std::uint64_t> ds = map_dims;
+    ds.push_back(6);
+    attach(root.write_array("bending_ratios", std::span<const double>(d.bending_ratios), ds, "1",
+                            "laminate bending stiffness D_ij / D11 of the point (d11 = 1)"),
+           {&stiffness});
+    if (!d.reference_bending_stiffness.empty()) {
+      std::size_t k = 0;
+      point_var(
+          "reference_bending_stiffness",
+          [&](const P&) { return d.reference_bending_stiffness[k++]; }, "N m",
+          "D11 of the point's ply stack: the reference of lambda = 2 q a^3 / D11");
+    }
+  }
   Dataset found = point_int(
       "found", [](const P& p) -> std::int64_t { return p.found ? 1 : 0; },
       "1 when a boundary was found below the lambda limit");

@@ -60,6 +60,11 @@ struct BoundaryMapData {
   // q_crit = lambda_crit D / (2 a^3) [Pa], velocity_crit = sqrt(2 q_crit / rho) [m/s],
   // frequency_hz = omega / (2 pi t0) [Hz].
   std::vector<double> q_crit, velocity_crit, frequency_hz;
+  // Laminated plates (every point's Plate model = 'laminate'; empty otherwise): per point its
+  // bending stiffness over D11 in the order 11, 12, 22, 66, 16, 26 ([point * 6 + j]), and the
+  // reference D11 [N m] of lambda when the points are dimensioned with a ply stack (empty
+  // otherwise). A grid over a ply angle changes both from point to point.
+  std::vector<double> bending_ratios, reference_bending_stiffness;
   // A dimensioned case whose points share their edges (0: none): a, b [m], for the mode-shape
   // grid in metres beside xi, eta (x_m = xi a, y_m = eta b; b = 0 for the 2-D panel).
   double edge_a_m = 0, edge_b_m = 0;

@@ -698,6 +698,20 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
       d.velocity_crit.push_back(b.found ? s.flow_speed(b.lambda_crit) : nan);
       d.frequency_hz.push_back(b.found ? s.hertz(b.frequency) : nan);
     }
+  // Laminates: each point's bending ratios and (ply stack, SI) its D11, the reference of its
+  // lambda: a grid over a ply angle changes both.
+  if (std::all_of(pts.cases.begin(), pts.cases.end(), [](const auto& ci) {
+        return ci.plate.model == structure::ModelKind::Laminate;
+      })) {
+    const bool stacks = std::all_of(pts.cases.begin(), pts.cases.end(), [](const auto& ci) {
+      return ci.si.available && ci.laminate_si.D(0, 0) > 0;
+    });
+    for (const auto& ci : pts.cases) {
+      const structure::PlateStiffness& l = ci.plate.laminate;
+      d.bending_ratios.insert(d.bending_ratios.end(), {l.d11, l.d12, l.d22, l.d66, l.d16, l.d26});
+      if (stacks) d.reference_bending_stiffness.push_back(ci.laminate_si.D(0, 0));
+    }
+  }
   d.aerodynamics = aero::to_string(c.aero.kind);
   d.edges = modes::to_string(c.plate.edges);
   // The mode-shape grid in metres when every point is dimensioned with the same edges (a grid

@@ -74,6 +74,7 @@ PY
 expect_rc "a two-axis grid into a boundary file" 0 $?
 h5check "boundary file: the ply-angle coordinate (identifier, deg) and the Mach one ('1')" grid.h5 "f.attrs['map_dimensions'] == b'ply_angle_1_m2_m3_4 mach_number' and list(f['ply_angle_1_m2_m3_4'][()]) == [0, 45] and f['ply_angle_1_m2_m3_4'].attrs['taifun_identifier'] == b'Ply angle (1,-2,-3,4)' and f['ply_angle_1_m2_m3_4'].attrs['units'] == b'deg' and f['mach_number'].attrs['units'] == b'1' and f['lambda_crit'].shape == (2, 2)"
 schema_check "the boundary file matches schemas/boundary.json" grid.h5
+h5check "boundary file: each point's D_ij/D11 (0 deg: D22/D11 = E2/E1, D16 = 0; 45 deg: D22 = D11, D16 = D26) and D11 (lambda = 2 q a^3/D11 per point)" grid.h5 "list(f['stiffness'][()]) == [11, 12, 22, 66, 16, 26] and f['bending_ratios'].shape == (2, 2, 6) and abs(f['bending_ratios'][0, 0, 2] - 10.3 / 181) < 1e-3 and f['bending_ratios'][0, 1, 4] == 0 and abs(f['bending_ratios'][1, 0, 2] - 1) < 1e-12 and abs(f['bending_ratios'][1, 0, 4] - f['bending_ratios'][1, 0, 5]) < 1e-12 and f['bending_ratios'][1, 0, 4] > 0.5 and f['reference_bending_stiffness'].attrs['units'] == b'N m' and abs(f['q_crit'][()] * 2 * 0.3**3 / f['reference_bending_stiffness'][()] / f['lambda_crit'][()] - 1).max() < 1e-9"
 h5check "the file's lambda_crit at 45 deg, Mach 2 is the CSV's" grid.h5 "abs(f['lambda_crit'][1, 0] / float([l for l in open('grid.csv') if l.startswith('45,')][0].split(',')[2]) - 1) < 1e-6"
 
 # Plies moved together keep a symmetric stack; one ply alone makes it unsymmetric (refused).
