@@ -294,15 +294,37 @@ void read_laminate(Case& c, const ParameterSet& p) {
         violate(id, "is computed from the ply stack (Ply ... (k)); remove it");
     c.laminate_si = structure::laminate_stiffness(c.laminate);
     const double coupling = c.laminate_si.coupling();
-    if (coupling > 1e-10)
-      violate("Ply angle (1)",
-              fmt::format("the ply stack is not symmetric about its mid-plane: B != 0 (max |B_ij| "
-                          "/ (max |A_ij| h) = {:.3g}) couples in-plane stretching and bending, "
-                          "which the plate model does not include (it would need the in-plane "
-                          "displacements, or the Airy function coupled to W through B in both "
-                          "the compatibility and the bending equation); it is refused rather "
+    if (coupling > 1e-10) {
+      // The first ply (from the bottom) that differs from its mirror image n + 1 - k: the one a
+      // user (or a --grid axis over one ply) changed. A mirror-symmetric stack has B = 0, so
+      // one exists; the message names it and its mirror.
+      const auto& ps = c.laminate.plies;
+      const std::size_t n = ps.size();
+      std::string id = "Ply angle (1)", pair;
+      for (std::size_t k = 0; k < n / 2; ++k) {
+        const structure::Ply& lo = ps[k];
+        const structure::Ply& hi = ps[n - 1 - k];
+        const char* field = lo.angle_deg != hi.angle_deg   ? "Ply angle"
+                            : lo.thickness != hi.thickness ? "Ply thickness"
+                            : lo.material != hi.material   ? "Ply material"
+                                                           : nullptr;
+        if (field == nullptr) continue;
+        id = fmt::format("{} ({})", field, k + 1);
+        pair = fmt::format(" (ply {} is {} deg, {} m, material {}; its mirror ply {} is {} deg, "
+                           "{} m, material {})",
+                           k + 1, lo.angle_deg, lo.thickness, lo.material + 1, n - k,
+                           hi.angle_deg, hi.thickness, hi.material + 1);
+        break;
+      }
+      violate(id,
+              fmt::format("the ply stack is not symmetric about its mid-plane{}: B != 0 (max "
+                          "|B_ij| / (max |A_ij| h) = {:.3g}) couples in-plane stretching and "
+                          "bending, which the plate model does not include (it would need the "
+                          "in-plane displacements, or the Airy function coupled to W through B in "
+                          "both the compatibility and the bending equation); it is refused rather "
                           "than run as a symmetric laminate. Make the stack symmetric",
-                          coupling));
+                          pair, coupling));
+    }
     c.laminate_stiffness = structure::nondimensional(c.laminate_si);
     c.laminate_from_plies = true;
     if (c.dimensioned) {

@@ -82,7 +82,7 @@ h5check "the file's lambda_crit at 45 deg, Mach 2 is the CSV's" grid.h5 "abs(f['
 expect_rc "--grid 'Ply angle (2,3)=-30,0' (a symmetric pair)" 0 $?
 "$BND" lam.inp --grid 'Ply angle (2)=-30,0' -q -o alone.csv 2>alone.err
 expect_rc "--grid 'Ply angle (2)=-30,0' (one ply of a symmetric pair)" 1 $?
-expect_grep "the unsymmetric point is named" "--grid point 'Ply angle \(2\) = 0'.*not symmetric" alone.err
+expect_grep "the unsymmetric point is named, with the ply and its mirror" "^taifun-boundary: --grid point 'Ply angle \(2\) = 0': Ply angle \(2\): the ply stack is not symmetric about its mid-plane \(ply 2 is 0 deg, 0.0005 m, material 1; its mirror ply 3 is -30 deg, 0.0005 m, material 1\)" alone.err
 expect_no_file "nothing written" alone.csv
 
 # Refused before any work, by name: an index the case does not have, no index, a --set on an
