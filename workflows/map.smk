@@ -19,6 +19,7 @@
 # existing point files are never recomputed. docs/workflows.md has the details.
 
 import base64
+import difflib
 import json
 import os
 import shlex
@@ -122,6 +123,13 @@ def _settings():
     from the one key a cluster job gets."""
     if _ENCODED in config:
         return _decode(config[_ENCODED])
+    # A misspelt key (sets= for set=) would otherwise be dropped and the map run without it.
+    known = ("case", "axes", "set", "out", "bin", "point_mem_mb", "point_runtime")
+    for key in config:
+        if key not in known:
+            near = difflib.get_close_matches(str(key), known, n=1)
+            _fail(f"config key '{key}': unknown" + (f" (did you mean '{near[0]}'?)" if near else "")
+                  + f"; the keys are {', '.join(known)}")
     s = {
         "case": _no_wildcards("case", str(Path(str(_required("case"))).expanduser().resolve())),
         "axes": _items("axes", _required("axes")),

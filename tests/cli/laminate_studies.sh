@@ -121,6 +121,20 @@ schema_check "the map file matches schemas/map.json" map.h5
 "$MAP" plan lam.inp --axis 'Ply angle (1,-2,-3,4)=0,45' --set 'Dynamic pressure = 2.5e6' --set 'Ply angle (1) = 30' >plan2.txt 2>plan2.err
 expect_rc "taifun-map: --set of an axis index" 1 $?
 
+# The Snakemake workflow with the same indexed axis gives the same map; a misspelt config key
+# (sets= for set=) is refused, not dropped.
+if need_cmd "Snakemake workflow" snakemake; then
+  SMK="$SRC/workflows/map.smk"
+  snakemake -s "$SMK" --cores 1 -q --config case=lam.inp bin="$BUILD" "axes=Ply angle (1,-2,-3,4)=0,45" \
+    "set=Dynamic pressure = 2.5e6;Skip until tau = 15;Max tau = 25" out=wf >wf.log 2>&1
+  expect_rc "workflows/map.smk over 'Ply angle (1,-2,-3,4)'" 0 $?
+  h5check "its map equals taifun-map's (motion, amplitude)" wf/map.h5 "(f['motion'][()] == h5py.File('map.h5')['motion'][()]).all() and __import__('numpy').array_equal(f['amplitude'][()], h5py.File('map.h5')['amplitude'][()], equal_nan=True) and f.attrs['axis_dimensions'] == b'ply_angle_1_m2_m3_4'"
+  snakemake -s "$SMK" --cores 1 -q --config case=lam.inp bin="$BUILD" "axes=Ply angle (1)=0" "sets=Max tau = 5" out=wf2 >wfbad.log 2>&1
+  expect_rc "workflows/map.smk with config key 'sets'" 1 $?
+  expect_grep "the unknown key is named with the nearest one" "map.smk: config key 'sets': unknown \(did you mean 'set'\?\)" wfbad.log
+  expect_no_file "nothing written" wf2
+fi
+
 # taifun-run and taifun-surface of the laminate: the SI surface uses the stack's thickness.
 "$BUILD/taifun-run" lam.inp --set 'Dynamic pressure = 2.5e6' -q -o run.h5 2>run.err
 expect_rc "taifun-run of the laminate" 0 $?
