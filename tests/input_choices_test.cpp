@@ -56,22 +56,29 @@ TEST(InputChoices, EveryEdgeConditionThroughEveryConversion) {
     ASSERT_FALSE(word.empty());
     EXPECT_EQ(modes::parse_edge(word), e);
     EXPECT_NE(modes::edge_words().find("'" + word + "'"), std::string::npos);
-    // Input file -> Case -> plate model and surface spec.
-    const input::Case c = build("Boundary constraints = '" + word + "'\n");
+    // Input file -> Case -> plate model and surface spec (elastic edges with their stiffness).
+    const bool elastic = e == modes::Edge::Elastic;
+    const double k = elastic ? 10.0 : 0.0;
+    const input::Case c = build("Boundary constraints = '" + word + "'\n" +
+                                (elastic ? "Rotational stiffness x = 10\nRotational stiffness y = 10\n"
+                                         : ""));
     EXPECT_EQ(c.bc, e);
-    const modes::Family f = modes::family(e);
+    const modes::Family f = modes::family(e, k);
     EXPECT_NE(f, modes::Family::Unit);
     families.insert(f);
     structure::PlateSpec ps;
     ps.edges = e;
+    ps.stiffness_x = k;
     ps.modes_x = 2;
     EXPECT_EQ(structure::PlateModel(ps).family_x(), f);
     EXPECT_EQ(surface::spec_from_config(input::configure(c)).edges, e);
+    EXPECT_EQ(surface::spec_from_config(input::configure(c)).stiffness_x, k);
     EXPECT_EQ(surface::parse_edges(word, "test"), e);
     // The admittance file stores the word and reads it back to the value.
     aero::AdmittanceSpec as;
     as.mach = 2.0;
     as.edges = e;
+    as.stiffness_x = k;
     as.modes_x = 1;
     as.ds = 0.05;
     aero::AccuracyOptions acc;
@@ -82,6 +89,11 @@ TEST(InputChoices, EveryEdgeConditionThroughEveryConversion) {
     EXPECT_EQ(back.string_attr("edges"), word);
     EXPECT_EQ(io::read_admittance(back).spec.edges, e);
     EXPECT_NE(io::cache_key_text(as, acc).find("edges=" + word + "\n"), std::string::npos);
+    // The stiffness is in the key (and the file) of elastic edges only: a pinned table is never
+    // served for an elastic case, and every other key is what it always was.
+    EXPECT_EQ(io::cache_key_text(as, acc).find("stiffness_x=10\n") != std::string::npos, elastic);
+    EXPECT_EQ(back.has_attr("stiffness_x"), elastic);
+    EXPECT_EQ(io::read_admittance(back).spec.stiffness_x, k);
   }
   EXPECT_EQ(families.size(), modes::kEdges.size()) << "every edge condition its own family";
   EXPECT_FALSE(modes::parse_edge("free").has_value());

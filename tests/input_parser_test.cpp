@@ -186,7 +186,7 @@ TEST(InputParser, ChoicesAreCanonical) {
   EXPECT_EQ(p.text("Boundary constraints"), "clamped");
   ASSERT_EQ(p.diagnostics().size(), 1u);
   EXPECT_EQ(p.diagnostics()[0].to_string(),
-            "c.inp:1: Boundary constraints: not one of 'clamped', 'pinned' (got 'free')");
+            "c.inp:1: Boundary constraints: not one of 'clamped', 'elastic', 'pinned' (got 'free')");
 }
 
 TEST(InputParser, StudyParameterMustNameNumericIdentifier) {

@@ -30,8 +30,8 @@ TEST(InputRegistry, SizeAndUniqueKeys) {
   // + Piston theory, Thickness ratio; + the SI front end: Modal damping ratio, Damping ratio
   // of mode (k), Flight condition, Speed of sound, Altitude, Dynamic pressure, Flow speed;
   // + the laminate: Plate model, Laminate D12 ... D26 and A11 ... A26 (11), Material ... (k)
-  // (7), Ply material/angle/thickness (k) (3).
-  EXPECT_EQ(registry().size(), 130u);
+  // (7), Ply material/angle/thickness (k) (3); + elastic edges: Rotational stiffness x, y.
+  EXPECT_EQ(registry().size(), 132u);
   std::set<std::string> keys;
   for (const auto& s : registry()) {
     EXPECT_TRUE(keys.insert(s.key + (s.indexed ? "(k)" : "")).second) << s.identifier;
@@ -123,7 +123,7 @@ TEST(InputRegistry, SelectedEntries) {
   EXPECT_EQ(order.default_value, "4");
   const auto& bc = spec("Boundary constraints");
   EXPECT_EQ(bc.type, ValueType::Choice);
-  EXPECT_EQ(bc.choices, (std::vector<std::string>{"clamped", "pinned"}));
+  EXPECT_EQ(bc.choices, (std::vector<std::string>{"clamped", "elastic", "pinned"}));
   const auto& aero = spec("Aerodynamic model");
   EXPECT_EQ(aero.choices, (std::vector<std::string>{"potential", "piston", "none"}));
   EXPECT_EQ(spec("Interpolation type").choices, (std::vector<std::string>{"linear", "polynomic"}));

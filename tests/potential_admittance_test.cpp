@@ -230,7 +230,7 @@ TEST(PotentialAdmittance, PistonMatrices) {
   EXPECT_NEAR(c.D(0, 0), 1.5 * 1.5 / M, 1e-13);
   EXPECT_NEAR(c.D(3, 3), 1.0 * 1.0 / M, 1e-13);  // int X_2^2 = 1
   // consistency with the correlation closed forms: -C'_ij(0) = int X_i' X_j
-  const potential_detail::FamilyCorrelation fc(Edge::Clamped, 2);
+  const potential_detail::FamilyCorrelation fc(taifun::modes::Family::Clamped, 2);
   EXPECT_NEAR(c.S(1, 0) * M, -fc.c1[0 * 2 + 1].eval(0.0) * 1.5, 1e-12);
 }
 
@@ -406,7 +406,7 @@ TEST(PotentialAdmittance, HighMachLimit) {
   //   H(s) ~ -(s / 2M^3) C'''(s),  I(s) ~ (s / 2M^3) C''(s)   (2-D, 0 < s < 1)
   // so Qhat -> piston theory and the difference 1/beta - 1/M = 1/(2M^3) + ... is carried by
   // the kernels.
-  const potential_detail::FamilyCorrelation fc(Edge::Pinned, 3);
+  const potential_detail::FamilyCorrelation fc(taifun::modes::Family::Pinned, 3);
   for (double M : {50.0, 200.0}) {
     const AdmittanceKernels K(spec(M, 0.0, Edge::Pinned, 3, 1));
     double worst = 0.0, scale = 0.0;

@@ -12,10 +12,12 @@ namespace {
 
 using namespace taifun::aero;
 using namespace taifun::aero::potential_detail;
-using taifun::modes::Edge;
+using taifun::modes::Family;
 using taifun::modes::gauss_legendre;
 using taifun::modes::GaussRule;
 
+// The families whose exponential sums the kernels correlate (the elastic one with 34 terms).
+const Family kFamilies[] = {Family::Pinned, Family::Clamped, Family::elastic(10.0)};
 constexpr double kClosedFormTol = 1e-11;  // absolute, values are O(1 .. (N pi)^2)
 
 // int_0^{1-v} f(xi) g(xi + v) dxi by a 200-point Gauss rule (exact for these trig polynomials)
@@ -45,36 +47,36 @@ TEST(PotentialCorrelation, GaussLegendreIntegratesPolynomials) {
 }
 
 TEST(PotentialCorrelation, ModeExpSumMatchesModeFunction) {
-  for (Edge e : {Edge::Pinned, Edge::Clamped})
+  for (const Family e : kFamilies)
     for (int m : {1, 2, 3, 7, 12})
       for (double xi : {0.0, 0.1, 0.37, 0.5, 0.93, 1.0}) {
-        const ExpSum X = taifun::modes::exp_sum(taifun::modes::family(e), m);
-        EXPECT_NEAR(X(xi).real(), taifun::modes::eval(taifun::modes::family(e), m, xi), 1e-13);
+        const ExpSum X = taifun::modes::exp_sum(e, m);
+        EXPECT_NEAR(X(xi).real(), taifun::modes::eval(e, m, xi), 1e-13);
         EXPECT_NEAR(X(xi).imag(), 0.0, 1e-13);
         EXPECT_NEAR(X.derivative()(xi).real(),
-                    taifun::modes::eval(taifun::modes::family(e), m, xi, 1), 1e-11);
+                    taifun::modes::eval(e, m, xi, 1), 1e-11);
       }
 }
 
 TEST(PotentialCorrelation, ClosedFormsMatchQuadrature) {
   const int n = 6;
   double worst = 0.0;
-  for (Edge e : {Edge::Pinned, Edge::Clamped}) {
+  for (const Family e : kFamilies) {
     const FamilyCorrelation fc(e, n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (double v : {0.0, 1e-3, 0.13, 0.5, 0.77, 0.999}) {
           auto Xi = [&](double x) {
-            return taifun::modes::eval(taifun::modes::family(e), i + 1, x);
+            return taifun::modes::eval(e, i + 1, x);
           };
           auto Xj = [&](double x) {
-            return taifun::modes::eval(taifun::modes::family(e), j + 1, x);
+            return taifun::modes::eval(e, j + 1, x);
           };
           auto Xpi = [&](double x) {
-            return taifun::modes::eval(taifun::modes::family(e), i + 1, x, 1);
+            return taifun::modes::eval(e, i + 1, x, 1);
           };
           auto Xpj = [&](double x) {
-            return taifun::modes::eval(taifun::modes::family(e), j + 1, x, 1);
+            return taifun::modes::eval(e, j + 1, x, 1);
           };
           const double c0 = brute(v, Xi, Xj);
           const double c1 = -brute(v, Xpi, Xj);
@@ -84,7 +86,7 @@ TEST(PotentialCorrelation, ClosedFormsMatchQuadrature) {
           const double e1 = std::abs(fc.c1[p].eval(v) - c1);
           const double e2 = std::abs(fc.c2[p].eval(v) - c2);
           worst = std::max({worst, e0, e1, e2});
-          ASSERT_LE(e0, kClosedFormTol) << "C edge=" << int(e) << " i=" << i << " j=" << j
+          ASSERT_LE(e0, kClosedFormTol) << "C edge=" << taifun::modes::to_string(e) << " i=" << i << " j=" << j
                                         << " v=" << v << " expected " << c0;
           ASSERT_LE(e1, kClosedFormTol) << "C' i=" << i << " j=" << j << " v=" << v;
           ASSERT_LE(e2, kClosedFormTol) << "C'' i=" << i << " j=" << j << " v=" << v;
@@ -95,7 +97,7 @@ TEST(PotentialCorrelation, ClosedFormsMatchQuadrature) {
 
 TEST(PotentialCorrelation, DerivativesAreConsistent) {
   // C' and C'' (built from correlations of derivatives) against central differences of C, C'.
-  const FamilyCorrelation fc(Edge::Pinned, 4);
+  const FamilyCorrelation fc(Family::Pinned, 4);
   const double h = 1e-5;
   for (int p = 0; p < 16; ++p)
     for (double v : {0.2, 0.6, 0.9}) {
@@ -107,7 +109,7 @@ TEST(PotentialCorrelation, DerivativesAreConsistent) {
 }
 
 TEST(PotentialCorrelation, VanishesAtFullOffset) {
-  for (Edge e : {Edge::Pinned, Edge::Clamped}) {
+  for (const Family e : kFamilies) {
     const FamilyCorrelation fc(e, 5);
     for (int p = 0; p < 25; ++p) {
       EXPECT_NEAR(fc.c0[p].eval(1.0), 0.0, 1e-12);

@@ -143,7 +143,7 @@ TEST(SpecFields, FieldCountSeesEveryMember) {
     double extra;
   };
   EXPECT_EQ(modes::field_count<Two>(), 2u);
-  EXPECT_EQ(modes::field_count<modes::Basis>(), 4u);
+  EXPECT_EQ(modes::field_count<modes::Basis>(), 6u);
   EXPECT_EQ(modes::field_count<Derived>(), 2u);  // the base and its own member
   EXPECT_EQ(modes::field_count<aero::AdmittanceSpec>(), 1u + 3u);
 }

@@ -33,6 +33,10 @@ const char* const kBase =
     "Number of modes = 3\nSpanwise modes = 2\nMach number = 1.5\nLambda = 100\n"
     "Density ratio = 0.1\nDelta tau = 0.001\nMax tau = 1\nSet delta s = .true.\n"
     "Delta s = 0.02\nSet nr. of time steps = .true.\nNumber of time steps = 400\n";
+// The same case with elastic edges (whose stiffness fields exist only then).
+const std::string kElasticBase = std::string(kBase) +
+                                 "Boundary constraints = 'elastic'\nRotational stiffness x = 3\n"
+                                 "Rotational stiffness y = 5\n";
 
 // The values to try for an identifier, in input syntax, from its current value.
 std::vector<std::string> perturbations(const input::ParameterSpec& spec, const input::Entry& e) {
@@ -62,11 +66,12 @@ std::vector<std::string> perturbations(const input::ParameterSpec& spec, const i
 }
 
 TEST(SpecFromConfiguration, EveryAdmittanceFieldIsSetFromTheInput) {
-  const input::ParameterSet base = input::ParameterSet::parse(kBase, "spec.inp");
-  const aero::AdmittanceSpec reference = input::admittance_spec(input::configure(base));
   const auto& fields = aero::admittance_fields();
   std::map<std::string, std::set<std::string>> moved_by;  // field -> identifiers that move it
   int tried = 0;
+  for (const std::string& text : {std::string(kBase), kElasticBase}) {
+  const input::ParameterSet base = input::ParameterSet::parse(text, "spec.inp");
+  const aero::AdmittanceSpec reference = input::admittance_spec(input::configure(base));
   for (const input::ParameterSpec& spec : input::registry()) {
     if (spec.indexed) continue;  // initial conditions and windows: no table field
     for (const std::string& value : perturbations(spec, base.get(spec.identifier))) {
@@ -83,6 +88,7 @@ TEST(SpecFromConfiguration, EveryAdmittanceFieldIsSetFromTheInput) {
       }
     }
   }
+  }
   EXPECT_GT(tried, 50) << "too few identifiers could be perturbed to say anything";
   for (const auto& f : fields)
     EXPECT_FALSE(moved_by[f.name].empty())
@@ -94,7 +100,8 @@ TEST(SpecFromConfiguration, EveryAdmittanceFieldIsSetFromTheInput) {
       {"mach", "Mach number"},       {"aspect_ratio", "Aspect ratio"},
       {"edges", "Boundary constraints"}, {"nx", "Number of modes"},
       {"ny", "Spanwise modes"},      {"ds", "Delta s"},
-      {"nsteps", "Number of time steps"}};
+      {"nsteps", "Number of time steps"}, {"stiffness_x", "Rotational stiffness x"},
+      {"stiffness_y", "Rotational stiffness y"}};
   for (const auto& [field, identifier] : owner)
     EXPECT_TRUE(moved_by[field].count(identifier))
         << "'" << identifier << "' does not move admittance field '" << field << "'";

@@ -101,16 +101,17 @@ class Piston final : public AeroModel {
   // functions (modes::rule_for), weights w.
   void build_quadrature(const modes::Basis& basis) {
     const int mx = basis.modes_x, my = basis.modes_y;
-    const modes::Family fx = modes::family(basis.edges);
-    const modes::Family fy = basis.aspect_ratio == 0.0 ? modes::Family::Unit : fx;
+    const modes::Family fx = modes::family_x(basis);
+    const modes::Family fy = modes::family_y(basis);
     // A product of four functions of index <= m has wave numbers up to 4 (m + 1) pi (clamped
     // X_m reaches m + 1): 12 Gauss points per two half waves integrate it to round-off.
     auto rule = [](int m) {
       return modes::Quadrature::gauss_legendre(12, std::max(4, 2 * (m + 1)));
     };
     const bool two_d = fy == modes::Family::Unit;
-    const modes::Quadrature qx = rule(mx);
-    const modes::Quadrature qy = two_d ? modes::Quadrature{{0.5}, {1.0}} : rule(my);
+    const modes::Quadrature qx = rule(modes::quadrature_index(fx, mx));
+    const modes::Quadrature qy =
+        two_d ? modes::Quadrature{{0.5}, {1.0}} : rule(modes::quadrature_index(fy, my));
     const Eigen::Index nq = static_cast<Eigen::Index>(qx.x.size() * qy.x.size());
     const int n = basis.size();
     Phi_.resize(nq, n);

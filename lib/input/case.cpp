@@ -10,6 +10,7 @@
 #include "atmosphere/standard_atmosphere.hpp"
 #include "core/error.hpp"
 #include "input/registry.hpp"
+#include "modes/beam_functions.hpp"
 
 namespace taifun::input {
 
@@ -723,6 +724,39 @@ void check_surface_output(const Case& c) {
   }
 }
 
+// Elastic edges (docs/input.md "Elastic edges"): the stiffness of each edge pair the panel has
+// must be given (never the registry's 0, which would be pinned edges); a stiffness given for
+// edges that have none (pinned, clamped, or the 2-D panel's absent side edges) is an error.
+void check_edge_stiffness(const Case& c, const ParameterSet& p) {
+  const bool elastic = c.bc == modes::Edge::Elastic;
+  for (const char* id : {"Rotational stiffness x", "Rotational stiffness y"}) {
+    const bool sides = std::string_view(id) == "Rotational stiffness y";
+    const bool used = elastic && !(sides && c.aspect_ratio == 0.0);
+    const Entry e = p.get(id);
+    if (used && e.source == Source::Default)
+      violate(id, "must be given with Boundary constraints = 'elastic' (the non-dimensional "
+                  "rotational stiffness of the edge pair, >= 0; there is no default)");
+    if (!used && differs_from_default(p, id))
+      violate(id, fmt::format("{}: remove it (got {})",
+                              elastic ? "the two-dimensional panel (Aspect ratio = 0) has no side "
+                                        "edges"
+                                      : fmt::format("is the stiffness of elastic edges, and "
+                                                    "Boundary constraints = '{}'",
+                                                    modes::to_string(c.bc)),
+                              e.value_text()));
+    if (used && !std::isfinite(sides ? c.stiffness_y : c.stiffness_x))
+      violate(id, "must be finite (a clamped edge is Boundary constraints = 'clamped')");
+  }
+  if (elastic && c.modes_x > modes::kMaxElasticModes)
+    violate("Number of modes",
+            fmt::format("must be <= {} with Boundary constraints = 'elastic' (got {})",
+                        modes::kMaxElasticModes, c.modes_x));
+  if (elastic && c.modes_y > modes::kMaxElasticModes)
+    violate("Spanwise modes",
+            fmt::format("must be <= {} with Boundary constraints = 'elastic' (got {})",
+                        modes::kMaxElasticModes, c.modes_y));
+}
+
 }  // namespace
 
 // The registry binds every value to its field (bind_fields) and checks each identifier's own
@@ -739,6 +773,7 @@ Case build_case(const ParameterSet& p) {
   convert_dimensioned_values(c, p);
   apply_thermal_load(c);
   check_panel_ratios(c);
+  check_edge_stiffness(c, p);
   set_third_order_piston(c);
   set_initial_conditions(c, p);
   set_modal_damping(c, p);

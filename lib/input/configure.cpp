@@ -24,6 +24,8 @@ structure::PlateSpec plate_of(const Case& c) {
   structure::PlateSpec s;
   s.model = c.plate_model;
   s.edges = c.bc;
+  s.stiffness_x = c.bc == modes::Edge::Elastic ? c.stiffness_x : 0.0;
+  s.stiffness_y = c.bc == modes::Edge::Elastic && c.aspect_ratio > 0.0 ? c.stiffness_y : 0.0;
   s.aspect_ratio = c.aspect_ratio;
   s.modes_x = c.modes_x;
   s.modes_y = c.modes_y;

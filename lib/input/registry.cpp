@@ -272,7 +272,18 @@ std::vector<ParameterSpec> build_registry() {
             "stiffest mode) or 'adams-bashforth' (TAIFUN extension, not in appendix D)",
             F(integration_method), "lib/integrate"},
            {"Boundary constraints", VT::Choice, "'clamped'", "-",
-            "Edge condition of the panel: 'clamped' or 'pinned'", F(bc), "lib/modes"},
+            "Edge condition of the panel: 'clamped', 'pinned' or 'elastic' (rotational edge "
+            "springs, Rotational stiffness x and y, beyond appendix D)", F(bc), "lib/modes"},
+           {"Rotational stiffness x", VT::Real, "0", "-",
+            "Elastic edges: rotational spring stiffness of the edges x = 0, a (leading and "
+            "trailing), k_x = K_r a / D (0 pinned, infinity clamped); required with Boundary "
+            "constraints = 'elastic' (TAIFUN extension, docs/input.md \"Elastic edges\")",
+            F(stiffness_x), "lib/modes", at_least(0)},
+           {"Rotational stiffness y", VT::Real, "0", "-",
+            "Elastic edges: rotational spring stiffness of the edges y = 0, b (the sides), "
+            "k_y = K_r b / D; required with Boundary constraints = 'elastic' and Aspect ratio > 0 "
+            "(TAIFUN extension)",
+            F(stiffness_y), "lib/modes", at_least(0)},
            {"Nonlinear", VT::Bool, ".true.", "-", "Include the von Karman nonlinearity",
             F(nonlinear), "lib/structure"},
            {"Zero edge displacement", VT::Bool, ".false.", "-",

@@ -83,6 +83,10 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
   root.set_string_attr("map_dimensions", dims_attr);
   root.set_string_attr("aerodynamics", d.aerodynamics);
   root.set_string_attr("edges", d.edges);
+  if (d.edges == "elastic") {
+    root.set_double_attr("stiffness_x", d.stiffness_x);
+    root.set_double_attr("stiffness_y", d.stiffness_y);
+  }
 
   // Coordinates: the axes (named by their input identifier), then mode, lambda, locus_branch.
   std::vector<Dataset> axes;

@@ -65,6 +65,8 @@ struct BoundaryMapData {
   double edge_a_m = 0, edge_b_m = 0;
   // Root attributes describing the case.
   std::string aerodynamics, edges;
+  // Elastic edges: the case's k_x, k_y (root attributes; a map over them has them as an axis).
+  double stiffness_x = 0, stiffness_y = 0;
   BoundaryFlight flight;  // along a trajectory (empty row: none)
 };
 

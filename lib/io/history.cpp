@@ -130,6 +130,10 @@ void write_model(const Group& root, const ModelRecord& m) {
   Group g = root.require_group("model");
   g.set_string_attr("long_name", "Galerkin model of the run (non-dimensional)");
   g.set_string_attr("edges", m.edges);
+  if (m.edges == modes::to_string(modes::Edge::Elastic)) {
+    g.set_double_attr("stiffness_x", m.stiffness_x);
+    g.set_double_attr("stiffness_y", m.stiffness_y);
+  }
   g.set_string_attr("aerodynamic_model", m.aerodynamic_model);
   g.set_string_attr("structural_model", m.structural_model);
   for (const auto& [name, value] : m.structural_parameters) g.set_double_attr(name, value);

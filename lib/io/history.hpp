@@ -56,6 +56,8 @@ class HistoryWriter {
 // The Galerkin model of a run, as /model records it (integrate::run_case fills it in).
 struct ModelRecord {
   std::string edges;              // modes::to_string of the edge condition
+  double stiffness_x = 0;         // elastic edges: k_x = K_r a / D, k_y = K_r b / D (0: none)
+  double stiffness_y = 0;
   std::string aerodynamic_model;  // aero::AeroModel::name()
   // The structural model's word (structure::to_string) and its parameters (name, value) from
   // its descriptor (structure::ModelDescriptor::parameters).

@@ -95,6 +95,15 @@ HistoryModel read_history_model(const File& h) {
   else
     throw Error(ErrorKind::Input, file + ":/model",
                 fmt::format("edges '{}' (expected {})", edges, modes::edge_words()));
+  if (m.basis.edges == modes::Edge::Elastic) {
+    const Group g = h.open_group("model");
+    for (const char* a : {"stiffness_x", "stiffness_y"})
+      if (!g.has_attr(a))
+        throw Error(ErrorKind::Input, file + ":/model",
+                    fmt::format("edges 'elastic' without the attribute '{}'", a));
+    m.basis.stiffness_x = g.double_attr("stiffness_x");
+    m.basis.stiffness_y = g.double_attr("stiffness_y");
+  }
   m.basis.aspect_ratio = h.open_group("derived").double_attr("aspect_ratio");
   const std::vector<std::int64_t> mm = h.open_dataset("mode_m").read_ints();
   const std::vector<std::int64_t> mn = h.open_dataset("mode_n").read_ints();

@@ -17,6 +17,10 @@ SurfaceWriter::SurfaceWriter(const Group& root, const SurfaceLayout& layout) {
   root.set_string_attr("taifun_file_kind", "surface");
   root.set_int_attr("taifun_schema_version", kSurfaceSchemaVersion);
   root.set_string_attr("edges", layout.edges);
+  if (layout.edges == "elastic") {
+    root.set_double_attr("stiffness_x", layout.stiffness_x);
+    root.set_double_attr("stiffness_y", layout.stiffness_y);
+  }
   root.set_double_attr("aspect_ratio", layout.aspect_ratio);
   root.set_int_attr("modes", layout.modes);
 

@@ -21,7 +21,8 @@ struct SurfaceWindowAttr {
 struct SurfaceLayout {
   std::vector<double> x;         // xi of the grid columns (in [0, 1])
   std::vector<double> y;         // eta of the grid rows (in [0, 1])
-  std::string edges = "pinned";  // pinned | clamped
+  std::string edges = "pinned";  // pinned | clamped | elastic
+  double stiffness_x = 0, stiffness_y = 0;  // elastic edges: k_x, k_y (written for elastic)
   double aspect_ratio = 0;       // a/b (0: 2-D panel)
   std::int64_t modes = 0;        // number of Galerkin modes used
   // The output settings actually used, recorded in /input (appendix D identifiers).

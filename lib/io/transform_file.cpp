@@ -367,7 +367,15 @@ TransformForms read_transform(const File& f, std::string* key_text) {
     bad(f, fmt::format("cache_key_text is of kind '{}', not '{}'", field("kind"), kKind));
   // The descriptive root attributes say what the key text says.
   std::vector<std::pair<std::string, std::string>> described;
-  for (const auto& fl : identity_fields()) described.emplace_back(fl.name, modes::field_text(fl, sp));
+  for (const auto& fl : identity_fields()) {
+    if (modes::field_omitted(fl, sp)) {  // absent from the attributes: absent from the key text
+      if (fields.count(fl.name))
+        bad(f, fmt::format("cache_key_text has {}= but the file has no attribute {}", fl.name,
+                           fl.name));
+      continue;
+    }
+    described.emplace_back(fl.name, modes::field_text(fl, sp));
+  }
   described.emplace_back("points_per_piece", std::to_string(f.int_attr("points_per_piece")));
   described.emplace_back("compression_algorithm_version",
                          std::to_string(f.int_attr("compression_algorithm_version")));

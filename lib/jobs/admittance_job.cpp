@@ -15,6 +15,7 @@
 #include "io/admittance_cache.hpp"
 #include "io/admittance_file.hpp"
 #include "h5/output.hpp"
+#include "modes/beam_functions.hpp"
 #include "modes/limits.hpp"
 
 namespace taifun::study {
@@ -82,6 +83,7 @@ struct Values {
   Param<double> mach, aspect, ds;
   Param<int> nx, ny, steps;
   Param<modes::Edge> edges;
+  Param<double> stiffness_x, stiffness_y;  // elastic edges only
 };
 
 // The values of the input file (loaded and reported as every tool does).
@@ -96,6 +98,10 @@ void from_case_file(Values& v, const AdmittanceRequest& r, Log& log) {
   assign_from(v.nx, c.plate.modes_x, p, f, "Number of modes");
   assign_from(v.ny, c.plate.modes_y, p, f, "Spanwise modes");
   assign_from(v.edges, c.plate.edges, p, f, "Boundary constraints");
+  if (c.plate.edges == modes::Edge::Elastic) {
+    assign_from(v.stiffness_x, c.plate.stiffness_x, p, f, "Rotational stiffness x");
+    assign_from(v.stiffness_y, c.plate.stiffness_y, p, f, "Rotational stiffness y");
+  }
   if (c.aero.table.set_ds) {
     assign_from(v.ds, c.aero.table.ds, p, f, "Delta s");
   } else {
@@ -128,6 +134,25 @@ void from_options(Values& v, const AdmittanceRequest& r) {
       throw Error(ErrorKind::Usage, "--bc",
                   fmt::format("must be {} (got '{}')", modes::edge_words(), r.edges));
   }
+  if (!r.stiffness.empty()) {
+    const std::size_t comma = r.stiffness.find(',');
+    auto number = [&](const std::string& t) {
+      std::size_t used = 0;
+      double x = std::nan("");
+      try {
+        x = std::stod(t, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != t.size() || !std::isfinite(x) || x < 0)
+        throw Error(ErrorKind::Usage, "--stiffness",
+                    fmt::format("must be KX or KX,KY, finite numbers >= 0 (got '{}')", r.stiffness));
+      return x;
+    };
+    v.stiffness_x.assign(number(r.stiffness.substr(0, comma)), "--stiffness");
+    v.stiffness_y.assign(comma == std::string::npos ? 0.0 : number(r.stiffness.substr(comma + 1)),
+                         "--stiffness");
+  }
   if (r.ds) v.ds.assign(*r.ds, "--ds");
   if (r.steps) v.steps.assign(*r.steps, "--steps");
 }
@@ -153,6 +178,25 @@ void check_values(const Values& v, AdmittanceJob& job) {
   v.ny.require(
       v.aspect.value > 0 || v.ny.value == 1,
       fmt::format("the 2-D panel (aspect ratio 0) has 1 spanwise mode (got {})", v.ny.value));
+  const bool elastic = v.edges.value == modes::Edge::Elastic;
+  if (elastic && !v.stiffness_x.set)
+    throw Error(ErrorKind::Usage, "--stiffness",
+                "required with --bc elastic (KX, or KX,KY for a panel with a/b > 0)");
+  if (!elastic && v.stiffness_x.set)
+    v.stiffness_x.require(false, fmt::format("is the stiffness of elastic edges (the edges are {})",
+                                             modes::to_string(v.edges.value)));
+  if (elastic) {
+    v.stiffness_y.require(v.aspect.value > 0 || v.stiffness_y.value == 0,
+                          "the 2-D panel (aspect ratio 0) has no side edges: give KX only");
+    v.stiffness_y.require(v.aspect.value == 0 || v.stiffness_y.set,
+                          "required with --bc elastic and aspect ratio > 0 (KX,KY)");
+    v.nx.require(v.nx.value <= modes::kMaxElasticModes,
+                 fmt::format("elastic edges have at most {} functions per direction (got {})",
+                             modes::kMaxElasticModes, v.nx.value));
+    v.ny.require(v.ny.value <= modes::kMaxElasticModes,
+                 fmt::format("elastic edges have at most {} functions per direction (got {})",
+                             modes::kMaxElasticModes, v.ny.value));
+  }
   v.ds.require(std::isfinite(v.ds.value) && v.ds.value > 0,
                fmt::format("must be > 0 (got {})", v.ds.value));
   job.s_max = aero::admittance_memory_length(v.mach.value);
@@ -205,6 +249,10 @@ AdmittanceJob resolve_admittance(const AdmittanceRequest& r, Log& log) {
   spec.mach = v.mach.value;
   spec.aspect_ratio = v.aspect.value;
   spec.edges = v.edges.value;
+  if (spec.edges == modes::Edge::Elastic) {
+    spec.stiffness_x = v.stiffness_x.value;
+    spec.stiffness_y = v.aspect.value > 0 ? v.stiffness_y.value : 0.0;
+  }
   spec.modes_x = v.nx.value;
   spec.modes_y = v.ny.value;
   spec.ds = v.ds.value;

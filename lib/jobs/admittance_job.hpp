@@ -20,6 +20,7 @@ struct AdmittanceRequest {
   std::optional<double> mach, aspect_ratio, ds;
   std::string modes;  // --modes "NX" or "NXxNY"
   std::string edges;  // --bc word
+  std::string stiffness;  // --stiffness "KX" or "KX,KY" (elastic edges)
   std::optional<int> steps;
   std::optional<int> min_points, max_points, threads;
   std::optional<double> points_per_radian;

@@ -695,6 +695,8 @@ void write_boundary_file(const BoundaryRequest& q, const input::LoadedCase& load
     }
   d.aerodynamics = aero::to_string(c.aero.kind);
   d.edges = modes::to_string(c.plate.edges);
+  d.stiffness_x = c.plate.stiffness_x;
+  d.stiffness_y = c.plate.stiffness_y;
   // The mode-shape grid in metres when every point is dimensioned with the same edges (a grid
   // over Edge a has no one x_m).
   if (std::all_of(pts.cases.begin(), pts.cases.end(), [&](const auto& ci) {

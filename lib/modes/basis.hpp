@@ -35,6 +35,11 @@ struct Basis {
   double aspect_ratio = 0.0;  // r = a/b; exactly 0: the 2-D panel (one spanwise function Y = 1)
   int modes_x = 1;            // streamwise functions X_m, m = 1..modes_x
   int modes_y = 1;            // spanwise functions Y_n, n = 1..modes_y (1 for the 2-D panel)
+  // Rotational edge stiffness of Edge::Elastic (0 otherwise), non-dimensional per edge pair with
+  // the length across it: stiffness_x = K_r a / D (edges xi = 0, 1), stiffness_y = K_r b / D
+  // (edges eta = 0, 1; unused by the 2-D panel). 0 is pinned; docs/structure.md.
+  double stiffness_x = 0.0;
+  double stiffness_y = 0.0;
 
   int size() const { return modes_x * modes_y; }  // modes N = modes_x modes_y
   int m_of(int k) const { return k % modes_x + 1; }  // streamwise index of mode k (0-based k)
@@ -61,6 +66,10 @@ struct SpecField {
   const char* label;  // in messages: "Mach number 1.2 in the table, 1.35 in the case"
   FieldRole role;
   std::variant<double S::*, int S::*, Edge S::*> member;
+  // A field that exists only for some values of the others (the edge stiffness: elastic edges):
+  // its value 0 is left out of the key text and the file attributes, and a missing attribute
+  // reads as 0, so that the keys and files of every other case are what they always were.
+  bool omitted_when_zero = false;
 };
 
 // The four fields of the basis as fields of a spec S derived from Basis. The names are the
@@ -71,7 +80,26 @@ std::vector<SpecField<S>> basis_fields() {
   return {{"aspect_ratio", "aspect ratio", FieldRole::Identity, static_cast<double S::*>(&Basis::aspect_ratio)},
           {"edges", "edges", FieldRole::Identity, static_cast<Edge S::*>(&Basis::edges)},
           {"nx", "modes in x", FieldRole::Identity, static_cast<int S::*>(&Basis::modes_x)},
-          {"ny", "modes in y", FieldRole::Identity, static_cast<int S::*>(&Basis::modes_y)}};
+          {"ny", "modes in y", FieldRole::Identity, static_cast<int S::*>(&Basis::modes_y)},
+          {"stiffness_x", "edge stiffness x", FieldRole::Identity,
+           static_cast<double S::*>(&Basis::stiffness_x), true},
+          {"stiffness_y", "edge stiffness y", FieldRole::Identity,
+           static_cast<double S::*>(&Basis::stiffness_y), true}};
+}
+
+// Whether field f of s is left out (omitted_when_zero and 0).
+template <class S>
+bool field_omitted(const SpecField<S>& f, const S& s) {
+  if (!f.omitted_when_zero) return false;
+  return std::visit(
+      [&](auto m) {
+        using T = std::remove_cvref_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, double> || std::is_same_v<T, int>)
+          return s.*m == 0;
+        else
+          return false;
+      },
+      f.member);
 }
 
 // The value of a field as the key text writes it: reals with {:.17g} (round trip; -0 as 0),
@@ -99,7 +127,7 @@ std::string fields_text(const std::vector<SpecField<S>>& fields, const S& s,
   std::string t;
   for (const SpecField<S>& f : fields)
     for (FieldRole r : roles)
-      if (f.role == r) t += std::string(f.name) + "=" + field_text(f, s) + "\n";
+      if (f.role == r && !field_omitted(f, s)) t += std::string(f.name) + "=" + field_text(f, s) + "\n";
   return t;
 }
 

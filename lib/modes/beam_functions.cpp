@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
 #include <unordered_map>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -46,38 +50,152 @@ double dcos(double c, double x, int k) {
 }
 }  // namespace
 
+using Kind = Family::Kind;
+
+Family Family::elastic(double k) {
+  if (!(k >= 0.0) || !std::isfinite(k))
+    throw Error(ErrorKind::Internal, "modes::Family::elastic",
+                fmt::format("the rotational stiffness must be finite and >= 0 (got {})", k));
+  if (k == 0.0) return Family::Pinned;
+  return Family{Kind::Elastic, k};
+}
+
 std::string to_string(Family f) {
-  switch (f) {
-    case Family::Pinned:
+  switch (f.kind) {
+    case Kind::Pinned:
       return "pinned";
-    case Family::Clamped:
+    case Kind::Clamped:
       return "clamped";
-    case Family::Unit:
+    case Kind::Unit:
       return "unit";
+    case Kind::Elastic:
+      return fmt::format("elastic(k={})", f.stiffness);
   }
   return "?";
 }
 
-Family family(Edge edge) {
+Family family(Edge edge, double stiffness) {
   switch (edge) {
     case Edge::Pinned:
       return Family::Pinned;
     case Edge::Clamped:
       return Family::Clamped;
+    case Edge::Elastic:
+      return Family::elastic(stiffness);
   }
   throw Error(ErrorKind::Internal, "modes::family", "edge condition out of range");
 }
 
+int quadrature_index(Family family, int count) {
+  return family.kind == Kind::Elastic ? kElasticSines : count;
+}
+
 int max_wavenumber(Family family, int m) {
-  switch (family) {
-    case Family::Pinned:
+  switch (family.kind) {
+    case Kind::Pinned:
       return m;
-    case Family::Clamped:
+    case Kind::Clamped:
       return m + 1;
-    case Family::Unit:
+    case Kind::Unit:
       return 0;
+    case Kind::Elastic:
+      return kElasticSines;
   }
   throw Error(ErrorKind::Internal, "modes::max_wavenumber", "family out of range");
+}
+
+namespace {
+// The elastic family of one stiffness k: X_m = sum_q s_{m,q} sin(q pi x) + sum_p c_{m,p} cos(p pi x)
+// (q = 1..kElasticSines, p = 0..3), the Ritz eigenvectors of beam_functions.hpp's functional.
+struct ElasticFamily {
+  Eigen::MatrixXd sine;    // kElasticSines x kMaxElasticModes
+  Eigen::MatrixXd cosine;  // 4 x kMaxElasticModes
+  std::vector<double> max_abs;
+  Eigen::VectorXd omega;   // beta_m^2 = sqrt(Rayleigh quotient)
+};
+
+ElasticFamily compute_elastic(double k) {
+  const int S = kElasticSines, R = S + 2;
+  // Ritz functions: sin(q pi x), q = 1..S; then C_1 = 1 - cos 2 pi x, C_2 = cos pi x - cos 3 pi x.
+  // Their cosine coefficients (p = 0..3) for the clamped two:
+  const double ccos[2][4] = {{1.0, 0.0, -1.0, 0.0}, {0.0, 1.0, 0.0, -1.0}};
+  auto value = [&](int r, double x, int d) {
+    if (r < S) return dsin((r + 1) * kPi, x, d);
+    double v = 0.0;
+    for (int p = 0; p < 4; ++p)
+      if (ccos[r - S][p] != 0.0) v += ccos[r - S][p] * dcos(p * kPi, x, d);
+    return v;
+  };
+  const Quadrature q = rule_for(S, 2);
+  Eigen::MatrixXd V0(q.x.size(), R), V2(q.x.size(), R);
+  for (std::size_t i = 0; i < q.x.size(); ++i)
+    for (int r = 0; r < R; ++r) {
+      V0(i, r) = value(r, q.x[i], 0);
+      V2(i, r) = value(r, q.x[i], 2);
+    }
+  const Eigen::Map<const Eigen::VectorXd> w(q.w.data(), q.w.size());
+  const Eigen::MatrixXd M = V0.transpose() * w.asDiagonal() * V0;
+  Eigen::MatrixXd K = V2.transpose() * w.asDiagonal() * V2;
+  // The springs: k [X'(0)^2 + X'(1)^2]; slopes of the Ritz functions at the ends (the clamped
+  // two have none).
+  Eigen::VectorXd s0 = Eigen::VectorXd::Zero(R), s1 = Eigen::VectorXd::Zero(R);
+  for (int r = 0; r < S; ++r) {
+    s0(r) = (r + 1) * kPi;
+    s1(r) = (r + 1) * kPi * ((r + 1) % 2 == 0 ? 1.0 : -1.0);
+  }
+  K += k * (s0 * s0.transpose() + s1 * s1.transpose());
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+  if (es.info() != Eigen::Success)
+    throw Error(ErrorKind::Internal, "modes::elastic",
+                fmt::format("the Ritz eigenproblem of k = {} did not converge", k));
+  ElasticFamily f;
+  f.sine.resize(S, kMaxElasticModes);
+  f.cosine = Eigen::MatrixXd::Zero(4, kMaxElasticModes);
+  f.omega.resize(kMaxElasticModes);
+  for (int m = 0; m < kMaxElasticModes; ++m) {
+    Eigen::VectorXd u = es.eigenvectors().col(m);
+    // int X^2 = 1/2 (as sin m pi x), and int X sin(m pi x) > 0 (row m of M u).
+    u /= std::sqrt(2.0 * u.dot(M * u));
+    if ((M * u)(m) < 0.0) u = -u;
+    f.sine.col(m) = u.head(S);
+    for (int c = 0; c < 2; ++c)
+      for (int p = 0; p < 4; ++p) f.cosine(p, m) += ccos[c][p] * u(S + c);
+    f.omega(m) = std::sqrt(es.eigenvalues()(m));
+  }
+  return f;
+}
+
+// Remembered per stiffness (a run asks for one or two).
+const ElasticFamily& elastic_family(double k) {
+  static std::mutex mutex;
+  static std::map<double, std::unique_ptr<ElasticFamily>> known;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = known.find(k);
+  if (it == known.end())
+    it = known.emplace(k, std::make_unique<ElasticFamily>(compute_elastic(k))).first;
+  return *it->second;
+}
+
+void check_elastic_index(int m) {
+  if (m > kMaxElasticModes)
+    throw Error(ErrorKind::Input, "modes",
+                fmt::format("the elastic-edge family has {} functions per direction (asked for {})",
+                            kMaxElasticModes, m));
+}
+
+double eval_elastic(double k, int m, double x, int d) {
+  check_elastic_index(m);
+  const ElasticFamily& f = elastic_family(k);
+  double v = 0.0;
+  for (int q = 0; q < kElasticSines; ++q) v += f.sine(q, m - 1) * dsin((q + 1) * kPi, x, d);
+  for (int p = 0; p < 4; ++p) v += f.cosine(p, m - 1) * dcos(p * kPi, x, d);
+  return v;
+}
+}  // namespace
+
+double elastic_frequency(double k, int m) {
+  check_elastic_index(m);
+  return elastic_family(k).omega(m - 1);
 }
 
 ExpSum ExpSum::derivative() const {
@@ -97,17 +215,35 @@ cd ExpSum::operator()(double xi) const {
 ExpSum exp_sum(Family family, int m) {
   if (m < 1) throw Error(ErrorKind::Internal, "modes::exp_sum", "mode index must be >= 1");
   ExpSum e;
-  switch (family) {
-    case Family::Pinned:
+  switch (family.kind) {
+    case Kind::Elastic: {
+      check_elastic_index(m);
+      const ElasticFamily& f = elastic_family(family.stiffness);
+      // cos(p pi x) = (e^{i p} + e^{-i p}) / 2, sin(q pi x) = (e^{i q} - e^{-i q}) / 2i
+      std::map<int, cd> c;
+      c[0] += f.cosine(0, m - 1);
+      for (int p = 1; p < 4; ++p) {
+        c[p] += 0.5 * f.cosine(p, m - 1);
+        c[-p] += 0.5 * f.cosine(p, m - 1);
+      }
+      for (int q = 1; q <= kElasticSines; ++q) {
+        c[q] += cd(0.0, -0.5) * f.sine(q - 1, m - 1);
+        c[-q] += cd(0.0, 0.5) * f.sine(q - 1, m - 1);
+      }
+      for (const auto& [q, v] : c)
+        if (v != 0.0) e.terms.emplace_back(q, v);
+      break;
+    }
+    case Kind::Pinned:
       e.terms = {{m, cd(0.0, -0.5)}, {-m, cd(0.0, 0.5)}};  // sin = (e^{i} - e^{-i}) / 2i
       break;
-    case Family::Clamped:
+    case Kind::Clamped:
       if (m == 1)
         e.terms = {{0, 1.0}, {2, -0.5}, {-2, -0.5}};
       else
         e.terms = {{m - 1, 0.5}, {-(m - 1), 0.5}, {m + 1, -0.5}, {-(m + 1), -0.5}};
       break;
-    case Family::Unit:
+    case Kind::Unit:
       e.terms = {{0, 1.0}};
       break;
   }
@@ -116,23 +252,40 @@ ExpSum exp_sum(Family family, int m) {
 
 double eval(Family family, int m, double x, int deriv) {
   if (m < 1) throw Error(ErrorKind::Internal, "modes::eval", "mode index must be >= 1");
-  switch (family) {
-    case Family::Pinned:
+  switch (family.kind) {
+    case Kind::Pinned:
       return dsin(m * kPi, x, deriv);
-    case Family::Clamped:
+    case Kind::Clamped:
       return dcos((m - 1) * kPi, x, deriv) - dcos((m + 1) * kPi, x, deriv);
-    case Family::Unit:
+    case Kind::Unit:
       return deriv == 0 ? 1.0 : 0.0;
+    case Kind::Elastic:
+      return eval_elastic(family.stiffness, m, x, deriv);
   }
   return 0.0;
 }
 
 double max_abs(Family family, int m) {
-  switch (family) {
-    case Family::Pinned:
-    case Family::Unit:
+  switch (family.kind) {
+    case Kind::Pinned:
+    case Kind::Unit:
       return 1.0;
-    case Family::Clamped: {
+    case Kind::Elastic: {
+      // Sampled as the clamped family's; remembered with the family (per stiffness).
+      static std::mutex mutex;
+      static std::map<std::pair<double, int>, double> known;
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        const auto it = known.find({family.stiffness, m});
+        if (it != known.end()) return it->second;
+      }
+      double best = 0.0;
+      for (int i = 0; i <= 4000; ++i) best = std::max(best, std::abs(eval(family, m, i / 4000.0)));
+      const std::lock_guard<std::mutex> lock(mutex);
+      known.emplace(std::make_pair(family.stiffness, m), best);
+      return best;
+    }
+    case Kind::Clamped: {
       // 2 sin(pi x) sin(m pi x): sample finely. Remembered per m: every PlateModel asks for
       // each of its modes, and stability::flutter_point builds one per boundary point (appendix
       // D: 24 calls, 8000 cosines each, 1.7 ms of the 15 ms p-method).

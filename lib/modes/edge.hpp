@@ -12,11 +12,13 @@ namespace taifun::modes {
 
 enum class Edge {
   Pinned,  // simply supported: w = w'' = 0 (eq. 3.10)
-  Clamped  // built in: w = w' = 0 (eq. 3.12)
+  Clamped,  // built in: w = w' = 0 (eq. 3.12)
+  Elastic   // rotational springs: w = 0, D w_nn = -+ K_r w_n (docs/structure.md); the stiffness
+            // per edge pair is the basis's (modes::Basis::stiffness_x, stiffness_y)
 };
 
 // Every value, in the order the registry lists the words.
-inline constexpr std::array<Edge, 2> kEdges = {Edge::Clamped, Edge::Pinned};
+inline constexpr std::array<Edge, 3> kEdges = {Edge::Clamped, Edge::Elastic, Edge::Pinned};
 
 // The word of the input file and of every file attribute. No default branch: -Wswitch (an
 // error under TAIFUN_WERROR) names a value added to Edge and not handled here.
@@ -26,18 +28,20 @@ constexpr std::string_view to_string(Edge e) {
       return "pinned";
     case Edge::Clamped:
       return "clamped";
+    case Edge::Elastic:
+      return "elastic";
   }
   return {};  // not reached for a valid value
 }
 
-// The value of a word ("pinned", "clamped"; exact, lower case); nullopt for any other text.
+// The value of a word ("pinned", "clamped", "elastic"; exact, lower case); nullopt for any other text.
 constexpr std::optional<Edge> parse_edge(std::string_view word) {
   for (Edge e : kEdges)
     if (to_string(e) == word) return e;
   return std::nullopt;
 }
 
-// "'pinned' or 'clamped'": the words for an error message's rule.
+// "'clamped', 'elastic' or 'pinned'": the words for an error message's rule.
 inline std::string edge_words() {
   std::string out;
   for (std::size_t i = 0; i < kEdges.size(); ++i) {

@@ -37,6 +37,8 @@ io::ModelRecord model_record(const Simulation& sim) {
   const structure::PlateModel& p = *sim.plate;
   io::ModelRecord m;
   m.edges = std::string(modes::to_string(sim.config.plate.edges));
+  m.stiffness_x = sim.config.plate.stiffness_x;
+  m.stiffness_y = sim.config.plate.stiffness_y;
   m.aerodynamic_model = sim.aero->name();
   const structure::PlateSpec& spec = p.spec();
   m.structural_model = std::string(structure::to_string(spec.model));

@@ -19,8 +19,8 @@ using modes::SampledFamily;
 
 MembraneSpec membrane_spec(const PlateSpec& spec) {
   MembraneSpec m;
-  m.family_x = modes::family(spec.edges);
-  m.family_y = spec.aspect_ratio == 0.0 ? Family::Unit : m.family_x;
+  m.family_x = modes::family_x(spec);
+  m.family_y = modes::family_y(spec);
   m.modes_x = spec.modes_x;
   m.modes_y = spec.modes_y;
   m.aspect_ratio = spec.aspect_ratio;
@@ -66,8 +66,9 @@ PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
     throw Error(ErrorKind::Input, "Spanwise modes",
                 "must be 1 for the two-dimensional panel (Aspect ratio = 0)");
   if (spec.modes_y < 1) throw Error(ErrorKind::Input, "Spanwise modes", "must be >= 1");
-  fx_ = modes::family(spec.edges);
-  fy_ = spec.aspect_ratio == 0.0 ? Family::Unit : fx_;
+  spec.basis().validate();
+  fx_ = modes::family_x(spec);
+  fy_ = modes::family_y(spec);
   for (int n = 1; n <= spec.modes_y; ++n)
     for (int m = 1; m <= spec.modes_x; ++m) index_.push_back({m, n});
   build_linear();
@@ -76,10 +77,10 @@ PlateModel::PlateModel(const PlateSpec& spec) : spec_(spec) {
 }
 
 PanelOperators panel_operators(const modes::Basis& basis) {
-  const Family fx = modes::family(basis.edges);
-  const Family fy = basis.aspect_ratio == 0.0 ? Family::Unit : fx;
-  const Quadrature qx = modes::rule_for(basis.modes_x, 2);
-  const Quadrature qy = modes::rule_for(basis.modes_y, 2);
+  const Family fx = modes::family_x(basis);
+  const Family fy = modes::family_y(basis);
+  const Quadrature qx = modes::rule_for(modes::quadrature_index(fx, basis.modes_x), 2);
+  const Quadrature qy = modes::rule_for(modes::quadrature_index(fy, basis.modes_y), 2);
   const SampledFamily X = modes::sample(fx, basis.modes_x, qx);
   const SampledFamily Y = modes::sample(fy, basis.modes_y, qy);
   const Eigen::MatrixXd x00 = integral2(X, 0, X, 0, qx), x01 = integral2(X, 0, X, 1, qx);
@@ -101,8 +102,8 @@ PanelOperators panel_operators(const modes::Basis& basis) {
 void PlateModel::build_linear() {
   const int N = size();
   const double r = spec_.aspect_ratio;
-  const Quadrature qx = modes::rule_for(spec_.modes_x, 2);
-  const Quadrature qy = modes::rule_for(spec_.modes_y, 2);
+  const Quadrature qx = modes::rule_for(modes::quadrature_index(fx_, spec_.modes_x), 2);
+  const Quadrature qy = modes::rule_for(modes::quadrature_index(fy_, spec_.modes_y), 2);
   const SampledFamily X = modes::sample(fx_, spec_.modes_x, qx);
   const SampledFamily Y = modes::sample(fy_, spec_.modes_y, qy);
   const Eigen::MatrixXd x00 = integral2(X, 0, X, 0, qx), x11 = integral2(X, 1, X, 1, qx),
@@ -157,6 +158,30 @@ void PlateModel::build_linear() {
             4.0 * l.d66 * r2 * x11(a, b) * y11(c, d) +
             2.0 * l.d16 * r * (x21(a, b) * y10(d, c) + x21(b, a) * y10(c, d)) +
             2.0 * l.d26 * r3 * (x10(b, a) * y21(c, d) + x10(a, b) * y21(d, c));
+      }
+  }
+  // Rotational edge springs (elastic edges), the strain energy's edge terms over D a^3 / b
+  // (docs/structure.md): k_x int [W_xi(0, eta)^2 + W_xi(1, eta)^2] deta
+  //                  + r^4 k_y int [W_eta(xi, 0)^2 + W_eta(xi, 1)^2] dxi.
+  // The weak form above stays valid: w = 0 on every edge, so int (W_xixi W_etaeta - W_xieta^2)
+  // vanishes as for pinned and clamped edges.
+  auto end_slopes = [](const Family& f, int count) {
+    Eigen::MatrixXd e = Eigen::MatrixXd::Zero(count, count);  // X_a'(0) X_b'(0) + X_a'(1) X_b'(1)
+    for (int a = 1; a <= count; ++a)
+      for (int b = 1; b <= count; ++b)
+        e(a - 1, b - 1) = modes::eval(f, a, 0.0, 1) * modes::eval(f, b, 0.0, 1) +
+                          modes::eval(f, a, 1.0, 1) * modes::eval(f, b, 1.0, 1);
+    return e;
+  };
+  if (fx_.kind == Family::Kind::Elastic || fy_.kind == Family::Kind::Elastic) {
+    const Eigen::MatrixXd ex = end_slopes(fx_, spec_.modes_x);
+    const Eigen::MatrixXd ey = r > 0.0 ? end_slopes(fy_, spec_.modes_y) : Eigen::MatrixXd();
+    for (int j = 0; j < N; ++j)
+      for (int k = 0; k < N; ++k) {
+        const int a = index_[j].m - 1, b = index_[k].m - 1, c = index_[j].n - 1,
+                  d = index_[k].n - 1;
+        Kb_(j, k) += spec_.stiffness_x * ex(a, b) * y00(c, d);
+        if (r > 0.0) Kb_(j, k) += r4 * spec_.stiffness_y * x00(a, b) * ey(c, d);
       }
   }
   // Uniform pre-stress: -[R_x W_xixi + r^2 R_y W_etaeta] projected = R_x Gx + r^2 R_y Gy.

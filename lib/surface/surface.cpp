@@ -68,8 +68,8 @@ std::vector<double> grid(int n) {
 
 RowMatrix shape_matrix_t(const SurfaceSpec& spec) {
   const std::vector<double> x = grid(spec.points_x), y = grid(spec.points_y);
-  const modes::Family fx = modes::family(spec.edges);
-  const modes::Family fy = spec.aspect_ratio == 0.0 ? modes::Family::Unit : fx;
+  const modes::Family fx = modes::family_x(spec);
+  const modes::Family fy = modes::family_y(spec);
   const int K = spec.modes();
   RowMatrix phit(K, static_cast<Eigen::Index>(x.size() * y.size()));
   for (int k = 0; k < K; ++k) {
@@ -120,6 +120,8 @@ io::SurfaceLayout layout_of(const SurfaceSpec& spec, const SurfaceGrid& g) {
   l.x = g.x();
   l.y = g.y();
   l.edges = std::string(modes::to_string(spec.edges));
+  l.stiffness_x = spec.stiffness_x;
+  l.stiffness_y = spec.stiffness_y;
   l.aspect_ratio = spec.aspect_ratio;
   l.modes = spec.modes();
   l.scaling = spec.scale;

@@ -20,7 +20,10 @@ int main(int argc, char** argv) {
   app.add_option("--aspect-ratio", r.aspect_ratio, "a/b (0: the 2-D panel)");
   app.add_option("--modes", r.modes, "modes NX or NXxNY (streamwise x spanwise), e.g. 12x1");
   app.add_option("--bc", r.edges,
-                 "edges: pinned | clamped (default: the input file, else clamped)");
+                 "edges: pinned | clamped | elastic (default: the input file, else clamped)");
+  app.add_option("--stiffness", r.stiffness,
+                 "elastic edges: rotational stiffness KX (= K_r a / D) or KX,KY (KY = K_r b / D), "
+                 "required with --bc elastic");
   app.add_option("--ds", r.ds,
                  "step of s = U t / a (default: the input file's Delta s with Set delta s, else "
                  "Delta tau sqrt(Lambda / Density ratio), eq. 4.1; without a file 0.01)");

@@ -55,7 +55,7 @@ double admittance_rows(double mach, double ds, int nsteps) {
 // (threads changes no value).
 static_assert(modes::field_count<AdmittanceSpec>() == 4, "a field of AdmittanceSpec is missing "
               "from admittance_fields()");
-static_assert(modes::field_count<modes::Basis>() == 4, "a field of modes::Basis is missing from "
+static_assert(modes::field_count<modes::Basis>() == 6, "a field of modes::Basis is missing from "
               "modes::basis_fields()");
 static_assert(modes::field_count<AccuracyOptions>() == 4, "a field of AccuracyOptions is missing "
               "from accuracy_fields() (or is one, like threads, that changes no value)");
@@ -107,11 +107,10 @@ void validate(const AdmittanceSpec& sp) {
 
 void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::MatrixXd& D) {
   validate(sp);
-  const modes::Family f = modes::family(sp.edges);
-  auto gram = [&](int n, bool slope) {
+  auto gram = [&](const modes::Family& f, int n, bool slope) {
     // G(i, j) = int X_i^(slope) X_j over [0,1]; integrand is a trig polynomial of degree
-    // <= 2(n+1) pi: a 4n+40 point Gauss rule is exact to round-off.
-    const GaussRule g = modes::gauss_legendre(4 * n + 40);
+    // <= 2(n+1) pi (elastic: 2 kElasticSines pi): a 4n+40 point Gauss rule is exact to round-off.
+    const GaussRule g = modes::gauss_legendre(4 * modes::quadrature_index(f, n) + 40);
     Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
     std::vector<double> fj(static_cast<std::size_t>(n));  // X_j(xi), each mode once per node
     for (std::size_t q = 0; q < g.x.size(); ++q) {
@@ -124,10 +123,11 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
     }
     return G;
   };
-  const Eigen::MatrixXd Ax = gram(sp.modes_x, true);  // Ax(i, j) = int X_i' X_j
-  const Eigen::MatrixXd Bx = gram(sp.modes_x, false);
-  const Eigen::MatrixXd By =
-      sp.aspect_ratio == 0.0 ? Eigen::MatrixXd::Ones(1, 1) : gram(sp.modes_y, false);
+  const Eigen::MatrixXd Ax = gram(modes::family_x(sp), sp.modes_x, true);  // int X_i' X_j
+  const Eigen::MatrixXd Bx = gram(modes::family_x(sp), sp.modes_x, false);
+  const Eigen::MatrixXd By = sp.aspect_ratio == 0.0
+                                 ? Eigen::MatrixXd::Ones(1, 1)
+                                 : gram(modes::family_y(sp), sp.modes_y, false);
   const int n = sp.modes_x * sp.modes_y;
   S.setZero(n, n);
   D.setZero(n, n);
@@ -178,8 +178,8 @@ AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOpt
       ny_(sp.modes_y),
       s_max_(check_kernel_spec(sp, acc)),
       acc_(acc) {
-  cx_ = FamilyCorrelation(sp.edges, nx_);
-  if (r_ > 0.0) cy_ = FamilyCorrelation(sp.edges, ny_);
+  cx_ = FamilyCorrelation(modes::family_x(sp), nx_);
+  if (r_ > 0.0) cy_ = FamilyCorrelation(modes::family_y(sp), ny_);
   piston_matrices(sp, S_, D_);
 }
 

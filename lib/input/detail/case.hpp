@@ -122,6 +122,8 @@ struct Case {
   int integration_order = 0;
   integrate::Method integration_method{};
   modes::Edge bc{};
+  double stiffness_x = 0;  // Rotational stiffness x: K_r a / D of the edges xi = 0, 1 (elastic)
+  double stiffness_y = 0;  // Rotational stiffness y: K_r b / D of the edges eta = 0, 1 (elastic)
   bool nonlinear = false;
   bool zero_edge_displacement = false;
   aero::ModelKind aero{};

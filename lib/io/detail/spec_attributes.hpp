@@ -18,12 +18,13 @@
 namespace taifun::io::detail {
 
 // Every field as an attribute of `g` named after the field (real: double, int: int64, edge
-// condition: its word).
+// condition: its word); an omitted_when_zero field only when it is not 0 (and read as 0 when
+// absent).
 template <class S>
 void write_spec_attributes(const Group& g, const std::vector<modes::SpecField<S>>& fields,
                            const S& s) {
   for (const modes::SpecField<S>& f : fields)
-    std::visit(
+    if (!modes::field_omitted(f, s)) std::visit(
         [&](auto m) {
           using T = std::remove_cvref_t<decltype(s.*m)>;
           if constexpr (std::is_same_v<T, double>)
@@ -42,6 +43,10 @@ template <class S>
 void read_spec_attributes(const Group& g, const std::vector<modes::SpecField<S>>& fields, S& s,
                           const std::string& where) {
   for (const modes::SpecField<S>& f : fields) {
+    if (!g.has_attr(f.name) && f.omitted_when_zero) {
+      std::visit([&](auto m) { s.*m = {}; }, f.member);
+      continue;
+    }
     if (!g.has_attr(f.name))
       throw Error(ErrorKind::Io, where, fmt::format("missing attribute '{}'", f.name));
     std::visit(

@@ -43,8 +43,8 @@ MembraneTensor::MembraneTensor(const MembraneSpec& s) : N_(s.size()), pairs_(mod
   // (the Airy part below carries no mean stress because F = F_n = 0 on the edges).
   if (s.immovable_edges) {
     // G_x = int psi_j,xi psi_k,xi, G_y = int psi_j,eta psi_k,eta (the plate's stretch_x/y).
-    const Quadrature qx = modes::rule_for(s.modes_x, 2);
-    const Quadrature qy = modes::rule_for(s.modes_y, 2);
+    const Quadrature qx = modes::rule_for(modes::quadrature_index(s.family_x, s.modes_x), 2);
+    const Quadrature qy = modes::rule_for(modes::quadrature_index(s.family_y, s.modes_y), 2);
     const SampledFamily X = modes::sample(s.family_x, s.modes_x, qx);
     const SampledFamily Y = modes::sample(s.family_y, s.modes_y, qy);
     const Eigen::MatrixXd x00 = integral2(X, 0, X, 0, qx), x11 = integral2(X, 1, X, 1, qx);
@@ -77,8 +77,10 @@ MembraneTensor::MembraneTensor(const MembraneSpec& s) : N_(s.size()), pairs_(mod
   //   del^4 Phi = 12 (1 - nu^2) r^2 [W_xieta^2 - W_xixi W_etaeta],  F = D Phi,
   // Galerkin in phi_r = C_i(xi) C_j(eta), C = clamped functions (Phi = dPhi/dn = 0 on edges).
   const int sx = s.stress_x, sy = s.stress_y;
-  const Quadrature qx = modes::rule_for(std::max(s.modes_x, sx), 3);
-  const Quadrature qy = modes::rule_for(std::max(s.modes_y, sy), 3);
+  const Quadrature qx =
+      modes::rule_for(std::max(modes::quadrature_index(s.family_x, s.modes_x), sx), 3);
+  const Quadrature qy =
+      modes::rule_for(std::max(modes::quadrature_index(s.family_y, s.modes_y), sy), 3);
   const SampledFamily X = modes::sample(s.family_x, s.modes_x, qx);
   const SampledFamily Y = modes::sample(s.family_y, s.modes_y, qy);
   const SampledFamily Cx = modes::sample(Family::Clamped, sx, qx);

@@ -80,11 +80,11 @@ TrigPoly correlate(const ExpSum& f, const ExpSum& g) {
   return r;
 }
 
-FamilyCorrelation::FamilyCorrelation(modes::Edge e, int nmodes) : edge(e), n(nmodes) {
+FamilyCorrelation::FamilyCorrelation(modes::Family e, int nmodes) : family(e), n(nmodes) {
   if (n < 1) throw Error(ErrorKind::Input, "FamilyCorrelation", "need at least one mode");
   std::vector<ExpSum> X, Xp;
   for (int m = 1; m <= n; ++m) {
-    X.push_back(modes::exp_sum(modes::family(e), m));
+    X.push_back(modes::exp_sum(e, m));
     Xp.push_back(X.back().derivative());
     // C' and C'' above hold only for modes that vanish at both edges (the zero-extended mode
     // is continuous); an edge condition with edge deflection needs the jump terms.

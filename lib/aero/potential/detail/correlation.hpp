@@ -48,12 +48,12 @@ TrigPoly correlate(const ExpSum& f, const ExpSum& g);
 
 // All cross-correlations of one family with n modes: index i*n + j (mode i, test j).
 struct FamilyCorrelation {
-  modes::Edge edge = modes::Edge::Pinned;
+  modes::Family family = modes::Family::Pinned;
   int n = 0;
   int kmax = 0;
   std::vector<TrigPoly> c0, c1, c2;  // C, C', C'' on [0,1]
   FamilyCorrelation() = default;
-  FamilyCorrelation(modes::Edge edge, int n);
+  FamilyCorrelation(modes::Family family, int n);
 };
 
 // cs[k] = cos(k pi v), sn[k] = sin(k pi v) for k = 0..kmax (arrays of size kmax+1).
