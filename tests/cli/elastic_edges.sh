@@ -98,6 +98,23 @@ word = lambda v: v.decode() if isinstance(v, bytes) else v
 assert word(g.attrs['edges']) == 'elastic', g.attrs['edges']
 assert g.attrs['stiffness_x'] == 10.0 and g.attrs['stiffness_y'] == 0.0
 "
+# Nonlinear (von Karman, immovable edges): the LCO amplitude squared is linear in lambda near a
+# supercritical onset; from 3 % and 6 % above the boundary it extrapolates to zero at
+# 0.9992 lambda_crit (measured; within 1 % asked).
+for f in 1.03 1.06; do
+  lam=$(awk -v a="$lc" -v b="$f" 'BEGIN {printf "%.6f", a * b}')
+  "$RUN" m.inp --set "Mach number = 2" --set "Lambda = $lam" --set "Max tau = 60" \
+    --set "Nonlinear = .true." --set "Zero edge displacement = .true." \
+    --set "Initial displ. (1) = 0.01" -q -o "n$f.h5"
+  "$AN" "n$f.h5" --json -q --start-at 40 --skip-until 40 > "n$f.json"
+done
+pycheck "nonlinear LCO amplitude^2 vanishes at the boundary (1 %)" json "
+import json
+a = [json.load(open(f))['lco_amplitude'] for f in ('n1.03.json', 'n1.06.json')]
+zero = 1.03 - a[0] ** 2 * 0.03 / (a[1] ** 2 - a[0] ** 2)
+print('amplitudes', a, 'onset at', zero, 'lambda_crit')
+assert abs(zero - 1) < 0.01, zero
+"
 "$SURF" m1.03.h5 -o surf.h5 --nx 11 -q
 expect_rc "taifun-surface evaluates the elastic modes" 0 $?
 pycheck "surface file: the stiffness, and w = 0 on the edges" h5py "
