@@ -150,8 +150,8 @@ void from_options(Values& v, const AdmittanceRequest& r) {
       return x;
     };
     v.stiffness_x.assign(number(r.stiffness.substr(0, comma)), "--stiffness");
-    v.stiffness_y.assign(comma == std::string::npos ? 0.0 : number(r.stiffness.substr(comma + 1)),
-                         "--stiffness");
+    if (comma != std::string::npos)
+      v.stiffness_y.assign(number(r.stiffness.substr(comma + 1)), "--stiffness");
   }
   if (r.ds) v.ds.assign(*r.ds, "--ds");
   if (r.steps) v.steps.assign(*r.steps, "--steps");
@@ -188,8 +188,11 @@ void check_values(const Values& v, AdmittanceJob& job) {
   if (elastic) {
     v.stiffness_y.require(v.aspect.value > 0 || v.stiffness_y.value == 0,
                           "the 2-D panel (aspect ratio 0) has no side edges: give KX only");
-    v.stiffness_y.require(v.aspect.value == 0 || v.stiffness_y.set,
-                          "required with --bc elastic and aspect ratio > 0 (KX,KY)");
+    if (v.aspect.value > 0 && !v.stiffness_y.set)
+      throw Error(ErrorKind::Usage, "--stiffness",
+                  fmt::format("KX,KY required with --bc elastic and aspect ratio {} > 0 (the side "
+                              "edges' K_r b / D)",
+                              v.aspect.value));
     v.nx.require(v.nx.value <= modes::kMaxElasticModes,
                  fmt::format("elastic edges have at most {} functions per direction (got {})",
                              modes::kMaxElasticModes, v.nx.value));

@@ -149,6 +149,35 @@ expect_grep "y required" "Rotational stiffness y: must be given" err.txt
 "$BND" e2d.inp --mach 2 -q -o x.csv --set 'Number of modes = 13' 2>err.txt
 expect_rc "more elastic modes than the family has" 1 $?
 expect_grep "the limit" "Number of modes: must be <= 12 with Boundary constraints = 'elastic'" err.txt
+# taifun-admittance: --stiffness KX[,KY] with --bc elastic, required and refused as the input is.
+ADM="$BUILD/taifun-admittance"
+"$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc elastic --ds 0.05 -o a.h5 2>err.txt
+expect_rc "taifun-admittance --bc elastic without --stiffness" 1 $?
+expect_grep "names the option" "^taifun-admittance: --stiffness: required with --bc elastic" err.txt
+"$ADM" --mach 2 --aspect-ratio 1 --modes 3x2 --bc elastic --stiffness 10 --ds 0.05 -o a.h5 2>err.txt
+expect_rc "a plate needs KX,KY" 1 $?
+expect_grep "KY required" "^taifun-admittance: --stiffness: KX,KY required" err.txt
+"$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc pinned --stiffness 10 --ds 0.05 -o a.h5 2>err.txt
+expect_rc "--stiffness with pinned edges" 1 $?
+"$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc elastic --stiffness -1 --ds 0.05 -o a.h5 2>err.txt
+expect_rc "a negative --stiffness" 1 $?
+"$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc elastic --stiffness 10 --ds 0.05 -q -o a.h5
+expect_rc "an elastic table" 0 $?
+k10=$("$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc elastic --stiffness 10 --ds 0.05 --print-key)
+kp=$("$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc pinned --ds 0.05 --print-key)
+k0=$("$ADM" --mach 2 --aspect-ratio 0 --modes 3 --bc elastic --stiffness 0 --ds 0.05 --print-key)
+if [[ -n "$k10" && "$k10" != "$kp" && "$k0" != "$kp" && "$k0" != "$k10" ]]; then
+  pass "cache keys: elastic k = 10, k = 0 and pinned differ"
+else
+  fail "cache keys: $k10 $k0 $kp"
+fi
+pycheck "the table records the stiffness" h5py "
+import h5py
+f = h5py.File('a.h5', 'r')
+word = lambda v: v.decode() if isinstance(v, bytes) else v
+assert word(f.attrs['edges']) == 'elastic' and f.attrs['stiffness_x'] == 10.0
+assert 'stiffness_y' not in f.attrs  # 0 is left out (the 2-D panel)
+"
 fi
 
 finish

@@ -125,7 +125,7 @@ expect_grep "--ds named" "^taifun-admittance: --ds: must be > 0" err.txt
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12 --steps 100 -o x.h5 2>err.txt
 expect_grep "--steps named" "^taifun-admittance: --steps: 100 steps of ds = 0.01 reach s = 1, short of s_max = M/\(M-1\) = 6" err.txt
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12 --bc free -o x.h5 2>err.txt
-expect_grep "--bc named" "^taifun-admittance: --bc: must be 'clamped' or 'pinned'" err.txt
+expect_grep "--bc named" "^taifun-admittance: --bc: must be 'clamped', 'elastic' or 'pinned'" err.txt
 "$ADM" --mach 1.2 --modes 12 -o x.h5 2>err.txt
 expect_grep "--aspect-ratio required without a file" "^taifun-admittance: --aspect-ratio: required without an input file" err.txt
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12 2>err.txt
