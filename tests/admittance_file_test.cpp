@@ -163,12 +163,13 @@ TEST(AdmittanceFile, KeyIsStableAndCoversEveryParameter) {
   sp.ds = 0.01;
   const AccuracyOptions acc;
   EXPECT_EQ(io::cache_key_text(sp, acc),
-            "taifun admittance table\nalgorithm_version=1\nmach=1.2\nflow_angle=0\naspect_ratio=0\n"
+            "taifun admittance table\nalgorithm_version=1\nmach=1.2\naspect_ratio=0\n"
             "edges=pinned\nnx=12\nny=1\nds=0.01\nnsteps=600\nmin_points=20\n"
             "points_per_radian=0.59999999999999998\nmax_points=2000\n");
   // Fixed: a change of this value invalidates every cache (bump the algorithm version instead
-  // of changing the canonical text). A new field of the spec (flow_angle) adds its line.
-  EXPECT_EQ(io::cache_key(sp, acc), "80ffcb6737066aee");
+  // of changing the canonical text). A field that exists only away from 0 (flow_angle, the
+  // edge stiffness) adds its line only there, so this key is that of every earlier version.
+  EXPECT_EQ(io::cache_key(sp, acc), "eb8ec1f75d48aaad");
   // FNV-1a 64 reference vectors.
   EXPECT_EQ(io::fnv1a64_hex(""), "cbf29ce484222325");
   EXPECT_EQ(io::fnv1a64_hex("a"), "af63dc4c8601ec8c");

@@ -125,7 +125,7 @@ expect_grep "--ds named" "^taifun-admittance: --ds: must be > 0" err.txt
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12 --steps 100 -o x.h5 2>err.txt
 expect_grep "--steps named" "^taifun-admittance: --steps: 100 steps of ds = 0.01 reach s = 1, short of s_max = M/\(M-1\) = 6" err.txt
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12 --bc free -o x.h5 2>err.txt
-expect_grep "--bc named" "^taifun-admittance: --bc: must be 'clamped' or 'pinned'" err.txt
+expect_grep "--bc named" "^taifun-admittance: --bc: must be 'clamped', 'elastic' or 'pinned'" err.txt
 "$ADM" --mach 1.2 --modes 12 -o x.h5 2>err.txt
 expect_grep "--aspect-ratio required without a file" "^taifun-admittance: --aspect-ratio: required without an input file" err.txt
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12 2>err.txt
@@ -145,7 +145,7 @@ if group cache; then
 key=$("$ADM" --mach 1.2 --aspect-ratio 0 --modes 12x1 --bc pinned --ds 0.01 --print-key)
 expect_rc "--print-key" 0 $?
 h5check "--print-key equals the file's cache_key" t2d.h5 "f.attrs['cache_key'] == b'$key'"
-if [[ $key == 80ffcb6737066aee ]]; then pass "key of the reference spec is stable"; else fail "key $key, expected 80ffcb6737066aee"; fi
+if [[ $key == eb8ec1f75d48aaad ]]; then pass "key of the reference spec is stable"; else fail "key $key, expected eb8ec1f75d48aaad"; fi
 "$ADM" --mach 1.2 --aspect-ratio 0 --modes 12x1 --bc pinned --ds 0.01 --cache 2>err.txt
 expect_rc "--cache miss" 0 $?
 expect_grep "miss computed and cached" "computed in .* s, cached as $WORK/cache/admittance-$key.h5" err.txt

@@ -84,7 +84,7 @@ double admittance_rows(const AdmittanceSpec& spec) {
 // (threads changes no value).
 static_assert(modes::field_count<AdmittanceSpec>() == 5, "a field of AdmittanceSpec is missing "
               "from admittance_fields()");
-static_assert(modes::field_count<modes::Basis>() == 4, "a field of modes::Basis is missing from "
+static_assert(modes::field_count<modes::Basis>() == 6, "a field of modes::Basis is missing from "
               "modes::basis_fields()");
 static_assert(modes::field_count<AccuracyOptions>() == 4, "a field of AccuracyOptions is missing "
               "from accuracy_fields() (or is one, like threads, that changes no value)");
@@ -94,7 +94,7 @@ const std::vector<modes::SpecField<AdmittanceSpec>>& admittance_fields() {
   static const std::vector<modes::SpecField<AdmittanceSpec>> fields = [] {
     std::vector<modes::SpecField<AdmittanceSpec>> f = {
         {"mach", "Mach number", FieldRole::Identity, &AdmittanceSpec::mach},
-        {"flow_angle", "flow angle", FieldRole::Identity, &AdmittanceSpec::flow_angle}};
+        {"flow_angle", "flow angle", FieldRole::Identity, &AdmittanceSpec::flow_angle, true}};
     for (const auto& b : modes::basis_fields<AdmittanceSpec>()) f.push_back(b);
     f.push_back({"ds", "ds", FieldRole::Resolution, &AdmittanceSpec::ds});
     f.push_back({"nsteps", "steps", FieldRole::Resolution, &AdmittanceSpec::nsteps});
@@ -144,11 +144,10 @@ void validate(const AdmittanceSpec& sp) {
 
 void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::MatrixXd& D) {
   validate(sp);
-  const modes::Family f = modes::family(sp.edges);
-  auto gram = [&](int n, bool slope) {
+  auto gram = [&](const modes::Family& f, int n, bool slope) {
     // G(i, j) = int X_i^(slope) X_j over [0,1]; integrand is a trig polynomial of degree
-    // <= 2(n+1) pi: a 4n+40 point Gauss rule is exact to round-off.
-    const GaussRule g = modes::gauss_legendre(4 * n + 40);
+    // <= 2(n+1) pi (elastic: 2 kElasticSines pi): a 4n+40 point Gauss rule is exact to round-off.
+    const GaussRule g = modes::gauss_legendre(4 * modes::quadrature_index(f, n) + 40);
     Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
     std::vector<double> fj(static_cast<std::size_t>(n));  // X_j(xi), each mode once per node
     for (std::size_t q = 0; q < g.x.size(); ++q) {
@@ -161,10 +160,11 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
     }
     return G;
   };
-  const Eigen::MatrixXd Ax = gram(sp.modes_x, true);  // Ax(i, j) = int X_i' X_j
-  const Eigen::MatrixXd Bx = gram(sp.modes_x, false);
-  const Eigen::MatrixXd By =
-      sp.aspect_ratio == 0.0 ? Eigen::MatrixXd::Ones(1, 1) : gram(sp.modes_y, false);
+  const Eigen::MatrixXd Ax = gram(modes::family_x(sp), sp.modes_x, true);  // int X_i' X_j
+  const Eigen::MatrixXd Bx = gram(modes::family_x(sp), sp.modes_x, false);
+  const Eigen::MatrixXd By = sp.aspect_ratio == 0.0
+                                 ? Eigen::MatrixXd::Ones(1, 1)
+                                 : gram(modes::family_y(sp), sp.modes_y, false);
   const int n = sp.modes_x * sp.modes_y;
   S.setZero(n, n);
   D.setZero(n, n);
@@ -172,7 +172,7 @@ void piston_matrices(const AdmittanceSpec& sp, Eigen::MatrixXd& S, Eigen::Matrix
   if (!dir.streamwise()) {
     // eq. (Y4): S_ji = (1/M) int psi_j (cos L psi_i,xi + r sin L psi_i,eta); validate refused
     // the 2-D panel.
-    const Eigen::MatrixXd Ay = gram(sp.modes_y, true);  // Ay(i, j) = int Y_i' Y_j
+    const Eigen::MatrixXd Ay = gram(modes::family_y(sp), sp.modes_y, true);  // Ay(i, j) = int Y_i' Y_j
     const double ce = dir.c, se = sp.aspect_ratio * dir.s;
     for (int nj = 0; nj < sp.modes_y; ++nj)
       for (int mj = 0; mj < sp.modes_x; ++mj)
@@ -234,8 +234,8 @@ AdmittanceKernels::AdmittanceKernels(const AdmittanceSpec& sp, const AccuracyOpt
   const FlowDirection dir = flow_direction(sp.flow_angle);
   cos_l_ = dir.c;
   sin_l_ = dir.s;
-  cx_ = FamilyCorrelation(sp.edges, nx_);
-  if (r_ > 0.0) cy_ = FamilyCorrelation(sp.edges, ny_);
+  cx_ = FamilyCorrelation(modes::family_x(sp), nx_);
+  if (r_ > 0.0) cy_ = FamilyCorrelation(modes::family_y(sp), ny_);
   piston_matrices(sp, S_, D_);
 }
 
