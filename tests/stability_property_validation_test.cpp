@@ -91,8 +91,18 @@ TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
   std::map<std::string, int> kinds;
   std::map<double, int> deltas;
   std::map<std::string, std::pair<int, double>> cost;
+  std::map<int, int> potential_nx, potential_ny;  // the mode counts drawn for potential flow
+  std::map<int, int> potential_n;                 // nx ny in bins of 8
+  std::size_t slowest = 0;
   int failed = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i].aero == PropertyAero::Potential) {
+      potential_nx[all[i].nx] += 1;
+      potential_ny[all[i].ny] += 1;
+      potential_n[(all[i].nx * all[i].ny - 1) / 8 * 8 + 1] += 1;
+      if (all[slowest].aero != PropertyAero::Potential || out[i].seconds > out[slowest].seconds)
+        slowest = i;
+    }
     EXPECT_TRUE(out[i].ok) << out[i].message;
     failed += out[i].ok ? 0 : 1;
     const auto& b = out[i].point;
@@ -106,6 +116,14 @@ TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
   for (const auto& [k, n] : kinds) std::printf("[ property ]   %-32s %d\n", k.c_str(), n);
   for (const auto& [d, n] : deltas)
     std::printf("[ property ]   confirmed at (1 -+ %g) lambda_crit: %d\n", d, n);
+  std::printf("[ property ]   potential flow, streamwise modes:");
+  for (const auto& [m, n] : potential_nx) std::printf(" %d: %d", m, n);
+  std::printf("\n[ property ]   potential flow, spanwise modes:");
+  for (const auto& [m, n] : potential_ny) std::printf(" %d: %d", m, n);
+  std::printf("\n[ property ]   potential flow, modes in all:");
+  for (const auto& [m, n] : potential_n) std::printf(" %d-%d: %d", m, m + 7, n);
+  std::printf("\n[ property ]   slowest potential flow case %.1f s: %s\n", out[slowest].seconds,
+              all[slowest].name().c_str());
   for (const auto& [k, c] : cost)
     std::printf("[ property ]   %s: %d cases, %.3f s each on average (with the second route)\n",
                 k.c_str(), c.first, c.second / c.first);
