@@ -116,7 +116,7 @@ class PistonPanel final : public LinearPanel {
 class PotentialPanel final : public LinearPanel {
  public:
   PotentialPanel(const structure::ModalSystem& system, const aero::KernelTransform& Q, double mu)
-      : LinearPanel(system), mu_(mu), s_max_(Q.memory_length()) {
+      : LinearPanel(system), Q_(Q), mu_(mu), s_max_(Q.memory_length()) {
     const aero::CompressedTransform& c = Q.compressed();
     if (mu == 0.0) {
       // No aerodynamic inertia or damping: Q^(p sqrt(mu/lambda)) = Q^(0), the quasi-steady
@@ -157,6 +157,10 @@ class PotentialPanel final : public LinearPanel {
     thread_local Eigen::MatrixXcd scratch;
     T_count_(lambda, p, T, dT ? *dT : scratch);
   }
+  // The characteristic's own error control (potential_characteristic): a compressed form there.
+  bool cheap_at(double lambda, cd p) const override {
+    return mu_ == 0.0 || compressed_transform_holds(Q_, p * std::sqrt(mu_ / lambda));
+  }
   // Omega's left edge: 5 % of the lowest natural frequency (the structural roots near the axis
   // are inside), but no farther than 1/(c s_max): the finite memory's roots lie along
   // Re p ~ -(log |q|)/(c s_max), q = p c, c = sqrt(mu/lambda), and crowd towards p = 0 as lambda
@@ -192,6 +196,7 @@ class PotentialPanel final : public LinearPanel {
   double first_lambda() const override { return mu_ == 0.0 ? 0.0 : 1.0; }
 
  private:
+  const aero::KernelTransform& Q_;
   double mu_, s_max_;
   Characteristic T_, T_count_;
   Eigen::MatrixXd Q0_;
@@ -363,8 +368,11 @@ class Solver {
                 bool labels = true);
   Sample polynomial_sample(double lambda, const Sample* ref, bool vectors, bool labels);
   Sample transcendental_sample(double lambda, const Sample* ref, const Sample* ref2);
-  // Newton's method on [T x; v^H x - 1] = 0 at lambda. Iterations used, -1 if not converged.
-  int newton(double lambda, Root& r, int max_it);
+  // Newton's method on [T x; v^H x - 1] = 0 at lambda. Iterations used, -1 if not converged,
+  // or when an iterate lies left of Re p = left where T is costly (LinearPanel::cheap_at: the
+  // search for the roots of Omega stops an iterate that left it for the exact node sums).
+  int newton(double lambda, Root& r, int max_it,
+             double left = -std::numeric_limits<double>::infinity());
   bool find_missing(double lambda, Sample& s, std::vector<Root>& roots, int missing);
   // The roots of Omega that `roots` does not hold: the winding number of h (det T with them
   // divided out) around Omega's boundary, the line Re p = -sigma (sampled) closed by the arc
@@ -453,7 +461,7 @@ Sample Solver::polynomial_sample(double lambda, const Sample* ref, bool vectors,
   return s;
 }
 
-int Solver::newton(double lambda, Root& r, int max_it) {
+int Solver::newton(double lambda, Root& r, int max_it, double left) {
   const Eigen::Index n = n_;
   if (r.x.size() != n || !(r.x.norm() > 0)) return -1;
   const Eigen::VectorXcd v = r.x / r.x.squaredNorm();
@@ -461,6 +469,7 @@ int Solver::newton(double lambda, Root& r, int max_it) {
   Eigen::VectorXcd rhs(n + 1);
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
   for (int it = 1; it <= max_it; ++it) {
+    if (r.p.real() < left && !P_.cheap_at(lambda, r.p)) return -1;
     ++evaluations_;
     P_.evaluate(lambda, r.p, A, &dA);
     J.topLeftCorner(n, n) = A;
@@ -541,15 +550,15 @@ bool Solver::find_missing(double lambda, Sample& s, std::vector<Root>& roots, in
   for (int k = 0; k < n_ && found < missing; ++k)
     for (double f : {1.0, 0.6}) {
       Root r{cd(0.0, f * w(k)), P_.phi().col(k).cast<cd>(), -1, -1, 1};
-      if (newton(lambda, r, 30) >= 0 && add(r)) ++found;
+      if (newton(lambda, r, 30, -sigma) >= 0 && add(r)) ++found;
     }
   for (double f : P_.extra_starts(lambda)) {
     Root r{cd(0.0, f), P_.phi().col(0).cast<cd>(), -1, -1, 1};
-    if (newton(lambda, r, 30) >= 0 && add(r)) ++found;
+    if (newton(lambda, r, 30, -sigma) >= 0 && add(r)) ++found;
   }
   {
     Root r{cd(-0.5 * sigma, 0.0), P_.phi().col(0).cast<cd>(), -1, -1, 1};
-    if (newton(lambda, r, 30) >= 0 && add(r)) ++found;
+    if (newton(lambda, r, 30, -sigma) >= 0 && add(r)) ++found;
   }
   if (found >= missing) return true;
   // Boxes of the upper half of Omega (a sliver below the real axis included, for real roots).
@@ -575,9 +584,18 @@ bool Solver::find_missing(double lambda, Sample& s, std::vector<Root>& roots, in
     if (b.unknown + inside + 2 <= n_) {
       const ContourRoots c = beyn_circle(T, centre, radius, b.unknown + inside + 2, 48);
       bool added = false;
+      // Only the circle's roots near the box are polished (the circle reaches far left of
+      // Omega, where the memory's and the damped structural roots lie and T is costly: the exact
+      // node sum), and Newton stops an iterate that left Omega for such a place.
+      const double mx = 0.25 * (b.x1 - b.x0), my = 0.25 * (b.y1 - b.y0);
+      const double im_hi = std::max(std::abs(b.y0), std::abs(b.y1)),
+                   im_lo = b.y0 <= 0.0 && b.y1 >= 0.0 ? 0.0 : std::min(std::abs(b.y0), std::abs(b.y1));
       for (std::size_t j = 0; j < c.p.size(); ++j) {
         Root r{c.p[j], c.x[j], -1, -1, 1};
-        if (newton(lambda, r, 30) >= 0 && r.p.real() >= b.x0 && r.p.real() <= b.x1 &&
+        const double ai = std::abs(r.p.imag());
+        if (r.p.real() < b.x0 - mx || r.p.real() > b.x1 + mx || ai > im_hi + my || ai < im_lo - my)
+          continue;
+        if (newton(lambda, r, 30, -sigma) >= 0 && r.p.real() >= b.x0 && r.p.real() <= b.x1 &&
             std::abs(r.p.imag()) <= std::max(std::abs(b.y0), std::abs(b.y1)) && add(r))
           added = true;
       }

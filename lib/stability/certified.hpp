@@ -88,6 +88,10 @@ class LinearPanel {
                                   Eigen::MatrixXcd* dT) const {
     evaluate(lambda, p, T, dT);
   }
+  // false where evaluate at p would need the costly form of T (potential flow: the exact node
+  // sum, where neither compressed form's error bound holds; it grows like e^{|Re q| s_max}).
+  // Roots left of Omega are followed only where this is true (docs/boundary-method.md).
+  virtual bool cheap_at(double /*lambda*/, std::complex<double> /*p*/) const { return true; }
   // Transcendental forms: the region Omega at lambda (docs/boundary-method.md).
   virtual double region_sigma(double lambda) const;
   virtual double region_radius(double lambda, double sigma) const;

@@ -50,6 +50,14 @@ Characteristic potential_characteristic(const structure::ModalSystem& plate,
   };
 }
 
+bool compressed_transform_holds(const aero::KernelTransform& Q, cd q, double accuracy) {
+  const aero::CompressedTransform& Qc = Q.compressed();
+  thread_local Eigen::MatrixXcd v;
+  Qc.evaluate(q, v, nullptr);
+  const double limit = accuracy * v.norm();
+  return Qc.error_bound(q) <= limit || Q.compressed_fine().error_bound(q) <= limit;
+}
+
 FlutterResult potential_flutter(const structure::ModalSystem& plate, const aero::KernelTransform& Q,
                                 double mu, const TrackOptions& options, TransformForm form) {
   Eigen::VectorXd w;

@@ -35,6 +35,12 @@ Characteristic potential_characteristic(const structure::ModalSystem& system,
                                         TransformForm form = TransformForm::Compressed,
                                         double accuracy = 1e-8);
 
+// Whether potential_characteristic(..., Compressed, accuracy) serves Q^(q) from a compressed
+// form (its error control: the coarse or the fine form's bound below accuracy |Q^|) rather than
+// from the exact node sum. Builds the fine form on first need, as the characteristic does.
+bool compressed_transform_holds(const aero::KernelTransform& Q, std::complex<double> q,
+                                double accuracy = 1e-8);
+
 // All branches tracked from options.lambda_start; the first onset above options.onset_from.
 FlutterResult potential_flutter(const structure::ModalSystem& system,
                                 const aero::KernelTransform& Q, double mu,
