@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -72,10 +73,12 @@ double marched_growth(const PropertyCase& pc, double lambda, double tau_end) {
   return 0.5 * (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-}  // namespace
-
-TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
-  const std::vector<PropertyCase> all = test::property_cases(kCases, kSeed);
+// The sample's cases that `take` selects, each checked (test::check_property) on two threads;
+// prints the tally (kinds, confirmations, the potential-flow mode counts and their cost).
+void check_sample(const std::function<bool(const PropertyCase&)>& take, int min_potential_flutter) {
+  std::vector<PropertyCase> all;
+  for (const PropertyCase& c : test::property_cases(kCases, kSeed))
+    if (take(c)) all.push_back(c);
   std::vector<test::PropertyOutcome> out(all.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
@@ -93,6 +96,7 @@ TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
   std::map<std::string, std::pair<int, double>> cost;
   std::map<int, int> potential_nx, potential_ny;  // the mode counts drawn for potential flow
   std::map<int, int> potential_n;                 // nx ny in bins of 8
+  std::map<int, double> potential_seconds;        // their time (with the second route)
   std::size_t slowest = 0;
   int failed = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -100,6 +104,7 @@ TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
       potential_nx[all[i].nx] += 1;
       potential_ny[all[i].ny] += 1;
       potential_n[(all[i].nx * all[i].ny - 1) / 8 * 8 + 1] += 1;
+      potential_seconds[(all[i].nx * all[i].ny - 1) / 8 * 8 + 1] += out[i].seconds;
       if (all[slowest].aero != PropertyAero::Potential || out[i].seconds > out[slowest].seconds)
         slowest = i;
     }
@@ -121,13 +126,35 @@ TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
   std::printf("\n[ property ]   potential flow, spanwise modes:");
   for (const auto& [m, n] : potential_ny) std::printf(" %d: %d", m, n);
   std::printf("\n[ property ]   potential flow, modes in all:");
-  for (const auto& [m, n] : potential_n) std::printf(" %d-%d: %d", m, m + 7, n);
+  for (const auto& [m, n] : potential_n)
+    std::printf(" %d-%d: %d (%.1f s)", m, m + 7, n, potential_seconds[m]);
   std::printf("\n[ property ]   slowest potential flow case %.1f s: %s\n", out[slowest].seconds,
               all[slowest].name().c_str());
   for (const auto& [k, c] : cost)
     std::printf("[ property ]   %s: %d cases, %.3f s each on average (with the second route)\n",
                 k.c_str(), c.first, c.second / c.first);
-  EXPECT_GE(kinds["potential flutter"], 300);
+  EXPECT_GE(kinds["potential flutter"], min_potential_flutter);
+}
+
+}  // namespace
+
+// CI's share of the sample: every piston-theory case, and the potential-flow cases with at most
+// 16 modes (still 4-16 streamwise x 1-4 spanwise: 16 x 1, 8 x 2, 5 x 3, 4 x 4) plus every
+// fifth larger one (by index, up to 16 x 4); the whole sample (DISABLED_, below) costs several
+// times more CPU (docs/boundary-method.md, Validation).
+TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
+  check_sample(
+      [](const PropertyCase& c) {
+        return c.aero != PropertyAero::Potential || c.nx * c.ny <= 16 || c.index % 5 == 0;
+      },
+      200);
+}
+
+// The whole sample, all 2000 cases (600 potential-flow cases over 4-16 x 1-4 modes, up to 64):
+// opt-in (--gtest_also_run_disabled_tests), for a change of the certified search or the
+// transform.
+TEST(StabilityPropertyValidation, DISABLED_EveryCaseOfTheWholeSample) {
+  check_sample([](const PropertyCase&) { return true; }, 300);
 }
 
 // The sign of the time-marched growth just below and just above the onset, 20 cases of the
