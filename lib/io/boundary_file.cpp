@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/json.hpp"
 #include "io/detail/layout_check.hpp"
+#include "io/detail/metre_axes.hpp"
 #include "io/history.hpp"
 
 namespace taifun::io {
@@ -161,6 +162,29 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
       std::size_t k = 0;
       point_var(
           name, [&](const P&) { return (*column)[k++]; }, units, ln);
+    }
+  }
+  if (!d.bending_ratios.empty()) {
+    if (d.bending_ratios.size() != np * 6 ||
+        (!d.reference_bending_stiffness.empty() && d.reference_bending_stiffness.size() != np))
+      throw Error(ErrorKind::Internal, "write_boundary_map",
+                  "laminate stiffnesses do not match the points");
+    const std::int64_t ij[6] = {11, 12, 22, 66, 16, 26};
+    Dataset stiffness = root.write_vector(
+        "stiffness", std::span<const std::int64_t>(ij, 6), "1",
+        "index ij of the bending stiffness D_ij (11, 12, 22, 66, 16, 26; 6 = xy)");
+    stiffness.make_scale("stiffness");
+    std::vector<std::uint64_t> ds = map_dims;
+    ds.push_back(6);
+    attach(root.write_array("bending_ratios", std::span<const double>(d.bending_ratios), ds, "1",
+                            "laminate bending stiffness D_ij / D11 of the point (d11 = 1)"),
+           {&stiffness});
+    if (!d.reference_bending_stiffness.empty()) {
+      std::size_t k = 0;
+      point_var(
+          "reference_bending_stiffness",
+          [&](const P&) { return d.reference_bending_stiffness[k++]; }, "N m",
+          "D11 of the point's ply stack: the reference of lambda = 2 q a^3 / D11");
     }
   }
   Dataset found = point_int(
@@ -329,18 +353,11 @@ void write_boundary_map(const Group& root, const BoundaryMapData& d) {
                                    "streamwise position xi = x/a of the grid columns");
     xv.make_scale("x");
     if (d.edge_a_m > 0) {
-      std::vector<double> xm(d.x);
-      for (double& v : xm) v *= d.edge_a_m;
-      root.write_vector("x_m", std::span<const double>(xm), "m",
-                        "streamwise position x = xi a of the grid columns")
-          .attach_scale(xv, 0);
-      if (!d.two_d && d.edge_b_m > 0) {
-        std::vector<double> ym(d.y);
-        for (double& v : ym) v *= d.edge_b_m;
-        root.write_vector("y_m", std::span<const double>(ym), "m",
-                          "spanwise position y = eta b of the grid rows")
-            .attach_scale(yv, 0);
-      }
+      detail::write_metre_axis(root, "x_m", d.x, d.edge_a_m,
+                               "streamwise position x = xi a of the mode-shape grid", xv);
+      if (!d.two_d && d.edge_b_m > 0)
+        detail::write_metre_axis(root, "y_m", d.y, d.edge_b_m,
+                                 "spanwise position y = eta b of the mode-shape grid", yv);
     }
     Dims ds = map_dims;
     if (!d.two_d) ds.push_back(ny);
