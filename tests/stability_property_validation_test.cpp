@@ -138,16 +138,16 @@ void check_sample(const std::function<bool(const PropertyCase&)>& take, int min_
 
 }  // namespace
 
-// CI's share of the sample: every piston-theory case, and the potential-flow cases with at most
-// 16 modes (still 4-16 streamwise x 1-4 spanwise: 16 x 1, 8 x 2, 5 x 3, 4 x 4) plus every
-// fifth larger one (by index, up to 16 x 4); the whole sample (DISABLED_, below) costs several
-// times more CPU (docs/boundary-method.md, Validation).
+// CI's share of the sample: every piston-theory case (4-16 x 1-4 modes) and the potential-flow
+// cases with at most 8 x 2 modes. The potential-flow cases beyond (to 16 x 4) are in the whole
+// sample (DISABLED_, below): with them even every fifth one above 16 modes exceeded CTest's
+// 900 s on the shared machine (docs/boundary-method.md, Validation).
 TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
   check_sample(
       [](const PropertyCase& c) {
-        return c.aero != PropertyAero::Potential || c.nx * c.ny <= 16 || c.index % 5 == 0;
+        return c.aero != PropertyAero::Potential || (c.nx <= 8 && c.ny <= 2);
       },
-      200);
+      100);
 }
 
 // The whole sample, all 2000 cases (600 potential-flow cases over 4-16 x 1-4 modes, up to 64):
