@@ -7,7 +7,8 @@
 // A case: edges x a/b in {0, 0.5, 1, 2, 3} x 4-16 streamwise x 1-4 spanwise modes x mu in
 // {0, 1e-6, 0.01, 0.1, 1} x Rx, Ry from -0.9 of the buckling load to +50 x M in [1.05, 5] x
 // piston theory (classical, supersonic, third-order) or potential flow (mu > 0: the input's
-// rule; the same mode ranges). Drawn from one fixed seed.
+// rule; at most 8 x 2 modes in CI's sample, the kernels' cost, or the same ranges as piston
+// theory in the whole sample, PotentialModes::Full). Drawn from one fixed seed.
 // The property: the onset is found without failure (no exit 6), and it is confirmed by a second
 // route written independently of the certified code:
 //  - piston theory: the eigenvalues of the first-order system (stability::eigenvalues, the
@@ -101,7 +102,12 @@ inline void buckling_loads(const PropertyCase& c, double& bx, double& by) {
     by = linalg::generalized_symmetric_eigen(K, c.r * c.r * p.stretch_y()).values.minCoeff();
 }
 
-inline std::vector<PropertyCase> property_cases(int count, std::uint64_t seed) {
+// The mode counts of the potential-flow cases: at most 8 x 2 (CI's sample) or 4-16 x 1-4 (the
+// whole range, opt-in). The two samples consume the generator alike: only those counts differ.
+enum class PotentialModes { UpTo8x2, Full };
+
+inline std::vector<PropertyCase> property_cases(int count, std::uint64_t seed,
+                                                PotentialModes pm = PotentialModes::UpTo8x2) {
   std::mt19937_64 rng(seed);
   auto uniform = [&](double a, double b) {
     return a + (b - a) * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
@@ -121,8 +127,9 @@ inline std::vector<PropertyCase> property_cases(int count, std::uint64_t seed) {
     const bool potential = c.aero == PropertyAero::Potential;
     c.edges = pick(2) ? modes::Edge::Clamped : modes::Edge::Pinned;
     c.r = ratios[pick(5)];
-    c.nx = 4 + pick(13);
-    c.ny = c.r == 0 ? 1 : 1 + pick(4);
+    const bool narrow = potential && pm == PotentialModes::UpTo8x2;
+    c.nx = 4 + pick(narrow ? 5 : 13);
+    c.ny = c.r == 0 ? 1 : 1 + pick(narrow ? 2 : 4);
     c.mu = potential ? mus[1 + pick(4)] : mus[pick(5)];
     c.mach = uniform(1.05, 5.0);
     double bx = 0, by = 0;

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <functional>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -73,12 +72,9 @@ double marched_growth(const PropertyCase& pc, double lambda, double tau_end) {
   return 0.5 * (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-// The sample's cases that `take` selects, each checked (test::check_property) on two threads;
-// prints the tally (kinds, confirmations, the potential-flow mode counts and their cost).
-void check_sample(const std::function<bool(const PropertyCase&)>& take, int min_potential_flutter) {
-  std::vector<PropertyCase> all;
-  for (const PropertyCase& c : test::property_cases(kCases, kSeed))
-    if (take(c)) all.push_back(c);
+// Every case of the sample, each checked (test::check_property) on two threads; prints the
+// tally (kinds, confirmations, the potential-flow mode counts and their cost).
+void check_sample(const std::vector<PropertyCase>& all, int min_potential_flutter) {
   std::vector<test::PropertyOutcome> out(all.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
@@ -138,23 +134,28 @@ void check_sample(const std::function<bool(const PropertyCase&)>& take, int min_
 
 }  // namespace
 
-// CI's share of the sample: every piston-theory case (4-16 x 1-4 modes) and the potential-flow
-// cases with at most 8 x 2 modes. The potential-flow cases beyond (to 16 x 4) are in the whole
-// sample (DISABLED_, below): with them even every fifth one above 16 modes exceeded CTest's
-// 900 s on the shared machine (docs/boundary-method.md, Validation).
+// CI's sample: 2000 cases, 1400 of piston theory over 4-16 x 1-4 modes, 600 of potential flow
+// with at most 8 x 2 modes.
 TEST(StabilityPropertyValidation, EveryCaseFoundAndConfirmedBySecondRoute) {
-  check_sample(
-      [](const PropertyCase& c) {
-        return c.aero != PropertyAero::Potential || (c.nx <= 8 && c.ny <= 2);
-      },
-      100);
+  check_sample(test::property_cases(kCases, kSeed), 300);
 }
 
-// The whole sample, all 2000 cases (600 potential-flow cases over 4-16 x 1-4 modes, up to 64):
-// opt-in (--gtest_also_run_disabled_tests), for a change of the certified search or the
-// transform.
+// CI's share of the whole range: the potential-flow cases of the same sample drawn over 4-16 x
+// 1-4 modes (below) with at most 24 modes in all (386 of its 600: every streamwise count 4-16,
+// every spanwise count 1-4), about 100 s of CPU.
+TEST(StabilityPropertyValidation, PotentialFlowOverTheWholeModeRangeUpTo24Modes) {
+  std::vector<PropertyCase> share;
+  for (const PropertyCase& c : test::property_cases(kCases, kSeed, test::PotentialModes::Full))
+    if (c.aero == PropertyAero::Potential && c.nx * c.ny <= 24) share.push_back(c);
+  EXPECT_EQ(share.size(), 386u);
+  check_sample(share, 300);
+}
+
+// The same 2000 cases with the potential-flow ones drawn over the whole 4-16 x 1-4 range (up to
+// 64 modes): opt-in (--gtest_also_run_disabled_tests), for a change of the certified search or
+// the transform; more than 16 min of CPU (docs/boundary-method.md, Validation).
 TEST(StabilityPropertyValidation, DISABLED_EveryCaseOfTheWholeSample) {
-  check_sample([](const PropertyCase&) { return true; }, 300);
+  check_sample(test::property_cases(kCases, kSeed, test::PotentialModes::Full), 300);
 }
 
 // The sign of the time-marched growth just below and just above the onset, 20 cases of the
