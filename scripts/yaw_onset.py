@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""The piston-theory flutter onset against the flow angle (docs/piston.md, "Yawed flow"): runs
-taifun-boundary --grid 'Flow angle=0:90:15' on pinned plates (a/b = 1 and 0.5, 4 x 4 modes,
-M = 2, classical piston theory, mu = 0.01) and writes a table (Markdown, stdout) and a plot.
+"""The flutter onset against the flow angle (docs/piston.md "Yawed flow", docs/potential-flow.md
+section 6): runs taifun-boundary --grid 'Flow angle=0:90:15' on pinned plates (a/b = 1 and 0.5,
+M = 2, mu = 0.01) with classical piston theory (8 x 8 modes) and potential flow (6 x 6 modes,
+undamped and with a modal damping ratio of 0.001) and writes a table (Markdown, stdout) and a
+plot.
 
 Usage: /usr/bin/python3 scripts/yaw_onset.py BUILD-DIR OUT.png
 """
@@ -27,13 +29,15 @@ Output to file = .false.
 MODES = {"piston": 8, "potential": 6}
 
 
-def onsets(build, model, ratio, tmp):
+def onsets(build, model, ratio, zeta, tmp):
     inp = os.path.join(tmp, "case.inp")
     n = MODES[model]
     with open(inp, "w") as f:
         f.write(CASE + f"Aerodynamic model = '{model}'\nNumber of modes = {n}\n"
                 f"Spanwise modes = {n}\nAspect ratio = {ratio}\n")
-    out = os.path.join(tmp, f"yaw_{model}_{ratio}.csv")
+        if zeta > 0:
+            f.write(f"Modal damping ratio = {zeta}\n")
+    out = os.path.join(tmp, f"yaw_{model}_{ratio}_{zeta}.csv")
     subprocess.run([os.path.join(build, "taifun-boundary"), inp, "--grid", "Flow angle=0:90:15",
                     "-j", "2", "-q", "-o", out], check=True, env=dict(os.environ, TAIFUN_CACHE_DIR=tmp))
     rows = list(csv.DictReader(line for line in open(out) if not line.startswith("#")))
@@ -43,17 +47,25 @@ def onsets(build, model, ratio, tmp):
 def main():
     build, png = sys.argv[1], sys.argv[2]
     with tempfile.TemporaryDirectory() as tmp:
-        curves = {(m, r): onsets(build, m, r, tmp) for m in ("piston", "potential")
-                  for r in (1.0, 0.5)}
-    angles = curves[("piston", 1.0)][0]
-    print("| model | a/b | " + " | ".join(f"{a:g}" for a in angles) + " |")
-    print("|---" * (len(angles) + 2) + "|")
-    for (m, r), (_, lam) in curves.items():
-        print(f"| {m} ({MODES[m]}x{MODES[m]}) | {r:g} | " + " | ".join(f"{v:.2f}" for v in lam) + " |")
+        # Potential flow also with a modal damping ratio of 0.001: undamped, the onset of some
+        # angles is a weak flutter of the highest modes kept (docs/potential-flow.md section 6).
+        curves = {(m, r, z): onsets(build, m, r, z, tmp)
+                  for m, zs in (("piston", (0.0,)), ("potential", (0.0, 0.001)))
+                  for r in (1.0, 0.5) for z in zs}
+    angles = curves[("piston", 1.0, 0.0)][0]
+    print("| model | a/b | ζ | " + " | ".join(f"{a:g}" for a in angles) + " |")
+    print("|---" * (len(angles) + 3) + "|")
+    for (m, r, z), (_, lam) in curves.items():
+        print(f"| {m} ({MODES[m]}x{MODES[m]}) | {r:g} | {z:g} | "
+              + " | ".join(f"{v:.2f}" for v in lam) + " |")
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    for (m, r), (a, lam) in curves.items():
+    for (m, r, z), (a, lam) in curves.items():
+        if m == "potential" and z == 0:
+            ax.plot(a, lam, "x", color="0.45",
+                    label="potential, undamped" if r == 1.0 else None)
+            continue
         ax.plot(a, lam, "o-" if m == "piston" else "s--",
-                label=f"{m} ({MODES[m]}×{MODES[m]} modes), a/b = {r:g}")
+                label=f"{m} ({MODES[m]}×{MODES[m]} modes{', ζ = 0.001' if z else ''}), a/b = {r:g}")
     ax.set_xlabel("flow angle Λ (deg from the edge a)")
     ax.set_ylabel("λ_crit = ρU²a³/D")
     ax.set_title("Pinned plate, M = 2, μ = 0.01: classical piston theory and potential flow",
