@@ -62,6 +62,35 @@ else
 fi
 fi
 
+if group square_limits; then
+# The square plate, piston theory, mu = 0, M = 2, 12 x 12 modes (the spanwise coupling makes both
+# bases converge slowly: at 12 x 8 they differ by 1e-3; at 12 x 12 the trig clamped basis gives
+# 1702.3341, the restrained family at k = 1e6 1702.3065, 1.6e-5 apart, pinned 1025.2658).
+cat > sq.inp <<'INP'
+Aerodynamic model = 'piston'
+Boundary constraints = 'elastic'
+Rotational stiffness x = 0
+Rotational stiffness y = 0
+Aspect ratio = 1
+Density ratio = 0
+Mach number = 2
+Number of modes = 12
+Spanwise modes = 12
+Nonlinear = .false.
+Output to file = .false.
+INP
+sed "s/'elastic'/'pinned'/; /Rotational/d" sq.inp > sq_pinned.inp
+sed "s/'elastic'/'clamped'/; /Rotational/d" sq.inp > sq_clamped.inp
+"$BND" sq.inp -q -o sq0.csv
+"$BND" sq_pinned.inp -q -o sqp.csv
+expect_rc "square pinned onset" 0 $?
+close "square, k = 0 is the pinned onset (12 x 12)" "$(onset sq0.csv)" "$(onset sqp.csv)" 1e-12
+"$BND" sq.inp -q -o sqbig.csv --set 'Rotational stiffness x = 1e6' --set 'Rotational stiffness y = 1e6'
+"$BND" sq_clamped.inp -q -o sqc.csv
+expect_rc "square clamped onset" 0 $?
+close "square, k = 1e6 against the clamped basis (12 x 12)" "$(onset sqbig.csv)" "$(onset sqc.csv)" 1e-4
+fi
+
 if group potential_limits; then
 # Potential flow, 2-D, M = 2, mu = 0.1, 12 modes: k = 0 is the pinned onset; k = 1e6 within
 # 1e-4 of the clamped one (1109.888 and 1109.963).
