@@ -133,10 +133,10 @@ TEST(PotentialYaw, QuadraturesAreConverged) {
 }
 
 // (Y3) by the direct wavenumber integral (scripts/reference/potential_yawed.py: tensor Gauss
-// over [-A, A]^2 with A up to 800 or 1600, Richardson-extrapolated; Re p > 0, where it is
+// over [-A, A]^2 with A up to 800 or 3200, Richardson-extrapolated; Re p > 0, where it is
 // smooth) against the exact Laplace transform of the ring kernels (Y5), (Y6) and the kernel
 // transform's compressed form that the p-method uses. Tolerance: 1e-6 of max |Q| plus the
-// reference's own estimated error (est_rel_err, <= 7e-6 at a/b = 2).
+// reference's own estimated error (est_rel_err, <= 2e-6 at a/b = 2).
 TEST(PotentialYaw, TransformsMatchTheWavenumberIntegral) {
   std::ifstream in(std::string(TAIFUN_SOURCE_DIR) +
                    "/scripts/reference/potential_reference_yawed.json");

@@ -76,26 +76,29 @@ def extrapolated(M, r, edge, nx, ny, angle, p, A):
     return f[1], float(np.abs(f[1] - f[0]).max() / np.abs(f[1]).max())
 
 
-CASES = [  # M, a/b, edges, nx, ny, Lambda (deg), p
-    (2.0, 1.0, "pinned", 2, 2, 0.0, 0.5 + 1.0j),
-    (2.0, 1.0, "pinned", 2, 2, 30.0, 0.5 + 1.0j),
-    (2.0, 1.0, "pinned", 2, 2, 90.0, 0.5 + 1.0j),
-    (1.5, 0.5, "clamped", 2, 2, 50.0, 0.3 + 2.0j),
-    (3.0, 2.0, "pinned", 2, 2, 20.0, 1.0 + 0.5j),
+CASES = [  # M, a/b, edges, nx, ny, Lambda (deg), p, A (the first of the four ranges A..8A)
+    (2.0, 1.0, "pinned", 2, 2, 0.0, 0.5 + 1.0j, 100.0),
+    (2.0, 1.0, "pinned", 2, 2, 30.0, 0.5 + 1.0j, 100.0),
+    (2.0, 1.0, "pinned", 2, 2, 90.0, 0.5 + 1.0j, 100.0),
+    (1.5, 0.5, "clamped", 2, 2, 50.0, 0.3 + 2.0j, 100.0),
+    # a/b = 2: the gamma tail (kappa = sqrt(alpha^2 + r^2 gamma^2)) converges slower; at A = 200
+    # the last Richardson correction was 7e-6 and the value moved by 2e-6 to A = 400.
+    (3.0, 2.0, "pinned", 2, 2, 20.0, 1.0 + 0.5j, 400.0),
 ]
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--json", default=None)
-    ap.add_argument("--A", type=float, default=100.0)
+    ap.add_argument("--A", type=float, default=None, help="one A for every case (default: each case's)")
     args = ap.parse_args()
     out = []
-    for M, r, e, nx, ny, ang, p in CASES:
-        q, err = extrapolated(M, r, e, nx, ny, ang, p, args.A)
+    for M, r, e, nx, ny, ang, p, A in CASES:
+        A = args.A or A
+        q, err = extrapolated(M, r, e, nx, ny, ang, p, A)
         print(f"M={M} r={r} {e} {nx}x{ny} L={ang} p={p}: est_rel_err={err:.2e}")
         print(np.array2string(q, precision=9, max_line_width=160))
         out.append({"mach": M, "aspect_ratio": r, "edges": e, "nx": nx, "ny": ny,
-                    "flow_angle": ang, "p": [p.real, p.imag], "est_rel_err": err,
+                    "flow_angle": ang, "p": [p.real, p.imag], "A0": A, "panel_width": 1.0, "est_rel_err": err,
                     "re": q.real.tolist(), "im": q.imag.tolist()})
     if args.json:
         with open(args.json + ".tmp", "w") as f:
