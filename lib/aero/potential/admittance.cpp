@@ -30,6 +30,17 @@ struct Workspace {
   std::vector<double> csx, snx, csy, sny;
   std::vector<double> cx0, cx1, cx2;  // nx*nx, index mi*nx + mj
   std::vector<double> sy, ay;         // ny*ny, index ni*ny + nj
+  std::vector<double> cy0, cy1, cy2;  // ny*ny, index ni*ny + nj (yawed flow)
+  // The trig tables up to wave numbers kx, ky and the streamwise correlations of nx modes.
+  void size(int kx, int ky, int nx) {
+    csx.resize(kx + 1);
+    snx.resize(kx + 1);
+    csy.resize(ky + 1);
+    sny.resize(ky + 1);
+    cx0.resize(nx * nx);
+    cx1.resize(nx * nx);
+    cx2.resize(nx * nx);
+  }
   std::map<int, GaussRule> rules;
   const GaussRule& rule(int n) {
     auto it = rules.find(n);
@@ -283,13 +294,7 @@ void eval_kernels(const EvalCtx& cx, double s, double* H, double* I, Workspace& 
   }
   std::sort(br, br + nb);
   const int kx = cx.cx->kmax, ky = three_d ? cx.cy->kmax : 0;
-  ws.csx.resize(kx + 1);
-  ws.snx.resize(kx + 1);
-  ws.csy.resize(ky + 1);
-  ws.sny.resize(ky + 1);
-  ws.cx0.resize(nx * nx);
-  ws.cx1.resize(nx * nx);
-  ws.cx2.resize(nx * nx);
+  ws.size(kx, ky, nx);
   ws.sy.assign(ny * ny, 2.0);
   ws.ay.assign(ny * ny, 0.0);
   const double pref = 1.0 / (2.0 * kPi * cx.mach * cx.mach);
@@ -397,14 +402,10 @@ void eval_kernels_yawed(const EvalCtx& cx, double s, double* H, double* I, Works
   }
   std::sort(br.begin(), br.end());
   const int kx = cx.cx->kmax, ky = cx.cy->kmax;
-  ws.csx.resize(kx + 1);
-  ws.snx.resize(kx + 1);
-  ws.csy.resize(ky + 1);
-  ws.sny.resize(ky + 1);
-  ws.cx0.resize(nx * nx);
-  ws.cx1.resize(nx * nx);
-  ws.cx2.resize(nx * nx);
-  std::vector<double> cy0(ny * ny), cy1(ny * ny), cy2(ny * ny);
+  ws.size(kx, ky, nx);
+  ws.cy0.resize(ny * ny);
+  ws.cy1.resize(ny * ny);
+  ws.cy2.resize(ny * ny);
   const double pref = 1.0 / (2.0 * kPi * cx.mach * cx.mach);
   for (std::size_t b = 0; b + 1 < br.size(); ++b) {
     const double ta = br[b], tb = br[b + 1];
@@ -424,11 +425,12 @@ void eval_kernels_yawed(const EvalCtx& cx, double s, double* H, double* I, Works
       const double v = cl * s - c * ct, w = r * (sl * s - c * st);
       correlations(*cx.cx, v, ws.csx.data(), ws.snx.data(), ws.cx0.data(), ws.cx1.data(),
                    ws.cx2.data());
-      correlations(*cx.cy, w, ws.csy.data(), ws.sny.data(), cy0.data(), cy1.data(), cy2.data());
+      correlations(*cx.cy, w, ws.csy.data(), ws.sny.data(), ws.cy0.data(), ws.cy1.data(),
+                   ws.cy2.data());
       for (int nj = 0; nj < ny; ++nj)
         for (int ni = 0; ni < ny; ++ni) {
           const int py = ni * ny + nj;
-          const double y0 = cy0[py], y1 = cy1[py], y2 = cy2[py];
+          const double y0 = ws.cy0[py], y1 = ws.cy1[py], y2 = ws.cy2[py];
           for (int mj = 0; mj < nx; ++mj) {
             double* Hrow = H + static_cast<std::size_t>(nj * nx + mj) * n + ni * nx;
             double* Irow = I + static_cast<std::size_t>(nj * nx + mj) * n + ni * nx;
